@@ -1,0 +1,47 @@
+// Procedural scenes whose colour along any ray is known in closed form. They sample a light
+// field at any resolution without Blender and give exact novel views.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "cslf/box.h"
+#include "cslf/camera.h"
+#include "cslf/image.h"
+#include "cslf/light_field.h"
+
+namespace cslf {
+
+struct SurfaceHit {
+    double distance = 0.0;  // along the normalised ray
+    glm::vec3 radiance{0.0f};
+};
+
+class AnalyticScene {
+public:
+    virtual ~AnalyticScene() = default;
+    // First surface along origin + t dir (dir normalised, t > 0), world coordinates.
+    virtual std::optional<SurfaceHit> trace(const glm::dvec3& origin,
+                                            const glm::dvec3& dir) const = 0;
+    // A box that contains every surface strictly inside it.
+    virtual Box box() const = 0;
+};
+
+// "matte": a textured emissive sphere over a textured floor (view-independent).
+// "glossy": the same with a view-dependent highlight. Suffix "-offset" moves the scene (and
+// its box) 1000 m away from the origin.
+std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name);
+std::vector<std::string> analyticSceneNames();
+
+// Samples the light field of `scene` on `box` at resolution `res` (multithreaded).
+LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res);
+
+// The exact image of a camera: every pixel's colour composited over `background`.
+Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, glm::vec3 background);
+
+}  // namespace cslf

@@ -1,0 +1,29 @@
+// Pinhole cameras as the player, the capture and the tests describe them (docs/conventions.md).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace cslf {
+
+struct Camera {
+    glm::dvec3 eye{0.0, -5.0, 0.0};
+    glm::dvec3 target{0.0};
+    glm::dvec3 up{0.0, 0.0, 1.0};
+    double fovDeg = 40.0;  // vertical
+    int width = 256;
+    int height = 256;
+
+    // Direction (not normalised) of the ray through the centre of pixel (x, y), row 0 on top.
+    glm::dvec3 rayDirection(double x, double y) const;
+    // Checks the camera is usable; throws Error naming `what` otherwise.
+    void validate(const std::string& what) const;
+};
+
+// {"views": [{"eye":[x,y,z], "target":[...], "up":[...], "fov_deg":40, "width":W, "height":H}]}
+std::vector<Camera> loadCameras(const std::filesystem::path& file);
+void saveCameras(const std::filesystem::path& file, const std::vector<Camera>& cameras);
+
+}  // namespace cslf

@@ -1,0 +1,54 @@
+// An in-memory cube surface light field: for each ordered face pair (m, n), an N x N grid of
+// views, each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "cslf/box.h"
+#include "cslf/interpolation.h"
+#include "cslf/ray_coords.h"
+#include "cslf/sample_grid.h"
+
+namespace cslf {
+
+class LightField {
+public:
+    LightField(const Box& box, Resolution res);
+
+    const Box& box() const { return box_; }
+    Resolution resolution() const { return res_; }
+    int angular() const { return res_.angular; }
+    int spatial() const { return res_.spatial; }
+
+    // Pixels of one view, row-major, row y = 0 at t = 0.5 / W.
+    std::span<glm::vec4> view(const ViewId& v);
+    std::span<const glm::vec4> view(const ViewId& v) const;
+
+    const glm::vec4& texel(int pair, int i, int j, int x, int y) const {
+        return texels_[texelIndex(pair, i, j, x, y)];
+    }
+
+    // Colour of the ray with coordinates c under an interpolation mode.
+    glm::vec4 sample(const RayCoords<double>& c, Interp mode) const;
+
+    std::size_t texelCount() const { return texels_.size(); }
+
+private:
+    std::size_t texelIndex(int pair, int i, int j, int x, int y) const {
+        const std::size_t n = static_cast<std::size_t>(res_.angular);
+        const std::size_t w = static_cast<std::size_t>(res_.spatial);
+        return (((static_cast<std::size_t>(pair) * n + static_cast<std::size_t>(j)) * n +
+                 static_cast<std::size_t>(i)) * w + static_cast<std::size_t>(y)) * w +
+               static_cast<std::size_t>(x);
+    }
+
+    Box box_;
+    Resolution res_;
+    std::vector<glm::vec4> texels_;
+};
+
+}  // namespace cslf

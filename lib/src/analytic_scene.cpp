@@ -1,0 +1,125 @@
+#include "cslf/analytic_scene.h"
+
+#include <cmath>
+
+#include "cslf/error.h"
+#include "cslf/parallel.h"
+#include "cslf/sample_grid.h"
+
+namespace cslf {
+
+namespace {
+
+constexpr double kMinDistance = 1e-9;
+
+// Smooth procedural textures, so the exact image is band-limited enough to converge on.
+glm::vec3 sphereTexture(const glm::dvec3& q) {
+    return {0.55 + 0.35 * std::sin(4.0 * q.x + 1.0) * std::cos(3.0 * q.y),
+            0.45 + 0.30 * std::sin(5.0 * q.z + 2.0),
+            0.40 + 0.30 * std::cos(3.0 * q.x - 4.0 * q.z)};
+}
+glm::vec3 floorTexture(const glm::dvec3& q) {
+    const double c = std::sin(6.0 * q.x) * std::sin(6.0 * q.y);
+    return {0.5 + 0.4 * c, 0.5 + 0.3 * c, 0.35 - 0.25 * c};
+}
+
+class SphereAndFloor final : public AnalyticScene {
+public:
+    SphereAndFloor(glm::dvec3 offset, bool glossy) : offset_(offset), glossy_(glossy) {}
+
+    Box box() const override { return {offset_, glm::dvec3(1.0)}; }
+
+    std::optional<SurfaceHit> trace(const glm::dvec3& origin,
+                                    const glm::dvec3& dir) const override {
+        const glm::dvec3 o = origin - offset_;  // scene-local keeps precision off-origin
+        std::optional<SurfaceHit> best;
+        const auto consider = [&](double t, glm::vec3 radiance) {
+            if (t > kMinDistance && (!best || t < best->distance)) best = SurfaceHit{t, radiance};
+        };
+        // Sphere: |o + t d - c|^2 = r^2 with the stable quadratic form.
+        const glm::dvec3 oc = o - kSphereCentre;
+        const double b = glm::dot(oc, dir);
+        const double disc = b * b - (glm::dot(oc, oc) - kSphereRadius * kSphereRadius);
+        if (disc >= 0.0) {
+            const double root = std::sqrt(disc);
+            const double t = (-b - root > kMinDistance) ? -b - root : -b + root;
+            const glm::dvec3 q = o + t * dir - kSphereCentre;
+            glm::vec3 radiance = sphereTexture(q);
+            if (glossy_) {
+                const glm::dvec3 normal = q / kSphereRadius;
+                const glm::dvec3 mirrored = glm::reflect(dir, normal);
+                const double lobe = std::max(0.0, glm::dot(mirrored, kLight));
+                radiance += glm::vec3(float(0.9 * std::pow(lobe, 16.0)));
+            }
+            consider(t, radiance);
+        }
+        // Floor: the square |x|, |y| <= 0.85 at z = -0.7, seen from either side.
+        if (dir.z != 0.0) {
+            const double t = (kFloorZ - o.z) / dir.z;
+            const glm::dvec3 q = o + t * dir;
+            if (std::abs(q.x) <= 0.85 && std::abs(q.y) <= 0.85) consider(t, floorTexture(q));
+        }
+        return best;
+    }
+
+private:
+    static constexpr glm::dvec3 kSphereCentre{0.1, 0.05, 0.1};
+    static constexpr double kSphereRadius = 0.5;
+    static constexpr double kFloorZ = -0.7;
+    inline static const glm::dvec3 kLight = glm::normalize(glm::dvec3(1.0, -1.0, 2.0));
+    glm::dvec3 offset_;
+    bool glossy_;
+};
+
+}  // namespace
+
+std::vector<std::string> analyticSceneNames() {
+    return {"matte", "glossy", "matte-offset", "glossy-offset"};
+}
+
+std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name) {
+    const glm::dvec3 farAway(1000.0, -2000.0, 500.0);
+    if (name == "matte") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), false);
+    if (name == "glossy") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), true);
+    if (name == "matte-offset") return std::make_unique<SphereAndFloor>(farAway, false);
+    if (name == "glossy-offset") return std::make_unique<SphereAndFloor>(farAway, true);
+    throw Error("unknown analytic scene '" + std::string(name) +
+                "' (known: matte, glossy, matte-offset, glossy-offset)");
+}
+
+LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res) {
+    LightField lf(box, res);
+    const int n = res.angular, w = res.spatial;
+    parallelFor(kFacePairCount * n, [&](int job) {
+        const FacePair fp = facePairOf(job / n);
+        const int j = job % n;
+        for (int i = 0; i < n; ++i) {
+            const glm::dvec3 from = box.center + facePoint<double>(
+                fp.m, {cellCentre(i, n), cellCentre(j, n)}, box.halfExtents);
+            auto pixels = lf.view({fp.m, i, j, fp.n});
+            for (int y = 0; y < w; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    const glm::dvec3 to = box.center + facePoint<double>(
+                        fp.n, {cellCentre(x, w), cellCentre(y, w)}, box.halfExtents);
+                    const auto hit = scene.trace(from, glm::normalize(to - from));
+                    pixels[static_cast<std::size_t>(y) * w + x] =
+                        hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(0.0f);
+                }
+            }
+        }
+    });
+    return lf;
+}
+
+Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, glm::vec3 background) {
+    Image image(camera.width, camera.height);
+    parallelFor(camera.height, [&](int y) {
+        for (int x = 0; x < camera.width; ++x) {
+            const auto hit = scene.trace(camera.eye, glm::normalize(camera.rayDirection(x, y)));
+            image.at(x, y) = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(background, 0.0f);
+        }
+    });
+    return image;
+}
+
+}  // namespace cslf

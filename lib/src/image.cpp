@@ -1,0 +1,75 @@
+#include "cslf/image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <OpenImageIO/imageio.h>
+
+#include "cslf/atomic_file.h"
+#include "cslf/error.h"
+
+namespace cslf {
+
+float srgbEncode(float linear) {
+    const float x = std::clamp(linear, 0.0f, 1.0f);
+    return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
+float srgbDecode(float encoded) {
+    const float x = std::clamp(encoded, 0.0f, 1.0f);
+    return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
+}
+
+namespace {
+void writeWithOiio(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
+                   OIIO::TypeDesc pixelType, const void* data) {
+    writeAtomically(file, [&](const std::filesystem::path& temp) {
+        auto out = OIIO::ImageOutput::create(temp.string());
+        if (!out) throw Error(file.string() + ": cannot create image writer: " + OIIO::geterror());
+        if (!out->open(temp.string(), spec) || !out->write_image(pixelType, data) ||
+            !out->close()) {
+            throw Error(file.string() + ": cannot write image: " + out->geterror());
+        }
+    });
+}
+}  // namespace
+
+void writeExr(const std::filesystem::path& file, const Image& image) {
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT);
+    spec.attribute("compression", "zip");
+    writeWithOiio(file, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
+}
+
+void writePng(const std::filesystem::path& file, const Image& image) {
+    std::vector<std::uint8_t> bytes(image.pixels.size() * 3);
+    for (std::size_t k = 0; k < image.pixels.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            bytes[3 * k + c] =
+                static_cast<std::uint8_t>(std::lround(srgbEncode(image.pixels[k][c]) * 255.0f));
+        }
+    }
+    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+    writeWithOiio(file, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+Image readImage(const std::filesystem::path& file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) throw Error(file.string() + ": cannot open image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width < 1 || spec.height < 1 || spec.width > 65536 || spec.height > 65536) {
+        throw Error(file.string() + ": unsupported image size");
+    }
+    const int channels = std::min(spec.nchannels, 4);
+    std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
+        throw Error(file.string() + ": cannot read image: " + in->geterror());
+    }
+    Image image(spec.width, spec.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (std::size_t k = 0; k < image.pixels.size(); ++k) {
+        for (int c = 0; c < channels; ++c) image.pixels[k][c] = data[k * channels + c];
+    }
+    return image;
+}
+
+}  // namespace cslf

@@ -1,0 +1,30 @@
+#include "cslf/interpolation.h"
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+
+namespace cslf {
+
+std::string_view interpName(Interp mode) {
+    switch (mode) {
+        case Interp::NNI: return "NNI";
+        case Interp::LI: return "LI";
+        case Interp::BLI: return "BLI";
+        case Interp::BCI: return "BCI";
+        case Interp::CBSI: return "CBSI";
+    }
+    return "?";
+}
+
+std::optional<Interp> parseInterp(std::string_view name) {
+    std::string upper(name);
+    std::transform(upper.begin(), upper.end(), upper.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::toupper(ch)); });
+    for (Interp mode : kAllInterps) {
+        if (interpName(mode) == upper) return mode;
+    }
+    return std::nullopt;
+}
+
+}  // namespace cslf

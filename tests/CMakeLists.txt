@@ -1,0 +1,9 @@
+# One folder of tests per component; each registers its own tests with labels:
+# `unit` (fast, no GPU or Blender: also run under sanitizers), `gpu` (EGL/llvmpipe), `blender`.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+foreach(dir core pack player capture)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

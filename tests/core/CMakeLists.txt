@@ -1,0 +1,10 @@
+add_executable(cslf_core_tests
+  ray_box_test.cpp
+  ray_coords_test.cpp
+  interpolation_test.cpp
+  reference_renderer_test.cpp
+  metrics_test.cpp
+  camera_test.cpp
+)
+target_link_libraries(cslf_core_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
+gtest_discover_tests(cslf_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
