@@ -10,15 +10,19 @@
 
 namespace cslf {
 
-glm::dvec3 Camera::rayDirection(double x, double y) const {
-    const glm::dvec3 f = glm::normalize(target - eye);
-    const glm::dvec3 r = glm::normalize(glm::cross(f, up));
+CameraBasis cameraBasis(const Camera& camera) {
+    const glm::dvec3 f = glm::normalize(camera.target - camera.eye);
+    const glm::dvec3 r = glm::normalize(glm::cross(f, camera.up));
     const glm::dvec3 u = glm::cross(r, f);
-    const double tanHalf = std::tan(glm::radians(fovDeg) * 0.5);
-    const double aspect = double(width) / double(height);
-    const double px = (2.0 * (x + 0.5) / width - 1.0) * tanHalf * aspect;
-    const double py = (1.0 - 2.0 * (y + 0.5) / height) * tanHalf;
-    return f + px * r + py * u;
+    const double tanHalf = std::tan(glm::radians(camera.fovDeg) * 0.5);
+    const double aspect = double(camera.width) / double(camera.height);
+    return {f, r * (tanHalf * aspect), u * tanHalf};
+}
+
+glm::dvec3 Camera::rayDirection(double x, double y) const {
+    const CameraBasis b = cameraBasis(*this);
+    return b.forward + (2.0 * (x + 0.5) / width - 1.0) * b.right +
+           (1.0 - 2.0 * (y + 0.5) / height) * b.up;
 }
 
 void Camera::validate(const std::string& what) const {

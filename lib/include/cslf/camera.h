@@ -22,6 +22,15 @@ struct Camera {
     void validate(const std::string& what) const;
 };
 
+// The pixel at normalised device coordinates (x, y) in [-1, 1]^2 (y up) looks along
+// forward + x right + y up: right and up carry the tangent of the half field of view.
+struct CameraBasis {
+    glm::dvec3 forward;
+    glm::dvec3 right;
+    glm::dvec3 up;
+};
+CameraBasis cameraBasis(const Camera& camera);
+
 // {"views": [{"eye":[x,y,z], "target":[...], "up":[...], "fov_deg":40, "width":W, "height":H}]}
 std::vector<Camera> loadCameras(const std::filesystem::path& file);
 void saveCameras(const std::filesystem::path& file, const std::vector<Camera>& cameras);

@@ -1,0 +1,31 @@
+# The GPU side: headless rendering through EGL (cslf-render) and the interactive player
+# (cslf-play), both over one renderer and the shaders in shaders/.
+pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+find_package(glfw3 3.3 CONFIG REQUIRED)
+pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
+
+set(shader_files
+  ${PROJECT_SOURCE_DIR}/shaders/common_box.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/interpolation.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
+  ${PROJECT_SOURCE_DIR}/shaders/light_field.frag)
+set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
+add_custom_command(
+  OUTPUT ${shader_cpp}
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${shader_files}" -DOUTPUT=${shader_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  COMMENT "Embedding shaders"
+  VERBATIM)
+
+add_library(cslf_gl STATIC
+  egl_context.cpp
+  gl_program.cpp
+  gpu_light_field.cpp
+  light_field_renderer.cpp
+  ${shader_cpp})
+target_include_directories(cslf_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_warnings)
+
+add_executable(cslf-render render_main.cpp)
+target_link_libraries(cslf-render PRIVATE cslf_gl CLI11::CLI11 cslf_warnings)

@@ -1,0 +1,21 @@
+# Writes OUTPUT: one C++ raw string per GLSL file in SOURCES (named after the file).
+set(text "// Generated from shaders/ by player/embed_shaders.cmake; do not edit.\n#include \"shader_sources.h\"\n\nnamespace {\n")
+foreach(source ${SOURCES})
+  get_filename_component(name ${source} NAME)
+  string(MAKE_C_IDENTIFIER ${name} id)
+  file(READ ${source} body)
+  string(APPEND text "const char* const k_${id} = R\"glsl(${body})glsl\";\n")
+endforeach()
+string(APPEND text "}  // namespace\n\nnamespace cslf {\n
+std::string lightFieldVertexSource() {
+    return std::string(\"#version 450 core\\n\") + k_light_field_vert;
+}
+
+std::string lightFieldFragmentSource() {
+    return std::string(\"#version 450 core\\n\") + k_common_box_glsl + k_interpolation_glsl +
+           k_light_field_frag;
+}
+
+}  // namespace cslf\n")
+file(WRITE ${OUTPUT}.tmp "${text}")
+file(RENAME ${OUTPUT}.tmp ${OUTPUT})

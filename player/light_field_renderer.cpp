@@ -1,0 +1,125 @@
+#include "light_field_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "cslf/error.h"
+#include "cslf/ray_coords.h"
+#include "shader_sources.h"
+
+namespace cslf {
+
+glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
+    const glm::dvec3 eye = camera.eye - box.center;
+    const glm::dvec3 half = box.halfExtents;
+    // Near plane halfway to the box's closest point, far plane past its farthest corner:
+    // nothing of the box is clipped, however near or far the eye.
+    const double closest = glm::length(glm::max(glm::abs(eye) - half, glm::dvec3(0.0)));
+    const double farthest = glm::length(glm::abs(eye) + half);
+    const double nearPlane = std::max(0.5 * closest, 1e-9 * glm::length(half));
+    const glm::dmat4 view = glm::lookAt(eye, camera.target - box.center, camera.up);
+    const glm::dmat4 projection =
+        glm::perspective(glm::radians(camera.fovDeg), double(camera.width) / camera.height,
+                         nearPlane, 2.0 * farthest);
+    return glm::mat4(projection * view);
+}
+
+LightFieldRenderer::LightFieldRenderer()
+    : program_(std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource())) {
+    glCreateVertexArrays(1, &vertexArray_);
+    glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
+}
+
+LightFieldRenderer::~LightFieldRenderer() {
+    glDeleteQueries(1, &timerQuery_);
+    glDeleteVertexArrays(1, &vertexArray_);
+}
+
+bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
+                              glm::vec3 background) {
+    glViewport(0, 0, camera.width, camera.height);
+    glClearColor(background.r, background.g, background.b, 0.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const glm::dvec3 eye = camera.eye - lf.box().center;
+    if (insideClosedBox(eye, lf.box().halfExtents)) return false;
+
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+    program_->use();
+    const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
+    glUniformMatrix4fv(program_->uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
+    const glm::vec3 half(lf.box().halfExtents);
+    glUniform3fv(program_->uniform("uHalfExtents"), 1, &half[0]);
+    const CameraBasis basis = cameraBasis(camera);
+    const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
+    const glm::vec2 viewport(camera.width, camera.height);
+    glUniform3fv(program_->uniform("uForward"), 1, &forward[0]);
+    glUniform3fv(program_->uniform("uRight"), 1, &right[0]);
+    glUniform3fv(program_->uniform("uUp"), 1, &up[0]);
+    glUniform2fv(program_->uniform("uViewportSize"), 1, &viewport[0]);
+    glUniform1i(program_->uniform("uAngular"), lf.resolution().angular);
+    glUniform1i(program_->uniform("uSpatial"), lf.resolution().spatial);
+    glUniform1i(program_->uniform("uTilesPerSide"), lf.layout().tilesPerSide);
+    glUniform1i(program_->uniform("uMode"), static_cast<int>(mode));
+    glUniform3fv(program_->uniform("uBackground"), 1, &background[0]);
+    glUniform1i(program_->uniform("uViews"), 0);
+    lf.bind(0);
+    glBindVertexArray(vertexArray_);
+    glDrawArrays(GL_TRIANGLES, 0, 36);
+    return true;
+}
+
+FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
+                                        Interp mode, glm::vec3 background, bool* eyeInside) {
+    glFinish();
+    const auto start = std::chrono::steady_clock::now();
+    glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
+    const bool drawn = draw(lf, camera, mode, background);
+    glEndQuery(GL_TIME_ELAPSED);
+    glFinish();
+    const auto end = std::chrono::steady_clock::now();
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(timerQuery_, GL_QUERY_RESULT, &ns);
+    if (eyeInside) *eyeInside = !drawn;
+    return {std::chrono::duration<double, std::milli>(end - start).count(), double(ns) * 1e-6};
+}
+
+OffscreenTarget::OffscreenTarget(int width, int height) : width_(width), height_(height) {
+    glCreateRenderbuffers(1, &colour_);
+    glNamedRenderbufferStorage(colour_, GL_RGBA32F, width, height);
+    glCreateFramebuffers(1, &framebuffer_);
+    glNamedFramebufferRenderbuffer(framebuffer_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
+    if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw Error("cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
+                    " float framebuffer");
+    }
+}
+
+OffscreenTarget::~OffscreenTarget() {
+    glDeleteFramebuffers(1, &framebuffer_);
+    glDeleteRenderbuffers(1, &colour_);
+}
+
+void OffscreenTarget::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_); }
+
+Image OffscreenTarget::read() const {
+    Image image(width_, height_);
+    std::vector<glm::vec4> rows(image.pixels.size());
+    glNamedFramebufferReadBuffer(framebuffer_, GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, rows.data());
+    for (int y = 0; y < height_; ++y) {  // GL's row 0 is at the bottom
+        std::copy_n(rows.begin() + std::ptrdiff_t(height_ - 1 - y) * width_, width_,
+                    image.pixels.begin() + std::ptrdiff_t(y) * width_);
+    }
+    return image;
+}
+
+}  // namespace cslf

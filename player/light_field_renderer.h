@@ -1,0 +1,63 @@
+// Draws a light field for a camera with the ray-casting shaders: the box's front faces are
+// rasterised and every fragment looks its ray up (shaders/light_field.frag).
+#pragma once
+
+#include <memory>
+
+#include <epoxy/gl.h>
+#include <glm/glm.hpp>
+
+#include "cslf/camera.h"
+#include "cslf/image.h"
+#include "cslf/interpolation.h"
+#include "gl_program.h"
+#include "gpu_light_field.h"
+
+namespace cslf {
+
+struct FrameTime {
+    double wallMs = 0.0;  // CPU clock around the draw and glFinish: what llvmpipe's cost is
+    double gpuMs = 0.0;   // GL_TIME_ELAPSED: meaningful on real GPUs only
+};
+
+class LightFieldRenderer {
+public:
+    LightFieldRenderer();
+    ~LightFieldRenderer();
+    LightFieldRenderer(const LightFieldRenderer&) = delete;
+    LightFieldRenderer& operator=(const LightFieldRenderer&) = delete;
+
+    // Draws into the bound framebuffer (viewport camera.width x camera.height), clearing it
+    // to the background first. Returns false, drawing only the background, if the eye is
+    // inside the box.
+    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, glm::vec3 background);
+    // draw() with glFinish and a timer query around it.
+    FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
+                        glm::vec3 background, bool* eyeInside = nullptr);
+
+private:
+    std::unique_ptr<GlProgram> program_;
+    GLuint vertexArray_ = 0;
+    GLuint timerQuery_ = 0;
+};
+
+// An off-screen RGBA 32-bit float framebuffer to render into and read back.
+class OffscreenTarget {
+public:
+    OffscreenTarget(int width, int height);
+    ~OffscreenTarget();
+    OffscreenTarget(const OffscreenTarget&) = delete;
+    OffscreenTarget& operator=(const OffscreenTarget&) = delete;
+
+    void bind() const;
+    Image read() const;  // row 0 on top, as Image holds it
+
+private:
+    int width_, height_;
+    GLuint framebuffer_ = 0, colour_ = 0;
+};
+
+// Box-local view-projection of a camera, computed in double precision.
+glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box);
+
+}  // namespace cslf

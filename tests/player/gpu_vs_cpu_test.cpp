@@ -1,0 +1,164 @@
+// The shader against the CPU reference, pixel for pixel, per mode, on analytic light fields
+// and the hard cases: axis-aligned, edge and corner eyes, far and near eyes, an off-origin box.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cslf/analytic_scene.h"
+#include "cslf/image.h"
+#include "cslf/ray_coords.h"
+#include "cslf/reference_renderer.h"
+#include "egl_context.h"
+#include "light_field_renderer.h"
+
+namespace cslf {
+namespace {
+
+const glm::vec3 kBackground(0.05f, 0.1f, 0.2f);
+
+class GpuVsCpu : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { context_ = std::make_unique<EglContext>(); }
+    static void TearDownTestSuite() { context_.reset(); }
+    static std::unique_ptr<EglContext> context_;
+};
+std::unique_ptr<EglContext> GpuVsCpu::context_;
+
+// Pixels on the box's outline: the pixel's ray and a 4-neighbour's disagree on hitting the
+// box, so pixel coverage there is the rasteriser's call (the top-left rule), not the math's.
+bool onBoxOutline(const Camera& c, const Box& box, int x, int y) {
+    const auto hits = [&](int px, int py) {
+        return classifyRay(c.eye - box.center, c.rayDirection(px, py), box.halfExtents).kind ==
+               RayClass::Hit;
+    };
+    const bool h = hits(x, y);
+    return hits(x - 1, y) != h || hits(x + 1, y) != h || hits(x, y - 1) != h || hits(x, y + 1) != h;
+}
+
+struct Comparison {
+    int compared = 0;
+    int overTolerance = 0;
+    double maxError = 0.0;
+    int nonFinite = 0;
+};
+
+// Per-pixel error tolerance: the GPU's bilinear (s, t) weights carry 8 fractional bits on
+// common hardware (NVIDIA; llvmpipe is finer), an error up to 1/512 of the difference of
+// neighbouring texels; with float shader math beside double, 4e-3 holds for all but pixels
+// where a nearest-neighbour choice flips at an exact half (NNI, LI) within float rounding.
+constexpr double kPixelTolerance = 4e-3;
+constexpr double kFlippedShare = 0.005;  // of pixels allowed over the tolerance
+constexpr double kCrackError = 0.1;      // no pixel off the outline may be off by this (a crack)
+
+Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Box& box) {
+    Comparison r;
+    for (int y = 1; y < c.height - 1; ++y) {
+        for (int x = 1; x < c.width - 1; ++x) {
+            const glm::vec4 g = gpu.at(x, y), e = cpu.at(x, y);
+            if (!(std::isfinite(g.r) && std::isfinite(g.g) && std::isfinite(g.b) &&
+                  std::isfinite(g.a))) {
+                ++r.nonFinite;
+                continue;
+            }
+            if (onBoxOutline(c, box, x, y)) continue;
+            const glm::vec4 d = glm::abs(g - e);
+            const double err = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
+            r.maxError = std::max(r.maxError, err);
+            r.overTolerance += err > kPixelTolerance;
+            ++r.compared;
+        }
+    }
+    return r;
+}
+
+void expectAgreement(const std::string& sceneName, Resolution res, const Camera& camera,
+                     const std::string& label) {
+    const auto scene = makeAnalyticScene(sceneName);
+    const LightField lf = captureAnalytic(*scene, scene->box(), res);
+    const GpuLightField gpuLf(lf);
+    LightFieldRenderer renderer;
+    OffscreenTarget target(camera.width, camera.height);
+    for (Interp mode : kAllInterps) {
+        target.bind();
+        ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+        const Image gpu = target.read();
+        const Image cpu = renderReference(lf, camera, mode, kBackground).image;
+        const Comparison r = compare(gpu, cpu, camera, lf.box());
+        std::printf("%-12s %-4s compared %5d px, max error %.2e, %d over %.0e\n", label.c_str(),
+                    std::string(interpName(mode)).c_str(), r.compared, r.maxError,
+                    r.overTolerance, kPixelTolerance);
+        EXPECT_EQ(r.nonFinite, 0) << label << " " << interpName(mode);
+        EXPECT_GT(r.compared, camera.width * camera.height / 10) << label;
+        EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << label << " " << interpName(mode);
+        EXPECT_LT(r.maxError, kCrackError) << label << " " << interpName(mode);
+        if (::testing::Test::HasFailure()) {
+            writeExr("gpu_" + label + ".exr", gpu);
+            writeExr("cpu_" + label + ".exr", cpu);
+        }
+    }
+}
+
+Camera lookingAt(glm::dvec3 eye, glm::dvec3 target, double fovDeg, int size = 96) {
+    Camera c;
+    c.eye = eye;
+    c.target = target;
+    c.fovDeg = fovDeg;
+    c.width = c.height = size;
+    if (glm::length(glm::cross(target - eye, c.up)) < 1e-9 * glm::length(target - eye)) {
+        c.up = {0, 1, 0};
+    }
+    return c;
+}
+
+TEST_F(GpuVsCpu, NovelView) {
+    expectAgreement("glossy", {6, 24}, lookingAt({3.1, -2.4, 1.3}, {0, 0, 0}, 45), "novel");
+}
+
+TEST_F(GpuVsCpu, AxisAlignedEye) {
+    expectAgreement("matte", {5, 20}, lookingAt({0, -4, 0}, {0, 0, 0}, 50), "axis");
+    expectAgreement("matte", {5, 20}, lookingAt({0, 0, 4}, {0, 0, 0}, 50), "axis-top");
+}
+
+TEST_F(GpuVsCpu, EyeOnAnEdgesExtensionAndACornersDiagonal) {
+    expectAgreement("matte", {5, 20}, lookingAt({3, 3, 0}, {0, 0, 0}, 50), "edge");
+    expectAgreement("matte", {5, 20}, lookingAt({-2.5, 2.5, 2.5}, {0, 0, 0}, 55), "corner");
+}
+
+TEST_F(GpuVsCpu, FarEye) {
+    // A million box sizes away, with a field of view that the box just fills.
+    const glm::dvec3 eye = 1e6 * glm::normalize(glm::dvec3(1.0, -0.7, 0.4));
+    const double fov = glm::degrees(2.0 * std::atan(1.9 / glm::length(eye)));
+    expectAgreement("matte", {5, 20}, lookingAt(eye, {0, 0, 0}, fov), "far");
+}
+
+TEST_F(GpuVsCpu, NearEye) {
+    // A micrometre in front of face -Y, looking in with a wide lens. Every ray enters within
+    // a micrometre of the eye, so the eye sits off the exact half-way points between samples
+    // (u = 0.65, v = 0.615 at N = 5), where nearest-neighbour choice is a tie for all pixels.
+    expectAgreement("matte", {5, 20}, lookingAt({0.3, -1.0 - 1e-6, 0.23}, {0.2, 0, 0.1}, 100),
+                    "near");
+}
+
+TEST_F(GpuVsCpu, OffOriginBox) {
+    const glm::dvec3 centre(1000.0, -2000.0, 500.0);
+    expectAgreement("glossy-offset", {5, 20},
+                    lookingAt(centre + glm::dvec3(-2.8, -2.2, 1.5), centre, 50), "offset");
+}
+
+TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {
+    const auto scene = makeAnalyticScene("matte");
+    const LightField lf = captureAnalytic(*scene, scene->box(), {2, 4});
+    const GpuLightField gpuLf(lf);
+    LightFieldRenderer renderer;
+    const Camera c = lookingAt({0.1, 0.2, 0.3}, {1, 1, 1}, 60, 16);
+    OffscreenTarget target(c.width, c.height);
+    target.bind();
+    EXPECT_FALSE(renderer.draw(gpuLf, c, Interp::BLI, kBackground));
+    for (const glm::vec4& p : target.read().pixels) EXPECT_EQ(p, glm::vec4(kBackground, 0.0f));
+}
+
+}  // namespace
+}  // namespace cslf
