@@ -23,9 +23,14 @@ add_library(cslf_gl STATIC
   gl_program.cpp
   gpu_light_field.cpp
   light_field_renderer.cpp
+  light_field_source.cpp
+  navigation.cpp
   ${shader_cpp})
 target_include_directories(cslf_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_warnings)
 
 add_executable(cslf-render render_main.cpp)
 target_link_libraries(cslf-render PRIVATE cslf_gl CLI11::CLI11 cslf_warnings)
+
+add_executable(cslf-play play_main.cpp)
+target_link_libraries(cslf-play PRIVATE cslf_gl glfw PkgConfig::imgui CLI11::CLI11 cslf_warnings)

@@ -90,9 +90,11 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
     return {std::chrono::duration<double, std::milli>(end - start).count(), double(ns) * 1e-6};
 }
 
-OffscreenTarget::OffscreenTarget(int width, int height) : width_(width), height_(height) {
+OffscreenTarget::OffscreenTarget(int width, int height, TargetFormat format)
+    : width_(width), height_(height), format_(format) {
     glCreateRenderbuffers(1, &colour_);
-    glNamedRenderbufferStorage(colour_, GL_RGBA32F, width, height);
+    glNamedRenderbufferStorage(colour_, format == TargetFormat::Float ? GL_RGBA32F : GL_SRGB8_ALPHA8,
+                               width, height);
     glCreateFramebuffers(1, &framebuffer_);
     glNamedFramebufferRenderbuffer(framebuffer_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
     if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
@@ -106,7 +108,15 @@ OffscreenTarget::~OffscreenTarget() {
     glDeleteRenderbuffers(1, &colour_);
 }
 
-void OffscreenTarget::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_); }
+void OffscreenTarget::bind() const {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    // Linear shader output is encoded to sRGB on write, as on a window's sRGB framebuffer.
+    if (format_ == TargetFormat::Display) {
+        glEnable(GL_FRAMEBUFFER_SRGB);
+    } else {
+        glDisable(GL_FRAMEBUFFER_SRGB);
+    }
+}
 
 Image OffscreenTarget::read() const {
     Image image(width_, height_);

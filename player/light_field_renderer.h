@@ -41,10 +41,14 @@ private:
     GLuint timerQuery_ = 0;
 };
 
-// An off-screen RGBA 32-bit float framebuffer to render into and read back.
+// An off-screen framebuffer to render into and read back: 32-bit float RGBA keeps the
+// scene-linear values for EXR files and tests; Display is 8-bit sRGB, as a window shows it,
+// and is what frame times are measured on.
+enum class TargetFormat { Float, Display };
+
 class OffscreenTarget {
 public:
-    OffscreenTarget(int width, int height);
+    OffscreenTarget(int width, int height, TargetFormat format = TargetFormat::Float);
     ~OffscreenTarget();
     OffscreenTarget(const OffscreenTarget&) = delete;
     OffscreenTarget& operator=(const OffscreenTarget&) = delete;
@@ -54,6 +58,7 @@ public:
 
 private:
     int width_, height_;
+    TargetFormat format_;
     GLuint framebuffer_ = 0, colour_ = 0;
 };
 

@@ -70,14 +70,18 @@ int run(const Options& o) {
             bool eyeInside = false;
             std::vector<double> wall, gpu;
             if (renderer) {
-                OffscreenTarget target(c.width, c.height);
-                target.bind();
+                // Timed on the display format a window uses; saved from a float target.
+                OffscreenTarget display(c.width, c.height, TargetFormat::Display);
+                display.bind();
                 for (int f = 0; f < o.frames; ++f) {
                     const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, background, &eyeInside);
                     wall.push_back(t.wallMs);
                     gpu.push_back(t.gpuMs);
                 }
-                image = target.read();
+                OffscreenTarget linear(c.width, c.height, TargetFormat::Float);
+                linear.bind();
+                renderer->draw(*gpuLf, c, mode, background);
+                image = linear.read();
             } else {
                 for (int f = 0; f < o.frames; ++f) {
                     const auto start = std::chrono::steady_clock::now();

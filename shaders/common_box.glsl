@@ -1,24 +1,22 @@
 // The box math of lib/include/cslf/box.h and ray_box.h, line for line (tests hold them to
 // each other). Box-local coordinates throughout.
 
-// Face frames: outward normal, u axis, v axis as signed axes (axis index, sign).
-const ivec2 kFaceNormal[6] = ivec2[6](ivec2(0, 1), ivec2(0, -1), ivec2(1, 1), ivec2(1, -1), ivec2(2, 1), ivec2(2, -1));
-const ivec2 kFaceU[6] = ivec2[6](ivec2(1, 1), ivec2(1, -1), ivec2(0, -1), ivec2(0, 1), ivec2(0, 1), ivec2(0, 1));
-const ivec2 kFaceV[6] = ivec2[6](ivec2(2, 1), ivec2(2, 1), ivec2(2, 1), ivec2(2, 1), ivec2(1, 1), ivec2(1, -1));
+// Face frames: outward normal, u axis, v axis as signed unit vectors (box.h's kFaceFrames).
+const vec3 kFaceNormal[6] = vec3[6](vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, 1), vec3(0, 0, -1));
+const vec3 kFaceU[6] = vec3[6](vec3(0, 1, 0), vec3(0, -1, 0), vec3(-1, 0, 0), vec3(1, 0, 0), vec3(1, 0, 0), vec3(1, 0, 0));
+const vec3 kFaceV[6] = vec3[6](vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 1, 0), vec3(0, -1, 0));
 
 int facePairIndex(int m, int n) { return 5 * m + (n < m ? n : n - 1); }
 
 vec2 faceUV(int f, vec3 q, vec3 halfExtents) {
-    ivec2 u = kFaceU[f], v = kFaceV[f];
-    return vec2(0.5 + float(u.y) * q[u.x] / (2.0 * halfExtents[u.x]),
-                0.5 + float(v.y) * q[v.x] / (2.0 * halfExtents[v.x]));
+    vec3 u = kFaceU[f], v = kFaceV[f];
+    return vec2(0.5 + dot(q, u) / (2.0 * dot(abs(u), halfExtents)),
+                0.5 + dot(q, v) / (2.0 * dot(abs(v), halfExtents)));
 }
 
 vec3 snapToFace(int f, vec3 p, vec3 halfExtents) {
-    p = clamp(p, -halfExtents, halfExtents);
-    ivec2 n = kFaceNormal[f];
-    p[n.x] = float(n.y) * halfExtents[n.x];
-    return p;
+    vec3 n = kFaceNormal[f];
+    return mix(clamp(p, -halfExtents, halfExtents), n * halfExtents, abs(n));
 }
 
 // Stands in for infinity: slab parameters beyond it compare the same way.
@@ -32,7 +30,9 @@ struct RayCoords {
     vec2 st;
 };
 
-// intersectBox followed by the coordinates, as rayCoordsFromBoxPoint in C++.
+// intersectBox followed by the coordinates, as rayCoordsFromBoxPoint in C++, written on
+// vectors (per-component indexing is slow on some GPUs and on llvmpipe). Same rules: a zero
+// direction component gives an unbounded slab or a miss, ties go to the lowest axis.
 RayCoords rayCoordsFromBoxPoint(vec3 o, vec3 d, vec3 halfExtents) {
     RayCoords r;
     r.hit = false;
@@ -40,26 +40,24 @@ RayCoords rayCoordsFromBoxPoint(vec3 o, vec3 d, vec3 halfExtents) {
     r.n = -1;
     r.uv = vec2(0.0);
     r.st = vec2(0.0);
-    float tEnter = -kBig, tExit = kBig;
-    int enterAxis = -1, exitAxis = -1;
-    for (int k = 0; k < 3; ++k) {
-        float tNear, tFar;
-        if (d[k] == 0.0) {
-            if (abs(o[k]) > halfExtents[k]) return r;
-            tNear = -kBig;
-            tFar = kBig;
-        } else {
-            float t0 = (-halfExtents[k] - o[k]) / d[k];
-            float t1 = (halfExtents[k] - o[k]) / d[k];
-            tNear = min(t0, t1);
-            tFar = max(t0, t1);
-        }
-        if (tNear > tEnter) { tEnter = tNear; enterAxis = k; }
-        if (tFar < tExit) { tExit = tFar; exitAxis = k; }
+    bvec3 flat_ = equal(d, vec3(0.0));
+    if (any(bvec3(flat_.x && abs(o.x) > halfExtents.x, flat_.y && abs(o.y) > halfExtents.y,
+                  flat_.z && abs(o.z) > halfExtents.z))) {
+        return r;
     }
-    if (!(tEnter < tExit) || enterAxis < 0 || exitAxis < 0) return r;
-    r.m = 2 * enterAxis + (d[enterAxis] > 0.0 ? 1 : 0);
-    r.n = 2 * exitAxis + (d[exitAxis] > 0.0 ? 0 : 1);
+    vec3 safeD = mix(d, vec3(1.0), flat_);
+    vec3 t0 = (-halfExtents - o) / safeD;
+    vec3 t1 = (halfExtents - o) / safeD;
+    vec3 tNear = mix(min(t0, t1), vec3(-kBig), flat_);
+    vec3 tFar = mix(max(t0, t1), vec3(kBig), flat_);
+    int enterAxis = (tNear.x >= tNear.y && tNear.x >= tNear.z) ? 0 : (tNear.y >= tNear.z ? 1 : 2);
+    int exitAxis = (tFar.x <= tFar.y && tFar.x <= tFar.z) ? 0 : (tFar.y <= tFar.z ? 1 : 2);
+    float tEnter = max(tNear.x, max(tNear.y, tNear.z));
+    float tExit = min(tFar.x, min(tFar.y, tFar.z));
+    if (!(tEnter < tExit)) return r;
+    bvec3 positive = greaterThan(d, vec3(0.0));
+    r.m = 2 * enterAxis + (positive[enterAxis] ? 1 : 0);
+    r.n = 2 * exitAxis + (positive[exitAxis] ? 0 : 1);
     if (r.m == r.n) return r;
     r.hit = true;
     r.uv = faceUV(r.m, snapToFace(r.m, o + tEnter * d, halfExtents), halfExtents);

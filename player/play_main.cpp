@@ -1,0 +1,298 @@
+// cslf-play: the interactive player. A GLFW window (OpenGL 4.5 core through libepoxy), the
+// ray-casting renderer, Blender-like navigation, and a Dear ImGui overlay.
+//
+//   middle mouse: orbit     Shift + middle mouse: pan     wheel: zoom
+//   F: fly mode on/off (WASD, Q/E down/up, right mouse: look)
+//   1-5: NNI, LI, BLI, BCI, CBSI     P: play the camera path     F12: screenshot     Esc: quit
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include "cslf/analytic_scene.h"
+#include "cslf/error.h"
+#include "cslf/image.h"
+#include "light_field_renderer.h"
+#include "light_field_source.h"
+#include "navigation.h"
+
+namespace {
+
+using namespace cslf;
+
+struct Options {
+    std::filesystem::path scene;
+    std::string analytic = "glossy";
+    int angular = 8;
+    int spatial = 32;
+    std::filesystem::path path;  // camera path JSON
+    int width = 1280;
+    int height = 800;
+    int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
+    std::filesystem::path screenshot;
+    std::string mode = "BLI";
+};
+
+// GPU frame time without stalls: a ring of timer queries, read a few frames late.
+class GpuTimer {
+public:
+    GpuTimer() { glCreateQueries(GL_TIME_ELAPSED, kRing, queries_); }
+    ~GpuTimer() { glDeleteQueries(kRing, queries_); }
+    void begin() { glBeginQuery(GL_TIME_ELAPSED, queries_[frame_ % kRing]); }
+    void end() {
+        glEndQuery(GL_TIME_ELAPSED);
+        ++frame_;
+        if (frame_ >= kRing) {
+            GLuint64 ns = 0;
+            glGetQueryObjectui64v(queries_[frame_ % kRing], GL_QUERY_RESULT, &ns);
+            lastMs_ = double(ns) * 1e-6;
+        }
+    }
+    double lastMs() const { return lastMs_; }
+
+private:
+    static constexpr int kRing = 4;
+    GLuint queries_[kRing] = {};
+    long frame_ = 0;
+    double lastMs_ = 0.0;
+};
+
+Image readWindow(int width, int height) {
+    Image image(width, height);
+    std::vector<glm::vec4> rows(image.pixels.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            glm::vec4 p = rows[std::size_t(height - 1 - y) * width + x];
+            // The window holds sRGB-encoded values; Image holds linear ones.
+            image.at(x, y) = {srgbDecode(p.r), srgbDecode(p.g), srgbDecode(p.b), 1.0f};
+        }
+    }
+    return image;
+}
+
+// Key presses as edges (ImGui 1.86 has no named keys for these): true once per press.
+class KeyPresses {
+public:
+    explicit KeyPresses(GLFWwindow* w) : window_(w) {}
+    bool pressed(int key) {
+        const bool down = glfwGetKey(window_, key) == GLFW_PRESS;
+        const bool edge = down && !down_[key];
+        down_[key] = down;
+        return edge;
+    }
+
+private:
+    GLFWwindow* window_;
+    bool down_[GLFW_KEY_LAST + 1] = {};
+};
+
+struct PathPlayer {
+    std::vector<Camera> views;
+    bool playing = false;
+    double t = 0.0;  // in segments
+    std::optional<Camera> advance(double seconds) {
+        if (!playing || views.empty()) return std::nullopt;
+        t += seconds;
+        if (t >= double(views.size() - 1)) {
+            t = 0.0;
+            playing = false;
+            return views.back();
+        }
+        const std::size_t k = std::size_t(t);
+        const double f = t - double(k);
+        Camera c = views[k];
+        c.eye = glm::mix(views[k].eye, views[k + 1].eye, f);
+        c.target = glm::mix(views[k].target, views[k + 1].target, f);
+        return c;
+    }
+};
+
+int run(const Options& o) {
+    if (!glfwInit()) throw Error("cannot initialise GLFW (is there a display? use cslf-render headless)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+    GLFWwindow* window = glfwCreateWindow(o.width, o.height, "cslf", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        throw Error("cannot open an OpenGL 4.5 core window");
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(o.frames > 0 ? 0 : 1);
+
+    int exitCode = 0;
+    {
+        const LoadedLightField loaded = o.scene.empty()
+                                            ? loadAnalytic(o.analytic, {o.angular, o.spatial})
+                                            : loadLightFieldFile(o.scene);
+        const GpuLightField& lf = *loaded.gpu;
+        LightFieldRenderer renderer;
+        GpuTimer timer;
+        const Box box = lf.box();
+        Navigation nav(box.center, 3.5 * glm::length(box.halfExtents));
+        PathPlayer path;
+        if (!o.path.empty()) {
+            path.views = loadCameras(o.path);
+            nav.setView(path.views.front());
+        }
+        Interp mode = parseInterp(o.mode).value_or(Interp::BLI);
+        double fovDeg = path.views.empty() ? 40.0 : path.views.front().fovDeg;
+        bool fly = false;
+        int screenshots = 0;
+        const glm::vec3 background(0.02f, 0.02f, 0.03f);
+
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;
+        ImGui_ImplGlfw_InitForOpenGL(window, true);
+        ImGui_ImplOpenGL3_Init("#version 450 core");
+
+        auto keys = std::make_unique<KeyPresses>(window);
+        glm::dvec2 lastMouse(0.0);
+        glfwGetCursorPos(window, &lastMouse.x, &lastMouse.y);
+        auto lastTime = std::chrono::steady_clock::now();
+        std::deque<double> frameMs;
+        for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
+            glfwPollEvents();
+            const auto now = std::chrono::steady_clock::now();
+            const double dt = std::chrono::duration<double>(now - lastTime).count();
+            lastTime = now;
+            frameMs.push_back(dt * 1e3);
+            if (frameMs.size() > 60) frameMs.pop_front();
+
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            const ImGuiIO& io = ImGui::GetIO();
+            glm::dvec2 mouse;
+            glfwGetCursorPos(window, &mouse.x, &mouse.y);
+            const glm::dvec2 delta = mouse - lastMouse;
+            lastMouse = mouse;
+            int fbWidth = 0, fbHeight = 0;
+            glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
+
+            if (!io.WantCaptureMouse) {
+                const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
+                                   glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
+                    if (shift) nav.pan(delta.x, delta.y, fbHeight, fovDeg);
+                    else nav.orbit(delta.x, delta.y);
+                }
+                if (fly && glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+                    nav.look(delta.x, delta.y);
+                }
+                if (io.MouseWheel != 0.0f) nav.zoom(io.MouseWheel);
+            }
+            if (!io.WantCaptureKeyboard) {
+                for (int k = 0; k < 5; ++k) {
+                    if (keys->pressed(GLFW_KEY_1 + k)) mode = kAllInterps[k];
+                }
+                if (keys->pressed(GLFW_KEY_F)) fly = !fly;
+                if (keys->pressed(GLFW_KEY_P)) path.playing = !path.playing;
+                if (keys->pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, 1);
+                if (fly) {
+                    const double speed = 0.8 * glm::length(box.halfExtents) * dt;
+                    const auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS ? 1.0 : 0.0; };
+                    nav.fly(speed * (held(GLFW_KEY_W) - held(GLFW_KEY_S)),
+                            speed * (held(GLFW_KEY_D) - held(GLFW_KEY_A)),
+                            speed * (held(GLFW_KEY_E) - held(GLFW_KEY_Q)));
+                }
+            }
+            if (const auto c = path.advance(dt)) nav.setView(*c);
+
+            const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            glEnable(GL_FRAMEBUFFER_SRGB);
+            timer.begin();
+            const bool drawn = renderer.draw(lf, camera, mode, background);
+            timer.end();
+            glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
+
+            ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+            ImGui::Begin("cslf", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+            const double meanMs = std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
+            ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
+            ImGui::Text("render %d x %d", fbWidth, fbHeight);
+            ImGui::Text("light field N=%d W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
+                        lf.resolution().spatial, loaded.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+            int modeIndex = static_cast<int>(mode);
+            for (int k = 0; k < 5; ++k) {
+                if (k) ImGui::SameLine();
+                ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
+            }
+            mode = kAllInterps[modeIndex];
+            ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
+                        fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
+            if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
+            if (!drawn) {
+                ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "The eye is inside the light-field box:");
+                ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "the light field only answers from outside. Zoom out.");
+            }
+            ImGui::End();
+            ImGui::Render();
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+            const bool last = o.frames > 0 && frame + 1 >= o.frames;
+            if (keys->pressed(GLFW_KEY_F12) || (last && !o.screenshot.empty())) {
+                const std::filesystem::path file =
+                    o.screenshot.empty()
+                        ? std::filesystem::path("cslf-screenshot-" + std::to_string(screenshots++) + ".png")
+                        : o.screenshot;
+                writePng(file, readWindow(fbWidth, fbHeight));
+                std::printf("screenshot: %s\n", file.c_str());
+            }
+            glfwSwapBuffers(window);
+            if (last) glfwSetWindowShouldClose(window, 1);
+        }
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return exitCode;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"cslf-play: walk around a light field"};
+    Options o;
+    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")->check(CLI::ExistingFile);
+    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset");
+    app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
+    app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
+    app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
+    app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
+    app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
+    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI");
+    app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
+    app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
+    CLI11_PARSE(app, argc, argv);
+    if (!parseInterp(o.mode)) {
+        std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());
+        return 1;
+    }
+    try {
+        return run(o);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "cslf-play: %s\n", e.what());
+        return 1;
+    }
+}
