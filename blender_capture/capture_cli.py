@@ -1,0 +1,107 @@
+"""Headless entry point of the cslf capture.
+
+  blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
+      capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
+      [--box cube|tight] [--margin F] [--depth half|float] [--denoise scene|on|off] \
+      [--seed S] [--max-views K] [--verbose]
+  blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
+      truth --views VIEWS.json -o DIR [--samples S]
+  python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
+
+The first word may be left out (capture), and `--merge DIR...` is accepted for `merge DIR...`.
+Any error: a message starting with 'cslf capture: error:' on stderr and exit status 1.
+"""
+
+import argparse
+import os
+import sys
+import traceback
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+
+def parse(argv):
+    if "--" in argv:
+        argv = argv[argv.index("--") + 1:]
+    elif "bpy" in sys.modules:
+        argv = []
+    else:
+        argv = argv[1:]
+    if argv and argv[0] == "--merge":
+        argv = ["merge"] + argv[1:]
+    if not argv or argv[0] not in ("capture", "truth", "merge"):
+        argv = ["capture"] + argv
+    p = argparse.ArgumentParser(prog="capture_cli.py")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("capture")
+    c.add_argument("-o", "--output", required=True)
+    c.add_argument("--angular", type=int, default=8, help="N: N x N samples per face")
+    c.add_argument("--spatial", type=int, default=64, help="W: W x W pixels per view")
+    c.add_argument("--samples", type=int, default=None, help="Cycles samples (default: scene)")
+    c.add_argument("--shard", default=None, help="K/M: render views with index %% M == K-1")
+    c.add_argument("--box", choices=("cube", "tight"), default="cube")
+    c.add_argument("--margin", type=float, default=0.01,
+                   help="margin on every side, fraction of the largest extent (default 0.01)")
+    c.add_argument("--depth", choices=("half", "float"), default="float")
+    c.add_argument("--denoise", choices=("scene", "on", "off"), default="scene")
+    c.add_argument("--seed", type=int, default=None)
+    c.add_argument("--max-views", type=int, default=None,
+                   help="stop after rendering this many views (resume later)")
+    c.add_argument("--verbose", action="store_true", help="show Blender's render output")
+    t = sub.add_parser("truth")
+    t.add_argument("--views", required=True)
+    t.add_argument("-o", "--output", required=True)
+    t.add_argument("--samples", type=int, default=None)
+    t.add_argument("--denoise", choices=("scene", "on", "off"), default="scene")
+    t.add_argument("--seed", type=int, default=None)
+    t.add_argument("--verbose", action="store_true")
+    m = sub.add_parser("merge")
+    m.add_argument("dirs", nargs="+")
+    m.add_argument("-o", "--output", required=True)
+    m.add_argument("--move", action="store_true", help="move view files instead of copying")
+    return p.parse_args(argv)
+
+
+def main(argv):
+    a = parse(argv)
+    if a.cmd == "merge":
+        from cslf_capture import manifest
+        manifest.merge(a.dirs, a.output, move=a.move)
+        return 0
+    try:
+        import bpy
+    except ImportError:
+        raise RuntimeError("'%s' must run inside Blender: blender -b SCENE.blend --python "
+                           "capture_cli.py -- %s ..." % (a.cmd, a.cmd))
+    from cslf_capture import render, manifest
+    denoise = {"scene": None, "on": True, "off": False}[a.denoise]
+    scene = bpy.context.scene
+    if a.cmd == "truth":
+        render.render_truth(scene, a.views, a.output, a.samples, denoise, a.seed,
+                            quiet=not a.verbose)
+        return 0
+    shard = None
+    if a.shard:
+        k, m = manifest.parse_shard(a.shard)
+        shard = {"k": k, "m": m}
+    cap = render.Capture(scene, a.output, a.angular, a.spatial, a.samples, a.box, a.margin,
+                         a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose)
+    cap.prepare()
+    cap.run()
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        rc = main(sys.argv)
+    except SystemExit:
+        raise
+    except BaseException as e:  # noqa: BLE001 - any failure must give a non-zero exit
+        if os.environ.get("CSLF_DEBUG"):
+            traceback.print_exc()
+        sys.stdout.flush()
+        print("cslf capture: error: %s" % e, file=sys.stderr)
+        sys.stderr.flush()
+        sys.exit(1)
+    sys.stdout.flush()
+    sys.exit(rc)

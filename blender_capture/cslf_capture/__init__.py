@@ -1,0 +1,25 @@
+"""cslf capture: render the views of a cube surface light field with Cycles.
+
+A Blender add-on (Render properties > cslf Capture) and a library used by
+blender_capture/capture_cli.py. geometry.py and manifest.py never import bpy.
+"""
+
+bl_info = {
+    "name": "cslf Cube Surface Light Field Capture",
+    "author": "cslf",
+    "version": (1, 0, 0),
+    "blender": (3, 4, 0),
+    "location": "Properties > Render > cslf Capture",
+    "description": "Render the cube-surface views of a light field with Cycles",
+    "category": "Render",
+}
+
+
+def register():
+    from . import addon
+    addon.register()
+
+
+def unregister():
+    from . import addon
+    addon.unregister()

@@ -1,0 +1,198 @@
+"""The Blender add-on: settings, an operator and a panel in Render properties.
+
+The operator runs modally: a timer renders one view per event, Blender's progress bar and
+the status bar show how far it is, Esc cancels (the views done so far stay; running it again
+with the same settings resumes). In background mode (no window) it runs to the end at once.
+"""
+
+import os
+import time
+
+import bpy
+from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
+
+from . import blender_scene, render
+
+UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operator
+
+
+class CSLFCaptureSettings(bpy.types.PropertyGroup):
+    output_dir: StringProperty(name="Output", subtype="DIR_PATH", default="//cslf_capture/",
+                               description="Capture directory (manifest.json and views/)")
+    angular: IntProperty(name="Angular N", default=8, min=1, max=256,
+                         description="N x N sample points per face")
+    spatial: IntProperty(name="Spatial W", default=64, min=1, max=4096,
+                         description="W x W pixels per view")
+    samples: IntProperty(name="Samples", default=0, min=0,
+                         description="Cycles samples per pixel (0: the scene's setting)")
+    box_mode: EnumProperty(name="Box", items=(("cube", "Cube", "Cube around the bounds"),
+                                              ("tight", "Tight", "Tight rectangular box")),
+                           default="cube")
+    margin: FloatProperty(name="Margin", default=0.01, min=0.0, max=1.0,
+                          description="Margin on every side, fraction of the largest extent")
+    depth_type: EnumProperty(name="Depth", items=(("float", "Float", "32-bit float Z"),
+                                                  ("half", "Half", "16-bit half Z")),
+                             default="float")
+    denoise: EnumProperty(name="Denoise", items=(("scene", "Scene", "The scene's setting"),
+                                                 ("on", "On", ""), ("off", "Off", "")),
+                          default="scene")
+    shard_k: IntProperty(name="Shard", default=1, min=1, description="This shard (1-based)")
+    shard_m: IntProperty(name="of", default=1, min=1, description="Number of shards (1: all)")
+    status: StringProperty(name="Status", default="")
+
+
+def _make_capture(context):
+    st = context.scene.cslf_capture
+    out = bpy.path.abspath(st.output_dir)
+    if not out:
+        raise blender_scene.CaptureError("set an output directory")
+    shard = None
+    if st.shard_m > 1:
+        if st.shard_k > st.shard_m:
+            raise blender_scene.CaptureError("shard %d of %d does not exist" % (st.shard_k, st.shard_m))
+        shard = {"k": st.shard_k, "m": st.shard_m}
+    denoise = {"scene": None, "on": True, "off": False}[st.denoise]
+    cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
+                         st.box_mode, st.margin, st.depth_type, shard, denoise,
+                         quiet=False)
+    cap.prepare()
+    return cap
+
+
+class CSLF_OT_capture(bpy.types.Operator):
+    """Render the cube-surface light-field views of this scene with Cycles (Esc cancels)"""
+    bl_idname = "cslf.capture"
+    bl_label = "Capture Light Field"
+    bl_options = {"REGISTER"}
+
+    _timer = None
+
+    def execute(self, context):  # blocking (background mode, scripts)
+        try:
+            cap = _make_capture(context)
+            wm = context.window_manager
+            wm.progress_begin(0, max(1, cap.total))
+            try:
+                for done, total, v, text in cap.steps():
+                    wm.progress_update(done)
+                    context.scene.cslf_capture.status = text
+            finally:
+                wm.progress_end()
+            man = cap.finish()
+        except Exception as e:  # noqa: BLE001
+            self.report({"ERROR"}, "cslf capture: %s" % e)
+            return {"CANCELLED"}
+        self.report({"INFO"}, "cslf capture: %d views done%s" % (
+            sum(v["done"] for v in man["views"]), " (complete)" if man["complete"] else ""))
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        try:
+            self._cap = _make_capture(context)
+        except Exception as e:  # noqa: BLE001
+            self.report({"ERROR"}, "cslf capture: %s" % e)
+            return {"CANCELLED"}
+        self._steps = self._cap.steps()
+        wm = context.window_manager
+        wm.progress_begin(0, max(1, self._cap.total))
+        self._timer = wm.event_timer_add(0.001, window=context.window)
+        wm.modal_handler_add(self)
+        self._set_status(context, "cslf capture: starting (%d views to render, Esc cancels)"
+                         % len(self._cap.todo))
+        return {"RUNNING_MODAL"}
+
+    def _set_status(self, context, text):
+        context.scene.cslf_capture.status = text or ""
+        if context.workspace is not None:
+            context.workspace.status_text_set(text)
+        for area in context.screen.areas if context.screen else []:
+            if area.type == "PROPERTIES":
+                area.tag_redraw()
+
+    def _end(self, context, cancelled):
+        wm = context.window_manager
+        if self._timer is not None:
+            wm.event_timer_remove(self._timer)
+            self._timer = None
+        wm.progress_end()
+        if cancelled:
+            self._cap.cancelled = True
+        man = self._cap.finish()
+        n = sum(v["done"] for v in man["views"])
+        text = "cslf capture: %s, %d of %d views done" % (
+            "cancelled" if cancelled else "finished", n, len(man["views"]))
+        self._set_status(context, None)
+        context.scene.cslf_capture.status = text
+        self.report({"WARNING"} if cancelled else {"INFO"}, text)
+        return {"CANCELLED"} if cancelled else {"FINISHED"}
+
+    def modal(self, context, event):
+        if event.type == "ESC":
+            return self._end(context, True)
+        if event.type == "TIMER":
+            # several views per event when they are fast: a UI redraw per view would cost
+            # more than the views themselves (UI_BUDGET_S bounds how late Esc is seen)
+            t0 = time.time()
+            text = None
+            while True:
+                try:
+                    done, total, v, text = next(self._steps)
+                except StopIteration:
+                    return self._end(context, False)
+                except Exception as e:  # noqa: BLE001
+                    self.report({"ERROR"}, "cslf capture: %s" % e)
+                    self._end(context, True)
+                    return {"CANCELLED"}
+                context.window_manager.progress_update(done)
+                if time.time() - t0 > UI_BUDGET_S:
+                    break
+            self._set_status(context, text + "   (Esc cancels)")
+        return {"RUNNING_MODAL"}
+
+
+class CSLF_PT_capture(bpy.types.Panel):
+    bl_label = "cslf Light Field Capture"
+    bl_idname = "CSLF_PT_capture"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "render"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        st = context.scene.cslf_capture
+        lay = self.layout
+        lay.use_property_split = True
+        lay.prop(st, "output_dir")
+        col = lay.column(align=True)
+        col.prop(st, "angular")
+        col.prop(st, "spatial")
+        col.prop(st, "samples")
+        lay.prop(st, "box_mode")
+        lay.prop(st, "margin")
+        lay.prop(st, "depth_type")
+        lay.prop(st, "denoise")
+        row = lay.row(align=True)
+        row.prop(st, "shard_k")
+        row.prop(st, "shard_m")
+        n = 30 * st.angular * st.angular
+        lay.label(text="%d views of %d x %d pixels" % (n, st.spatial, st.spatial))
+        lay.operator(CSLF_OT_capture.bl_idname, icon="RENDER_STILL")
+        if st.status:
+            lay.label(text=st.status)
+
+
+CLASSES = (CSLFCaptureSettings, CSLF_OT_capture, CSLF_PT_capture)
+
+
+def register():
+    for c in CLASSES:
+        bpy.utils.register_class(c)
+    bpy.types.Scene.cslf_capture = PointerProperty(type=CSLFCaptureSettings)
+
+
+def unregister():
+    del bpy.types.Scene.cslf_capture
+    for c in reversed(CLASSES):
+        bpy.utils.unregister_class(c)

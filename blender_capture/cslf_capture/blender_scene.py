@@ -1,0 +1,252 @@
+"""Blender-facing scene helpers: capture box from the evaluated scene, camera, render settings."""
+
+import math
+import os
+
+import bpy
+import mathutils
+import numpy as np
+
+from . import geometry
+
+GEOMETRY_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME"}
+
+
+class CaptureError(Exception):
+    pass
+
+
+def _camera_visible(obj):
+    o = obj.original if obj.original is not None else obj
+    if o.hide_render:
+        return False
+    if hasattr(o, "visible_camera") and not o.visible_camera:
+        return False
+    return True
+
+
+def scene_bounds(scene, view_layer=None, log=print):
+    """World-space bounds of everything camera rays can hit.
+
+    Uses the evaluated depsgraph (modifiers applied, instances expanded), objects that are
+    rendered (not hide_render) and visible to camera rays (visible_camera); lights, cameras,
+    empties and other non-geometry are left out. Objects hidden only in the viewport and
+    modifiers enabled only for render are switched on (subdivision at its render levels) for
+    the evaluation and restored.
+    Returns (bmin, bmax, names) or raises CaptureError when nothing is visible.
+    """
+    view_layer = view_layer or bpy.context.view_layer
+    restore = []
+    try:
+        for o in scene.objects:
+            if not o.hide_render and o.hide_viewport:
+                restore.append((o, "hide_viewport", True))
+                o.hide_viewport = False
+            for md in getattr(o, "modifiers", []):
+                if md.show_render != md.show_viewport:
+                    restore.append((md, "show_viewport", md.show_viewport))
+                    md.show_viewport = md.show_render
+                if md.type == "SUBSURF" and md.levels != md.render_levels:
+                    restore.append((md, "levels", md.levels))
+                    md.levels = md.render_levels
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        depsgraph.update()
+        lo = np.full(3, np.inf)
+        hi = np.full(3, -np.inf)
+        names = set()
+        for inst in depsgraph.object_instances:
+            obj = inst.object
+            if obj.type not in GEOMETRY_TYPES:
+                continue
+            if not _camera_visible(obj):
+                continue
+            mw = np.array(inst.matrix_world, dtype=np.float64)
+            pts = None
+            mesh = None
+            try:
+                if obj.type == "MESH":
+                    mesh = obj.data
+                    nv = len(mesh.vertices)
+                    if nv:
+                        co = np.empty(nv * 3, dtype=np.float64)
+                        mesh.vertices.foreach_get("co", co)
+                        pts = co.reshape(-1, 3)
+                elif obj.type in {"CURVE", "SURFACE", "META", "FONT"}:
+                    m2 = obj.to_mesh()
+                    if m2 is not None and len(m2.vertices):
+                        co = np.empty(len(m2.vertices) * 3, dtype=np.float64)
+                        m2.vertices.foreach_get("co", co)
+                        pts = co.reshape(-1, 3)
+                    obj.to_mesh_clear()
+            except RuntimeError:
+                pts = None
+            if pts is None:
+                bb = np.array([tuple(c) for c in obj.bound_box], dtype=np.float64)
+                if obj.type == "MESH" or not np.any(bb):
+                    continue  # empty geometry
+                pts = bb
+            w = pts @ mw[:3, :3].T + mw[:3, 3]
+            lo = np.minimum(lo, w.min(axis=0))
+            hi = np.maximum(hi, w.max(axis=0))
+            names.add(obj.original.name if obj.original else obj.name)
+    finally:
+        for thing, attr, val in reversed(restore):
+            setattr(thing, attr, val)
+    if not names or not np.all(np.isfinite(lo)):
+        raise CaptureError(
+            "nothing in scene '%s' is visible to camera rays (no rendered mesh, curve, text, "
+            "metaball, hair, point cloud or volume object with camera visibility): "
+            "there is nothing to capture" % scene.name)
+    return tuple(float(v) for v in lo), tuple(float(v) for v in hi), sorted(names)
+
+
+def cycles_settings(scene):
+    c = scene.cycles
+    keys = ["samples", "use_adaptive_sampling", "adaptive_threshold", "adaptive_min_samples",
+            "time_limit", "seed", "use_animated_seed", "sampling_pattern",
+            "use_denoising", "denoiser", "denoising_input_passes", "denoising_prefilter",
+            "max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+            "volume_bounces", "transparent_max_bounces", "caustics_reflective",
+            "caustics_refractive", "blur_glossy", "sample_clamp_direct", "sample_clamp_indirect",
+            "light_sampling_threshold", "pixel_filter_type", "filter_width", "film_exposure",
+            "use_light_tree", "device", "feature_set"]
+    out = {}
+    if not c.use_denoising:
+        keys = [k for k in keys if not k.startswith("denois")] + ["use_denoising"]
+    for k in keys:
+        if hasattr(c, k):
+            v = getattr(c, k)
+            out[k] = v if isinstance(v, (bool, int, float, str)) else str(v)
+    return out
+
+
+def colour_settings(scene):
+    vs, ds = scene.view_settings, scene.display_settings
+    return {"display_device": ds.display_device, "view_transform": vs.view_transform,
+            "look": vs.look, "exposure": vs.exposure, "gamma": vs.gamma,
+            "sequencer": scene.sequencer_colorspace_settings.name,
+            "note": "EXR views are scene-linear; the view transform is not applied"}
+
+
+def denoiser_available():
+    try:
+        import _cycles
+        return bool(getattr(_cycles, "with_openimagedenoise", True))
+    except ImportError:
+        return True
+
+
+def apply_render_settings(scene, width, height, samples=None, denoise=None, seed=None):
+    """Set every render setting the capture needs, before the first render of the session.
+
+    (Blender 3.4 with persistent data ignores some changes between renders, e.g. of
+    cycles.samples, so nothing that matters is changed after the first render except the
+    camera and the pixel aspect.)"""
+    r = scene.render
+    r.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    if samples is not None:
+        scene.cycles.samples = int(samples)
+    if denoise is not None:
+        scene.cycles.use_denoising = bool(denoise)
+    if scene.cycles.use_denoising and not denoiser_available():
+        if denoise:
+            raise CaptureError("denoising was asked for but this Blender has no denoiser "
+                               "(built without OpenImageDenoise)")
+        print("cslf capture: warning: the scene asks for denoising but this Blender has no "
+              "denoiser (built without OpenImageDenoise): rendering without denoising")
+        scene.cycles.use_denoising = False
+    if seed is not None:
+        scene.cycles.seed = int(seed)
+        scene.cycles.use_animated_seed = False
+    r.resolution_x = width
+    r.resolution_y = height
+    r.resolution_percentage = 100
+    r.pixel_aspect_x = 1.0
+    r.pixel_aspect_y = 1.0
+    r.use_border = False
+    r.use_crop_to_border = False
+    r.film_transparent = True
+    r.use_persistent_data = True
+    r.use_compositing = False
+    r.use_sequencer = False
+    r.use_multiview = False
+    r.use_single_layer = True
+    r.use_stamp = False  # no burnt-in text; metadata is still written
+    vl = bpy.context.view_layer
+    vl.use = True
+    vl.use_pass_combined = True
+    vl.use_pass_z = True
+    im = r.image_settings
+    im.file_format = "OPEN_EXR_MULTILAYER"
+    im.color_depth = "32"
+    im.exr_codec = "ZIP"
+    return vl
+
+
+def make_camera(scene, name="cslf_capture_camera"):
+    cam = bpy.data.cameras.get(name) or bpy.data.cameras.new(name)
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        obj = bpy.data.objects.new(name, cam)
+    if obj.name not in scene.collection.objects:
+        scene.collection.objects.link(obj)
+    obj.hide_render = False
+    cam.type = "PERSP"
+    cam.dof.use_dof = False
+    scene.camera = obj
+    return obj
+
+
+def _matrix(axes, loc):
+    X, Y, Z = axes
+    return mathutils.Matrix((
+        (X[0], Y[0], Z[0], loc[0]),
+        (X[1], Y[1], Z[1], loc[1]),
+        (X[2], Y[2], Z[2], loc[2]),
+        (0.0, 0.0, 0.0, 1.0)))
+
+
+def set_view_camera(scene, cam_obj, params, clip_start, clip_end):
+    """Place the capture camera for one view (params from geometry.view_camera)."""
+    cam = cam_obj.data
+    cam.type = "PERSP"
+    cam.sensor_fit = params["sensor_fit"]
+    cam.sensor_width = params["sensor"]
+    cam.sensor_height = params["sensor"]
+    cam.lens = params["lens"]
+    cam.shift_x = params["shift_x"]
+    cam.shift_y = params["shift_y"]
+    cam.clip_start = clip_start
+    cam.clip_end = clip_end
+    ax, ay = params["pixel_aspect"]
+    if scene.render.pixel_aspect_x != ax:
+        scene.render.pixel_aspect_x = ax
+    if scene.render.pixel_aspect_y != ay:
+        scene.render.pixel_aspect_y = ay
+    cam_obj.matrix_world = _matrix(params["axes"], params["location"])
+
+
+def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5):
+    eye, axes, th, w, h = geometry.truth_camera(view)
+    cam = cam_obj.data
+    cam.type = "PERSP"
+    cam.sensor_fit = "VERTICAL"
+    cam.sensor_height = 24.0
+    cam.sensor_width = 24.0
+    cam.lens = 12.0 / th
+    cam.shift_x = 0.0
+    cam.shift_y = 0.0
+    cam.clip_start = clip_start
+    cam.clip_end = clip_end
+    cam_obj.matrix_world = _matrix(axes, eye)
+    return w, h
+
+
+def camera_frame_world(scene, cam_obj):
+    """Blender's own view frame (4 corners at the lens' frame distance) in world space."""
+    dg = bpy.context.evaluated_depsgraph_get()
+    dg.update()
+    corners = cam_obj.data.view_frame(scene=scene)
+    mw = cam_obj.matrix_world
+    return [tuple(mw @ c) for c in corners]

@@ -1,0 +1,269 @@
+"""Capture manifest: planned views, sharding, atomic write, resume checks, merge.
+
+Pure Python (no bpy). Format: docs/capture.md.
+"""
+
+import copy
+import glob
+import hashlib
+import json
+import os
+import shutil
+
+from . import geometry
+
+FORMAT = "cslf-capture"
+VERSION = 1
+MANIFEST = "manifest.json"
+
+
+class ManifestError(Exception):
+    pass
+
+
+def view_name(m, i, j, n):
+    return "m%d_i%d_j%d_n%d" % (m, i, j, n)
+
+
+def view_file(name):
+    return "views/%s.exr" % name
+
+
+def view_index(N, m, i, j, n):
+    """Position of view (m, i, j, n) in the capture order: m, then i, then j, then n."""
+    return ((m * N + i) * N + j) * 5 + (n if n < m else n - 1)
+
+
+def all_views(N):
+    """Every view of an N x N capture, in view_index order (6 * N * N * 5 of them)."""
+    out = []
+    for m in range(6):
+        for i in range(N):
+            for j in range(N):
+                for n in range(6):
+                    if n == m:
+                        continue
+                    name = view_name(m, i, j, n)
+                    out.append({
+                        "index": len(out), "name": name, "m": m, "i": i, "j": j, "n": n,
+                        "pair": geometry.pair_index(m, n), "file": view_file(name),
+                    })
+    return out
+
+
+def parse_shard(text):
+    """'K/M' (1-based K) -> (K, M)."""
+    try:
+        k, m = text.split("/")
+        k, m = int(k), int(m)
+    except Exception:
+        raise ManifestError("bad --shard %r: expected K/M, e.g. 2/8" % (text,))
+    if not (m >= 1 and 1 <= k <= m):
+        raise ManifestError("bad --shard %r: need 1 <= K <= M" % (text,))
+    return k, m
+
+
+def shard_views(views, k, m):
+    """The views of shard k of m: view index % m == k - 1 (disjoint, covering)."""
+    return [v for v in views if v["index"] % m == k - 1]
+
+
+def manifest_name(shard):
+    if shard is None:
+        return MANIFEST
+    return "manifest_shard%dof%d.json" % (shard["k"], shard["m"])
+
+
+def sha256_file(path, bufsize=1 << 20):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        while True:
+            b = f.read(bufsize)
+            if not b:
+                break
+            h.update(b)
+    return h.hexdigest()
+
+
+def image_info(W, depth_type):
+    if depth_type not in ("half", "float"):
+        raise ManifestError("depth type must be half or float")
+    return {
+        "width": W, "height": W,
+        "channels": ["R", "G", "B", "A", "Z"],
+        "pixel_types": {"R": "half", "G": "half", "B": "half", "A": "half", "Z": depth_type},
+        "compression": "zip",
+        "line_order": "increasing_y",
+        "row_order": "row 0 is the top row: t = 0.5 / W; column 0: s = 0.5 / W",
+        "color": "premultiplied scene-linear Rec.709 RGBA, A = coverage",
+        "depth": "Z = distance along the ray from the sample point to the first surface; "
+                 "+inf where nothing was hit",
+    }
+
+
+def faces_table():
+    return [{"index": f, "name": geometry.face_name(f), "normal": list(geometry.face_normal(f)),
+             "u": list(geometry.face_u(f)), "v": list(geometry.face_v(f))} for f in range(6)]
+
+
+def new_manifest(box, N, W, depth_type, render_info, scene_info, shard):
+    views = all_views(N)
+    total = len(views)
+    if shard is not None:
+        views = shard_views(views, shard["k"], shard["m"])
+    for v in views:
+        v["done"] = False
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "complete": False,
+        "box": {"center": list(box["center"]), "half_extents": list(box["half_extents"]),
+                "mode": box["mode"], "margin": box["margin"]},
+        "angular_resolution": N,
+        "spatial_resolution": W,
+        "faces": faces_table(),
+        "pair_numbering": "pair = 5*m + (n < m ? n : n - 1)",
+        "pairs": [{"pair": p, "m": geometry.pair_faces(p)[0], "n": geometry.pair_faces(p)[1]}
+                  for p in range(geometry.NUM_PAIRS)],
+        "view_order": "index = ((m*N + i)*N + j)*5 + (n < m ? n : n - 1)",
+        "image": image_info(W, depth_type),
+        "render": render_info,
+        "scene": scene_info,
+        "shard": None if shard is None else {"k": shard["k"], "m": shard["m"],
+                                             "rule": "index % m == k - 1"},
+        "total_views": total,
+        "views": views,
+        "timing": {},
+    }
+
+
+# Keys that must agree for two manifests to describe the same capture.
+_SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "spatial_resolution",
+                  "image", "render", "scene", "total_views")
+
+
+def settings_of(man):
+    s = {k: man.get(k) for k in _SETTINGS_KEYS}
+    s = copy.deepcopy(s)
+    # the scene's file name may differ between machines; its hash may not
+    if isinstance(s.get("scene"), dict):
+        s["scene"] = {"sha256": s["scene"].get("sha256")}
+    return s
+
+
+def settings_diff(a, b):
+    """Human-readable list of the settings in which manifests a and b differ."""
+    sa, sb = settings_of(a), settings_of(b)
+    out = []
+
+    def walk(x, y, path):
+        if isinstance(x, dict) and isinstance(y, dict):
+            for k in sorted(set(x) | set(y)):
+                walk(x.get(k), y.get(k), path + "." + k if path else k)
+        elif x != y:
+            out.append("%s: %r != %r" % (path, x, y))
+    walk(sa, sb, "")
+    return out
+
+
+def write_atomic(path, man):
+    tmp = "%s.tmp.%d" % (path, os.getpid())
+    with open(tmp, "w") as f:
+        json.dump(man, f, indent=1, sort_keys=False)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def read(path):
+    with open(path) as f:
+        man = json.load(f)
+    if man.get("format") != FORMAT:
+        raise ManifestError("%s is not a cslf-capture manifest" % path)
+    if man.get("version") != VERSION:
+        raise ManifestError("%s: unsupported manifest version %r" % (path, man.get("version")))
+    return man
+
+
+def mark_done_from_files(man, outdir):
+    """Set each view's done flag from the existence of its EXR (rendered to a temporary name
+    and renamed, so an existing file is complete). Returns the number done."""
+    n = 0
+    for v in man["views"]:
+        v["done"] = os.path.exists(os.path.join(outdir, v["file"]))
+        n += v["done"]
+    return n
+
+
+def find_manifests(d):
+    paths = sorted(glob.glob(os.path.join(d, "manifest_shard*of*.json")))
+    if os.path.exists(os.path.join(d, MANIFEST)):
+        paths.append(os.path.join(d, MANIFEST))
+    return paths
+
+
+def merge(indirs, outdir, move=False, log=print):
+    """Merge shard captures (or a capture split over several directories) into outdir."""
+    parts = []
+    for d in indirs:
+        ps = find_manifests(d)
+        if not ps:
+            raise ManifestError("no capture manifest in %s" % d)
+        for p in ps:
+            parts.append((d, p, read(p)))
+    ref = parts[0][2]
+    for d, p, man in parts[1:]:
+        diff = settings_diff(ref, man)
+        if diff:
+            raise ManifestError("%s does not match %s: %s" % (p, parts[0][1], "; ".join(diff)))
+    N = ref["angular_resolution"]
+    planned = all_views(N)
+    have = {}
+    for d, p, man in parts:
+        for v in man["views"]:
+            src = os.path.join(d, v["file"])
+            if not (v.get("done") or os.path.exists(src)) or not os.path.exists(src):
+                continue
+            if v["name"] not in have:
+                have[v["name"]] = (d, v)
+    missing = [v["name"] for v in planned if v["name"] not in have]
+    if missing:
+        shards = sorted({(m["shard"] or {}).get("k", 0) for _, _, m in parts})
+        raise ManifestError("%d of %d views missing (e.g. %s); shards seen: %s"
+                            % (len(missing), len(planned), ", ".join(missing[:5]), shards))
+    os.makedirs(os.path.join(outdir, "views"), exist_ok=True)
+    out = copy.deepcopy(ref)
+    out["shard"] = None
+    out["merged_from"] = [{"dir": os.path.abspath(d), "manifest": os.path.basename(p),
+                           "shard": m.get("shard")} for d, p, m in parts]
+    timing = {"render_wall_s": 0.0, "cycles_render_s": 0.0, "views_rendered": 0}
+    for _, _, m in parts:
+        t = m.get("timing") or {}
+        for k in timing:
+            timing[k] += t.get(k, 0) or 0
+    out["timing"] = timing
+    views = []
+    for v in planned:
+        d, sv = have[v["name"]]
+        src = os.path.join(d, v["file"])
+        dst = os.path.join(outdir, v["file"])
+        if os.path.abspath(src) != os.path.abspath(dst):
+            tmp = dst + ".tmp"
+            if move:
+                shutil.move(src, tmp)
+            else:
+                shutil.copyfile(src, tmp)
+            os.replace(tmp, dst)
+        nv = dict(v)
+        nv["done"] = True
+        for k in ("render_s", "cycles_render_s"):
+            if k in sv:
+                nv[k] = sv[k]
+        views.append(nv)
+    out["views"] = views
+    out["complete"] = True
+    write_atomic(os.path.join(outdir, MANIFEST), out)
+    log("cslf capture: merged %d views from %d manifest(s) into %s"
+        % (len(views), len(parts), outdir))
+    return out

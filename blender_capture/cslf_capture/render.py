@@ -1,0 +1,471 @@
+"""The capture loop and the ground-truth renderer (Blender side).
+
+One Blender process renders all its views: one camera is moved between renders, with
+persistent data on. Every view goes to a temporary multilayer EXR written by Blender, is
+converted (planar depth -> ray distance, channel names, pixel types) with OpenImageIO and
+lands under its final name by os.replace, so an existing view file is always complete.
+"""
+
+import contextlib
+import ctypes
+import json
+import math
+import os
+import re
+import signal
+import sys
+import time
+
+import bpy
+import numpy as np
+
+from . import blender_scene, geometry, manifest
+
+try:
+    import OpenImageIO as oiio
+except ImportError:  # pragma: no cover
+    oiio = None
+
+HALF_MAX = 65504.0
+NO_HIT = 1e9  # Cycles writes 1e10 as depth where no sample of a pixel hit anything
+
+
+class CaptureError(blender_scene.CaptureError):
+    pass
+
+
+def need_oiio():
+    if oiio is None:
+        raise CaptureError("the OpenImageIO Python module is missing in Blender's Python "
+                           "(Debian: apt-get install python3-openimageio)")
+
+
+_libc = None
+
+
+@contextlib.contextmanager
+def quiet_stdout(enabled=True):
+    """Send what Blender/Cycles print to fd 1 during a render to /dev/null."""
+    global _libc
+    if not enabled:
+        yield
+        return
+    sys.stdout.flush()
+    if _libc is None:
+        try:
+            _libc = ctypes.CDLL(None)
+        except OSError:
+            _libc = False
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.close(devnull)
+    try:
+        yield
+    finally:
+        if _libc:
+            _libc.fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _parse_time(s):
+    """Blender's 'MM:SS.cc' / 'HH:MM:SS.cc' time strings -> seconds (None if unknown)."""
+    try:
+        parts = [float(p) for p in str(s).split(":")]
+    except ValueError:
+        return None
+    t = 0.0
+    for p in parts:
+        t = t * 60.0 + p
+    return t
+
+
+def _find_channel(names, layer_part, chan):
+    for k, n in enumerate(names):
+        parts = n.split(".")
+        if len(parts) >= 2 and parts[-1] == chan and parts[-2] == layer_part:
+            return k
+    raise CaptureError("Blender's EXR lacks a %s.%s channel (has %s)" % (layer_part, chan, names))
+
+
+def read_blender_exr(path):
+    """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR."""
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        raise CaptureError("cannot read %s: %s" % (path, oiio.geterror()))
+    spec = inp.spec()
+    px = inp.read_image(oiio.FLOAT)
+    inp.close()
+    names = list(spec.channelnames)
+    idx = [_find_channel(names, "Combined", c) for c in "RGBA"]
+    zi = _find_channel(names, "Depth", "Z")
+    meta = {}
+    for a in spec.extra_attribs:
+        if a.name.startswith("cycles.") or a.name in ("RenderTime",):
+            meta[a.name] = a.value
+    return px[:, :, idx], px[:, :, zi], meta
+
+
+def write_view_exr(path, rgba, depth, depth_type, attrs):
+    """Write R, G, B, A (half) and Z (half or float) with ZIP compression, atomically."""
+    h, w = depth.shape
+    spec = oiio.ImageSpec(w, h, 5, oiio.HALF)
+    spec.channelnames = ("R", "G", "B", "A", "Z")
+    zt = oiio.FLOAT if depth_type == "float" else oiio.HALF
+    spec.channelformats = (oiio.TypeDesc(oiio.HALF),) * 4 + (oiio.TypeDesc(zt),)
+    spec.attribute("compression", "zip")
+    for k, v in attrs.items():
+        if isinstance(v, bool):
+            v = int(v)
+        if isinstance(v, (list, tuple)):
+            v = json.dumps(list(v))
+        spec.attribute(k, v)
+    data = np.empty((h, w, 5), dtype=np.float32)
+    # HALF holds at most 65504: clamp rather than write inf; Cycles' rare NaN become 0
+    data[:, :, :4] = np.clip(np.nan_to_num(rgba, nan=0.0, posinf=HALF_MAX, neginf=-HALF_MAX),
+                             -HALF_MAX, HALF_MAX)
+    data[:, :, 4] = depth
+    d, b = os.path.split(path)
+    tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
+    out = oiio.ImageOutput.create(tmp)
+    if out is None or not out.open(tmp, spec):
+        raise CaptureError("cannot write %s: %s" % (tmp, oiio.geterror()))
+    if not out.write_image(data):
+        raise CaptureError("cannot write %s: %s" % (tmp, out.geterror()))
+    out.close()
+    os.replace(tmp, path)
+
+
+def ray_factor_grid(box, N, m, i, j, n, W):
+    """Per pixel (rows top to bottom) ratio ray distance / planar depth for view (m,i,j,n)."""
+    half = box["half_extents"]
+    e = np.array(geometry.sample_point_local(half, m, N, i, j))
+    U = np.array(geometry.face_u(n))
+    V = np.array(geometry.face_v(n))
+    hu, hv = geometry.face_extent_uv(half, n)
+    c = np.array(geometry.face_point_local(half, n, 0.5, 0.5))
+    d = geometry.plane_distance_local(half, e, n)
+    s = (np.arange(W) + 0.5) / W
+    t = (np.arange(W) + 0.5) / W
+    P = (c[None, None, :] + U[None, None, :] * ((2 * s - 1) * hu)[None, :, None]
+         + V[None, None, :] * ((2 * t - 1) * hv)[:, None, None])
+    return np.linalg.norm(P - e, axis=2) / d
+
+
+def truth_factor_grid(view):
+    eye, axes, th, w, h = geometry.truth_camera(view)
+    x = (2 * (np.arange(w) + 0.5) / w - 1) * th * w / h
+    y = (1 - 2 * (np.arange(h) + 0.5) / h) * th
+    return np.sqrt(1.0 + x[None, :] ** 2 + y[:, None] ** 2)
+
+
+def to_ray_depth(planar, factor):
+    z = planar.astype(np.float64) * factor
+    z[(planar >= NO_HIT) | ~np.isfinite(planar) | (planar < 0)] = np.inf
+    return z.astype(np.float32)
+
+
+def srgb_encode(x):
+    x = np.clip(x, 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1.0 / 2.4) - 0.055)
+
+
+def png_bytes(img):
+    """An 8-bit RGB PNG of img (HxWx3 uint8), written with zlib (OpenImageIO's PNG writer
+    clashes with Blender's own libpng inside Blender)."""
+    import struct
+    import zlib
+    h, w = img.shape[:2]
+
+    def chunk(tag, data):
+        return (struct.pack(">I", len(data)) + tag + data
+                + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff))
+    raw = b"".join(b"\x00" + img[y].tobytes() for y in range(h))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+
+
+def write_png(path, rgba):
+    rgb = srgb_encode(rgba[:, :, :3].astype(np.float64))  # premultiplied over black
+    img = np.ascontiguousarray(np.clip(np.round(rgb * 255.0), 0, 255).astype(np.uint8))
+    tmp = path[:-4] + ".tmp%d.png" % os.getpid()
+    with open(tmp, "wb") as f:
+        f.write(png_bytes(img))
+    os.replace(tmp, path)
+
+
+def fmt_eta(s):
+    if s is None or not math.isfinite(s):
+        return "?"
+    s = int(round(s))
+    if s >= 3600:
+        return "%dh%02dm" % (s // 3600, (s % 3600) // 60)
+    if s >= 60:
+        return "%dm%02ds" % (s // 60, s % 60)
+    return "%ds" % s
+
+
+class Capture:
+    """A capture of one scene into one directory. prepare(), then iterate steps(), then finish().
+
+    The CLI loops over steps(); the add-on's modal operator calls next() once per timer event.
+    """
+
+    def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
+                 margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
+                 max_views=None, quiet=True, log=None):
+        self.scene = scene
+        self.outdir = os.path.abspath(outdir)
+        self.N = int(angular)
+        self.W = int(spatial)
+        if self.N < 1 or self.W < 1:
+            raise CaptureError("--angular and --spatial must be >= 1")
+        self.samples = samples
+        self.box_mode = box_mode
+        self.margin = margin
+        self.depth_type = depth_type
+        self.shard = shard
+        self.denoise = denoise
+        self.seed = seed
+        self.max_views = max_views
+        self.quiet = quiet
+        self.log = log or (lambda s: (print(s), sys.stdout.flush()))
+        self.cancelled = False
+        self.kill_after = int(os.environ.get("CSLF_CAPTURE_KILL_AFTER", "0") or 0)
+
+    # -- setup ---------------------------------------------------------------------------
+    def prepare(self):
+        need_oiio()
+        t0 = time.time()
+        sc = self.scene
+        bmin, bmax, names = blender_scene.scene_bounds(sc)
+        self.box = geometry.fit_box(bmin, bmax, self.box_mode, self.margin)
+        self.log("cslf capture: %d camera-visible objects, bounds %s .. %s; %s box centre %s "
+                 "half-extents %s (margin %.4g)"
+                 % (len(names), _v(bmin), _v(bmax), self.box_mode, _v(self.box["center"]),
+                    _v(self.box["half_extents"]), self.box["margin"]))
+        blender_scene.apply_render_settings(sc, self.W, self.W, self.samples, self.denoise,
+                                            self.seed)
+        self.cam = blender_scene.make_camera(sc)
+        size = 2.0 * max(self.box["half_extents"])
+        self.clip_start = max(1e-6, 1e-4 * self.box["margin"])
+        self.clip_end = 1e3 * size
+        render_info = {
+            "engine": "CYCLES",
+            "device": "CPU",
+            "blender_version": bpy.app.version_string,
+            "cycles_version": "bundled with Blender %s (build %s)"
+                              % (bpy.app.version_string,
+                                 bpy.app.build_hash.decode() if isinstance(bpy.app.build_hash, bytes)
+                                 else bpy.app.build_hash),
+            "cycles": blender_scene.cycles_settings(sc),
+            "colour_management": blender_scene.colour_settings(sc),
+            "film_transparent": True,
+            "persistent_data": True,
+            "clip_start": self.clip_start,
+            "clip_end": self.clip_end,
+            "camera": "off-axis perspective, lens 50 mm, sensor scaled, shift in units of the "
+                      "fitted dimension",
+        }
+        path = bpy.data.filepath
+        scene_info = {"file": os.path.basename(path) if path else None,
+                      "sha256": manifest.sha256_file(path) if path else "unsaved",
+                      "scene": sc.name, "visible_objects": names,
+                      "bounds": {"min": list(bmin), "max": list(bmax)}}
+        self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
+                                         scene_info, self.shard)
+        os.makedirs(os.path.join(self.outdir, "views"), exist_ok=True)
+        self.man_path = os.path.join(self.outdir, manifest.manifest_name(self.shard))
+        if os.path.exists(self.man_path):
+            old = manifest.read(self.man_path)
+            diff = manifest.settings_diff(old, self.man)
+            if diff:
+                raise CaptureError(
+                    "%s holds a capture with other settings (%s); use another -o directory or "
+                    "the same settings to resume" % (self.man_path, "; ".join(diff[:6])))
+            oldv = {v["name"]: v for v in old.get("views", [])}
+            for v in self.man["views"]:
+                for k in ("render_s", "cycles_render_s"):
+                    if k in oldv.get(v["name"], {}):
+                        v[k] = oldv[v["name"]][k]
+            self.man["timing"] = old.get("timing", {})
+        ndone = manifest.mark_done_from_files(self.man, self.outdir)
+        self.man["complete"] = ndone == len(self.man["views"])
+        self.total = len(self.man["views"])
+        self.todo = [v for v in self.man["views"] if not v["done"]]
+        if ndone:
+            self.log("cslf capture: resuming: %d of %d views already done" % (ndone, self.total))
+        manifest.write_atomic(self.man_path, self.man)
+        self.tmp_blender = os.path.join(self.outdir, "views", ".blender_%d.exr" % os.getpid())
+        self.done_start = ndone
+        self.rendered = 0
+        self.stats = {"render_call_s": 0.0, "post_s": 0.0, "cycles_render_s": 0.0,
+                      "cycles_sync_s": 0.0, "cycles_total_s": 0.0}
+        self.t_start = time.time()
+        self.t_prepare = self.t_start - t0
+        self.last_manifest = time.time()
+        return self
+
+    # -- one view --------------------------------------------------------------------------
+    def render_view(self, v):
+        sc = self.scene
+        p = geometry.view_camera(self.box, self.N, v["m"], v["i"], v["j"], v["n"])
+        blender_scene.set_view_camera(sc, self.cam, p, self.clip_start, self.clip_end)
+        t0 = time.time()
+        with quiet_stdout(self.quiet):
+            bpy.ops.render.render(write_still=False)
+            bpy.data.images["Render Result"].save_render(self.tmp_blender, scene=sc)
+        t1 = time.time()
+        rgba, planar, meta = read_blender_exr(self.tmp_blender)
+        f = ray_factor_grid(self.box, self.N, v["m"], v["i"], v["j"], v["n"], self.W)
+        depth = to_ray_depth(planar, f)
+        attrs = dict(meta)
+        attrs.update({"cslf.view": v["name"], "cslf.m": v["m"], "cslf.i": v["i"],
+                      "cslf.j": v["j"], "cslf.n": v["n"],
+                      "cslf.depth": "ray distance from the sample point"})
+        write_view_exr(os.path.join(self.outdir, v["file"]), rgba, depth, self.depth_type, attrs)
+        t2 = time.time()
+        cr = _parse_time(meta.get("cycles.ViewLayer.render_time"))
+        cs = _parse_time(meta.get("cycles.ViewLayer.synchronization_time"))
+        ct = _parse_time(meta.get("cycles.ViewLayer.total_time"))
+        v["done"] = True
+        v["render_s"] = round(t2 - t0, 4)
+        if cr is not None:
+            v["cycles_render_s"] = cr
+        self.stats["render_call_s"] += t1 - t0
+        self.stats["post_s"] += t2 - t1
+        self.stats["cycles_render_s"] += cr or 0.0
+        self.stats["cycles_sync_s"] += cs or 0.0
+        self.stats["cycles_total_s"] += ct or 0.0
+
+    def steps(self):
+        """Render the missing views one by one; yields (done, total, view, text) after each."""
+        for v in self.todo:
+            if self.cancelled:
+                break
+            if self.max_views is not None and self.rendered >= self.max_views:
+                self.log("cslf capture: stopping after %d views (--max-views)" % self.rendered)
+                break
+            self.render_view(v)
+            self.rendered += 1
+            done = self.done_start + self.rendered
+            el = time.time() - self.t_start
+            rate = self.rendered / el if el > 0 else float("inf")
+            eta = (self.total - done) / rate if rate > 0 else None
+            text = ("cslf capture: %d/%d views  %s  %.2f views/s  ETA %s"
+                    % (done, self.total, v["name"], rate, fmt_eta(eta)))
+            self.log(text)
+            if self.kill_after and self.rendered >= self.kill_after:
+                self.log("cslf capture: CSLF_CAPTURE_KILL_AFTER=%d reached: killing myself"
+                         % self.kill_after)
+                os.kill(os.getpid(), signal.SIGKILL)
+            if time.time() - self.last_manifest > 15.0:
+                manifest.write_atomic(self.man_path, self.man)
+                self.last_manifest = time.time()
+            yield done, self.total, v, text
+
+    def run(self):
+        for _ in self.steps():
+            pass
+        return self.finish()
+
+    def finish(self):
+        if os.path.exists(self.tmp_blender):
+            os.remove(self.tmp_blender)
+        wall = time.time() - self.t_start
+        n = self.rendered
+        ndone = manifest.mark_done_from_files(self.man, self.outdir)
+        self.man["complete"] = ndone == self.total
+        t = dict(self.man.get("timing") or {})
+        t["render_wall_s"] = round(t.get("render_wall_s", 0.0) + wall, 3)
+        t["cycles_render_s"] = round(t.get("cycles_render_s", 0.0) + self.stats["cycles_render_s"], 3)
+        t["views_rendered"] = t.get("views_rendered", 0) + n
+        t["last_session"] = {
+            "views": n, "wall_s": round(wall, 3), "prepare_s": round(self.t_prepare, 3),
+            "render_call_s": round(self.stats["render_call_s"], 3),
+            "postprocess_s": round(self.stats["post_s"], 3),
+            "cycles_render_s": round(self.stats["cycles_render_s"], 3),
+            "cycles_sync_s": round(self.stats["cycles_sync_s"], 3),
+            "cycles_total_s": round(self.stats["cycles_total_s"], 3),
+        }
+        if n:
+            per = wall / n
+            cyc = self.stats["cycles_render_s"] / n
+            t["last_session"].update({
+                "views_per_s": round(n / wall, 3), "wall_per_view_s": round(per, 4),
+                "cycles_render_per_view_s": round(cyc, 4),
+                "overhead_per_view_s": round(per - cyc, 4)})
+        self.man["timing"] = t
+        manifest.write_atomic(self.man_path, self.man)
+        if n:
+            ls = t["last_session"]
+            self.log("cslf capture: rendered %d views in %.1f s (%.2f views/s); per view: %.4f s "
+                     "wall, %.4f s Cycles render time (sync %.4f s, total %.4f s), %.4f s "
+                     "post-processing; overhead over pure render time %.4f s/view"
+                     % (n, wall, n / wall, ls["wall_per_view_s"], ls["cycles_render_per_view_s"],
+                        self.stats["cycles_sync_s"] / n, self.stats["cycles_total_s"] / n,
+                        self.stats["post_s"] / n, ls["overhead_per_view_s"]))
+        self.log("cslf capture: %s: %d of %d views done%s"
+                 % (self.man_path, ndone, self.total, " (complete)" if self.man["complete"] else ""))
+        return self.man
+
+
+def _v(x):
+    return "(%s)" % ", ".join("%.4g" % c for c in x)
+
+
+def render_truth(scene, views_path, outdir, samples=None, denoise=None, seed=None, quiet=True,
+                 log=None):
+    """Ordinary Cycles renders of the camera views in views_path (docs/conventions.md)."""
+    need_oiio()
+    log = log or (lambda s: (print(s), sys.stdout.flush()))
+    with open(views_path) as f:
+        views = json.load(f)["views"]
+    if not views:
+        raise CaptureError("%s has no views" % views_path)
+    os.makedirs(outdir, exist_ok=True)
+    w0, h0 = int(views[0]["width"]), int(views[0]["height"])
+    blender_scene.apply_render_settings(scene, w0, h0, samples, denoise, seed)
+    cam = blender_scene.make_camera(scene, "cslf_truth_camera")
+    tmp = os.path.join(outdir, ".blender_%d.exr" % os.getpid())
+    out = []
+    t_all = time.time()
+    for k, view in enumerate(views):
+        w, h = blender_scene.set_truth_camera(scene, cam, view)
+        if (w, h) != (scene.render.resolution_x, scene.render.resolution_y):
+            scene.render.resolution_x, scene.render.resolution_y = w, h
+        t0 = time.time()
+        with quiet_stdout(quiet):
+            bpy.ops.render.render(write_still=False)
+            bpy.data.images["Render Result"].save_render(tmp, scene=scene)
+        t1 = time.time()
+        rgba, planar, meta = read_blender_exr(tmp)
+        depth = to_ray_depth(planar, truth_factor_grid(view))
+        name = "view_%03d" % k
+        attrs = dict(meta)
+        attrs["cslf.depth"] = "ray distance from the eye"
+        write_view_exr(os.path.join(outdir, name + ".exr"), rgba, depth, "float", attrs)
+        write_png(os.path.join(outdir, name + ".png"), rgba)
+        t2 = time.time()
+        rec = {"index": k, "name": name, "exr": name + ".exr", "png": name + ".png",
+               "view": view, "render_s": round(t1 - t0, 4), "total_s": round(t2 - t0, 4),
+               "cycles_render_s": _parse_time(meta.get("cycles.ViewLayer.render_time")),
+               "samples": meta.get("cycles.ViewLayer.samples")}
+        out.append(rec)
+        log("cslf truth: %d/%d %s  %.2f s" % (k + 1, len(views), name, t2 - t0))
+    if os.path.exists(tmp):
+        os.remove(tmp)
+    path = bpy.data.filepath
+    info = {"format": "cslf-truth", "version": 1,
+            "views_file": os.path.abspath(views_path),
+            "scene": {"file": os.path.basename(path) if path else None,
+                      "sha256": manifest.sha256_file(path) if path else "unsaved"},
+            "blender_version": bpy.app.version_string,
+            "cycles": blender_scene.cycles_settings(scene),
+            "channels": ["R", "G", "B", "A", "Z"],
+            "png": "sRGB-encoded premultiplied RGB over black, 8 bit",
+            "total_s": round(time.time() - t_all, 3), "views": out}
+    manifest.write_atomic(os.path.join(outdir, "truth.json"), info)
+    log("cslf truth: %d views in %.1f s -> %s" % (len(views), time.time() - t_all, outdir))
+    return info

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Flamenco 3 job type: a cslf light-field capture split into shards, then merged.
+// Install: copy into the Manager's `scripts/` folder and restart the Manager.
+// Every worker needs the cslf checkout at `cslf_root` (shared storage) and Blender with the
+// python3-openimageio module. Not tested against a live Flamenco farm (see README.md).
+
+const JOB_TYPE = {
+  label: "cslf Light Field Capture",
+  settings: [
+    { key: "blendfile", type: "string", required: true, subtype: "file_path",
+      description: "The .blend to capture", visible: "web" },
+    { key: "cslf_root", type: "string", required: true, subtype: "dir_path",
+      description: "cslf checkout on shared storage (holds blender_capture/capture_cli.py)" },
+    { key: "output_dir", type: "string", required: true, subtype: "dir_path",
+      description: "Capture directory (shards render into OUTPUT/shards/, merged into OUTPUT)" },
+    { key: "angular", type: "int32", default: 8, description: "N: N x N samples per face" },
+    { key: "spatial", type: "int32", default: 64, description: "W: W x W pixels per view" },
+    { key: "samples", type: "int32", default: 0, description: "Cycles samples (0: the scene's)" },
+    { key: "box", type: "string", default: "cube", choices: ["cube", "tight"] },
+    { key: "depth", type: "string", default: "float", choices: ["float", "half"] },
+    { key: "shards", type: "int32", default: 8, description: "Number of shard tasks" },
+    { key: "python", type: "string", default: "python3", description: "Python 3 for the merge task" },
+  ],
+};
+
+function compileJob(job) {
+  const s = job.settings;
+  const cli = path.join(s.cslf_root, "blender_capture", "capture_cli.py");
+  const shardDir = path.join(s.output_dir, "shards");
+  const common = ["--angular", String(s.angular), "--spatial", String(s.spatial),
+                  "--box", s.box, "--depth", s.depth];
+  if (s.samples > 0) common.push("--samples", String(s.samples));
+
+  const renderTasks = [];
+  for (let k = 1; k <= s.shards; k++) {
+    const task = author.Task(`capture-shard-${k}-of-${s.shards}`, "blender");
+    task.addCommand(author.Command("blender-render", {
+      exe: "{blender}",
+      exeArgs: "{blenderArgs}",
+      argsBefore: ["--factory-startup"],
+      blendfile: s.blendfile,
+      args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir,
+             "--shard", `${k}/${s.shards}`].concat(common),
+    }));
+    job.addTask(task);
+    renderTasks.push(task);
+  }
+
+  const merge = author.Task("merge", "misc");
+  merge.addCommand(author.Command("exec", {
+    exe: s.python,
+    args: [cli, "merge", shardDir, "-o", s.output_dir, "--move"],
+  }));
+  for (const t of renderTasks) merge.addDependency(t);
+  job.addTask(merge);
+}

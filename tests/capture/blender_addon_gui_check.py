@@ -1,0 +1,64 @@
+"""With a window (run under xvfb-run): the add-on's modal operator renders view after view
+from timer events, with the progress bar and status text, and finishes.
+
+  xvfb-run -a blender --factory-startup SCENE.blend --python blender_addon_gui_check.py -- OUTDIR
+Prints 'ADDON GUI CHECK OK' and exits 0, or exits 1.
+"""
+import json
+import os
+import sys
+import time
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "blender_capture"))
+import cslf_capture  # noqa: E402
+
+OUT = sys.argv[sys.argv.index("--") + 1]
+T0 = time.time()
+STATE = {"started": False, "seen_running": False}
+
+
+def quit(code, msg):
+    print(msg)
+    sys.stdout.flush()
+    os._exit(code)
+
+
+def start():
+    win = bpy.context.window_manager.windows[0]
+    area = next(a for a in win.screen.areas)
+    with bpy.context.temp_override(window=win, area=area, screen=win.screen):
+        r = bpy.ops.cslf.capture("INVOKE_DEFAULT")
+    if r != {"RUNNING_MODAL"}:
+        quit(1, "ADDON GUI CHECK FAILED: invoke returned %s" % r)
+    STATE["started"] = True
+    return None
+
+
+def poll():
+    st = bpy.context.scene.cslf_capture
+    if "views/s" in st.status:
+        STATE["seen_running"] = True
+    man_path = os.path.join(OUT, "manifest.json")
+    if st.status.startswith("cslf capture: finished"):
+        with open(man_path) as f:
+            man = json.load(f)
+        if not (man["complete"] and STATE["seen_running"]):
+            quit(1, "ADDON GUI CHECK FAILED: complete=%s seen_running=%s"
+                 % (man["complete"], STATE["seen_running"]))
+        quit(0, "ADDON GUI CHECK OK: %s" % st.status)
+    if time.time() - T0 > 90:
+        quit(1, "ADDON GUI CHECK FAILED: timeout, status %r" % st.status)
+    return 0.05
+
+
+cslf_capture.register()
+st = bpy.context.scene.cslf_capture
+st.output_dir = OUT
+st.angular = 1
+st.spatial = 8
+st.samples = 2
+bpy.app.timers.register(start, first_interval=1.0)
+bpy.app.timers.register(poll, first_interval=1.5)

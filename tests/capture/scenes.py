@@ -1,0 +1,115 @@
+"""Build small test scenes: blender -b --factory-startup --python scenes.py -- KIND OUT.blend
+
+KIND:
+  marker        corners (-1,-1,-1), (1,1,1) (tiny black cubes) + emissive sphere at MARKER
+  marker_tight  corners (-1,-.5,-.25), (1,.5,.25) + emissive sphere at MARKER_TIGHT
+  marker_edge   corners (-1,-1,-1), (1,1,1) + emissive square at MARKER_EDGE facing -Z
+  empty         only a camera, a light and an object hidden from camera rays
+"""
+import sys
+
+try:
+    import bpy
+except ImportError:  # imported by the tests for the constants only
+    bpy = None
+
+MARKER = (0.3, -0.2, 0.1)
+MARKER_TIGHT = (0.4, 0.15, -0.05)
+MARKER_EDGE = (0.3, -0.2, 0.995)
+RADIUS = 0.08        # marker: big enough for 4 samples to find it from the opposite face
+RADIUS_TIGHT = 0.04
+QUAD_EDGE = 0.2      # side of a square marker parallel to the +Z face, 0.025 below it: seen
+                     # without perspective distortion by the near-edge views toward +Z
+
+
+def clear():
+    for o in list(bpy.data.objects):
+        bpy.data.objects.remove(o)
+    w = bpy.data.worlds.get("World") or bpy.data.worlds.new("World")
+    bpy.context.scene.world = w
+    w.use_nodes = True
+    bg = w.node_tree.nodes.get("Background")
+    bg.inputs[0].default_value = (0, 0, 0, 1)
+    bg.inputs[1].default_value = 0.0
+
+
+def material(name, emission=None, color=(0, 0, 0, 1)):
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nt = m.node_tree
+    for n in list(nt.nodes):
+        nt.nodes.remove(n)
+    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    if emission is not None:
+        sh = nt.nodes.new("ShaderNodeEmission")
+        sh.inputs[0].default_value = (1, 1, 1, 1)
+        sh.inputs[1].default_value = emission
+    else:
+        sh = nt.nodes.new("ShaderNodeBsdfDiffuse")
+        sh.inputs[0].default_value = color
+    nt.links.new(sh.outputs[0], out.inputs[0])
+    return m
+
+
+def corner(p, mat):
+    bpy.ops.mesh.primitive_cube_add(size=0.02, location=p)
+    o = bpy.context.active_object
+    # move the cube so that its outer corner is exactly p
+    o.location = tuple(c - 0.01 if c > 0 else c + 0.01 for c in p)
+    o.data.materials.append(mat)
+
+
+def marker_scene(lo, hi, pos, radius):
+    clear()
+    black = material("black")
+    corner(lo, black)
+    corner(hi, black)
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=radius, location=pos, segments=16, ring_count=8)
+    s = bpy.context.active_object
+    s.name = "marker"
+    s.data.materials.append(material("emit", emission=20.0))
+
+
+def quad_marker_scene(lo, hi, pos, side):
+    clear()
+    black = material("black")
+    corner(lo, black)
+    corner(hi, black)
+    bpy.ops.mesh.primitive_plane_add(size=side, location=pos, rotation=(3.141592653589793, 0, 0))
+    q = bpy.context.active_object
+    q.name = "marker"
+    q.data.materials.append(material("emit", emission=20.0))
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:]
+    kind, out = argv[0], argv[1]
+    if kind == "marker":
+        marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
+    elif kind == "marker_tight":
+        marker_scene((-1, -0.5, -0.25), (1, 0.5, 0.25), MARKER_TIGHT, RADIUS_TIGHT)
+    elif kind == "marker_edge":
+        quad_marker_scene((-1, -1, -1), (1, 1, 1), MARKER_EDGE, QUAD_EDGE)
+    elif kind == "empty":
+        clear()
+        bpy.ops.object.light_add(type="AREA", location=(0, 0, 2))
+        bpy.ops.object.camera_add(location=(0, -3, 0))
+        bpy.ops.mesh.primitive_cube_add(size=1)
+        bpy.context.active_object.visible_camera = False
+        bpy.ops.mesh.primitive_cube_add(size=1, location=(3, 0, 0))
+        bpy.context.active_object.hide_render = True
+    else:
+        raise SystemExit("unknown kind " + kind)
+    sc = bpy.context.scene
+    sc.render.engine = "CYCLES"
+    sc.cycles.samples = 128  # the tests override this with --samples
+    sc.cycles.use_denoising = False
+    bpy.ops.wm.save_as_mainfile(filepath=out)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except Exception as e:
+        print("scenes.py error:", e, file=sys.stderr)
+        sys.exit(1)

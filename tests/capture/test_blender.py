@@ -1,0 +1,486 @@
+"""Headless Blender tests of the capture (label 'blender').
+
+Run one group:  /usr/bin/python3 -m unittest -v test_blender.Marker   (from tests/capture)
+Needs Blender 3.4+ on PATH (or $BLENDER) and OpenImageIO + numpy in this Python.
+"""
+import glob
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+import OpenImageIO as oiio
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+CLI = os.path.join(ROOT, "blender_capture", "capture_cli.py")
+SCENES = os.path.join(HERE, "scenes.py")
+BLENDER = os.environ.get("BLENDER", "blender")
+sys.path.insert(0, os.path.join(ROOT, "blender_capture"))
+sys.path.insert(0, HERE)
+
+from cslf_capture import geometry as g  # noqa: E402
+from cslf_capture import manifest as mf  # noqa: E402
+
+from scenes import (MARKER, MARKER_EDGE, MARKER_TIGHT, QUAD_EDGE, RADIUS,  # noqa: E402
+                    RADIUS_TIGHT)
+
+
+def run(args, env=None, check=True):
+    e = dict(os.environ)
+    e.update(env or {})
+    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=e)
+    if check and p.returncode != 0:
+        raise AssertionError("command failed (%d): %s\nstdout:\n%s\nstderr:\n%s"
+                             % (p.returncode, " ".join(args), p.stdout[-3000:], p.stderr[-3000:]))
+    return p
+
+
+def build_scene(kind, path):
+    run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python", SCENES,
+         "--", kind, path])
+
+
+def capture(blend, out, *args, env=None, check=True):
+    return run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                "--python", CLI, "--", "capture", "-o", out] + list(args), env=env, check=check)
+
+
+def read_exr(path):
+    inp = oiio.ImageInput.open(path)
+    assert inp is not None, oiio.geterror()
+    spec = inp.spec()
+    px = inp.read_image(oiio.FLOAT)
+    inp.close()
+    return px, spec
+
+
+def load_box(man):
+    return {"center": tuple(man["box"]["center"]), "half_extents": tuple(man["box"]["half_extents"])}
+
+
+def sphere_points(P, r):
+    out = []
+    for k in range(3):
+        for s in (-1, 1):
+            q = list(P)
+            q[k] += s * r
+            out.append(tuple(q))
+    return out
+
+
+def quad_points(P, side):
+    a = side / 2
+    return [(P[0] + x, P[1] + y, P[2]) for x in (-a, a) for y in (-a, a)]
+
+
+def marker_extent(box, N, v, W, points):
+    """Pixel bounding box of the marker's projection (from its boundary points), or None."""
+    pts = []
+    for q in points:
+        pr = g.project_to_view(box, N, v["m"], v["i"], v["j"], v["n"], W, q)
+        if pr is None:
+            return None
+        pts.append(pr[:2])
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def check_marker(tc, outdir, P, radius, views_filter=None, samples=None, points=None):
+    """The marker's bright pixels are where geometry.py says, within 1 px; its depth is the
+    ray distance. Returns the number of views in which the marker was checked."""
+    man = mf.read(os.path.join(outdir, "manifest.json"))
+    box = load_box(man)
+    N, W = man["angular_resolution"], man["spatial_resolution"]
+    checked = 0
+    for v in man["views"]:
+        if views_filter and not views_filter(v, N):
+            continue
+        px, spec = read_exr(os.path.join(outdir, v["file"]))
+        if samples is not None:
+            tc.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), str(samples),
+                           v["name"])
+        lum = px[:, :, 0]
+        pr = g.project_to_view(box, N, v["m"], v["i"], v["j"], v["n"], W, P)
+        ext = marker_extent(box, N, v, W, points or sphere_points(P, radius))
+        if pr is not None and ext is not None and ext[0] > 0.5 and ext[1] < W - 0.5 \
+                and ext[2] > 0.5 and ext[3] < W - 0.5 \
+                and ext[1] - ext[0] < W / 2 and ext[3] - ext[2] < W / 2:
+            mx = lum.max()
+            tc.assertGreater(mx, 0.5, "%s: marker expected at %s, not found" % (v["name"], pr[:2]))
+            wgt = np.where(lum > 0.05 * mx, lum, 0.0)
+            ys, xs = np.mgrid[0:W, 0:W]
+            cx = float((wgt * (xs + 0.5)).sum() / wgt.sum())
+            cy = float((wgt * (ys + 0.5)).sum() / wgt.sum())
+            tc.assertLess(abs(cx - pr[0]), 1.0, "%s: x %.2f expected %.2f" % (v["name"], cx, pr[0]))
+            tc.assertLess(abs(cy - pr[1]), 1.0, "%s: y %.2f expected %.2f" % (v["name"], cy, pr[1]))
+            y, x = np.unravel_index(np.argmax(lum), lum.shape)
+            z = float(px[y, x, 4])
+            tc.assertTrue(math.isfinite(z), v["name"])
+            # ray distance, not planar depth: within the sphere's radius of the centre distance
+            tc.assertLess(abs(z - pr[2]), 1.2 * radius, "%s: depth %.4f, distance %.4f"
+                          % (v["name"], z, pr[2]))
+            checked += 1
+        elif ext is None or ext[1] < -2 or ext[0] > W + 2 or ext[3] < -2 or ext[2] > W + 2:
+            tc.assertLess(lum.max(), 0.05, "%s: unexpected bright pixel" % v["name"])
+    return checked
+
+
+class Marker(unittest.TestCase):
+    """N=2, W=16, 4 samples: names, manifest, EXR layout, samples metadata, marker pixels."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        cls.blend = os.path.join(cls.tmp, "marker.blend")
+        build_scene("marker", cls.blend)
+        cls.out = os.path.join(cls.tmp, "cap")
+        cls.proc = capture(cls.blend, cls.out, "--angular", "2", "--spatial", "16",
+                           "--samples", "4", "--depth", "half")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_views_and_manifest(self):
+        man = mf.read(os.path.join(self.out, "manifest.json"))
+        self.assertTrue(man["complete"])
+        self.assertEqual(man["angular_resolution"], 2)
+        self.assertEqual(man["spatial_resolution"], 16)
+        names = sorted(v["name"] for v in man["views"])
+        self.assertEqual(names, sorted(v["name"] for v in mf.all_views(2)))
+        self.assertEqual(len(names), 120)
+        self.assertTrue(all(v["done"] for v in man["views"]))
+        files = sorted(os.path.basename(p) for p in glob.glob(os.path.join(self.out, "views", "*")))
+        self.assertEqual(files, sorted(n + ".exr" for n in names))  # no temporaries left
+        self.assertEqual(man["render"]["cycles"]["samples"], 4)
+        self.assertTrue(man["render"]["blender_version"].startswith("3."))
+        self.assertEqual(len(man["scene"]["sha256"]), 64)
+        # the box: cube around the corners (-1,-1,-1)..(1,1,1) with a 1% margin
+        self.assertTrue(all(abs(c) < 1e-6 for c in man["box"]["center"]))
+        for h in man["box"]["half_extents"]:
+            self.assertAlmostEqual(h, 1.02, places=5)
+        self.assertIn("views/s", self.proc.stdout)
+        self.assertIn("ETA", self.proc.stdout)
+        self.assertIn("overhead", self.proc.stdout)
+
+    def test_exr_layout_and_samples(self):
+        for v in mf.all_views(2):
+            px, spec = read_exr(os.path.join(self.out, v["file"]))
+            self.assertEqual((spec.width, spec.height), (16, 16))
+            self.assertEqual(list(spec.channelnames), ["R", "G", "B", "A", "Z"])
+            self.assertEqual([str(t) for t in spec.channelformats] or ["half"] * 5,
+                             ["half"] * 5)
+            self.assertEqual(spec.get_string_attribute("compression"), "zip")
+            self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), "4")
+            self.assertEqual(spec.get_string_attribute("cslf.view"), v["name"])
+            a, z = px[:, :, 3], px[:, :, 4]
+            self.assertTrue(np.all(a >= 0) and np.all(a <= 1.0001))
+            self.assertTrue(np.all(np.isinf(z[a == 0])))  # nothing hit: +inf
+
+    def test_marker_pixels(self):
+        n = check_marker(self, self.out, MARKER, RADIUS, samples=4)
+        self.assertGreater(n, 10)
+
+
+class NearEdge(unittest.TestCase):
+    """Pixel grid in the hard near-edge views (FOV close to 180 degrees)."""
+
+    def test_blender_camera_matrix(self):
+        p = run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                 os.path.join(HERE, "blender_camera_check.py")])
+        self.assertIn("CAMERA CHECK OK", p.stdout)
+
+    def test_rendered_marker_near_edge(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        try:
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker_edge", blend)
+            out = os.path.join(tmp, "cap")
+            capture(blend, out, "--angular", "8", "--spatial", "16", "--samples", "4")
+
+            def near_edge(v, N):
+                # the sample row/column next to the edge shared with face n
+                if v["m"] // 2 == v["n"] // 2:
+                    return False
+                e = g.sample_point_local((1, 1, 1), v["m"], N, v["i"], v["j"])
+                return g.plane_distance_local((1, 1, 1), e, v["n"]) < 1.5 / N
+            def near_edge_up(v, N):
+                return v["n"] == 4 and near_edge(v, N)
+            n = check_marker(self, out, MARKER_EDGE, QUAD_EDGE * 0.75, near_edge_up,
+                             points=quad_points(MARKER_EDGE, QUAD_EDGE))
+            self.assertGreaterEqual(n, 8)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class TightBox(unittest.TestCase):
+    def test_tight_box_marker(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        try:
+            blend = os.path.join(tmp, "mt.blend")
+            build_scene("marker_tight", blend)
+            out = os.path.join(tmp, "cap")
+            capture(blend, out, "--angular", "2", "--spatial", "16", "--samples", "4",
+                    "--box", "tight")
+            man = mf.read(os.path.join(out, "manifest.json"))
+            for h, want in zip(man["box"]["half_extents"], (1.02, 0.52, 0.27)):
+                self.assertAlmostEqual(h, want, places=5)
+            self.assertGreater(check_marker(self, out, MARKER_TIGHT, RADIUS_TIGHT), 10)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class Reliability(unittest.TestCase):
+    """Resume after a killed run, settings mismatch, shards and merge, nothing visible."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        cls.blend = os.path.join(cls.tmp, "marker.blend")
+        build_scene("marker", cls.blend)
+        cls.args = ["--angular", "2", "--spatial", "16", "--samples", "2", "--seed", "7"]
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_resume_after_kill(self):
+        out = os.path.join(self.tmp, "resume")
+        p = capture(self.blend, out, *self.args, env={"CSLF_CAPTURE_KILL_AFTER": "25"},
+                    check=False)
+        self.assertIn(p.returncode, (-9, 137), p.stderr)  # SIGKILL
+        man = mf.read(os.path.join(out, "manifest.json"))
+        self.assertFalse(man["complete"])
+        self.assertEqual(len(man["views"]), 120)
+        first = sorted(glob.glob(os.path.join(out, "views", "*.exr")))
+        self.assertEqual(len(first), 25)
+        mtimes = {f: os.stat(f).st_mtime_ns for f in first}
+        p = capture(self.blend, out, *self.args)
+        self.assertIn("resuming: 25 of 120 views already done", p.stdout)
+        self.assertIn("rendered 95 views", p.stdout)
+        for f, t in mtimes.items():
+            self.assertEqual(os.stat(f).st_mtime_ns, t, "%s was rendered again" % f)
+        man = mf.read(os.path.join(out, "manifest.json"))
+        self.assertTrue(man["complete"])
+        self.assertEqual(len(glob.glob(os.path.join(out, "views", "*"))), 120)
+        # nothing left: a third run renders nothing
+        p = capture(self.blend, out, *self.args)
+        self.assertNotIn("rendered", p.stdout)
+        # other settings into the same directory: a clear error
+        p = capture(self.blend, out, "--angular", "2", "--spatial", "16", "--samples", "3",
+                    "--seed", "7", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("cslf capture: error:", p.stderr)
+        self.assertIn("other settings", p.stderr)
+        self.assertIn("samples", p.stderr)
+
+    def test_shards_union_is_whole(self):
+        whole = os.path.join(self.tmp, "whole")
+        capture(self.blend, whole, *self.args)
+        a, b = os.path.join(self.tmp, "sa"), os.path.join(self.tmp, "sb")
+        capture(self.blend, a, *self.args, "--shard", "1/3")
+        capture(self.blend, a, *self.args, "--shard", "2/3")
+        capture(self.blend, b, *self.args, "--shard", "3/3")
+        sets = []
+        for d, k in ((a, 1), (a, 2), (b, 3)):
+            m = mf.read(os.path.join(d, "manifest_shard%dof3.json" % k))
+            self.assertTrue(m["complete"])
+            sets.append({v["name"] for v in m["views"]})
+        self.assertEqual(len(sets[0] & sets[1]) + len(sets[0] & sets[2]) + len(sets[1] & sets[2]), 0)
+        # a missing shard: merge fails
+        p = run([sys.executable, CLI, "merge", b, "-o", os.path.join(self.tmp, "bad")], check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("missing", p.stderr)
+        merged = os.path.join(self.tmp, "merged")
+        run([sys.executable, CLI, "merge", a, b, "-o", merged])
+        mm = mf.read(os.path.join(merged, "manifest.json"))
+        mw = mf.read(os.path.join(whole, "manifest.json"))
+        self.assertTrue(mm["complete"])
+        self.assertEqual(mf.settings_diff(mm, mw), [])
+        self.assertEqual([v["name"] for v in mm["views"]], [v["name"] for v in mw["views"]])
+        same = 0
+        for v in mw["views"]:
+            p1, _ = read_exr(os.path.join(whole, v["file"]))
+            p2, _ = read_exr(os.path.join(merged, v["file"]))
+            self.assertEqual(p1.shape, p2.shape)
+            same += bool(np.array_equal(p1, p2))
+        # Cycles with a fixed seed is deterministic on the CPU: the shards' pixels are the
+        # whole capture's pixels
+        self.assertEqual(same, len(mw["views"]))
+
+    def test_nothing_visible(self):
+        blend = os.path.join(self.tmp, "empty.blend")
+        build_scene("empty", blend)
+        p = capture(blend, os.path.join(self.tmp, "empty"), *self.args, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("cslf capture: error: nothing in scene", p.stderr)
+        self.assertIn("visible to camera rays", p.stderr)
+
+
+class Truth(unittest.TestCase):
+    def test_truth_views(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_truth_")
+        try:
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            eye = (0.3, -4.0, 0.1)
+            # second view: the marker is right of and above the centre
+            views = {"views": [
+                {"eye": list(eye), "target": list(MARKER), "up": [0, 0, 1], "fov_deg": 30,
+                 "width": 32, "height": 24},
+                {"eye": list(eye), "target": [0.0, -0.2, -0.2], "up": [0, 0, 1], "fov_deg": 30,
+                 "width": 32, "height": 24}]}
+            vp = os.path.join(tmp, "views.json")
+            with open(vp, "w") as f:
+                json.dump(views, f)
+            out = os.path.join(tmp, "truth")
+            run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                 "--python", CLI, "--", "truth", "--views", vp, "-o", out, "--samples", "3"])
+            with open(os.path.join(out, "truth.json")) as f:
+                info = json.load(f)
+            self.assertEqual(len(info["views"]), 2)
+            for k, view in enumerate(views["views"]):
+                px, spec = read_exr(os.path.join(out, "view_%03d.exr" % k))
+                self.assertEqual((spec.width, spec.height), (32, 24))
+                self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), "3")
+                self.assertTrue(os.path.getsize(os.path.join(out, "view_%03d.png" % k)) > 50)
+                self.assertIn("render_s", info["views"][k])
+                # expected pixel of the marker from the conventions' camera model
+                e, (r, u2, mfw), th, w, h = g.truth_camera(view)
+                d = g.sub(MARKER, e)
+                fwd = g.scale(mfw, -1.0)
+                a = g.dot(d, r) / g.dot(d, fwd)
+                b = g.dot(d, u2) / g.dot(d, fwd)
+                ex = (a / (th * w / h) + 1) / 2 * w
+                ey = (1 - b / th) / 2 * h
+                lum = px[:, :, 0]
+                wgt = np.where(lum > 0.05 * lum.max(), lum, 0)
+                ys, xs = np.mgrid[0:h, 0:w]
+                cx = (wgt * (xs + 0.5)).sum() / wgt.sum()
+                cy = (wgt * (ys + 0.5)).sum() / wgt.sum()
+                self.assertLess(abs(cx - ex), 1.0, (k, cx, ex))
+                self.assertLess(abs(cy - ey), 1.0, (k, cy, ey))
+                y, x = np.unravel_index(np.argmax(lum), lum.shape)
+                self.assertLess(abs(px[y, x, 4] - g.norm(d)), 1.2 * RADIUS)
+            self.assertGreater(ex, w / 2 + 2)  # view 1: right of centre
+            self.assertLess(ey, h / 2 - 1)     # and above it
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class Examples(unittest.TestCase):
+    """The example builders build; the box fit encloses what camera rays see; the novel views
+    lie outside the box."""
+
+    def test_examples(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_ex_")
+        try:
+            for name, want_c, want_h in (("cornell_box", (0, 0, 0), 1.02),
+                                         ("glossy_scene", (0, 0, 0.8), 1.53)):
+                blend = os.path.join(tmp, name + ".blend")
+                run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                     os.path.join(ROOT, "examples", name + ".py"), "--", blend])
+                out = os.path.join(tmp, name)
+                capture(blend, out, "--angular", "1", "--spatial", "8", "--samples", "1")
+                man = mf.read(os.path.join(out, "manifest.json"))
+                self.assertTrue(man["complete"])
+                c, h = man["box"]["center"], man["box"]["half_extents"]
+                for k in range(3):
+                    self.assertAlmostEqual(c[k], want_c[k], places=4, msg=name)
+                    self.assertAlmostEqual(h[k], want_h, places=4, msg=name)
+                self.assertNotIn("ceiling_light", man["scene"]["visible_objects"])
+                with open(os.path.join(ROOT, "examples", name + "_views.json")) as f:
+                    views = json.load(f)["views"]
+                self.assertGreaterEqual(len(views), 6)
+                for v in views:
+                    inside = all(abs(v["eye"][k] - c[k]) <= h[k] for k in range(3))
+                    self.assertFalse(inside, "%s: eye %s inside the capture box" % (name, v["eye"]))
+                    self.assertEqual(sorted(v), sorted(["eye", "target", "up", "fov_deg",
+                                                        "width", "height"]))
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class Driver(unittest.TestCase):
+    """./cslf capture / truth / capture --merge with an example builder script as the scene."""
+
+    def test_driver(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_drv_")
+        try:
+            env = {"CSLF_SCENE_CACHE": os.path.join(tmp, "cache")}
+            if os.environ.get("BLENDER"):
+                env["BLENDER"] = os.environ["BLENDER"]
+            cslf = os.path.join(ROOT, "cslf")
+            scene = os.path.join(ROOT, "examples", "cornell_box.py")
+            for k in (1, 2):
+                p = run([cslf, "capture", scene, "-o", os.path.join(tmp, "s%d" % k),
+                         "--angular", "1", "--spatial", "8", "--samples", "1",
+                         "--shard", "%d/2" % k], env=env)
+                self.assertIn("views/s", p.stdout)
+            self.assertEqual(len(glob.glob(os.path.join(tmp, "cache", "cornell_box-*.blend"))), 1)
+            run([cslf, "capture", "--merge", os.path.join(tmp, "s1"), os.path.join(tmp, "s2"),
+                 "-o", os.path.join(tmp, "all")], env=env)
+            man = mf.read(os.path.join(tmp, "all", "manifest.json"))
+            self.assertTrue(man["complete"])
+            self.assertEqual(len(man["views"]), 30)
+            views = os.path.join(tmp, "v.json")
+            with open(views, "w") as f:
+                json.dump({"views": [{"eye": [0, -3.9, 0], "target": [0, 0, 0], "up": [0, 0, 1],
+                                      "fov_deg": 40, "width": 16, "height": 16}]}, f)
+            run([cslf, "truth", scene, "--views", views, "-o", os.path.join(tmp, "truth"),
+                 "--samples", "1"], env=env)
+            for f in ("view_000.exr", "view_000.png", "truth.json"):
+                self.assertTrue(os.path.exists(os.path.join(tmp, "truth", f)), f)
+            p = run([cslf, "capture", os.path.join(tmp, "missing.blend"), "-o", tmp], env=env,
+                    check=False)
+            self.assertNotEqual(p.returncode, 0)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class Addon(unittest.TestCase):
+    def test_addon_enable_and_run(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_addon_")
+        try:
+            scripts = os.path.join(tmp, "scripts")
+            os.makedirs(os.path.join(scripts, "addons"))
+            os.symlink(os.path.join(ROOT, "blender_capture", "cslf_capture"),
+                       os.path.join(scripts, "addons", "cslf_capture"))
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            p = run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                     "--python", os.path.join(HERE, "blender_addon_check.py"), "--",
+                     os.path.join(tmp, "cap")], env={"BLENDER_USER_SCRIPTS": scripts})
+            self.assertIn("ADDON CHECK OK", p.stdout)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class AddonGui(unittest.TestCase):
+    """The modal operator with a window (Xvfb + Mesa): timer-driven views, progress, status."""
+
+    @unittest.skipUnless(shutil.which("xvfb-run"), "xvfb-run is not installed")
+    def test_addon_modal_with_window(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_addon_gui_")
+        try:
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            p = run(["xvfb-run", "-a", BLENDER, "--factory-startup", blend, "--python",
+                     os.path.join(HERE, "blender_addon_gui_check.py"), "--",
+                     os.path.join(tmp, "cap")], check=False)
+            if "ADDON GUI CHECK OK" not in p.stdout and (
+                    "GPU" in p.stderr or "OpenGL" in p.stderr or "GLX" in p.stderr):
+                self.skipTest("no usable OpenGL under xvfb: " + p.stderr[-300:])
+            self.assertIn("ADDON GUI CHECK OK", p.stdout, p.stdout[-2000:] + p.stderr[-2000:])
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main()

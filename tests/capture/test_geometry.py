@@ -1,0 +1,229 @@
+"""Unit tests of the pure capture modules (no Blender): python3 -m unittest."""
+import json
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "blender_capture"))
+
+from cslf_capture import geometry as g  # noqa: E402
+from cslf_capture import manifest as mf  # noqa: E402
+
+CUBE = {"center": (0.5, -2.0, 3.0), "half_extents": (1.5, 1.5, 1.5)}
+RECT = {"center": (0.1, 0.2, -0.3), "half_extents": (2.0, 0.75, 0.4)}
+
+
+def close(a, b, eps=1e-9):
+    return all(abs(x - y) <= eps * max(1.0, abs(x), abs(y)) for x, y in zip(a, b))
+
+
+class FaceTable(unittest.TestCase):
+    def test_order_and_axes(self):
+        self.assertEqual([g.face_name(f) for f in range(6)], ["+X", "-X", "+Y", "-Y", "+Z", "-Z"])
+        self.assertEqual(g.face_u(0), (0, 1, 0))
+        self.assertEqual(g.face_v(5), (0, -1, 0))
+        for f in range(6):
+            self.assertEqual(g.cross(g.face_u(f), g.face_v(f)), g.face_normal(f))
+
+    def test_pairs(self):
+        self.assertEqual(g.pair_index(0, 1), 0)
+        self.assertEqual(g.pair_index(0, 2), 1)
+        self.assertEqual(g.pair_index(5, 4), 29)
+        seen = set()
+        for m in range(6):
+            for n in range(6):
+                if m != n:
+                    p = g.pair_index(m, n)
+                    self.assertEqual(g.pair_faces(p), (m, n))
+                    seen.add(p)
+        self.assertEqual(seen, set(range(30)))
+        with self.assertRaises(ValueError):
+            g.pair_index(2, 2)
+
+    def test_uv_roundtrip(self):
+        for box in (CUBE, RECT):
+            h = box["half_extents"]
+            for f in range(6):
+                for (u, v) in ((0.0, 0.0), (1.0, 0.25), (0.3, 0.9)):
+                    q = g.face_point_local(h, f, u, v)
+                    self.assertTrue(close(g.face_uv_local(h, f, q), (u, v)))
+                    k = g.FACES[f][1]
+                    self.assertEqual(q[k], g.FACES[f][2] * h[k])  # exactly on the plane
+
+    def test_sample_points(self):
+        p = g.sample_point(CUBE, 0, 4, 0, 3)
+        # face +X: u along +Y, v along +Z
+        self.assertTrue(close(p, (0.5 + 1.5, -2.0 + (-1.5 + 3.0 * 0.125), 3.0 + (-1.5 + 3.0 * 0.875))))
+
+
+class ViewCamera(unittest.TestCase):
+    def check_camera(self, box, N, m, i, j, n, W=16):
+        c = g.view_camera(box, N, m, i, j, n)
+        X, Y, Z = c["axes"]
+        # proper rotation
+        self.assertTrue(close(g.cross(X, Y), Z))
+        e = c["location"]
+        d = c["distance"]
+        hu, hv = g.face_extent_uv(box["half_extents"], n)
+        # frame spans face n exactly, and the Blender parameters reproduce it
+        x0, x1, y0, y1 = c["frame"]
+        big = hu if c["sensor_fit"] == "HORIZONTAL" else hv
+        ext = d * c["sensor"] / c["lens"]
+        self.assertAlmostEqual(ext, 2 * big, places=9)
+        self.assertAlmostEqual(c["shift_x"] * ext, 0.5 * (x0 + x1), places=9)
+        self.assertAlmostEqual(c["shift_y"] * ext, 0.5 * (y0 + y1), places=9)
+        ax, ay = c["pixel_aspect"]
+        self.assertGreaterEqual(min(ax, ay), 1.0)
+        self.assertAlmostEqual((x1 - x0) / (y1 - y0), ax / ay, places=9)
+        # each pixel centre, seen through the camera, lands on face n's cell centre
+        for (x, y) in ((0, 0), (W - 1, 0), (3, W - 1), (W // 2, W // 3)):
+            cam_x = x0 + (x + 0.5) / W * (x1 - x0)
+            cam_y = y1 - (y + 0.5) / W * (y1 - y0)  # row 0 at the top
+            p = g.add(e, g.add(g.scale(X, cam_x), g.add(g.scale(Y, cam_y), g.scale(Z, -d))))
+            self.assertTrue(close(p, g.view_pixel_target(box, n, W, x, y), 1e-9),
+                            (m, i, j, n, x, y))
+            px, py, dist = g.project_to_view(box, N, m, i, j, n, W, p)
+            self.assertAlmostEqual(px, x + 0.5, places=7)
+            self.assertAlmostEqual(py, y + 0.5, places=7)
+            self.assertAlmostEqual(dist, g.norm(g.sub(p, e)), places=9)
+            f = g.ray_distance_factor(box, N, m, i, j, n, W, x, y)
+            self.assertAlmostEqual(f, dist / d, places=9)
+
+    def test_all_views_small(self):
+        for box in (CUBE, RECT):
+            for m in range(6):
+                for n in range(6):
+                    if m != n:
+                        for (i, j) in ((0, 0), (1, 2), (2, 2)):
+                            self.check_camera(box, 3, m, i, j, n)
+
+    def test_near_edge(self):
+        # N = 64: the sample next to the shared edge is 1/64 of a half-extent from face n
+        for box in (CUBE, RECT):
+            h = box["half_extents"]
+            c = g.view_camera(box, 64, 0, 63, 10, 2)   # +X, u -> +Y edge, toward +Y
+            self.assertAlmostEqual(c["distance"], h[1] / 64, places=12)
+            self.assertGreater(c["sensor"] / c["lens"], 100)  # FOV close to 180 degrees
+            self.assertGreaterEqual(c["lens"], 1.0)          # Blender's minimum lens
+            self.check_camera(box, 64, 0, 63, 10, 2)
+            self.check_camera(box, 64, 4, 0, 0, 1)
+            self.check_camera(box, 64, 5, 63, 63, 3)
+
+    def test_camera_up_is_minus_v(self):
+        c = g.view_camera(CUBE, 2, 3, 0, 0, 2)
+        self.assertEqual(c["axes"][0], g.face_u(2))
+        self.assertEqual(c["axes"][1], g.scale(g.face_v(2), -1.0))
+        self.assertEqual(c["axes"][2], g.scale(g.face_normal(2), -1.0))
+
+
+class FitBox(unittest.TestCase):
+    def test_cube(self):
+        b = g.fit_box((-1, -2, 0), (1, 2, 1), "cube", 0.01)
+        self.assertEqual(b["center"], (0.0, 0.0, 0.5))
+        self.assertTrue(close(b["half_extents"], (2.04, 2.04, 2.04)))
+
+    def test_tight(self):
+        b = g.fit_box((-1, -2, 0), (1, 2, 1), "tight", 0.01)
+        self.assertTrue(close(b["half_extents"], (1.04, 2.04, 0.54)))
+        flat = g.fit_box((-1, -1, 0), (1, 1, 0), "tight", 0.01)
+        self.assertGreater(flat["half_extents"][2], 0.0)
+
+    def test_bad(self):
+        with self.assertRaises(ValueError):
+            g.fit_box((0, 0, 0), (1, 1, 1), "sphere")
+
+
+class TruthCamera(unittest.TestCase):
+    def test_centre_and_fov(self):
+        v = {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_deg": 90,
+             "width": 4, "height": 2}
+        d = g.truth_pixel_dir(v, 0, 0)
+        # top-left pixel: left (-x), up (+z)
+        self.assertLess(d[0], 0)
+        self.assertGreater(d[2], 0)
+        self.assertAlmostEqual(d[1], 1.0)
+        self.assertAlmostEqual(d[2], 0.5)  # (1 - 2*0.5/2) * tan(45)
+        self.assertAlmostEqual(d[0], -0.75 * 2)  # (2*0.5/4 - 1) * 1 * 4/2
+
+
+class Manifest(unittest.TestCase):
+    def test_views(self):
+        vs = mf.all_views(2)
+        self.assertEqual(len(vs), 6 * 4 * 5)
+        names = [v["name"] for v in vs]
+        self.assertEqual(len(set(names)), len(names))
+        self.assertEqual(names[0], "m0_i0_j0_n1")
+        self.assertEqual(vs[7]["name"], "m0_i0_j1_n3")
+        for v in vs:
+            self.assertEqual(v["index"], mf.view_index(2, v["m"], v["i"], v["j"], v["n"]))
+            self.assertEqual(v["file"], "views/%s.exr" % v["name"])
+            self.assertNotEqual(v["m"], v["n"])
+
+    def test_shards(self):
+        vs = mf.all_views(3)
+        parts = [mf.shard_views(vs, k, 7) for k in range(1, 8)]
+        allnames = [v["name"] for p in parts for v in p]
+        self.assertEqual(sorted(allnames), sorted(v["name"] for v in vs))
+        self.assertEqual(mf.parse_shard("2/8"), (2, 8))
+        for bad in ("0/3", "4/3", "x", "1/0"):
+            with self.assertRaises(mf.ManifestError):
+                mf.parse_shard(bad)
+
+    def _man(self, shard=None, samples=4):
+        box = g.fit_box((-1, -1, -1), (1, 1, 1))
+        return mf.new_manifest(box, 2, 8, "float", {"cycles": {"samples": samples}},
+                               {"file": "a.blend", "sha256": "00"}, shard)
+
+    def test_settings_diff(self):
+        a, b = self._man(), self._man(samples=5)
+        self.assertEqual(mf.settings_diff(a, self._man()), [])
+        d = mf.settings_diff(a, b)
+        self.assertEqual(len(d), 1)
+        self.assertIn("render.cycles.samples", d[0])
+        s1 = self._man({"k": 1, "m": 2})
+        self.assertEqual(mf.settings_diff(a, s1), [])  # shards of the same capture agree
+
+    def test_write_read_merge(self):
+        with tempfile.TemporaryDirectory() as t:
+            dirs = []
+            for k in (1, 2):
+                d = os.path.join(t, "s%d" % k)
+                os.makedirs(os.path.join(d, "views"))
+                man = self._man({"k": k, "m": 2})
+                for v in man["views"]:
+                    with open(os.path.join(d, v["file"]), "w") as f:
+                        f.write(v["name"])
+                    v["done"] = True
+                mf.write_atomic(os.path.join(d, mf.manifest_name(man["shard"])), man)
+                dirs.append(d)
+            out = os.path.join(t, "all")
+            res = mf.merge(dirs, out, log=lambda s: None)
+            self.assertTrue(res["complete"])
+            self.assertEqual(len(res["views"]), 120)
+            back = mf.read(os.path.join(out, "manifest.json"))
+            self.assertEqual(back["views"][5]["name"], "m0_i0_j1_n1")
+            with open(os.path.join(out, "views", "m3_i1_j0_n5.exr")) as f:
+                self.assertEqual(f.read(), "m3_i1_j0_n5")
+            # one shard only: missing views is an error
+            with self.assertRaises(mf.ManifestError) as cm:
+                mf.merge(dirs[:1], os.path.join(t, "bad"), log=lambda s: None)
+            self.assertIn("missing", str(cm.exception))
+            # inconsistent shard: an error naming the setting
+            other = self._man({"k": 2, "m": 2}, samples=9)
+            mf.write_atomic(os.path.join(dirs[1], mf.manifest_name(other["shard"])), other)
+            with self.assertRaises(mf.ManifestError) as cm:
+                mf.merge(dirs, os.path.join(t, "bad2"), log=lambda s: None)
+            self.assertIn("samples", str(cm.exception))
+
+    def test_json_is_plain(self):
+        man = self._man()
+        s = json.dumps(man)
+        self.assertIn('"format": "cslf-capture"', s)
+        self.assertEqual(man["image"]["channels"], ["R", "G", "B", "A", "Z"])
+
+
+if __name__ == "__main__":
+    unittest.main()
