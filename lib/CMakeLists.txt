@@ -3,16 +3,23 @@
 add_library(cslf
   src/analytic_scene.cpp
   src/atomic_file.cpp
+  src/block_codec.cpp
+  src/capture_reader.cpp
   src/camera.cpp
   src/image.cpp
   src/interpolation.cpp
   src/light_field.cpp
+  src/light_field_file.cpp
   src/metrics.cpp
   src/parallel.cpp
   src/reference_renderer.cpp
 )
 add_library(cslf::cslf ALIAS cslf)
+# libsquish (BC1 encoder) is private to the codec; stb_dxt is header-only. Debian's
+# libsquish.pc names a nonexistent -I/include, so only its link libraries are used (squish.h
+# is in /usr/include).
+pkg_check_modules(libsquish REQUIRED libsquish)
 target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OpenImageIO Threads::Threads cslf_warnings)
+  PRIVATE PkgConfig::OpenImageIO ${libsquish_LINK_LIBRARIES} Threads::Threads cslf_warnings)

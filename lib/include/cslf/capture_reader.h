@@ -1,0 +1,92 @@
+// Capture directories (docs/capture.md): DIR/manifest.json and one EXR per view
+// (DIR/views/m{m}_i{i}_j{j}_n{n}.exr, channels R, G, B, A and optionally Z). Reading validates
+// the manifest and every view; every problem is an Error naming the file and what is wrong.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cslf/box.h"
+#include "cslf/light_field.h"
+#include "cslf/light_field_file.h"
+#include "cslf/sample_grid.h"
+
+namespace cslf {
+
+inline constexpr int kMaxCaptureAngular = 1024;
+inline constexpr int kMaxCaptureSpatial = 8192;
+
+struct CaptureView {
+    ViewId id;
+    std::filesystem::path file;  // absolute or relative to the working directory
+};
+
+struct Capture {
+    std::filesystem::path dir;
+    std::filesystem::path manifest;
+    Box box;
+    Resolution res;
+    bool hasDepth = false;           // the views carry Z (decided by view 0; all must agree)
+    std::vector<CaptureView> views;  // by global view index g = pair N^2 + j N + i
+};
+
+// Pixel values the capture reader does not pass on as they are. Negative RGBA and alpha
+// above 1 are always clamped (and counted); NaN / Inf in RGBA and NaN or negative depth are
+// errors unless `sanitize` is set, which replaces them (RGBA by 0, depth by +inf) and counts
+// them.
+struct CaptureReadOptions {
+    bool sanitize = false;
+};
+struct CaptureStats {
+    std::atomic<std::uint64_t> negative{0};     // RGBA components < 0, clamped to 0
+    std::atomic<std::uint64_t> alphaAbove1{0};  // alpha > 1, clamped to 1
+    std::atomic<std::uint64_t> nonFinite{0};    // NaN / Inf RGBA components replaced by 0
+    std::atomic<std::uint64_t> badDepth{0};     // NaN / negative depth replaced by +inf
+};
+
+// Parses and checks DIR/manifest.json: format, version, complete, box, resolutions, every
+// view listed exactly once, done and present on disk; probes view 0 for its channels.
+Capture openCapture(const std::filesystem::path& dir);
+
+// Reads view g into rgba (W*W, row 0 at t smallest) and, when depth is not empty, its Z
+// (W*W). Thread-safe.
+void readCaptureView(const Capture& capture, int g, std::span<glm::vec4> rgba,
+                     std::span<float> depth, const CaptureReadOptions& options,
+                     CaptureStats& stats);
+
+// The whole capture in memory (views read in parallel).
+LightField readCapture(const std::filesystem::path& dir, const CaptureReadOptions& options = {},
+                       CaptureStats* stats = nullptr);
+
+// Writes one view EXR: channels R, G, B, A (and Z when depth is not empty), `half` or float
+// pixels, zip compression; atomically.
+void writeCaptureView(const std::filesystem::path& file, int width,
+                      std::span<const glm::vec4> rgba, std::span<const float> depth, bool half);
+
+// Writes a complete capture directory: views/NAME.exr for every view and manifest.json (with
+// "complete": true). depth: empty, or 30 N^2 W^2 distances in view order g. `extra` entries
+// are merged into the manifest's top level.
+void writeCapture(const std::filesystem::path& dir, const LightField& lf,
+                  std::span<const float> depth = {}, bool half = true,
+                  const nlohmann::json& extra = nlohmann::json::object());
+
+std::string viewName(const ViewId& v);  // m{m}_i{i}_j{j}_n{n}
+// Global view index g of a view (light_field_file.h): pair N^2 + j N + i.
+constexpr int globalIndex(const ViewId& v, int angular) {
+    return globalViewIndex(facePairIndex(v.m, v.n), v.i, v.j, angular);
+}
+// The view with global index g.
+constexpr ViewId viewOfGlobalIndex(int g, int angular) {
+    const int pair = g / (angular * angular), r = g % (angular * angular);
+    const FacePair fp = facePairOf(pair);
+    return {fp.m, r % angular, r / angular, fp.n};
+}
+
+}  // namespace cslf

@@ -1,0 +1,418 @@
+#include "cslf/capture_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+
+#include "cslf/atomic_file.h"
+#include "cslf/error.h"
+#include "cslf/parallel.h"
+
+namespace cslf {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string viewName(const ViewId& v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "m%d_i%d_j%d_n%d", v.m, v.i, v.j, v.n);
+    return buf;
+}
+
+namespace {
+
+[[noreturn]] void fail(const fs::path& file, const std::string& problem) {
+    throw Error(file.string() + ": " + problem);
+}
+
+std::string typeName(const json& v) {
+    if (v.is_number_integer()) return "integer " + v.dump();
+    if (v.is_number()) return "number " + v.dump();
+    std::string s = v.dump();
+    if (s.size() > 40) s = s.substr(0, 37) + "...";
+    return std::string(v.type_name()) + " " + s;
+}
+
+const json& member(const fs::path& file, const json& obj, const std::string& key,
+                   const std::string& where) {
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(file, "missing \"" + where + key + "\"");
+    return *it;
+}
+
+long long integerIn(const fs::path& file, const json& v, const std::string& what, long long lo,
+                    long long hi) {
+    if (!v.is_number_integer()) {
+        fail(file, "\"" + what + "\" must be an integer in " + std::to_string(lo) + ".." +
+                       std::to_string(hi) + ", got " + typeName(v));
+    }
+    const long long x = v.is_number_unsigned()
+                            ? static_cast<long long>(std::min<std::uint64_t>(
+                                  v.get<std::uint64_t>(), std::uint64_t(hi) + 1))
+                            : v.get<long long>();
+    if (x < lo || x > hi) {
+        fail(file, "\"" + what + "\" is " + std::to_string(x) + ", outside " +
+                       std::to_string(lo) + ".." + std::to_string(hi));
+    }
+    return x;
+}
+
+glm::dvec3 vec3Field(const fs::path& file, const json& box, const std::string& key) {
+    const json& v = member(file, box, key, "box.");
+    if (!v.is_array() || v.size() != 3) {
+        fail(file, "\"box." + key + "\" must be an array of 3 numbers, got " + typeName(v));
+    }
+    glm::dvec3 out;
+    for (int k = 0; k < 3; ++k) {
+        if (!v[std::size_t(k)].is_number() || !std::isfinite(v[std::size_t(k)].get<double>())) {
+            fail(file, "\"box." + key + "\" must be an array of 3 finite numbers, got " +
+                           typeName(v));
+        }
+        out[k] = v[std::size_t(k)].get<double>();
+    }
+    return out;
+}
+
+struct ExrChannels {
+    int r = -1, g = -1, b = -1, a = -1, z = -1;
+};
+
+ExrChannels channelsOf(const OIIO::ImageSpec& spec) {
+    ExrChannels c;
+    for (int k = 0; k < spec.nchannels; ++k) {
+        const std::string& n = spec.channelnames[std::size_t(k)];
+        if (n == "R") c.r = k;
+        if (n == "G") c.g = k;
+        if (n == "B") c.b = k;
+        if (n == "A") c.a = k;
+        if (n == "Z") c.z = k;
+    }
+    return c;
+}
+
+std::string channelList(const OIIO::ImageSpec& spec) {
+    std::string s;
+    for (const auto& n : spec.channelnames) s += (s.empty() ? "" : ",") + n;
+    return s.empty() ? "none" : s;
+}
+
+std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrChannels& ch) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) {
+        std::string e = OIIO::geterror();
+        std::replace(e.begin(), e.end(), '\n', ' ');
+        fail(file, "cannot read the view image (truncated, corrupt or not an image): " + e);
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width != width || spec.height != width || spec.depth != 1) {
+        fail(file, "view is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                       ", the manifest says " + std::to_string(width) + "x" +
+                       std::to_string(width));
+    }
+    if (spec.x != spec.full_x || spec.y != spec.full_y || spec.width != spec.full_width ||
+        spec.height != spec.full_height) {
+        fail(file, "data window differs from the display window");
+    }
+    ch = channelsOf(spec);
+    if (ch.r < 0 || ch.g < 0 || ch.b < 0 || ch.a < 0) {
+        fail(file, "wrong channel set (" + channelList(spec) + "): a view needs R, G, B and A");
+    }
+    return in;
+}
+
+}  // namespace
+
+Capture openCapture(const fs::path& dirIn) {
+    Capture cap;
+    cap.dir = dirIn;
+    cap.manifest = dirIn / "manifest.json";
+    const fs::path& mf = cap.manifest;
+    std::error_code ec;
+    if (!fs::is_directory(dirIn, ec)) fail(dirIn, "no such capture directory");
+    if (!fs::is_regular_file(mf, ec)) {
+        bool shards = false;
+        for (const auto& e : fs::directory_iterator(dirIn, ec)) {
+            const std::string n = e.path().filename().string();
+            shards = shards || (n.rfind("manifest_shard", 0) == 0 && e.path().extension() == ".json");
+        }
+        if (shards) {
+            fail(mf, "missing, but the directory holds shard manifests: merge the shards first "
+                     "(capture --merge)");
+        }
+        fail(mf, "missing: not a capture directory (no manifest)");
+    }
+    json man;
+    {
+        std::ifstream in(mf, std::ios::binary);
+        if (!in) fail(mf, "cannot open for reading");
+        try {
+            man = json::parse(in);
+        } catch (const json::exception& e) {
+            fail(mf, std::string("not valid JSON: ") + e.what());
+        }
+    }
+    if (!man.is_object()) fail(mf, "the manifest must be a JSON object, got " + typeName(man));
+    const json& format = member(mf, man, "format", "");
+    if (!format.is_string() || format.get<std::string>() != "cslf-capture") {
+        fail(mf, "not a cslf capture manifest (\"format\" is " + typeName(format) +
+                     ", expected \"cslf-capture\")");
+    }
+    const json& version = member(mf, man, "version", "");
+    if (!version.is_number_integer() || version.get<long long>() != 1) {
+        fail(mf, "unsupported manifest version " + typeName(version) + " (this packer reads 1)");
+    }
+    const json& views = member(mf, man, "views", "");
+    if (!views.is_array()) fail(mf, "\"views\" must be an array, got " + typeName(views));
+    const json& complete = member(mf, man, "complete", "");
+    if (!complete.is_boolean()) {
+        fail(mf, "\"complete\" must be true or false, got " + typeName(complete));
+    }
+    if (!complete.get<bool>()) {
+        std::size_t done = 0;
+        for (const json& v : views) {
+            done += v.is_object() && v.contains("done") && v["done"].is_boolean() &&
+                    v["done"].get<bool>();
+        }
+        fail(mf, "the capture is unfinished (\"complete\" is false; " + std::to_string(done) +
+                     " of " + std::to_string(views.size()) +
+                     " listed views done): resume or merge it first");
+    }
+    const json& box = member(mf, man, "box", "");
+    if (!box.is_object()) fail(mf, "\"box\" must be an object, got " + typeName(box));
+    cap.box.center = vec3Field(mf, box, "center");
+    cap.box.halfExtents = vec3Field(mf, box, "half_extents");
+    for (int k = 0; k < 3; ++k) {
+        if (!(cap.box.halfExtents[k] > 0.0)) fail(mf, "\"box.half_extents\" must be > 0");
+    }
+    cap.res.angular = int(integerIn(mf, member(mf, man, "angular_resolution", ""),
+                                    "angular_resolution", 1, kMaxCaptureAngular));
+    cap.res.spatial = int(integerIn(mf, member(mf, man, "spatial_resolution", ""),
+                                    "spatial_resolution", 1, kMaxCaptureSpatial));
+    const int n = cap.res.angular;
+    const std::size_t total = std::size_t(kFacePairCount) * std::size_t(n) * std::size_t(n);
+    if (views.size() > total) {
+        fail(mf, "lists " + std::to_string(views.size()) + " views, more than the " +
+                     std::to_string(total) + " of an N = " + std::to_string(n) + " capture");
+    }
+    cap.views.resize(total);
+    std::vector<bool> seen(total, false);
+    for (std::size_t k = 0; k < views.size(); ++k) {
+        const json& v = views[k];
+        const std::string where = "views[" + std::to_string(k) + "].";
+        if (!v.is_object()) fail(mf, "\"views[" + std::to_string(k) + "]\" must be an object");
+        ViewId id;
+        id.m = int(integerIn(mf, member(mf, v, "m", where), where + "m", 0, 5));
+        id.n = int(integerIn(mf, member(mf, v, "n", where), where + "n", 0, 5));
+        id.i = int(integerIn(mf, member(mf, v, "i", where), where + "i", 0, n - 1));
+        id.j = int(integerIn(mf, member(mf, v, "j", where), where + "j", 0, n - 1));
+        if (id.m == id.n) fail(mf, "\"" + where + "m\" and \"n\" are both " + std::to_string(id.m));
+        const std::string name = viewName(id);
+        if (v.contains("name") && (!v["name"].is_string() || v["name"].get<std::string>() != name)) {
+            fail(mf, "\"" + where + "name\" is " + typeName(v["name"]) + ", but m, i, j, n say " +
+                         name);
+        }
+        const json& done = member(mf, v, "done", where);
+        if (!done.is_boolean()) fail(mf, "\"" + where + "done\" must be true or false");
+        if (!done.get<bool>()) fail(mf, "view " + name + " is not done (\"done\" is false)");
+        const json& file = member(mf, v, "file", where);
+        if (!file.is_string() || file.get<std::string>().empty()) {
+            fail(mf, "\"" + where + "file\" must be a non-empty string");
+        }
+        const int g = globalIndex(id, n);
+        if (seen[std::size_t(g)]) fail(mf, "view " + name + " is listed twice");
+        seen[std::size_t(g)] = true;
+        cap.views[std::size_t(g)] = {id, dirIn / fs::path(file.get<std::string>())};
+    }
+    std::size_t missing = 0;
+    std::string example;
+    for (std::size_t g = 0; g < total; ++g) {
+        if (!seen[g]) {
+            const int pair = int(g) / (n * n), r = int(g) % (n * n);
+            const FacePair fp = facePairOf(pair);
+            if (missing++ == 0) example = viewName({fp.m, r % n, r / n, fp.n});
+        }
+    }
+    if (missing > 0) {
+        fail(mf, "lists " + std::to_string(total - missing) + " of the " + std::to_string(total) +
+                     " views; missing " + std::to_string(missing) + ", e.g. " + example);
+    }
+    missing = 0;
+    for (const CaptureView& v : cap.views) {
+        if (!fs::is_regular_file(v.file, ec) && missing++ == 0) example = v.file.string();
+    }
+    if (missing > 0) {
+        fail(example, "view image is missing" +
+                          (missing > 1 ? " (" + std::to_string(missing) + " of " +
+                                             std::to_string(total) + " view images are missing)"
+                                       : std::string()));
+    }
+    ExrChannels ch;
+    cap.hasDepth = openExr(cap.views[0].file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
+    return cap;
+}
+
+void readCaptureView(const Capture& cap, int g, std::span<glm::vec4> rgba, std::span<float> depth,
+                     const CaptureReadOptions& options, CaptureStats& stats) {
+    const fs::path& file = cap.views[std::size_t(g)].file;
+    const int w = cap.res.spatial;
+    ExrChannels ch;
+    auto in = openExr(file, w, ch);
+    if (!depth.empty() && ch.z < 0) {
+        fail(file, "wrong channel set (" + channelList(in->spec()) +
+                       "): no Z (depth), but the other views have it");
+    }
+    const int nch = in->spec().nchannels;
+    std::vector<float> data(std::size_t(w) * std::size_t(w) * std::size_t(nch));
+    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, data.data())) {
+        std::string e = in->geterror();
+        std::replace(e.begin(), e.end(), '\n', ' ');
+        fail(file, "cannot read the pixels (truncated or corrupt EXR): " + e);
+    }
+    std::uint64_t negative = 0, above = 0, nonFinite = 0, badDepth = 0;
+    std::size_t firstBad = std::size_t(-1);
+    const int idx[4] = {ch.r, ch.g, ch.b, ch.a};
+    for (std::size_t p = 0; p < std::size_t(w) * std::size_t(w); ++p) {
+        const float* px = data.data() + p * std::size_t(nch);
+        glm::vec4 v;
+        for (int c = 0; c < 4; ++c) {
+            float x = px[idx[c]];
+            if (!std::isfinite(x)) {
+                ++nonFinite;
+                if (firstBad == std::size_t(-1)) firstBad = p;
+                x = 0.0f;
+            } else if (x < 0.0f) {
+                ++negative;
+                x = 0.0f;
+            } else if (c == 3 && x > 1.0f) {
+                ++above;
+                x = 1.0f;
+            }
+            v[c] = x;
+        }
+        rgba[p] = v;
+        if (!depth.empty()) {
+            float z = px[ch.z];
+            if (std::isnan(z) || z < 0.0f) {
+                ++badDepth;
+                if (firstBad == std::size_t(-1)) firstBad = p;
+                z = std::numeric_limits<float>::infinity();
+            }
+            depth[p] = z;
+        }
+    }
+    if ((nonFinite > 0 || badDepth > 0) && !options.sanitize) {
+        const std::size_t x = firstBad % std::size_t(w), y = firstBad / std::size_t(w);
+        std::string what;
+        if (nonFinite > 0) what = std::to_string(nonFinite) + " NaN/Inf colour values";
+        if (badDepth > 0) {
+            what += (what.empty() ? "" : " and ") + std::to_string(badDepth) +
+                    " NaN or negative depth values";
+        }
+        fail(file, what + " (first at pixel x=" + std::to_string(x) + " y=" + std::to_string(y) +
+                       "); rerender the view, or pack with --sanitize to replace them");
+    }
+    stats.negative += negative;
+    stats.alphaAbove1 += above;
+    stats.nonFinite += nonFinite;
+    stats.badDepth += badDepth;
+}
+
+LightField readCapture(const fs::path& dir, const CaptureReadOptions& options,
+                       CaptureStats* statsOut) {
+    const Capture cap = openCapture(dir);
+    LightField lf(cap.box, cap.res);
+    CaptureStats local;
+    CaptureStats& stats = statsOut ? *statsOut : local;
+    parallelFor(int(cap.views.size()), [&](int g) {
+        readCaptureView(cap, g, lf.view(cap.views[std::size_t(g)].id), {}, options, stats);
+    });
+    return lf;
+}
+
+void writeCaptureView(const fs::path& file, int width, std::span<const glm::vec4> rgba,
+                      std::span<const float> depth, bool half) {
+    const int nch = depth.empty() ? 4 : 5;
+    OIIO::ImageSpec spec(width, width, nch, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A"};
+    spec.alpha_channel = 3;
+    if (nch == 5) {
+        spec.channelnames.push_back("Z");
+        spec.z_channel = 4;
+        spec.channelformats = {spec.format, spec.format, spec.format, spec.format,
+                               OIIO::TypeDesc::FLOAT};
+    }
+    spec.attribute("compression", "zip");
+    std::vector<float> data(std::size_t(width) * std::size_t(width) * std::size_t(nch));
+    for (std::size_t p = 0; p < std::size_t(width) * std::size_t(width); ++p) {
+        for (int c = 0; c < 4; ++c) data[p * std::size_t(nch) + std::size_t(c)] = rgba[p][c];
+        if (nch == 5) data[p * 5 + 4] = depth[p];
+    }
+    writeAtomically(file, [&](const fs::path& temp) {
+        auto out = OIIO::ImageOutput::create(temp.string());
+        if (!out) fail(file, "cannot create an EXR writer: " + OIIO::geterror());
+        if (!out->open(temp.string(), spec) ||
+            !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) || !out->close()) {
+            fail(file, "cannot write: " + out->geterror());
+        }
+    });
+}
+
+void writeCapture(const fs::path& dir, const LightField& lf, std::span<const float> depth,
+                  bool half, const json& extra) {
+    const int n = lf.angular(), w = lf.spatial();
+    const std::size_t w2 = std::size_t(w) * std::size_t(w);
+    const std::size_t total = std::size_t(kFacePairCount) * std::size_t(n) * std::size_t(n);
+    if (!depth.empty() && depth.size() != total * w2) {
+        throw Error(dir.string() + ": depth has " + std::to_string(depth.size()) +
+                    " values, the light field needs " + std::to_string(total * w2));
+    }
+    std::error_code ec;
+    fs::create_directories(dir / "views", ec);
+    if (ec) fail(dir / "views", "cannot create directory: " + ec.message());
+    json views = json::array();
+    std::vector<ViewId> ids;
+    for (int m = 0; m < 6; ++m) {
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                for (int nn = 0; nn < 6; ++nn) {
+                    if (nn == m) continue;
+                    const ViewId id{m, i, j, nn};
+                    const std::string name = viewName(id);
+                    views.push_back({{"index", ids.size()}, {"name", name}, {"m", m}, {"i", i},
+                                     {"j", j}, {"n", nn}, {"pair", facePairIndex(m, nn)},
+                                     {"file", "views/" + name + ".exr"}, {"done", true}});
+                    ids.push_back(id);
+                }
+            }
+        }
+    }
+    parallelFor(int(ids.size()), [&](int k) {
+        const ViewId& id = ids[std::size_t(k)];
+        const int g = globalIndex(id, n);
+        const auto d = depth.empty() ? std::span<const float>()
+                                     : depth.subspan(std::size_t(g) * w2, w2);
+        writeCaptureView(dir / "views" / (viewName(id) + ".exr"), w, lf.view(id), d, half);
+    });
+    const Box& b = lf.box();
+    json man = {{"format", "cslf-capture"},
+                {"version", 1},
+                {"complete", true},
+                {"box",
+                 {{"center", {b.center.x, b.center.y, b.center.z}},
+                  {"half_extents", {b.halfExtents.x, b.halfExtents.y, b.halfExtents.z}}}},
+                {"angular_resolution", n},
+                {"spatial_resolution", w},
+                {"pair_numbering", "pair = 5*m + (n < m ? n : n - 1)"},
+                {"total_views", total},
+                {"views", views}};
+    for (const auto& [key, value] : extra.items()) man[key] = value;
+    writeFileAtomically(dir / "manifest.json", man.dump(1) + "\n");
+}
+
+}  // namespace cslf

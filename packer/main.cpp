@@ -1,0 +1,265 @@
+// cslf-pack: packs a capture directory (manifest.json + views/*.exr) into a .cslf file in the
+// GPU layout (docs/format.md), prints a .cslf file's header (info) and unpacks one back into
+// a capture directory of EXRs (unpack). Every Error is printed and exits 1.
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cslf/capture_reader.h"
+#include "cslf/error.h"
+#include "cslf/image.h"
+#include "cslf/light_field_file.h"
+
+namespace fs = std::filesystem;
+using namespace cslf;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string bytesText(std::uint64_t b) {
+    char buf[64];
+    if (b >= (1ull << 30)) std::snprintf(buf, sizeof buf, "%.2f GiB", double(b) / double(1ull << 30));
+    else if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.2f MiB", double(b) / double(1ull << 20));
+    else if (b >= 1024) std::snprintf(buf, sizeof buf, "%.1f KiB", double(b) / 1024.0);
+    else std::snprintf(buf, sizeof buf, "%" PRIu64 " B", b);
+    return buf;
+}
+
+std::string_view glFormat(Codec c) {
+    switch (c) {
+        case Codec::Rgba8: return "GL_SRGB8_ALPHA8";
+        case Codec::Bc1: return "GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT";
+        case Codec::Rgba16f: return "GL_RGBA16F";
+    }
+    return "?";
+}
+
+struct PackArgs {
+    std::string dir, output, codec = "bc1", bc1Encoder = "squish", depth = "auto";
+    int threads = 0;
+    bool sanitize = false;
+};
+
+int runPack(const PackArgs& a) {
+    const auto start = Clock::now();
+    const auto codec = parseCodec(a.codec);
+    if (!codec) throw Error("unknown codec \"" + a.codec + "\" (bc1, rgba8 or rgba16f)");
+    EncodeOptions opt;
+    opt.codec = *codec;
+    opt.threads = a.threads;
+    if (a.bc1Encoder == "squish") opt.bc1 = Bc1Encoder::Squish;
+    else if (a.bc1Encoder == "squish-iter") opt.bc1 = Bc1Encoder::SquishIter;
+    else if (a.bc1Encoder == "stb") opt.bc1 = Bc1Encoder::Stb;
+    else throw Error("unknown BC1 encoder \"" + a.bc1Encoder + "\"");
+
+    const Capture cap = openCapture(a.dir);
+    if (a.depth == "auto") opt.depthDivisor = cap.hasDepth ? 1 : 0;
+    else if (a.depth == "none") opt.depthDivisor = 0;
+    else {
+        opt.depthDivisor = a.depth == "full" ? 1 : a.depth == "half" ? 2 : 4;
+        if (!cap.hasDepth) {
+            throw Error(cap.views[0].file.string() + ": --depth " + a.depth +
+                        " asked for, but the views have no Z channel");
+        }
+    }
+    CaptureStats stats;
+    CaptureReadOptions ropt;
+    ropt.sanitize = a.sanitize;
+    std::atomic<std::int64_t> readNs{0};
+    const auto encodeStart = Clock::now();
+    const LightFieldFile f =
+        encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+            const auto t0 = Clock::now();
+            readCaptureView(cap, g, rgba, d, ropt, stats);
+            readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+        });
+    const double encodeWall = secondsSince(encodeStart);
+    const auto writeStart = Clock::now();
+    writeLightFieldFile(a.output, f);
+    const double writeWall = secondsSince(writeStart);
+    const double total = secondsSince(start);
+
+    if (stats.negative > 0) {
+        std::cerr << "cslf-pack: warning: clamped " << stats.negative
+                  << " negative colour/alpha values to 0\n";
+    }
+    if (stats.alphaAbove1 > 0) {
+        std::cerr << "cslf-pack: warning: clamped " << stats.alphaAbove1
+                  << " alpha values above 1 to 1\n";
+    }
+    if (stats.nonFinite > 0) {
+        std::cerr << "cslf-pack: warning: --sanitize replaced " << stats.nonFinite
+                  << " NaN/Inf colour values by 0\n";
+    }
+    if (stats.badDepth > 0) {
+        std::cerr << "cslf-pack: warning: --sanitize replaced " << stats.badDepth
+                  << " NaN/negative depth values by +inf\n";
+    }
+    const double mpix = double(f.views()) * double(f.res.spatial) * double(f.res.spatial) / 1e6;
+    const std::uint64_t size = fs::file_size(a.output);
+    std::printf("packed %d views of %dx%d (N=%d, %.2f Mpixel) from %s into %s\n", f.views(),
+                f.res.spatial, f.res.spatial, f.res.angular, mpix, a.dir.c_str(), a.output.c_str());
+    std::printf("codec %s%s, %d layer(s) of %dx%d tiles (%dx%d texels), depth %s, %s\n",
+                std::string(codecName(f.codec)).c_str(),
+                f.codec == Codec::Bc1 ? (" (" + std::string(bc1EncoderName(opt.bc1)) + ")").c_str() : "",
+                f.layers, f.tilesPerSide, f.tilesPerSide, f.layerSize(), f.layerSize(),
+                f.depthResolution ? (std::to_string(f.depthResolution) + "x" +
+                                     std::to_string(f.depthResolution) + " per view").c_str()
+                                  : "none",
+                bytesText(size).c_str());
+    std::printf("time %.3f s: read+encode %.3f s (EXR reading %.3f thread-s), write %.3f s; "
+                "%.2f Mpixel/s\n",
+                total, encodeWall, double(readNs.load()) * 1e-9, writeWall, mpix / total);
+    return 0;
+}
+
+int runInfo(const std::string& file) {
+    const LightFieldFile f = readLightFieldFile(file);
+    const std::uint64_t size = fs::file_size(file);
+    const auto& c = f.box.center;
+    const auto& h = f.box.halfExtents;
+    std::printf("file: %s\n", file.c_str());
+    std::printf("format: cslf version %u, %" PRIu64 " bytes (%s)\n", kLightFieldFileVersion,
+                size, bytesText(size).c_str());
+    std::printf("box center: %.17g %.17g %.17g\n", c.x, c.y, c.z);
+    std::printf("box half_extents: %.17g %.17g %.17g\n", h.x, h.y, h.z);
+    std::printf("angular resolution (N): %d\n", f.res.angular);
+    std::printf("spatial resolution (W): %d\n", f.res.spatial);
+    std::printf("views: %d\n", f.views());
+    std::printf("codec: %s (%s)\n", std::string(codecName(f.codec)).c_str(),
+                std::string(glFormat(f.codec)).c_str());
+    std::printf("tiles per side (T): %d\n", f.tilesPerSide);
+    std::printf("layers (L): %d of %dx%d texels\n", f.layers, f.layerSize(), f.layerSize());
+    std::printf("layer bytes: %zu\n", f.layerBytes);
+    std::printf("payload bytes: %zu\n", f.payload.size());
+    if (f.depthResolution > 0) {
+        std::printf("depth: %dx%d per view, half float, %zu bytes\n", f.depthResolution,
+                    f.depthResolution, f.depth.size() * 2);
+    } else {
+        std::printf("depth: none\n");
+    }
+    const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
+    std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
+                double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
+    std::printf("checksums: ok\n");
+    return 0;
+}
+
+int runUnpack(const std::string& file, const std::string& dir, bool png, int threads) {
+    const auto start = Clock::now();
+    const LightFieldFile f = readLightFieldFile(file);
+    const LightField lf = decodeLightField(f, threads);
+    std::vector<float> depth;
+    if (f.depthResolution > 0) {
+        // Back to W x W per view (nearest) so the views are a capture again.
+        const std::vector<float> d = decodeDepth(f);
+        const int w = f.res.spatial, dr = f.depthResolution, div = w / dr;
+        const std::size_t w2 = std::size_t(w) * std::size_t(w);
+        depth.resize(std::size_t(f.views()) * w2);
+        for (int g = 0; g < f.views(); ++g) {
+            for (int y = 0; y < w; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    depth[std::size_t(g) * w2 + std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                        d[std::size_t(g) * std::size_t(dr) * std::size_t(dr) +
+                          std::size_t(y / div) * std::size_t(dr) + std::size_t(x / div)];
+                }
+            }
+        }
+    }
+    if (png) {
+        std::error_code ec;
+        fs::create_directories(fs::path(dir) / "views", ec);
+        const int n = f.res.angular, w = f.res.spatial;
+        parallelForThreads(f.views(), threads, [&](int g) {
+            const ViewId id = viewOfGlobalIndex(g, n);
+            Image img(w, w);
+            const auto v = lf.view(id);
+            std::copy(v.begin(), v.end(), img.pixels.begin());
+            writePng(fs::path(dir) / "views" / (viewName(id) + ".png"), img);
+        });
+    }
+    nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
+                            {"codec", std::string(codecName(f.codec))}};
+    writeCapture(dir, lf, depth, false, extra);
+    std::printf("unpacked %d views of %dx%d (%s) from %s into %s%s in %.3f s\n", f.views(),
+                f.res.spatial, f.res.spatial, std::string(codecName(f.codec)).c_str(),
+                file.c_str(), dir.c_str(), png ? " (EXR and PNG)" : "", secondsSince(start));
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"cslf-pack: pack a capture into a .cslf light field, show or unpack one.\n"
+                 "  cslf-pack DIR -o SCENE.cslf [--codec bc1|rgba8|rgba16f] [--threads T]\n"
+                 "  cslf-pack info SCENE.cslf\n"
+                 "  cslf-pack unpack SCENE.cslf -o DIR [--png]"};
+    app.require_subcommand(1, 1);
+
+    PackArgs pack;
+    auto* packCmd = app.add_subcommand("pack", "pack a capture directory (the default command)");
+    packCmd->add_option("dir", pack.dir, "capture directory (manifest.json + views/)")->required();
+    packCmd->add_option("-o,--output", pack.output, "output .cslf file")->required();
+    packCmd->add_option("--codec", pack.codec, "bc1 (default), rgba8 or rgba16f")
+        ->check(CLI::IsMember({"bc1", "rgba8", "rgba16f"}));
+    packCmd->add_option("--threads", pack.threads, "worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+    packCmd->add_option("--bc1-encoder", pack.bc1Encoder,
+                        "squish (default), squish-iter or stb")
+        ->check(CLI::IsMember({"squish", "squish-iter", "stb"}));
+    packCmd->add_option("--depth", pack.depth,
+                        "depth section: auto (full if the views have Z), full, half, quarter, none")
+        ->check(CLI::IsMember({"auto", "full", "half", "quarter", "none"}));
+    packCmd->add_flag("--sanitize", pack.sanitize,
+                      "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
+
+    std::string infoFile;
+    auto* infoCmd = app.add_subcommand("info", "print a .cslf file's header (checks checksums)");
+    infoCmd->add_option("file", infoFile, ".cslf file")->required();
+
+    std::string unpackFile, unpackDir;
+    bool png = false;
+    int unpackThreads = 0;
+    auto* unpackCmd = app.add_subcommand("unpack", "decode a .cslf file into a capture directory");
+    unpackCmd->add_option("file", unpackFile, ".cslf file")->required();
+    unpackCmd->add_option("-o,--output", unpackDir, "output directory")->required();
+    unpackCmd->add_flag("--png", png, "also write sRGB PNGs beside the EXRs");
+    unpackCmd->add_option("--threads", unpackThreads, "worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+
+    // `cslf-pack DIR ...` means `cslf-pack pack DIR ...`.
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty() && args[0] != "pack" && args[0] != "info" && args[0] != "unpack" &&
+        args[0] != "-h" && args[0] != "--help") {
+        args.insert(args.begin(), "pack");
+    }
+    std::reverse(args.begin(), args.end());
+    try {
+        app.parse(args);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (*packCmd) return runPack(pack);
+        if (*infoCmd) return runInfo(infoFile);
+        if (*unpackCmd) return runUnpack(unpackFile, unpackDir, png, unpackThreads);
+    } catch (const Error& e) {
+        std::cerr << "cslf-pack: error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "cslf-pack: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 1;
+}

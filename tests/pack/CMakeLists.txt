@@ -1,0 +1,19 @@
+# Packer and .cslf format tests (label unit): codecs, the file format and its reader's
+# rejections, the capture reader's rejections, and cslf-pack end to end (synthetic capture
+# directories written from analytic light fields, so no Blender is needed).
+add_executable(cslf_pack_tests
+  codec_test.cpp
+  format_test.cpp
+  capture_reader_test.cpp
+  cli_test.cpp
+)
+target_link_libraries(cslf_pack_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
+target_compile_definitions(cslf_pack_tests PRIVATE CSLF_PACK_EXE="$<TARGET_FILE:cslf-pack>")
+add_dependencies(cslf_pack_tests cslf-pack)
+gtest_discover_tests(cslf_pack_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Measurements for the report and docs/format.md (not a test): PSNR, sizes and speed per codec.
+add_executable(cslf_pack_bench bench.cpp)
+target_link_libraries(cslf_pack_bench PRIVATE cslf::cslf cslf_warnings)
+
+# The libFuzzer target needs clang: tests/pack/run_fuzz.sh builds and runs it outside CMake.

@@ -1,0 +1,245 @@
+// cslf-pack end to end: synthetic capture -> pack -> info -> unpack, and every bad input exits
+// 1 with a message naming the file and the problem, leaving no output file behind.
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "cslf/error.h"
+#include "test_util.h"
+
+namespace cslf {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test::analyticLightField;
+using test::scratchDir;
+
+constexpr Resolution kRes{2, 8};
+
+struct Result {
+    int status;
+    std::string output;  // stdout + stderr
+};
+
+Result runPack(const std::string& args) {
+    const fs::path log = fs::temp_directory_path() / ("cslf_pack_cli_" + std::to_string(::getpid()) + ".log");
+    const std::string cmd = std::string(CSLF_PACK_EXE) + " " + args + " > '" + log.string() + "' 2>&1";
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    fs::remove(log);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+std::string q(const fs::path& p) {
+    std::string s(1, '\'');
+    s.append(p.string());
+    s.push_back('\'');
+    return s;
+}
+
+fs::path makeCapture(const fs::path& dir) {
+    const LightField& lf = analyticLightField(kRes);
+    writeCapture(dir, lf, test::syntheticDepth(lf), true);
+    return dir;
+}
+
+std::size_t entries(const fs::path& dir) {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+    return n;
+}
+
+std::string infoField(const std::string& info, const std::string& key) {
+    const std::regex re("(^|\n)" + key + ": ([^\n]*)");
+    std::smatch m;
+    return std::regex_search(info, m, re) ? m[2].str() : "<missing " + key + ">";
+}
+
+TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    const LightField& lf = analyticLightField(kRes);
+    for (const char* codec : {"bc1", "rgba8", "rgba16f"}) {
+        const fs::path out = dir / (std::string(codec) + ".cslf");
+        Result r = runPack(q(cap) + " -o " + q(out) + " --codec " + codec + " --threads 2");
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_NE(r.output.find("Mpixel/s"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("packed 120 views of 8x8"), std::string::npos) << r.output;
+
+        r = runPack("info " + q(out));
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(infoField(r.output, "angular resolution \\(N\\)"), "2");
+        EXPECT_EQ(infoField(r.output, "spatial resolution \\(W\\)"), "8");
+        EXPECT_EQ(infoField(r.output, "views"), "120");
+        EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
+        EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "11");
+        EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 88x88 texels");
+        EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 15360 bytes");
+        EXPECT_EQ(infoField(r.output, "box center"), "0 0 0");
+        EXPECT_EQ(infoField(r.output, "box half_extents"), "1 1 1");
+        EXPECT_EQ(infoField(r.output, "checksums"), "ok");
+
+        const fs::path un = dir / (std::string("unpacked_") + codec);
+        r = runPack("unpack " + q(out) + " -o " + q(un) + " --png");
+        ASSERT_EQ(r.status, 0) << r.output;
+        const LightFieldFile file = readLightFieldFile(out);
+        const LightField decoded = decodeLightField(file);
+        const LightField unpacked = readCapture(un);  // also proves it is a valid capture
+        EXPECT_TRUE(fs::exists(un / "views" / "m0_i0_j0_n1.png"));
+        const Capture c = openCapture(un);
+        EXPECT_TRUE(c.hasDepth);
+        std::vector<glm::vec4> rgba(64);
+        std::vector<float> depth(64);
+        CaptureStats stats;
+        const std::vector<float> truthDepth = test::syntheticDepth(lf);
+        for (int g = 0; g < 120; ++g) {
+            const ViewId id = viewOfGlobalIndex(g, 2);
+            const auto a = decoded.view(id), b = unpacked.view(id);
+            for (std::size_t p = 0; p < 64; ++p) ASSERT_EQ(a[p], b[p]) << codec << g << " " << p;
+            readCaptureView(c, g, rgba, depth, {}, stats);
+            for (std::size_t p = 0; p < 64; ++p) {
+                const float t = truthDepth[std::size_t(g) * 64 + p];
+                if (std::isinf(t)) {
+                    ASSERT_TRUE(std::isinf(depth[p]));
+                } else {
+                    ASSERT_NEAR(depth[p], t, t * 1e-3f);
+                }
+            }
+        }
+        const double db = psnr(test::asImage(lf), test::asImage(unpacked));
+        EXPECT_GT(db, std::string(codec) == "bc1" ? 30.0 : 50.0) << codec;
+    }
+    // The default command and codec: `cslf-pack DIR -o F` is bc1.
+    const fs::path def = dir / "default.cslf";
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(def)).status, 0);
+    EXPECT_EQ(readLightFieldFile(def).codec, Codec::Bc1);
+    ASSERT_EQ(runPack("pack " + q(cap) + " -o " + q(dir / "nodepth.cslf") + " --depth none").status, 0);
+    EXPECT_EQ(readLightFieldFile(dir / "nodepth.cslf").depthResolution, 0);
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "quarter.cslf") + " --depth quarter --bc1-encoder stb").status, 0);
+    EXPECT_EQ(readLightFieldFile(dir / "quarter.cslf").depthResolution, 2);
+}
+
+// Runs cslf-pack expecting failure: exit 1, `file` and `problem` in the message, and no
+// output file (nor temporary) in the output directory.
+void expectPackFails(const std::string& args, const fs::path& outDir, const std::string& file,
+                     const std::string& problem) {
+    const std::size_t before = fs::exists(outDir) ? entries(outDir) : 0;
+    const Result r = runPack(args);
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("cslf-pack: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << "want file " << file << ":\n" << r.output;
+    EXPECT_NE(r.output.find(problem), std::string::npos) << "want " << problem << ":\n" << r.output;
+    if (fs::exists(outDir)) {
+        EXPECT_EQ(entries(outDir), before) << args;
+    }
+}
+
+TEST(Cli, BadCapturesFailCleanly) {
+    const fs::path dir = scratchDir();
+    const fs::path out = dir / "out";
+    fs::create_directories(out);
+    const fs::path cap = makeCapture(dir / "capture");
+    const std::string pack = q(cap) + " -o " + q(out / "scene.cslf");
+    std::ifstream in(cap / "manifest.json");
+    const json good = json::parse(in);
+    const auto save = [&](const json& j) { std::ofstream(cap / "manifest.json") << j.dump(); };
+
+    expectPackFails(q(dir / "nothing") + " -o " + q(out / "scene.cslf"), out,
+                    (dir / "nothing").string(), "no such capture directory");
+    json j = good;
+    j["complete"] = false;
+    save(j);
+    expectPackFails(pack, out, "manifest.json", "unfinished");
+    j = good;
+    j["views"][4]["done"] = false;
+    save(j);
+    expectPackFails(pack, out, "manifest.json", "is not done");
+    j = good;
+    j["angular_resolution"] = 1e9;
+    save(j);
+    expectPackFails(pack, out, "manifest.json", "must be an integer");
+    j = good;
+    j["spatial_resolution"] = 1000000000;
+    save(j);
+    expectPackFails(pack, out, "manifest.json", "outside 1..8192");
+    save(good);
+
+    const fs::path v = cap / "views" / "m4_i1_j1_n0.exr";
+    const auto original = test::readBytes(v);
+    fs::remove(v);
+    expectPackFails(pack, out, v.string(), "view image is missing");
+    writeCaptureView(v, 4, std::vector<glm::vec4>(16), std::vector<float>(16, 1.0f), true);
+    expectPackFails(pack, out, v.string(), "view is 4x4, the manifest says 8x8");
+    writeCaptureView(v, 8, std::vector<glm::vec4>(64), {}, true);
+    expectPackFails(pack, out, v.string(), "no Z");
+    test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + std::ptrdiff_t(original.size() * 2 / 3)));
+    expectPackFails(pack, out, v.string(), "truncated");
+    std::vector<glm::vec4> px(64, glm::vec4(0.5f));
+    px[17].r = std::numeric_limits<float>::quiet_NaN();
+    writeCaptureView(v, 8, px, std::vector<float>(64, 1.0f), true);
+    expectPackFails(pack, out, v.string(), "1 NaN/Inf colour values (first at pixel x=1 y=2)");
+    // --sanitize packs it with a counted warning, and no NaN reaches the file.
+    Result r = runPack(pack + " --sanitize --codec rgba16f");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: --sanitize replaced 1 NaN/Inf colour values by 0"), std::string::npos) << r.output;
+    const LightField lf = decodeLightField(readLightFieldFile(out / "scene.cslf"));
+    EXPECT_EQ(lf.view({4, 1, 1, 0})[17].r, 0.0f);
+    fs::remove(out / "scene.cslf");
+    px[17].r = -1.0f;
+    writeCaptureView(v, 8, px, std::vector<float>(64, 1.0f), true);
+    r = runPack(pack);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: clamped 1 negative colour/alpha values to 0"), std::string::npos) << r.output;
+    fs::remove(out / "scene.cslf");
+    test::writeBytes(v, original);
+
+    // W not a multiple of 4 for bc1: a capture of 6x6 views.
+    const LightField six = captureAnalytic(*makeAnalyticScene("matte"), Box{}, {1, 6});
+    writeCapture(dir / "six", six);
+    expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf"), out, "", "not a multiple of 4");
+    EXPECT_EQ(runPack(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8").status, 0);
+    fs::remove(out / "six.cslf");
+    // Depth wanted, none there.
+    expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8 --depth full", out,
+                    "m0_i0_j0_n1.exr", "no Z channel");
+    // Output directory missing.
+    expectPackFails(pack + "x/y.cslf", out, "y.cslf", "cannot open for writing");
+    // Bad command lines exit non-zero too.
+    EXPECT_NE(runPack(pack + " --codec bc9").status, 0);
+    EXPECT_NE(runPack("").status, 0);
+}
+
+TEST(Cli, BadPackedFilesFailCleanly) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    const fs::path f = dir / "scene.cslf";
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(f)).status, 0);
+    const auto good = test::readBytes(f);
+    const fs::path out = dir / "out";
+    fs::create_directories(out);
+
+    test::writeBytes(f, std::vector<std::byte>(good.begin(), good.begin() + 1000));
+    expectPackFails("info " + q(f), out, f.string(), "truncated");
+    expectPackFails("unpack " + q(f) + " -o " + q(out / "views"), out, f.string(), "truncated");
+    auto b = good;
+    b[0] = std::byte{'X'};
+    test::writeBytes(f, b);
+    expectPackFails("info " + q(f), out, f.string(), "bad magic");
+    b = good;
+    b[5000] ^= std::byte{4};
+    test::writeBytes(f, b);
+    expectPackFails("info " + q(f), out, f.string(), "payload checksum mismatch");
+    expectPackFails("unpack " + q(f) + " -o " + q(out / "views"), out, f.string(), "payload checksum mismatch");
+    expectPackFails("info " + q(dir / "none.cslf"), out, "none.cslf", "no such file");
+}
+
+}  // namespace
+}  // namespace cslf

@@ -1,0 +1,419 @@
+// The .cslf format: atlas layout, round trips per codec, and the reader's rejections.
+#include "cslf/light_field_file.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "cslf/error.h"
+#include "test_util.h"
+
+namespace cslf {
+namespace {
+
+using test::asImage;
+using test::analyticLightField;
+using test::readBytes;
+using test::scratchDir;
+using test::writeBytes;
+
+// Header field offsets (docs/format.md).
+constexpr std::size_t kVersion = 8, kAngular = 64, kSpatial = 68, kCodec = 72, kTiles = 80,
+                      kLayers = 84, kLayerBytes = 88, kPayloadOffset = 96, kPayloadSize = 104,
+                      kDepthOffset = 112, kDepthSize = 120, kDepthRes = 128, kFileSize = 144,
+                      kHeaderCrc = 252;
+
+void put32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
+}
+void put64(std::vector<std::byte>& b, std::size_t at, std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
+}
+std::uint64_t get64(const std::vector<std::byte>& b, std::size_t at) {
+    std::uint64_t v = 0;
+    for (int k = 0; k < 8; ++k) v |= std::uint64_t(b[at + std::size_t(k)]) << (8 * k);
+    return v;
+}
+void fixHeaderCrc(std::vector<std::byte>& b) {
+    put32(b, kHeaderCrc, crc32(std::span(b).first(kHeaderCrc)));
+}
+
+std::string parseError(const std::vector<std::byte>& b) {
+    try {
+        parseLightFieldFile(b, "scene.cslf");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(AtlasLayout, FollowsTheFormula) {
+    AtlasLayout a = chooseAtlasLayout({8, 64});  // 1920 views: ceil(sqrt) = 44
+    EXPECT_EQ(a.tilesPerSide, 44);
+    EXPECT_EQ(a.layers, 1);
+    a = chooseAtlasLayout({16, 512});  // 7680 views, 16 tiles per 8192 side
+    EXPECT_EQ(a.tilesPerSide, 16);
+    EXPECT_EQ(a.layers, 30);
+    a = chooseAtlasLayout({1, 8192});
+    EXPECT_EQ(a.tilesPerSide, 1);
+    EXPECT_EQ(a.layers, 30);
+    a = chooseAtlasLayout({2, 4});  // 120 views: 11 x 11
+    EXPECT_EQ(a.tilesPerSide, 11);
+    EXPECT_EQ(a.layers, 1);
+    EXPECT_THROW(chooseAtlasLayout({8, 8193}), Error);
+    EXPECT_THROW(chooseAtlasLayout({64, 4096}), Error);  // 122880 views, 4 per layer
+    EXPECT_THROW(chooseAtlasLayout({0, 4}), Error);
+    EXPECT_THROW(chooseAtlasLayout({1025, 4}), Error);
+}
+
+TEST(AtlasLayout, ViewsSitInTheirTiles) {
+    const LightField& lf = analyticLightField({3, 8});
+    const LightFieldFile f = encodeLightField(lf, Codec::Rgba8, 2);
+    ASSERT_EQ(f.tilesPerSide, 17);  // 270 views
+    const std::size_t side = std::size_t(f.layerSize());
+    for (int g : {0, 1, 16, 17, 100, 269}) {
+        const ViewId id = viewOfGlobalIndex(g, 3);
+        EXPECT_EQ(globalIndex(id, 3), g);
+        const int tileCol = g % 17, tileRow = g / 17;
+        for (int y : {0, 3, 7}) {
+            for (int x : {0, 5, 7}) {
+                const glm::vec4 v = lf.view(id)[std::size_t(y) * 8 + std::size_t(x)];
+                const std::byte* t = f.payload.data() +
+                                     ((std::size_t(tileRow) * 8 + std::size_t(y)) * side +
+                                      std::size_t(tileCol) * 8 + std::size_t(x)) * 4;
+                EXPECT_EQ(std::uint8_t(t[0]), srgbEncode8(v.r)) << g;
+                EXPECT_EQ(std::uint8_t(t[3]), unorm8(v.a)) << g;
+            }
+        }
+    }
+    // Unused tiles are zero.
+    const std::byte* last = f.payload.data() + ((16 * 8 + 7) * side + 16 * 8 + 7) * 4;
+    EXPECT_EQ(std::uint8_t(last[0]) + std::uint8_t(last[3]), 0);
+}
+
+struct RoundTrip {
+    LightField decoded;
+    std::uintmax_t bytes;
+};
+
+RoundTrip roundTrip(const LightField& lf, Codec codec, const std::filesystem::path& dir) {
+    const LightFieldFile enc = encodeLightField(lf, codec, 2);
+    const auto file = dir / (std::string(codecName(codec)) + ".cslf");
+    writeLightFieldFile(file, enc);
+    const LightFieldFile back = readLightFieldFile(file);
+    EXPECT_EQ(back.codec, codec);
+    EXPECT_EQ(back.res.angular, lf.angular());
+    EXPECT_EQ(back.res.spatial, lf.spatial());
+    EXPECT_EQ(back.box.center, lf.box().center);
+    EXPECT_EQ(back.box.halfExtents, lf.box().halfExtents);
+    EXPECT_EQ(back.payload, enc.payload);
+    EXPECT_EQ(serializeLightFieldFile(enc), readBytes(file));
+    return {decodeLightField(back, 2), std::filesystem::file_size(file)};
+}
+
+TEST(RoundTrip, Rgba16fKeepsValuesToHalfPrecision) {
+    const LightField& lf = analyticLightField({4, 16});
+    const RoundTrip rt = roundTrip(lf, Codec::Rgba16f, scratchDir());
+    double maxRel = 0.0;
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        const ViewId id = viewOfGlobalIndex(g, 4);
+        const auto a = lf.view(id), b = rt.decoded.view(id);
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            for (int c = 0; c < 4; ++c) {
+                const double err = std::abs(double(a[p][c]) - double(b[p][c]));
+                EXPECT_LE(err, 1e-3 * std::abs(a[p][c]) + 1e-7) << g << " " << p;
+                if (a[p][c] > 1e-3f) maxRel = std::max(maxRel, err / std::abs(a[p][c]));
+            }
+        }
+    }
+    std::printf("rgba16f max relative error %.3g\n", maxRel);
+}
+
+TEST(RoundTrip, Rgba8WithinSrgbQuantisation) {
+    const LightField& lf = analyticLightField({4, 16});
+    const RoundTrip rt = roundTrip(lf, Codec::Rgba8, scratchDir());
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        const ViewId id = viewOfGlobalIndex(g, 4);
+        const auto a = lf.view(id), b = rt.decoded.view(id);
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            for (int c = 0; c < 3; ++c) {
+                // half a code in the encoded domain, plus float slack at code boundaries
+                EXPECT_LE(std::abs(srgbEncode(a[p][c]) - srgbEncode(b[p][c])), 0.5f / 255 + 1e-5f)
+                    << g << " " << p;
+            }
+            EXPECT_LE(std::abs(std::clamp(a[p].a, 0.0f, 1.0f) - b[p].a), 0.5f / 255 + 1e-6f);
+        }
+    }
+    const double db = psnr(asImage(lf), asImage(rt.decoded));
+    std::printf("rgba8 PSNR %.2f dB\n", db);
+    EXPECT_GT(db, 50.0);
+}
+
+TEST(RoundTrip, Bc1AbovePsnrThresholdAndKeepsOneBitAlpha) {
+    const LightField& lf = analyticLightField({4, 32});
+    const RoundTrip rt = roundTrip(lf, Codec::Bc1, scratchDir());
+    // 480 views: 22 x 22 tiles of 32 texels, 8 bytes per 4x4 block, after the 4096-byte header
+    EXPECT_EQ(rt.bytes, 4096u + (22u * 32 / 4) * (22u * 32 / 4) * 8);
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        const ViewId id = viewOfGlobalIndex(g, 4);
+        const auto a = lf.view(id), b = rt.decoded.view(id);
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            const float expected = a[p].a >= 127.5f / 255.0f ? 1.0f : 0.0f;
+            ASSERT_EQ(b[p].a, expected) << g << " " << p << " " << a[p].a;
+            if (expected == 0.0f) {
+                ASSERT_EQ(b[p], glm::vec4(0.0f));
+            }
+        }
+    }
+    // Measured (cslf_pack_bench, glossy scene, squish cluster fit): 41.5 dB at N=4 W=32, 45.4
+    // dB at N=8 W=64, where stb_dxt gives 44.9 and rgba8 62.6. 38 dB is ~3.5 dB under the
+    // measurement: it tolerates encoder differences but not a real defect (a wrong block
+    // order, swapped endpoints or a linear/sRGB mix-up each cost far more than 3.5 dB).
+    const double db = psnr(asImage(lf), asImage(rt.decoded));
+    std::printf("bc1 PSNR %.2f dB, %ju bytes\n", db, rt.bytes);
+    EXPECT_GT(db, 38.0);
+}
+
+TEST(RoundTrip, Bc1StbEncoderAlsoAboveThreshold) {
+    const LightField& lf = analyticLightField({4, 32});
+    EncodeOptions o;
+    o.codec = Codec::Bc1;
+    o.bc1 = Bc1Encoder::Stb;
+    o.threads = 2;
+    const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
+        [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+            const auto v = lf.view(viewOfGlobalIndex(g, 4));
+            std::copy(v.begin(), v.end(), rgba.begin());
+        });
+    const LightField d = decodeLightField(parseLightFieldFile(serializeLightFieldFile(f), "mem"));
+    for (int g = 0; g < f.views(); ++g) {
+        const ViewId id = viewOfGlobalIndex(g, 4);
+        const auto a = lf.view(id), b = d.view(id);
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            ASSERT_EQ(b[p].a, a[p].a >= 127.5f / 255.0f ? 1.0f : 0.0f) << g << " " << p;
+        }
+    }
+    const double db = psnr(asImage(lf), asImage(d));
+    std::printf("bc1 (stb) PSNR %.2f dB\n", db);
+    EXPECT_GT(db, 38.0);
+}
+
+TEST(RoundTrip, DepthSectionAtEachResolution) {
+    const LightField& lf = analyticLightField({2, 8});
+    const std::vector<float> depth = test::syntheticDepth(lf);
+    for (int div : {1, 2, 4}) {
+        EncodeOptions o;
+        o.codec = Codec::Rgba8;
+        o.depthDivisor = div;
+        const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
+            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                const auto v = lf.view(viewOfGlobalIndex(g, 2));
+                std::copy(v.begin(), v.end(), rgba.begin());
+                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+            });
+        const LightFieldFile back = parseLightFieldFile(serializeLightFieldFile(f), "mem");
+        ASSERT_EQ(back.depthResolution, 8 / div);
+        const std::vector<float> d = decodeDepth(back);
+        const int dr = 8 / div;
+        for (int g = 0; g < back.views(); ++g) {
+            for (int y = 0; y < dr; ++y) {
+                for (int x = 0; x < dr; ++x) {
+                    float m = std::numeric_limits<float>::infinity();
+                    for (int yy = 0; yy < div; ++yy)
+                        for (int xx = 0; xx < div; ++xx)
+                            m = std::min(m, depth[std::size_t(g) * 64 + std::size_t((y * div + yy) * 8 + x * div + xx)]);
+                    const float got = d[std::size_t(g * dr * dr + y * dr + x)];
+                    if (std::isinf(m)) {
+                        EXPECT_TRUE(std::isinf(got));
+                    } else {
+                        EXPECT_NEAR(got, m, m * 1e-3f);
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(Encode, RejectsWhatTheFormatCannotHold) {
+    const auto none = [](int, std::span<glm::vec4>, std::span<float>) {};
+    EncodeOptions o;
+    o.codec = Codec::Bc1;
+    EXPECT_THROW(encodeViews(Box{}, {1, 6}, o, none), Error);  // W not a multiple of 4
+    o.codec = Codec::Rgba8;
+    EXPECT_NO_THROW(encodeViews(Box{}, {1, 6}, o, none));
+    o.depthDivisor = 4;
+    EXPECT_THROW(encodeViews(Box{}, {1, 6}, o, none), Error);
+    o.depthDivisor = 3;
+    EXPECT_THROW(encodeViews(Box{}, {1, 6}, o, none), Error);
+}
+
+TEST(Encode, NanNegativeAndHdrValuesAreClampedNeverStored) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (Codec c : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
+        EncodeOptions o;
+        o.codec = c;
+        const LightFieldFile f = encodeViews(Box{}, {1, 4}, o, [&](int, std::span<glm::vec4> p, std::span<float>) {
+            for (std::size_t k = 0; k < p.size(); ++k) {
+                p[k] = k % 3 == 0 ? glm::vec4(nan, -1.0f, 1e9f, 1.0f) : glm::vec4(0.5f, 2.0f, -0.0f, 1.0f);
+            }
+        });
+        const LightField lf = decodeLightField(f);
+        for (int g = 0; g < f.views(); ++g) {
+            for (const glm::vec4& v : lf.view(viewOfGlobalIndex(g, 1))) {
+                for (int k = 0; k < 4; ++k) {
+                    EXPECT_TRUE(std::isfinite(v[k])) << codecName(c);
+                    EXPECT_GE(v[k], 0.0f) << codecName(c);
+                }
+            }
+        }
+    }
+}
+
+class Corrupt : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const LightField& lf = analyticLightField({2, 8});
+        EncodeOptions o;
+        o.codec = Codec::Bc1;
+        o.depthDivisor = 2;
+        const std::vector<float> depth = test::syntheticDepth(lf);
+        good = serializeLightFieldFile(encodeViews(lf.box(), lf.resolution(), o,
+            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                const auto v = lf.view(viewOfGlobalIndex(g, 2));
+                std::copy(v.begin(), v.end(), rgba.begin());
+                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+            }));
+        ASSERT_EQ(parseError(good), "");
+    }
+    std::vector<std::byte> good;
+};
+
+TEST_F(Corrupt, TruncatedAnywhere) {
+    for (std::size_t n : {std::size_t(0), std::size_t(5), std::size_t(8), std::size_t(100),
+                          std::size_t(255), std::size_t(256), std::size_t(4096),
+                          good.size() / 2, good.size() - 1}) {
+        const std::vector<std::byte> b(good.begin(), good.begin() + std::ptrdiff_t(n));
+        const std::string e = parseError(b);
+        EXPECT_NE(e.find("scene.cslf: "), std::string::npos) << n << ": " << e;
+        EXPECT_TRUE(e.find("truncated") != std::string::npos ||
+                    (n == 0 && e.find("bad magic") != std::string::npos)) << n << ": " << e;
+    }
+    std::vector<std::byte> longer = good;
+    longer.push_back(std::byte{0});
+    EXPECT_NE(parseError(longer).find("trailing"), std::string::npos);
+}
+
+TEST_F(Corrupt, BadMagicVersionAndChecksums) {
+    auto b = good;
+    b[1] = std::byte{'X'};
+    EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
+    b = good;
+    put32(b, kVersion, 2);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 2"), std::string::npos);
+    b = good;
+    b[kAngular] ^= std::byte{1};  // header changed without its CRC
+    EXPECT_NE(parseError(b).find("header checksum"), std::string::npos);
+    b = good;
+    b[4096 + 100] ^= std::byte{0x10};
+    EXPECT_NE(parseError(b).find("payload checksum"), std::string::npos);
+    b = good;
+    b[get64(good, kDepthOffset) + 3] ^= std::byte{0x01};
+    EXPECT_NE(parseError(b).find("depth checksum"), std::string::npos);
+    b = good;
+    put32(b, kCodec, 9);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("unknown codec 9"), std::string::npos);
+}
+
+TEST_F(Corrupt, OverflowingAndInconsistentSizesAreRejectedBeforeAllocating) {
+    struct Case {
+        std::size_t at;
+        std::uint64_t value;
+        bool wide;
+        const char* expect;
+    };
+    const Case cases[] = {
+        {kPayloadSize, ~0ull, true, "payload size"},
+        {kPayloadSize, 1ull << 62, true, "payload size"},
+        {kLayerBytes, ~0ull - 4095, true, "layer size"},
+        {kPayloadOffset, ~0ull - 4095, true, "payload"},
+        {kPayloadOffset, 4097, true, "payload offset"},
+        {kDepthOffset, ~0ull - 4095, true, "depth section"},
+        {kDepthSize, ~0ull, true, "depth size"},
+        {kFileSize, ~0ull, true, "truncated"},
+        {kAngular, 0xffffffffu, false, "angular resolution"},
+        {kAngular, 0, false, "angular resolution"},
+        {kSpatial, 0xffffffffu, false, "spatial resolution"},
+        {kSpatial, 10, false, "multiple of 4"},
+        {kTiles, 0xffffffffu, false, "tiles per side"},
+        {kTiles, 0, false, "tiles per side"},
+        {kLayers, 0xffffffffu, false, "layer count"},
+        {kLayers, 2, false, "layer count"},
+        {kDepthRes, 3, false, "depth resolution"},
+        {kDepthRes, 0, false, "depth"},
+    };
+    for (const Case& c : cases) {
+        auto b = good;
+        if (c.wide) {
+            put64(b, c.at, c.value);
+        } else {
+            put32(b, c.at, std::uint32_t(c.value));
+        }
+        fixHeaderCrc(b);
+        const std::string e = parseError(b);
+        EXPECT_NE(e.find(c.expect), std::string::npos) << c.at << ": " << e;
+        EXPECT_EQ(e.rfind("scene.cslf: ", 0), 0u) << e;
+    }
+    // A non-finite or empty box.
+    auto b = good;
+    put64(b, 40, std::bit_cast<std::uint64_t>(-1.0));
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("bad box"), std::string::npos);
+    b = good;
+    put64(b, 16, std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN()));
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("bad box"), std::string::npos);
+}
+
+TEST_F(Corrupt, FileReaderGivesTheSameErrorsAndNamesTheFile) {
+    const auto dir = scratchDir();
+    writeBytes(dir / "ok.cslf", good);
+    EXPECT_NO_THROW(readLightFieldFile(dir / "ok.cslf"));
+    auto b = good;
+    b.resize(b.size() - 10);
+    writeBytes(dir / "cut.cslf", b);
+    try {
+        readLightFieldFile(dir / "cut.cslf");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find((dir / "cut.cslf").string() + ": truncated"),
+                  std::string::npos) << e.what();
+    }
+    b = good;
+    put64(b, kPayloadSize, 1ull << 40);
+    put64(b, kFileSize, 1ull << 41);
+    fixHeaderCrc(b);
+    writeBytes(dir / "huge.cslf", b);
+    EXPECT_THROW(readLightFieldFile(dir / "huge.cslf"), Error);
+    EXPECT_THROW(readLightFieldFile(dir / "missing.cslf"), Error);
+    EXPECT_THROW(readLightFieldFile(dir), Error);  // a directory
+}
+
+TEST(Write, IsAtomicAndNamesTheFile) {
+    const auto dir = scratchDir();
+    const LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Rgba8);
+    try {
+        writeLightFieldFile(dir / "no" / "such" / "dir.cslf", f);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("dir.cslf"), std::string::npos) << e.what();
+    }
+    writeLightFieldFile(dir / "a.cslf", f);
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+    EXPECT_EQ(entries, 1u);  // no temporary left behind
+}
+
+}  // namespace
+}  // namespace cslf

@@ -1,0 +1,27 @@
+// Writes small valid .cslf files (every codec, with and without depth) as fuzzer seeds.
+#include <cstdio>
+#include <string>
+
+#include "cslf/light_field_file.h"
+
+int main(int argc, char** argv) {
+    if (argc != 2) return 2;
+    int k = 0;
+    for (cslf::Codec c : {cslf::Codec::Rgba8, cslf::Codec::Bc1, cslf::Codec::Rgba16f}) {
+        for (int div : {0, 1, 4}) {
+            cslf::EncodeOptions o;
+            o.codec = c;
+            o.depthDivisor = div;
+            o.threads = 1;
+            const auto f = cslf::encodeViews(cslf::Box{}, {1, 4}, o,
+                [](int g, std::span<glm::vec4> p, std::span<float> d) {
+                    for (std::size_t i = 0; i < p.size(); ++i) {
+                        p[i] = glm::vec4(float(g) / 30.0f, float(i) / 16.0f, 0.5f, i % 3 ? 1.0f : 0.0f);
+                        if (!d.empty()) d[i] = float(i);
+                    }
+                });
+            cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
+        }
+    }
+    return 0;
+}

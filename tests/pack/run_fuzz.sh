@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Builds the .cslf reader fuzzer with clang (libFuzzer + ASan + UBSan) and runs it for a
+# bounded time. The main build never uses clang; this script compiles only what the reader
+# needs (block_codec.cpp, light_field_file.cpp, atomic_file.cpp, light_field.cpp,
+# interpolation.cpp) and links libsquish (the seed writer encodes BC1).
+#   tests/pack/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)]
+# Seeds: small valid files of each codec with and without depth (fuzz_seeds.cpp). The fuzz
+# build defines FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION, which turns the CRC checks off so
+# mutations get past them to the size checks and decoders; with MODE=crc the checks stay on.
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+SECONDS_TO_RUN=${1:-60}
+OUT=${2:-$ROOT/build-fuzz}
+command -v clang++ >/dev/null || { echo "run_fuzz.sh: clang++ not found (apt-get install clang)" >&2; exit 2; }
+mkdir -p "$OUT/corpus" "$OUT/seeds" "$OUT/crashes"
+FLAGS=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+       -I"$ROOT/lib/include")
+[ "${MODE:-nocrc}" = crc ] || FLAGS+=(-DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+SRC=("$ROOT/lib/src/block_codec.cpp" "$ROOT/lib/src/light_field_file.cpp"
+     "$ROOT/lib/src/atomic_file.cpp" "$ROOT/lib/src/light_field.cpp"
+     "$ROOT/lib/src/interpolation.cpp")
+clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -o "$OUT/fuzz_reader"
+# Seed writer: same sources without the fuzzer main.
+clang++ -std=c++20 -O1 -I"$ROOT/lib/include" "${SRC[@]}" "$ROOT/tests/pack/fuzz_seeds.cpp" \
+    -lsquish -pthread -o "$OUT/fuzz_seeds"
+"$OUT/fuzz_seeds" "$OUT/seeds"
+cd "$OUT"
+set +e
+./fuzz_reader -max_total_time="$SECONDS_TO_RUN" -max_len=65536 -rss_limit_mb=2048 \
+    -artifact_prefix="$OUT/crashes/" -print_final_stats=1 corpus seeds 2>&1 | tee fuzz.log | \
+    grep -E "^#[0-9]+ +(DONE|INITED)|stat::|ERROR|SUMMARY|crash-|leak-|timeout-|oom-"
+rc=${PIPESTATUS[0]}
+set -e
+echo "run_fuzz.sh: exit $rc; crashes: $(ls "$OUT/crashes" | wc -l) (in $OUT/crashes); log $OUT/fuzz.log"
+exit $rc

@@ -1,0 +1,101 @@
+// Helpers shared by the packer tests: scratch directories, small light fields, comparisons.
+#pragma once
+
+#include <cmath>
+#include <cstring>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "cslf/analytic_scene.h"
+#include "cslf/capture_reader.h"
+#include "cslf/image.h"
+#include "cslf/light_field.h"
+#include "cslf/light_field_file.h"
+#include "cslf/metrics.h"
+
+namespace cslf::test {
+
+namespace fs = std::filesystem;
+
+// This process's scratch root, removed at exit unless CSLF_KEEP_TEST_FILES is set.
+inline const fs::path& scratchRoot() {
+    struct Root {
+        fs::path path = fs::temp_directory_path() /
+                        ("cslf_pack_tests_" + std::to_string(::getpid()));
+        ~Root() {
+            std::error_code ignored;
+            if (!std::getenv("CSLF_KEEP_TEST_FILES")) fs::remove_all(path, ignored);
+        }
+    };
+    static const Root root;
+    return root.path;
+}
+
+// A fresh empty directory for the running test.
+inline fs::path scratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    fs::path d = scratchRoot() / (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+inline const LightField& analyticLightField(Resolution res) {
+    static std::vector<std::pair<std::pair<int, int>, LightField>> cache;
+    for (const auto& [key, lf] : cache) {
+        if (key.first == res.angular && key.second == res.spatial) return lf;
+    }
+    const auto scene = makeAnalyticScene("glossy");
+    cache.emplace_back(std::make_pair(res.angular, res.spatial),
+                       captureAnalytic(*scene, scene->box(), res));
+    return cache.back().second;
+}
+
+// Synthetic depth: finite where something is hit, +inf elsewhere, distinct per view.
+inline std::vector<float> syntheticDepth(const LightField& lf) {
+    const int n = lf.angular(), w = lf.spatial();
+    const std::size_t w2 = std::size_t(w) * std::size_t(w);
+    std::vector<float> d(std::size_t(viewCount(lf.resolution())) * w2);
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        const auto v = lf.view(viewOfGlobalIndex(g, n));
+        for (std::size_t p = 0; p < w2; ++p) {
+            d[std::size_t(g) * w2 + p] = v[p].a > 0.0f ? 0.5f + 0.001f * float(g) + 0.01f * float(p % std::size_t(w))
+                                                        : std::numeric_limits<float>::infinity();
+        }
+    }
+    return d;
+}
+
+// All texels of a light field as one tall image, for psnr().
+inline Image asImage(const LightField& lf) {
+    const int w = lf.spatial();
+    const int views = viewCount(lf.resolution());
+    Image img(w, w * views);
+    for (int g = 0; g < views; ++g) {
+        const auto v = lf.view(viewOfGlobalIndex(g, lf.angular()));
+        std::copy(v.begin(), v.end(), img.pixels.begin() + std::ptrdiff_t(g) * w * w);
+    }
+    return img;
+}
+
+inline std::vector<std::byte> readBytes(const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::vector<char> c((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> b(c.size());
+    std::memcpy(b.data(), c.data(), c.size());
+    return b;
+}
+
+inline void writeBytes(const fs::path& f, const std::vector<std::byte>& b) {
+    std::ofstream out(f, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+}  // namespace cslf::test
