@@ -35,7 +35,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 enable_testing()
 add_subdirectory(lib)
-foreach(dir packer player tests)
+foreach(dir packer player bench tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,53 +1,157 @@
 #include "gpu_light_field.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "cslf/error.h"
 
 namespace cslf {
 
-void GpuLightField::allocate(GLenum internalFormat) {
-    GLint maxLayers = 0, maxSide = 0;
+namespace {
+
+// Volume tiles: 30 N tiles of W x W per slice, as square as the GPU's 3D size allows.
+glm::ivec2 volumeTiles(Resolution res, int max3D) {
+    const int count = kFacePairCount * res.angular;
+    const int across = std::max(1, std::min(int(std::ceil(std::sqrt(double(count)))), max3D / res.spatial));
+    return {across, (count + across - 1) / across};
+}
+
+int max3DTextureSize() {
+    GLint max3D = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+    return max3D;
+}
+
+std::string mib(std::size_t bytes) { return std::to_string((bytes + (1 << 19)) >> 20) + " MiB"; }
+
+}  // namespace
+
+bool volumeLayoutFits(Resolution res) {
+    const int max3D = max3DTextureSize();
+    const glm::ivec2 t = volumeTiles(res, max3D);
+    return t.x * res.spatial <= max3D && t.y * res.spatial <= max3D && res.angular <= max3D;
+}
+
+void GpuLightField::allocate(GLenum internalFormat, glm::ivec3 size) {
+    GLint maxLayers = 0, maxSide = 0, max3D = 0;
     glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
-    if (layout_.layers > maxLayers || layout_.layerSide() > maxSide) {
-        throw Error("light field needs " + std::to_string(layout_.layers) + " layers of " +
-                    std::to_string(layout_.layerSide()) + "^2 texels; this GPU allows " +
-                    std::to_string(maxLayers) + " layers of " + std::to_string(maxSide) + "^2");
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+    const bool fits = target_ == GL_TEXTURE_3D
+                          ? std::max({size.x, size.y, size.z}) <= max3D
+                          : size.x <= maxSide && size.y <= maxSide && size.z <= maxLayers;
+    if (!fits) {
+        throw Error("light field needs a texture of " + std::to_string(size.x) + " x " +
+                    std::to_string(size.y) + " x " + std::to_string(size.z) +
+                    "; this GPU allows " + std::to_string(maxSide) + "^2 x " +
+                    std::to_string(maxLayers) + " layers (2D arrays), " + std::to_string(max3D) +
+                    "^3 (3D)");
     }
-    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture_);
-    glTextureStorage3D(texture_, 1, internalFormat, layout_.layerSide(), layout_.layerSide(),
-                       layout_.layers);
-    if (glGetError() == GL_OUT_OF_MEMORY) {
-        throw Error("light field of " + std::to_string(bytes_ >> 20) +
-                    " MiB does not fit in GPU memory");
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glCreateTextures(target_, 1, &texture_);
+    glTextureStorage3D(texture_, 1, internalFormat, size.x, size.y, size.z);
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+        throw Error("light field of " + mib(bytes_) + " (" + formatName_ +
+                    ") does not fit in GPU memory (GL error " + std::to_string(e) + ")");
     }
     glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(texture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(texture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) {
+        glTextureParameteri(texture_, wrap, GL_CLAMP_TO_EDGE);
+    }
 }
 
-GpuLightField::GpuLightField(const LightField& lf)
-    : box_(lf.box()), res_(lf.resolution()), layout_(atlasLayoutFor(lf.resolution())) {
-    const int w = res_.spatial, n = res_.angular;
-    bytes_ = std::size_t(layout_.layerSide()) * layout_.layerSide() * layout_.layers * 16;
-    allocate(GL_RGBA32F);
-    for (int p = 0; p < kFacePairCount; ++p) {
-        const FacePair fp = facePairOf(p);
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                const ViewId v{fp.m, i, j, fp.n};
-                const AtlasTile t = atlasTileOf(layout_, res_, v);
-                glTextureSubImage3D(texture_, 0, t.column * w, t.row * w, t.layer, w, w, 1,
-                                    GL_RGBA, GL_FLOAT, lf.view(v).data());
+void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t texelBytes,
+                                 const std::function<const std::byte*(int g, int row)>& viewRow) {
+    const int n = res_.angular, w = res_.spatial;
+    tiles_ = volumeTiles(res_, max3DTextureSize());
+    target_ = GL_TEXTURE_3D;
+    const glm::ivec3 size(tiles_.x * w, tiles_.y * w, n);
+    bytes_ = std::size_t(size.x) * size.y * size.z * texelBytes;
+    allocate(internalFormat, size);
+    // One slice at a time: slice i holds view (pair, i, j) in tile pair N + j.
+    std::vector<std::byte> slice(std::size_t(size.x) * size.y * texelBytes);
+    for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < kFacePairCount * n; ++k) {
+            const int pair = k / n, j = k % n;
+            const int g = (pair * n + j) * n + i;
+            const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;
+            for (int y = 0; y < w; ++y) {
+                std::copy_n(viewRow(g, y), std::size_t(w) * texelBytes,
+                            slice.begin() + std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes));
             }
+        }
+        glTextureSubImage3D(texture_, 0, 0, 0, i, size.x, size.y, 1, GL_RGBA, type, slice.data());
+    }
+}
+
+GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
+    : box_(lf.box()), res_(lf.resolution()), layout_(layout), formatName_("rgba32f") {
+    const int n = res_.angular, w = res_.spatial;
+    const auto viewOf = [&](int g) {
+        const FacePair fp = facePairOf(g / (n * n));
+        return lf.view({fp.m, g % n, (g / n) % n, fp.n});
+    };
+    if (layout == GpuLayout::Volume) {
+        uploadVolume(GL_RGBA32F, GL_FLOAT, sizeof(glm::vec4), [&](int g, int row) {
+            return reinterpret_cast<const std::byte*>(viewOf(g).data() + std::size_t(row) * w);
+        });
+        return;
+    }
+    const AtlasLayout atlas = chooseAtlasLayout(res_);
+    tiles_ = glm::ivec2(atlas.tilesPerSide);
+    const int side = atlas.tilesPerSide * w;
+    bytes_ = std::size_t(side) * side * atlas.layers * sizeof(glm::vec4);
+    allocate(GL_RGBA32F, {side, side, atlas.layers});
+    const int perLayer = atlas.tilesPerSide * atlas.tilesPerSide;
+    for (int g = 0; g < viewCount(res_); ++g) {
+        const int k = g % perLayer;
+        glTextureSubImage3D(texture_, 0, (k % atlas.tilesPerSide) * w, (k / atlas.tilesPerSide) * w,
+                            g / perLayer, w, w, 1, GL_RGBA, GL_FLOAT, viewOf(g).data());
+    }
+}
+
+GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
+    : box_(file.box), res_(file.res), layout_(layout), formatName_(std::string(codecName(file.codec))) {
+    GLenum internalFormat = GL_SRGB8_ALPHA8, type = GL_UNSIGNED_BYTE;
+    std::size_t texelBytes = 4;
+    switch (file.codec) {
+        case Codec::Rgba8: break;
+        case Codec::Rgba16f: internalFormat = GL_RGBA16F; type = GL_HALF_FLOAT; texelBytes = 8; break;
+        case Codec::Bc1: internalFormat = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT; break;
+    }
+    if (layout == GpuLayout::Volume) {
+        if (isBlockCodec(file.codec)) {
+            throw Error("the volume layout needs an uncompressed light field (rgba8 or rgba16f), "
+                        "this one is " + formatName_ + "; use the atlas layout");
+        }
+        const std::size_t rowBytes = std::size_t(file.layerSize()) * texelBytes;
+        uploadVolume(internalFormat, type, texelBytes, [&](int g, int row) {
+            const TileLocation t = file.tile(g);
+            return file.layer(t.layer).data() + (std::size_t(t.y0) + row) * rowBytes +
+                   std::size_t(t.x0) * texelBytes;
+        });
+        return;
+    }
+    tiles_ = glm::ivec2(file.tilesPerSide);
+    const int side = file.layerSize();
+    bytes_ = file.payload.size();
+    allocate(internalFormat, {side, side, file.layers});
+    for (int l = 0; l < file.layers; ++l) {
+        const auto bytes = file.layer(l);
+        if (isBlockCodec(file.codec)) {
+            glCompressedTextureSubImage3D(texture_, 0, 0, 0, l, side, side, 1, internalFormat,
+                                          GLsizei(bytes.size()), bytes.data());
+        } else {
+            glTextureSubImage3D(texture_, 0, 0, 0, l, side, side, 1, GL_RGBA, type, bytes.data());
         }
     }
 }
 
 GpuLightField::~GpuLightField() { glDeleteTextures(1, &texture_); }
 
-void GpuLightField::bind(GLuint unit) const { glBindTextureUnit(unit, texture_); }
+void GpuLightField::bind() const { glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_); }
 
 }  // namespace cslf

@@ -1,39 +1,63 @@
-// A light field on the GPU: every view in one GL_TEXTURE_2D_ARRAY in the atlas layout of
-// docs/format.md (T x T views per layer, view g = (pair N + j) N + i).
+// A light field on the GPU, in one of two layouts (shaders/light_field.frag explains the
+// fetch counts of each):
+// - Atlas: the file's own layout (docs/format.md), uploaded as it is, block-compressed
+//   payloads included: all views in one GL_TEXTURE_2D_ARRAY of T x T tiles per layer.
+// - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (pair N + j) of each
+//   slice holds view (pair, i = slice, j). Uncompressed payloads only (no GPU filters BC1
+//   across slices of a 3D texture portably).
 #pragma once
 
 #include <cstddef>
+#include <string>
 
 #include <epoxy/gl.h>
+#include <glm/glm.hpp>
 
-#include "cslf/atlas_layout.h"
 #include "cslf/box.h"
 #include "cslf/light_field.h"
+#include "cslf/light_field_file.h"
 #include "cslf/sample_grid.h"
 
 namespace cslf {
 
+enum class GpuLayout { Atlas, Volume };
+
+// Whether a light field of this resolution fits the current context's 3D texture limit.
+bool volumeLayoutFits(Resolution res);
+
 class GpuLightField {
 public:
-    // Uploads an in-memory light field as 32-bit float RGBA (exact; for analytic scenes).
-    explicit GpuLightField(const LightField& lf);
+    // Uploads an in-memory light field as 32-bit float RGBA: exact, for tests and analytic
+    // scenes.
+    GpuLightField(const LightField& lf, GpuLayout layout);
+    // Uploads a packed file's payload as stored (Atlas), or re-tiled without decoding
+    // (Volume; rgba8 and rgba16f only). Throws Error naming sizes if the GPU cannot hold it.
+    GpuLightField(const LightFieldFile& file, GpuLayout layout);
     ~GpuLightField();
     GpuLightField(const GpuLightField&) = delete;
     GpuLightField& operator=(const GpuLightField&) = delete;
 
-    void bind(GLuint unit) const;
+    // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1).
+    void bind() const;
     const Box& box() const { return box_; }
     Resolution resolution() const { return res_; }
-    const AtlasLayout& layout() const { return layout_; }
+    GpuLayout layout() const { return layout_; }
+    glm::ivec2 tiles() const { return tiles_; }  // tiles across and down one layer or slice
     std::size_t gpuBytes() const { return bytes_; }
+    const std::string& formatName() const { return formatName_; }
 
 private:
-    void allocate(GLenum internalFormat);
+    void allocate(GLenum internalFormat, glm::ivec3 size);
+    void uploadVolume(GLenum internalFormat, GLenum type, std::size_t texelBytes,
+                      const std::function<const std::byte*(int g, int row)>& viewRow);
 
     Box box_;
     Resolution res_;
-    AtlasLayout layout_;
+    GpuLayout layout_;
+    glm::ivec2 tiles_{1};
     std::size_t bytes_ = 0;
+    std::string formatName_;
+    GLenum target_ = GL_TEXTURE_2D_ARRAY;
     GLuint texture_ = 0;
 };
 

@@ -65,11 +65,13 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform2fv(program_->uniform("uViewportSize"), 1, &viewport[0]);
     glUniform1i(program_->uniform("uAngular"), lf.resolution().angular);
     glUniform1i(program_->uniform("uSpatial"), lf.resolution().spatial);
-    glUniform1i(program_->uniform("uTilesPerSide"), lf.layout().tilesPerSide);
+    glUniform2iv(program_->uniform("uTiles"), 1, &lf.tiles()[0]);
+    glUniform1i(program_->uniform("uVolumeLayout"), lf.layout() == GpuLayout::Volume ? 1 : 0);
     glUniform1i(program_->uniform("uMode"), static_cast<int>(mode));
     glUniform3fv(program_->uniform("uBackground"), 1, &background[0]);
-    glUniform1i(program_->uniform("uViews"), 0);
-    lf.bind(0);
+    glUniform1i(program_->uniform("uAtlas"), 0);
+    glUniform1i(program_->uniform("uVolume"), 1);
+    lf.bind();
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 36);
     return true;

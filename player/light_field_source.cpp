@@ -5,14 +5,43 @@
 
 namespace cslf {
 
-LoadedLightField loadAnalytic(const std::string& name, Resolution res) {
+LightField LightFieldSource::decoded() const { return file ? decodeLightField(*file) : *exact; }
+
+LightFieldSource analyticSource(const std::string& name, Resolution res, std::optional<Codec> codec) {
     const auto scene = makeAnalyticScene(name);
-    const LightField lf = captureAnalytic(*scene, scene->box(), res);
-    return {std::make_unique<GpuLightField>(lf), "analytic " + name};
+    LightField lf = captureAnalytic(*scene, scene->box(), res);
+    if (!codec) return {std::nullopt, std::move(lf), "analytic " + name};
+    return {encodeLightField(lf, *codec), std::nullopt,
+            "analytic " + name + " as " + std::string(codecName(*codec))};
 }
 
-LoadedLightField loadLightFieldFile(const std::filesystem::path& file) {
-    throw Error(file.string() + ": reading .cslf files is not there yet");
+LightFieldSource fileSource(const std::filesystem::path& file) {
+    LightFieldFile f = readLightFieldFile(file);
+    const std::string description = std::string(codecName(f.codec)) + " file " + file.filename().string();
+    return {std::move(f), std::nullopt, description};
+}
+
+std::optional<LayoutChoice> parseLayoutChoice(const std::string& name) {
+    if (name == "auto") return LayoutChoice::Auto;
+    if (name == "atlas") return LayoutChoice::Atlas;
+    if (name == "volume") return LayoutChoice::Volume;
+    return std::nullopt;
+}
+
+GpuLayout resolveLayout(LayoutChoice choice, const LightFieldSource& source) {
+    switch (choice) {
+        case LayoutChoice::Atlas: return GpuLayout::Atlas;
+        case LayoutChoice::Volume: return GpuLayout::Volume;
+        case LayoutChoice::Auto: break;
+    }
+    const bool compressed = source.file && isBlockCodec(source.file->codec);
+    const Resolution res = source.file ? source.file->res : source.exact->resolution();
+    return !compressed && volumeLayoutFits(res) ? GpuLayout::Volume : GpuLayout::Atlas;
+}
+
+std::unique_ptr<GpuLightField> upload(const LightFieldSource& source, GpuLayout layout) {
+    if (source.file) return std::make_unique<GpuLightField>(*source.file, layout);
+    return std::make_unique<GpuLightField>(*source.exact, layout);
 }
 
 }  // namespace cslf

@@ -43,6 +43,7 @@ struct Options {
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
     std::filesystem::path screenshot;
     std::string mode = "BLI";
+    std::string layout = "auto";
 };
 
 // GPU frame time without stalls: a ring of timer queries, read a few frames late.
@@ -138,10 +139,11 @@ int run(const Options& o) {
 
     int exitCode = 0;
     {
-        const LoadedLightField loaded = o.scene.empty()
-                                            ? loadAnalytic(o.analytic, {o.angular, o.spatial})
-                                            : loadLightFieldFile(o.scene);
-        const GpuLightField& lf = *loaded.gpu;
+        const LightFieldSource source = o.scene.empty()
+                                            ? analyticSource(o.analytic, {o.angular, o.spatial}, std::nullopt)
+                                            : fileSource(o.scene);
+        const auto gpu = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
+        const GpuLightField& lf = *gpu;
         LightFieldRenderer renderer;
         GpuTimer timer;
         const Box box = lf.box();
@@ -230,7 +232,7 @@ int run(const Options& o) {
             ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
             ImGui::Text("render %d x %d", fbWidth, fbHeight);
             ImGui::Text("light field N=%d W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
-                        lf.resolution().spatial, loaded.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+                        lf.resolution().spatial, source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
             int modeIndex = static_cast<int>(mode);
             for (int k = 0; k < 5; ++k) {
                 if (k) ImGui::SameLine();
@@ -282,6 +284,8 @@ int main(int argc, char** argv) {
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
     app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI");
+    app.add_option("--layout", o.layout, "GPU layout: auto, atlas (the paper's way), volume")
+        ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
     CLI11_PARSE(app, argc, argv);

@@ -10,16 +10,24 @@
 
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "cslf/analytic_scene.h"
+#include "cslf/atomic_file.h"
+#include "cslf/metrics.h"
 #include "cslf/error.h"
 #include "cslf/reference_renderer.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
+#include "light_field_source.h"
 
 namespace {
 
 struct Options {
+    std::filesystem::path scene;  // .cslf; empty: analytic
     std::string analytic = "matte";
+    std::string codec;            // analytic only: store through this codec first
+    std::string layout = "auto";
     int angular = 8;
     int spatial = 32;
     std::filesystem::path views;
@@ -29,7 +37,26 @@ struct Options {
     int size = 0;  // 0: the views' own size
     int frames = 1;
     std::vector<float> background{0.0f, 0.0f, 0.0f};
+    std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
+    std::filesystem::path json;
 };
+
+// The ground truth of view k over the background: an analytic scene's exact image, or a
+// Cycles render (premultiplied RGBA) composited the way the light field's pixels are.
+cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, glm::vec3 background) {
+    using namespace cslf;
+    if (o.truth == "analytic") return renderAnalytic(*makeAnalyticScene(o.analytic), c, background);
+    char name[32];
+    std::snprintf(name, sizeof name, "view_%03zu.exr", k);
+    Image t = readImage(std::filesystem::path(o.truth) / name);
+    if (t.width != c.width || t.height != c.height) {
+        throw Error((std::filesystem::path(o.truth) / name).string() + ": ground truth is " +
+                    std::to_string(t.width) + "x" + std::to_string(t.height) + ", the view " +
+                    std::to_string(c.width) + "x" + std::to_string(c.height));
+    }
+    for (glm::vec4& p : t.pixels) p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * background, p.a);
+    return t;
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -49,22 +76,40 @@ int run(const Options& o) {
         modes.push_back(*mode);
     }
     const glm::vec3 background(o.background[0], o.background[1], o.background[2]);
-    const auto scene = makeAnalyticScene(o.analytic);
-    const LightField lf = captureAnalytic(*scene, scene->box(), {o.angular, o.spatial});
+    std::optional<Codec> codec;
+    if (!o.codec.empty()) {
+        codec = parseCodec(o.codec);
+        if (!codec) throw Error("unknown codec '" + o.codec + "' (rgba8, bc1, rgba16f)");
+    }
+    const LightFieldSource source = o.scene.empty()
+                                        ? analyticSource(o.analytic, {o.angular, o.spatial}, codec)
+                                        : fileSource(o.scene);
     std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
     std::unique_ptr<GpuLightField> gpuLf;
     std::unique_ptr<LightFieldRenderer> renderer;
+    std::optional<LightField> cpuLf;
     if (o.backend == "gpu") {
         context = std::make_unique<EglContext>();
-        gpuLf = std::make_unique<GpuLightField>(lf);
+        gpuLf = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
         renderer = std::make_unique<LightFieldRenderer>();
-        std::printf("renderer: %s; light field %d MiB on the GPU\n", context->description().c_str(),
-                    int(gpuLf->gpuBytes() >> 20));
+        std::printf("renderer: %s\nlight field: %s, N=%d W=%d, %s layout, %.1f MiB on the GPU\n",
+                    context->description().c_str(), source.description.c_str(),
+                    gpuLf->resolution().angular, gpuLf->resolution().spatial,
+                    gpuLf->layout() == GpuLayout::Volume ? "volume" : "atlas",
+                    double(gpuLf->gpuBytes()) / (1 << 20));
+    } else {
+        cpuLf = source.decoded();
     }
+    if (!o.truth.empty() && o.truth == "analytic" && !o.scene.empty()) {
+        throw Error("--truth analytic needs an analytic scene, not a file");
+    }
+    nlohmann::json results = nlohmann::json::array();
     for (std::size_t k = 0; k < cameras.size(); ++k) {
         const Camera& c = cameras[k];
+        const std::optional<Image> truth =
+            o.truth.empty() ? std::nullopt : std::optional<Image>(truthImage(o, k, c, background));
         for (Interp mode : modes) {
             Image image;
             bool eyeInside = false;
@@ -85,7 +130,7 @@ int run(const Options& o) {
             } else {
                 for (int f = 0; f < o.frames; ++f) {
                     const auto start = std::chrono::steady_clock::now();
-                    Rendering r = renderReference(lf, c, mode, background);
+                    Rendering r = renderReference(*cpuLf, c, mode, background);
                     wall.push_back(std::chrono::duration<double, std::milli>(
                                        std::chrono::steady_clock::now() - start).count());
                     gpu.push_back(0.0);
@@ -97,10 +142,33 @@ int run(const Options& o) {
             std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
             writePng(o.outDir / (std::string(name) + ".png"), image);
-            std::printf("%s %dx%d %s: %.2f ms wall (median of %d), %.3f ms GPU timer%s\n", name,
-                        c.width, c.height, o.backend.c_str(), median(wall), o.frames, median(gpu),
-                        eyeInside ? "  [eye inside the box: background only]" : "");
+            std::printf("%s %dx%d %s: %.2f ms wall (median of %d), %.3f ms GPU timer", name,
+                        c.width, c.height, o.backend.c_str(), median(wall), o.frames, median(gpu));
+            nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", c.width},
+                                {"height", c.height}, {"backend", o.backend},
+                                {"wall_ms", median(wall)}, {"gpu_timer_ms", median(gpu)},
+                                {"frames", o.frames}, {"eye_inside", eyeInside}};
+            if (truth) {
+                const double p = psnr(image, *truth), q = ssim(image, *truth);
+                std::printf(", PSNR %.2f dB, SSIM %.4f", p, q);
+                r["psnr_db"] = p;
+                r["ssim"] = q;
+            }
+            std::printf("%s\n", eyeInside ? "  [eye inside the box: background only]" : "");
+            results.push_back(r);
         }
+    }
+    if (!o.json.empty()) {
+        nlohmann::json doc = {{"source", source.description},
+                              {"renderer", context ? context->description() : std::string("cpu reference")},
+                              {"angular", source.file ? source.file->res.angular : source.exact->angular()},
+                              {"spatial", source.file ? source.file->res.spatial : source.exact->spatial()},
+                              {"results", results}};
+        if (gpuLf) {
+            doc["layout"] = gpuLf->layout() == GpuLayout::Volume ? "volume" : "atlas";
+            doc["gpu_bytes"] = gpuLf->gpuBytes();
+        }
+        writeFileAtomically(o.json, doc.dump(2) + "\n");
     }
     std::printf("wrote %zu views to %s\n", cameras.size() * modes.size(), o.outDir.c_str());
     return 0;
@@ -111,6 +179,10 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
     CLI::App app{"Render camera views of a light field headless (EGL GPU or CPU reference)"};
     Options o;
+    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")->check(CLI::ExistingFile);
+    app.add_option("--codec", o.codec, "analytic scene: store through this codec first (rgba8, bc1, rgba16f)");
+    app.add_option("--layout", o.layout, "GPU layout: auto (volume unless block-compressed), atlas (the paper's way), volume")
+        ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset");
     app.add_option("--angular", o.angular, "analytic light field: N samples per face side")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
@@ -120,6 +192,8 @@ int main(int argc, char** argv) {
     app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));
     app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")->check(CLI::Range(1, 4096));
     app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));
+    app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
+    app.add_option("--json", o.json, "write frame times and errors as JSON here");
     app.add_option("--background", o.background, "background colour r,g,b")->delimiter(',')->expected(3);
     CLI11_PARSE(app, argc, argv);
     try {

@@ -23,8 +23,9 @@ int angularKernel(int mode) {
 
 struct Taps1D {
     int count;
-    ivec4 index;
+    ivec4 index;   // clamped to the grid
     vec4 weight;
+    float base;    // floor(a) before clamping: the first tap is at base (linear), base - 1 (cubic)
 };
 
 Taps1D taps1D(int kernel, float a, int count) {
@@ -33,11 +34,13 @@ Taps1D taps1D(int kernel, float a, int count) {
         t.count = 1;
         t.index = ivec4(clamp(int(floor(a + 0.5)), 0, count - 1), 0, 0, 0);
         t.weight = vec4(1.0, 0.0, 0.0, 0.0);
+        t.base = float(t.index[0]);
         return t;
     }
     float base = floor(a);
     float f = a - base;
     int i0 = int(base);
+    t.base = base;
     if (kernel == kLinear) {
         t.count = 2;
         t.index = clamp(ivec4(i0, i0 + 1, 0, 0), 0, count - 1);

@@ -1,8 +1,17 @@
 // Algorithm 1 of the paper per fragment: the ray from the eye through this point of the box,
-// its light-field coordinates, and the interpolated colour. The baseline fetches every tap:
-// 1 (NNI), 4 (LI), 16 (BLI) or 64 (BCI, CBSI) texels, with the bilinear (s, t) part done by
-// the texture filter (so 1, 1, 4, 16, 16 fetches).
-uniform sampler2DArray uViews;  // atlas layout, docs/format.md
+// its light-field coordinates, and the interpolated colour.
+//
+// Two layouts (docs/format.md, player/gpu_light_field.h):
+// - atlas (the paper's way, the baseline): every view a tile of a 2D array texture; the
+//   texture filter does the bilinear (s, t) part and every (u, v) tap is its own fetch:
+//   1, 1, 4, 16, 16 fetches for NNI, LI, BLI, BCI, CBSI. Holds block-compressed payloads.
+// - volume: the N views along u of one (pair, v) row are the slices of a 3D texture, so the
+//   filter is linear in u too. Pairs of u taps with weights of one sign become one fetch at
+//   the weighted position (GPU Gems 2, ch. 20): 1, 1, 2, 12, 8 fetches. Uncompressed only.
+// Both evaluate the same taps1D weights as the CPU reference.
+uniform sampler2DArray uAtlas;
+uniform sampler3D uVolume;
+uniform bool uVolumeLayout;
 uniform vec3 uHalfExtents;
 uniform vec3 uForward;          // camera basis: forward, and right and up scaled so that
 uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
@@ -10,7 +19,7 @@ uniform vec3 uUp;               // uForward + x uRight + y uUp (docs/conventions
 uniform vec2 uViewportSize;
 uniform int uAngular;           // N
 uniform int uSpatial;           // W
-uniform int uTilesPerSide;      // T
+uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
 uniform int uMode;
 uniform vec3 uBackground;
 
@@ -18,26 +27,56 @@ in vec3 vBoxPoint;
 flat in int vFace;
 out vec4 fragColour;
 
-// The view's tile in the atlas and its layer.
-ivec3 viewTile(int pair, int i, int j) {
-    int g = (pair * uAngular + j) * uAngular + i;
-    int perLayer = uTilesPerSide * uTilesPerSide;
-    int k = g % perLayer;
-    return ivec3(k % uTilesPerSide, k / uTilesPerSide, g / perLayer);
+// Texel offset of (s, t) inside a W x W tile: held within the outermost texel centres, so the
+// bilinear filter never reads a neighbouring tile (clamp to the tile's edge).
+vec2 tileTexel(vec2 st) {
+    float w = float(uSpatial);
+    return clamp(st * w - 0.5, vec2(0.0), vec2(w - 1.0)) + 0.5;
 }
 
-// One view at (s, t): nearest texel, or bilinear by the texture unit with clamp to the tile's
-// edge (the coordinate is held inside the outermost texel centres, so no neighbour bleeds in).
-vec4 fetchView(int pair, int i, int j, vec2 st, bool nearest) {
-    ivec3 tile = viewTile(pair, i, j);
-    float w = float(uSpatial);
+vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
+    int g = (pair * uAngular + j) * uAngular + i;
+    int perLayer = uTiles.x * uTiles.y;
+    int k = g % perLayer;
+    ivec2 tile = ivec2(k % uTiles.x, k / uTiles.x);
+    int layer = g / perLayer;
     if (nearest) {
-        ivec2 xy = clamp(ivec2(floor(st * w)), ivec2(0), ivec2(uSpatial - 1));
-        return texelFetch(uViews, ivec3(tile.xy * uSpatial + xy, tile.z), 0);
+        ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
+        return texelFetch(uAtlas, ivec3(tile * uSpatial + xy, layer), 0);
     }
-    vec2 xy = clamp(st * w - 0.5, vec2(0.0), vec2(w - 1.0));
-    vec2 tc = (vec2(tile.xy) * w + xy + 0.5) / (w * float(uTilesPerSide));
-    return texture(uViews, vec3(tc, float(tile.z)));
+    vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);
+    return texture(uAtlas, vec3(tc, float(layer)));
+}
+
+// Volume: tile (pair N + j), slice coordinate a along u (sample i at a = i), clamped to the
+// grid so the filter's clamp-to-edge matches the clamped taps of taps1D.
+vec4 fetchVolume(int pair, int j, float a, vec2 st, bool nearest) {
+    int k = pair * uAngular + j;
+    ivec2 tile = ivec2(k % uTiles.x, k / uTiles.x);
+    if (nearest) {
+        ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
+        return texelFetch(uVolume, ivec3(tile * uSpatial + xy, int(a)), 0);
+    }
+    vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);
+    float z = (clamp(a, 0.0, float(uAngular - 1)) + 0.5) / float(uAngular);
+    return texture(uVolume, vec3(tc, z));
+}
+
+// One v row of the volume: the u taps of tu merged in pairs of one sign into linear fetches.
+// A merged fetch at p + w_b / (w_a + w_b) between taps p and p + 1 equals the two taps,
+// clamping included: a pair past the grid's edge clamps to the edge sample either way.
+vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
+    if (tu.count == 1) return fetchVolume(pair, j, float(tu.index[0]), st, nearest);
+    if (tu.count == 2) return fetchVolume(pair, j, tu.base + tu.weight[1], st, false);
+    vec4 w = tu.weight;  // taps at base - 1 .. base + 2
+    if (uMode == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
+        return (w.x + w.y) * fetchVolume(pair, j, tu.base - 1.0 + w.y / (w.x + w.y), st, false) +
+               (w.z + w.w) * fetchVolume(pair, j, tu.base + 1.0 + w.w / (w.z + w.w), st, false);
+    }
+    // Keys: the outer weights are negative, the inner two positive: only (1, 2) merges.
+    return w.x * fetchVolume(pair, j, float(tu.index[0]), st, false) +
+           (w.y + w.z) * fetchVolume(pair, j, tu.base + w.z / (w.y + w.z), st, false) +
+           w.w * fetchVolume(pair, j, float(tu.index[3]), st, false);
 }
 
 void main() {
@@ -58,8 +97,12 @@ void main() {
     bool nearest = uMode == kNNI;
     vec4 sum = vec4(0.0);
     for (int b = 0; b < tv.count; ++b) {
+        if (uVolumeLayout) {
+            sum += tv.weight[b] * volumeRow(pair, tv.index[b], tu, c.st, nearest);
+            continue;
+        }
         for (int a = 0; a < tu.count; ++a) {
-            sum += tu.weight[a] * tv.weight[b] * fetchView(pair, tu.index[a], tv.index[b], c.st, nearest);
+            sum += tu.weight[a] * tv.weight[b] * fetchAtlas(pair, tu.index[a], tv.index[b], c.st, nearest);
         }
     }
     fragColour = vec4(sum.rgb + (1.0 - sum.a) * uBackground, sum.a);

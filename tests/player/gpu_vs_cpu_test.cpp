@@ -53,7 +53,8 @@ constexpr double kPixelTolerance = 4e-3;
 constexpr double kFlippedShare = 0.005;  // of pixels allowed over the tolerance
 constexpr double kCrackError = 0.1;      // no pixel off the outline may be off by this (a crack)
 
-Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Box& box) {
+Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Box& box,
+                   double tolerance = kPixelTolerance) {
     Comparison r;
     for (int y = 1; y < c.height - 1; ++y) {
         for (int x = 1; x < c.width - 1; ++x) {
@@ -67,7 +68,7 @@ Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Bo
             const glm::vec4 d = glm::abs(g - e);
             const double err = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
             r.maxError = std::max(r.maxError, err);
-            r.overTolerance += err > kPixelTolerance;
+            r.overTolerance += err > tolerance;
             ++r.compared;
         }
     }
@@ -78,7 +79,9 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
                      const std::string& label) {
     const auto scene = makeAnalyticScene(sceneName);
     const LightField lf = captureAnalytic(*scene, scene->box(), res);
-    const GpuLightField gpuLf(lf);
+    for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
+    const GpuLightField gpuLf(lf, layout);
+    const std::string what = label + (layout == GpuLayout::Atlas ? "/atlas" : "/volume");
     LightFieldRenderer renderer;
     OffscreenTarget target(camera.width, camera.height);
     for (Interp mode : kAllInterps) {
@@ -87,17 +90,14 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
         const Image gpu = target.read();
         const Image cpu = renderReference(lf, camera, mode, kBackground).image;
         const Comparison r = compare(gpu, cpu, camera, lf.box());
-        std::printf("%-12s %-4s compared %5d px, max error %.2e, %d over %.0e\n", label.c_str(),
+        std::printf("%-14s %-4s compared %5d px, max error %.2e, %d over %.0e\n", what.c_str(),
                     std::string(interpName(mode)).c_str(), r.compared, r.maxError,
                     r.overTolerance, kPixelTolerance);
-        EXPECT_EQ(r.nonFinite, 0) << label << " " << interpName(mode);
-        EXPECT_GT(r.compared, camera.width * camera.height / 10) << label;
-        EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << label << " " << interpName(mode);
-        EXPECT_LT(r.maxError, kCrackError) << label << " " << interpName(mode);
-        if (::testing::Test::HasFailure()) {
-            writeExr("gpu_" + label + ".exr", gpu);
-            writeExr("cpu_" + label + ".exr", cpu);
-        }
+        EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
+        EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
+        EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);
+        EXPECT_LT(r.maxError, kCrackError) << what << " " << interpName(mode);
+    }
     }
 }
 
@@ -148,10 +148,44 @@ TEST_F(GpuVsCpu, OffOriginBox) {
                     lookingAt(centre + glm::dvec3(-2.8, -2.2, 1.5), centre, 50), "offset");
 }
 
+// A packed light field: the GPU samples the payload as stored (BC1 decoded by the GPU), the
+// CPU reference renders the packer's own decode of it. They differ by how each rounds BC1's
+// palette and the sRGB decode (the GPU may filter before or after it): on llvmpipe up to
+// 9.1e-3 (bc1) and 1.4e-3 (rgba8) in linear units, so 2/255 more than the filter tolerance.
+TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
+    const auto scene = makeAnalyticScene("glossy");
+    const LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
+    const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
+    for (Codec codec : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
+        const LightFieldFile file = encodeLightField(lf, codec);
+        const LightField decoded = decodeLightField(file);
+        for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
+            if (layout == GpuLayout::Volume && isBlockCodec(codec)) continue;
+            const GpuLightField gpuLf(file, layout);
+            LightFieldRenderer renderer;
+            OffscreenTarget target(camera.width, camera.height);
+            for (Interp mode : kAllInterps) {
+                target.bind();
+                ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+                const Comparison r = compare(target.read(),
+                                             renderReference(decoded, camera, mode, kBackground).image,
+                                             camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+                std::printf("%-8s %-6s %-4s compared %5d px, max error %.2e, %d over tolerance\n",
+                            std::string(codecName(codec)).c_str(),
+                            layout == GpuLayout::Atlas ? "atlas" : "volume",
+                            std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
+                EXPECT_EQ(r.nonFinite, 0);
+                EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
+                EXPECT_LT(r.maxError, kCrackError) << codecName(codec) << " " << interpName(mode);
+            }
+        }
+    }
+}
+
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {
     const auto scene = makeAnalyticScene("matte");
     const LightField lf = captureAnalytic(*scene, scene->box(), {2, 4});
-    const GpuLightField gpuLf(lf);
+    const GpuLightField gpuLf(lf, GpuLayout::Atlas);
     LightFieldRenderer renderer;
     const Camera c = lookingAt({0.1, 0.2, 0.3}, {1, 1, 1}, 60, 16);
     OffscreenTarget target(c.width, c.height);

@@ -1,0 +1,357 @@
+#!/usr/bin/env python3
+"""Speed against error, end to end: capture (cached), pack, ground truth, headless renders.
+
+Run through the driver: ./cslf bench [--scene cornell|glossy|SCENE.blend|SCENE.py] [--quick]
+Writes bench/results/<scene>/report.md, results.json and plots. Every number in them is
+measured by this run (or by a cached capture/truth render, whose own timing is reported).
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(os.environ.get("CSLF_BUILD", os.path.join(ROOT, "build")), "bin")
+MODES = ["NNI", "LI", "BLI", "BCI", "CBSI"]
+BACKGROUND = "0,0,0"  # the Cornell box's world is black; comparisons composite over it
+
+# What each run covers. quick: the CI smoke (under 5 minutes here). full: the report.
+PLANS = {
+    "quick": {"grid": [(4, 32)], "capture_samples": 16, "codecs": ["bc1", "rgba8"],
+              "views": 2, "view_size": 128, "truth_samples": 256, "cycles_curve": [1, 4, 16],
+              "frames": 5, "scaling_sizes": [256, 512]},
+    "full": {"grid": [(4, 32), (8, 32), (8, 64)], "capture_samples": 64,
+             "codecs": ["bc1", "rgba8", "rgba16f"], "views": 6, "view_size": 256,
+             "truth_samples": 1024, "cycles_curve": [1, 4, 16, 64, 256], "frames": 15,
+             "scaling_sizes": [512, 1024, 2048, 4096]},
+}
+
+
+def log(msg):
+    print("cslf bench: " + msg, flush=True)
+
+
+def run(cmd, **kw):
+    """Runs a command, echoing it; raises with its output on failure."""
+    log("$ " + " ".join(cmd))
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    if p.returncode != 0:
+        sys.stderr.write(p.stdout)
+        raise SystemExit("cslf bench: command failed (exit %d): %s" % (p.returncode, " ".join(cmd)))
+    return p.stdout
+
+
+def scene_paths(scene):
+    """The scene file and its camera path of novel views."""
+    if scene in ("cornell", "glossy"):
+        name = {"cornell": "cornell_box", "glossy": "glossy_scene"}[scene]
+        return os.path.join(ROOT, "examples", name + ".py"), os.path.join(ROOT, "examples", name + "_views.json")
+    views = os.path.splitext(scene)[0] + "_views.json"
+    if not os.path.exists(views):
+        raise SystemExit("cslf bench: %s needs a camera path %s" % (scene, views))
+    return scene, views
+
+
+def sized_views(views_file, count, size, out):
+    with open(views_file) as f:
+        views = json.load(f)["views"][:count]
+    for v in views:
+        v["width"] = v["height"] = size
+    with open(out, "w") as f:
+        json.dump({"views": views}, f, indent=1)
+    return out
+
+
+def machine():
+    cpu = "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = re.search(r"model name\s*:\s*(.*)", f.read()).group(1)
+    except (OSError, AttributeError):
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
+
+
+def capture(scene_file, cache, n, w, samples):
+    out = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, samples))
+    manifest = os.path.join(out, "manifest.json")
+    if os.path.exists(manifest) and json.load(open(manifest)).get("complete"):
+        log("reusing capture %s" % out)
+    else:
+        run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
+             "--spatial", str(w), "--samples", str(samples)])
+    m = json.load(open(manifest))
+    t = m.get("timing", {})
+    views = 30 * n * n
+    wall = t.get("render_wall_s") or 0.0
+    cycles = t.get("cycles_render_s") or 0.0
+    return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall,
+                 "cycles_render_s": cycles, "views_per_s": views / wall if wall else None,
+                 "overhead_ms_per_view": 1e3 * (wall - cycles) / views if wall and cycles else None}
+
+
+def pack(capture_dir, codec):
+    out = os.path.join(capture_dir, "packed_%s.cslf" % codec)
+    text = run([os.path.join(BIN, "cslf-pack"), "pack", capture_dir, "-o", out, "--codec", codec])
+    mpix = re.search(r"([0-9.]+) Mpixel/s", text)
+    return out, {"codec": codec, "file_bytes": os.path.getsize(out),
+                 "mpixel_per_s": float(mpix.group(1)) if mpix else None}
+
+
+def truth(scene_file, views, out, samples):
+    info = os.path.join(out, "truth.json")
+    if not os.path.exists(info):
+        run([os.path.join(ROOT, "cslf"), "truth", scene_file, "--views", views, "-o", out,
+             "--samples", str(samples)])
+    else:
+        log("reusing ground truth %s" % out)
+    return json.load(open(info))
+
+
+def compare(reference, images):
+    text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background", BACKGROUND])
+    return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+
+
+def render(packed, views, out, layout, frames, truth_dir=None, size=None):
+    cmd = [os.path.join(BIN, "cslf-render"), packed, "--views", views, "-o", out,
+           "--interp", ",".join(MODES), "--layout", layout, "--frames", str(frames),
+           "--background", BACKGROUND, "--json", os.path.join(out, "render.json")]
+    if truth_dir:
+        cmd += ["--truth", truth_dir]
+    if size:
+        cmd += ["--size", str(size)]
+    os.makedirs(out, exist_ok=True)
+    run(cmd)
+    return json.load(open(os.path.join(out, "render.json")))
+
+
+def mean(xs):
+    xs = [x for x in xs if x is not None]
+    return sum(xs) / len(xs) if xs else None
+
+
+def pareto(points):
+    """Indices of points not beaten in both frame time (lower) and PSNR (higher)."""
+    front = []
+    for i, p in enumerate(points):
+        if not any(q["frame_ms"] <= p["frame_ms"] and q["psnr_db"] >= p["psnr_db"] and
+                   (q["frame_ms"] < p["frame_ms"] or q["psnr_db"] > p["psnr_db"]) for q in points):
+            front.append(i)
+    return front
+
+
+def plots(results, outdir):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("matplotlib missing (python3-matplotlib): no plots")
+        return []
+    files = []
+    pts = results["configurations"]
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    for codec, marker in (("bc1", "o"), ("rgba8", "s"), ("rgba16f", "^")):
+        sel = [p for p in pts if p["codec"] == codec]
+        if sel:
+            ax.scatter([p["frame_ms"] for p in sel], [p["psnr_db"] for p in sel], marker=marker,
+                       label="light field, " + codec, alpha=0.8)
+    front = sorted((pts[i] for i in results["pareto"]), key=lambda p: p["frame_ms"])
+    ax.plot([p["frame_ms"] for p in front], [p["psnr_db"] for p in front], "k--", lw=1, label="Pareto front")
+    cyc = results["cycles_curve"]
+    if cyc:
+        ax.plot([1e3 * c["seconds_per_frame"] for c in cyc], [c["psnr_db"] for c in cyc], "r-o",
+                label="Cycles (spp labelled)")
+        for c in cyc:
+            ax.annotate(str(c["samples"]), (1e3 * c["seconds_per_frame"], c["psnr_db"]), fontsize=8)
+    ax.set_xscale("log")
+    ax.set_xlabel("frame time, ms (log; %dx%d)" % (results["view_size"], results["view_size"]))
+    ax.set_ylabel("PSNR vs Cycles %d spp, dB (sRGB)" % results["truth_samples"])
+    ax.set_title("%s: error against speed\n%s; %s" % (results["scene"], results["machine"]["cpu"],
+                                                       results["renderer"]), fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    f = os.path.join(outdir, "error_vs_speed.png")
+    fig.tight_layout()
+    fig.savefig(f, dpi=110)
+    files.append(f)
+    if results["scaling"]:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for mode in MODES:
+            s = sorted((r for r in results["scaling"] if r["mode"] == mode), key=lambda r: r["size"])
+            ax.plot([r["size"] for r in s], [r["frame_ms"] for r in s], "-o", label=mode)
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xlabel("render size (pixels square)")
+        ax.set_ylabel("frame time, ms")
+        ax.set_title("resolution scaling (%s)" % results["renderer"], fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        f = os.path.join(outdir, "resolution_scaling.png")
+        fig.tight_layout()
+        fig.savefig(f, dpi=110)
+        files.append(f)
+    return files
+
+
+def report(results, outdir):
+    r = results
+    lines = ["# cslf benchmark: %s (%s run)" % (r["scene"], r["plan"]), "",
+             "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s." %
+             (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
+             "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
+             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box. Frame time: "
+             "wall clock around the draw and glFinish, median of %d frames (llvmpipe's GPU timer "
+             "covers almost none of its work; on a real GPU read gpu_timer_ms in results.json)." %
+             (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
+             "## Error against speed", "",
+             "| N | W | codec | layout | mode | frame ms | PSNR dB | SSIM | GPU MiB | Pareto |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for i, p in sorted(enumerate(r["configurations"]), key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"], MODES.index(ip[1]["mode"]))):
+        lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.4f | %.1f | %s |" %
+                     (p["N"], p["W"], p["codec"], p["layout"], p["mode"], p["frame_ms"], p["psnr_db"],
+                      p["ssim"], p["gpu_bytes"] / 2 ** 20, "yes" if i in r["pareto"] else ""))
+    lines += ["", "![error against speed](error_vs_speed.png)", "", "## Against path tracing", "",
+              "| Cycles spp | s per frame | PSNR dB | SSIM |", "|---|---|---|---|"]
+    for c in r["cycles_curve"]:
+        lines.append("| %d | %.2f | %.2f | %.4f |" % (c["samples"], c["seconds_per_frame"], c["psnr_db"], c["ssim"]))
+    for s in r["speedups"]:
+        lines.append("")
+        lines.append("Best light field at or above Cycles %d spp's PSNR (%.2f dB): %s, %.2f ms, "
+                     "%.0fx faster than Cycles' %.2f s." % (s["samples"], s["cycles_psnr_db"], s["config"],
+                                                            s["lf_ms"], s["speedup"], s["cycles_s"]))
+    if not r["speedups"]:
+        lines.append("\nNo light-field configuration reached the PSNR of any Cycles point above.")
+    lines += ["", "## Against the paper's way (atlas: every (u, v) tap its own fetch)", "",
+              "| N | W | codec | mode | atlas ms | volume ms | speed-up | PSNR atlas | PSNR volume |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for b in r["baseline"]:
+        lines.append("| %d | %d | %s | %s | %.2f | %.2f | %.2fx | %.2f | %.2f |" %
+                     (b["N"], b["W"], b["codec"], b["mode"], b["atlas_ms"], b["volume_ms"],
+                      b["atlas_ms"] / b["volume_ms"], b["atlas_psnr"], b["volume_psnr"]))
+    lines += ["", "## Resolution scaling", "", "| mode | " + " | ".join(str(s) for s in r["scaling_sizes"]) + " |",
+              "|---|" + "---|" * len(r["scaling_sizes"])]
+    for mode in MODES:
+        row = [next((x["frame_ms"] for x in r["scaling"] if x["mode"] == mode and x["size"] == s), None) for s in r["scaling_sizes"]]
+        lines.append("| %s | %s |" % (mode, " | ".join("%.1f ms" % v if v is not None else "-" for v in row)))
+    lines += ["", "Configuration: %s." % r["scaling_config"], "", "![resolution scaling](resolution_scaling.png)", "",
+              "## Memory, capture and pack cost", "",
+              "| N | W | views | capture s | views/s | overhead ms/view | codec | file MiB | pack Mpixel/s |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for c in r["captures"]:
+        for p in c["packs"]:
+            lines.append("| %d | %d | %d | %.0f | %s | %s | %s | %.2f | %s |" %
+                         (c["N"], c["W"], c["views"], c["render_wall_s"],
+                          "%.2f" % c["views_per_s"] if c["views_per_s"] else "-",
+                          "%.1f" % c["overhead_ms_per_view"] if c["overhead_ms_per_view"] else "-",
+                          p["codec"], p["file_bytes"] / 2 ** 20,
+                          "%.1f" % p["mpixel_per_s"] if p["mpixel_per_s"] else "-"))
+    lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", ""]
+    with open(os.path.join(outdir, "report.md"), "w") as f:
+        f.write("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scene", default="cornell")
+    ap.add_argument("--quick", action="store_true", help="the CI smoke run (small, under 5 minutes)")
+    ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
+    a = ap.parse_args()
+    plan_name = "quick" if a.quick else "full"
+    plan = PLANS[plan_name]
+    start = time.time()
+    scene_file, views_file = scene_paths(a.scene)
+    name = os.path.splitext(os.path.basename(a.scene))[0]
+    cache = os.path.join(ROOT, "bench", "cache", name)
+    outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("-quick" if a.quick else ""))
+    os.makedirs(cache, exist_ok=True)
+    if os.path.isdir(outdir):
+        shutil.rmtree(outdir)
+    os.makedirs(outdir)
+    views = sized_views(views_file, plan["views"], plan["view_size"], os.path.join(outdir, "views.json"))
+
+    # Ground truth and Cycles' own speed-error curve on the same views.
+    tag = "v%d_%d" % (plan["views"], plan["view_size"])
+    ref_dir = os.path.join(cache, "truth_%s_s%d" % (tag, plan["truth_samples"]))
+    truth(scene_file, views, ref_dir, plan["truth_samples"])
+    cycles_curve = []
+    for spp in plan["cycles_curve"]:
+        d = os.path.join(cache, "truth_%s_s%d" % (tag, spp))
+        info = truth(scene_file, views, d, spp)
+        per_view = [compare(os.path.join(ref_dir, "view_%03d.exr" % k), [os.path.join(d, "view_%03d.exr" % k)])[0]
+                    for k in range(plan["views"])]
+        cycles_curve.append({"samples": spp, "seconds_per_frame": mean([v["render_s"] for v in info["views"]]),
+                             "psnr_db": mean([p["psnr_db"] for p in per_view]),
+                             "ssim": mean([p["ssim"] for p in per_view])})
+
+    configurations, captures, baseline, renderer = [], [], [], ""
+    for n, w in plan["grid"]:
+        cap_dir, cap = capture(scene_file, cache, n, w, plan["capture_samples"])
+        cap["packs"] = []
+        for codec in plan["codecs"]:
+            packed, info = pack(cap_dir, codec)
+            cap["packs"].append(info)
+            layouts = ["atlas"] if codec == "bc1" else ["atlas", "volume"]
+            by_layout = {}
+            for layout in layouts:
+                out = os.path.join(outdir, "renders", "N%d_W%d_%s_%s" % (n, w, codec, layout))
+                rj = render(packed, views, out, layout, plan["frames"], truth_dir=ref_dir)
+                renderer = rj["renderer"]
+                for mode in MODES:
+                    rs = [x for x in rj["results"] if x["mode"] == mode]
+                    p = {"N": n, "W": w, "codec": codec, "layout": rj.get("layout", layout), "mode": mode,
+                         "frame_ms": mean([x["wall_ms"] for x in rs]),
+                         "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs]),
+                         "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
+                         "gpu_bytes": rj.get("gpu_bytes", 0), "file_bytes": info["file_bytes"]}
+                    configurations.append(p)
+                    by_layout.setdefault(mode, {})[layout] = p
+            for mode, d in by_layout.items():
+                if "atlas" in d and "volume" in d:
+                    baseline.append({"N": n, "W": w, "codec": codec, "mode": mode,
+                                     "atlas_ms": d["atlas"]["frame_ms"], "volume_ms": d["volume"]["frame_ms"],
+                                     "atlas_psnr": d["atlas"]["psnr_db"], "volume_psnr": d["volume"]["psnr_db"]})
+        captures.append(cap)
+
+    # Resolution scaling on the largest capture, rgba8 in the volume layout and bc1 atlas.
+    n, w = plan["grid"][-1]
+    cap_dir = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, plan["capture_samples"]))
+    scaling = []
+    one_view = sized_views(views_file, 1, 256, os.path.join(outdir, "one_view.json"))
+    for size in plan["scaling_sizes"]:
+        rj = render(os.path.join(cap_dir, "packed_rgba8.cslf"), one_view,
+                    os.path.join(outdir, "scaling", str(size)), "auto", max(3, plan["frames"] // 3), size=size)
+        for x in rj["results"]:
+            scaling.append({"size": size, "mode": x["mode"], "frame_ms": x["wall_ms"], "layout": rj.get("layout")})
+    front = pareto(configurations)
+    speedups = []
+    for c in cycles_curve:
+        ok = [p for p in configurations if p["psnr_db"] is not None and p["psnr_db"] >= c["psnr_db"]]
+        if ok:
+            best = min(ok, key=lambda p: p["frame_ms"])
+            speedups.append({"samples": c["samples"], "cycles_psnr_db": c["psnr_db"], "cycles_s": c["seconds_per_frame"],
+                             "config": "N=%d W=%d %s %s %s" % (best["N"], best["W"], best["codec"], best["layout"], best["mode"]),
+                             "lf_ms": best["frame_ms"], "speedup": 1e3 * c["seconds_per_frame"] / best["frame_ms"]})
+    results = {"scene": name, "plan": plan_name, "machine": machine(), "renderer": renderer,
+               "command": "./cslf bench --scene %s%s" % (a.scene, " --quick" if a.quick else ""),
+               "views": plan["views"], "view_size": plan["view_size"], "frames": plan["frames"],
+               "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
+               "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
+               "scaling": scaling, "scaling_sizes": plan["scaling_sizes"],
+               "scaling_config": "N=%d W=%d rgba8, layout %s" % (n, w, scaling[0]["layout"] if scaling else "-"),
+               "elapsed_s": time.time() - start}
+    with open(os.path.join(outdir, "results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    plots(results, outdir)
+    report(results, outdir)
+    log("report: %s" % os.path.join(outdir, "report.md"))
+
+
+if __name__ == "__main__":
+    main()
