@@ -183,9 +183,11 @@ def plots(results, outdir):
     files.append(f)
     if results["scaling"]:
         fig, ax = plt.subplots(figsize=(7, 4.5))
-        for mode in MODES:
-            s = sorted((r for r in results["scaling"] if r["mode"] == mode), key=lambda r: r["size"])
-            ax.plot([r["size"] for r in s], [r["frame_ms"] for r in s], "-o", label=mode)
+        for config, style in zip(sorted({r["config"] for r in results["scaling"]}), ("-o", "--s")):
+            for mode in MODES:
+                s = sorted((r for r in results["scaling"] if r["mode"] == mode and r["config"] == config),
+                           key=lambda r: r["size"])
+                ax.plot([r["size"] for r in s], [r["frame_ms"] for r in s], style, label="%s %s" % (config, mode))
         ax.set_xscale("log", base=2)
         ax.set_yscale("log")
         ax.set_xlabel("render size (pixels square)")
@@ -235,11 +237,14 @@ def report(results, outdir):
         lines.append("| %d | %d | %s | %s | %.2f | %.2f | %.2fx | %.2f | %.2f |" %
                      (b["N"], b["W"], b["codec"], b["mode"], b["atlas_ms"], b["volume_ms"],
                       b["atlas_ms"] / b["volume_ms"], b["atlas_psnr"], b["volume_psnr"]))
-    lines += ["", "## Resolution scaling", "", "| mode | " + " | ".join(str(s) for s in r["scaling_sizes"]) + " |",
-              "|---|" + "---|" * len(r["scaling_sizes"])]
-    for mode in MODES:
-        row = [next((x["frame_ms"] for x in r["scaling"] if x["mode"] == mode and x["size"] == s), None) for s in r["scaling_sizes"]]
-        lines.append("| %s | %s |" % (mode, " | ".join("%.1f ms" % v if v is not None else "-" for v in row)))
+    lines += ["", "## Resolution scaling (frame ms)", "",
+              "| payload | mode | " + " | ".join(str(s) for s in r["scaling_sizes"]) + " |",
+              "|---|---|" + "---|" * len(r["scaling_sizes"])]
+    for config in sorted({x["config"] for x in r["scaling"]}):
+        for mode in MODES:
+            row = [next((x["frame_ms"] for x in r["scaling"] if x["config"] == config and x["mode"] == mode and
+                         x["size"] == s), None) for s in r["scaling_sizes"]]
+            lines.append("| %s | %s | %s |" % (config, mode, " | ".join("%.1f" % v if v is not None else "-" for v in row)))
     lines += ["", "Configuration: %s." % r["scaling_config"], "", "![resolution scaling](resolution_scaling.png)", "",
               "## Memory, capture and pack cost", "",
               "| N | W | views | capture s | views/s | overhead ms/view | codec | file MiB | pack Mpixel/s |",
@@ -262,13 +267,14 @@ def main():
     ap.add_argument("--scene", default="cornell")
     ap.add_argument("--quick", action="store_true", help="the CI smoke run (small, under 5 minutes)")
     ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
+    ap.add_argument("--cache", help="captures and ground truth to reuse (default bench/cache/<scene>)")
     a = ap.parse_args()
     plan_name = "quick" if a.quick else "full"
     plan = PLANS[plan_name]
     start = time.time()
     scene_file, views_file = scene_paths(a.scene)
     name = os.path.splitext(os.path.basename(a.scene))[0]
-    cache = os.path.join(ROOT, "bench", "cache", name)
+    cache = a.cache or os.path.join(ROOT, "bench", "cache", name)
     outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("-quick" if a.quick else ""))
     os.makedirs(cache, exist_ok=True)
     if os.path.isdir(outdir):
@@ -319,16 +325,19 @@ def main():
                                      "atlas_psnr": d["atlas"]["psnr_db"], "volume_psnr": d["volume"]["psnr_db"]})
         captures.append(cap)
 
-    # Resolution scaling on the largest capture, rgba8 in the volume layout and bc1 atlas.
+    # Resolution scaling on the largest capture: bc1 in the atlas, rgba8 in the volume layout.
     n, w = plan["grid"][-1]
     cap_dir = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, plan["capture_samples"]))
     scaling = []
     one_view = sized_views(views_file, 1, 256, os.path.join(outdir, "one_view.json"))
-    for size in plan["scaling_sizes"]:
-        rj = render(os.path.join(cap_dir, "packed_rgba8.cslf"), one_view,
-                    os.path.join(outdir, "scaling", str(size)), "auto", max(3, plan["frames"] // 3), size=size)
-        for x in rj["results"]:
-            scaling.append({"size": size, "mode": x["mode"], "frame_ms": x["wall_ms"], "layout": rj.get("layout")})
+    for codec, layout in (("bc1", "atlas"), ("rgba8", "volume")):
+        for size in plan["scaling_sizes"]:
+            rj = render(os.path.join(cap_dir, "packed_%s.cslf" % codec), one_view,
+                        os.path.join(outdir, "scaling", "%s_%s_%d" % (codec, layout, size)), layout,
+                        max(3, plan["frames"] // 3), size=size)
+            for x in rj["results"]:
+                scaling.append({"size": size, "mode": x["mode"], "frame_ms": x["wall_ms"],
+                                "config": "%s %s" % (codec, rj.get("layout", layout))})
     front = pareto(configurations)
     speedups = []
     for c in cycles_curve:
@@ -344,7 +353,7 @@ def main():
                "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
                "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
                "scaling": scaling, "scaling_sizes": plan["scaling_sizes"],
-               "scaling_config": "N=%d W=%d rgba8, layout %s" % (n, w, scaling[0]["layout"] if scaling else "-"),
+               "scaling_config": "N=%d W=%d, one novel view" % (n, w),
                "elapsed_s": time.time() - start}
     with open(os.path.join(outdir, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
