@@ -131,6 +131,18 @@ def render(packed, views, out, layout, frames, truth_dir=None, size=None):
     return json.load(open(os.path.join(out, "render.json")))
 
 
+def stability():
+    """The GPU-vs-CPU hard cases (tests/player/gpu_vs_cpu_test.cpp), as a table."""
+    text = run([os.path.join(BIN, "cslf_gpu_tests"), "--gtest_filter=GpuVsCpu.*"])
+    rows = []
+    for m in re.finditer(r"^(\S+)/(atlas|volume)\s+(NNI|LI|BLI|BCI|CBSI)\s+compared\s+(\d+) px, max error "
+                         r"([0-9.e+-]+), (\d+) over [0-9.e+-]+, (\d+) non-finite", text, re.M):
+        rows.append({"case": m.group(1), "layout": m.group(2), "mode": m.group(3), "pixels": int(m.group(4)),
+                     "max_error": float(m.group(5)), "over_tolerance": int(m.group(6)),
+                     "non_finite": int(m.group(7))})
+    return rows
+
+
 def mean(xs):
     xs = [x for x in xs if x is not None]
     return sum(xs) / len(xs) if xs else None
@@ -257,7 +269,22 @@ def report(results, outdir):
                           "%.1f" % c["overhead_ms_per_view"] if c["overhead_ms_per_view"] else "-",
                           p["codec"], p["file_bytes"] / 2 ** 20,
                           "%.1f" % p["mpixel_per_s"] if p["mpixel_per_s"] else "-"))
-    lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", ""]
+    lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", "",
+              "## Numerical stability: the hard cases, GPU against the CPU reference", "",
+              "Analytic light fields (exact float texels), 96x96 views; the CPU reference works in double "
+              "precision. Largest per-pixel error off the box's outline (a crack would be >= 0.1), pixels "
+              "over the 4e-3 tolerance, and non-finite pixels, over all five modes.", "",
+              "| case | layout | pixels per mode | max error | over tolerance | non-finite | cracks |",
+              "|---|---|---|---|---|---|---|"]
+    cases = {}
+    for h in r["hard_cases"]:
+        cases.setdefault((h["case"], h["layout"]), []).append(h)
+    for (case, layout), hs in cases.items():
+        worst = max(x["max_error"] for x in hs)
+        lines.append("| %s | %s | %d | %.1e | %d | %d | %s |" % (case, layout, hs[0]["pixels"], worst,
+                     sum(x["over_tolerance"] for x in hs), sum(x["non_finite"] for x in hs),
+                     "none" if worst < 0.1 else "YES"))
+    lines.append("")
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(lines))
 
@@ -338,6 +365,7 @@ def main():
             for x in rj["results"]:
                 scaling.append({"size": size, "mode": x["mode"], "frame_ms": x["wall_ms"],
                                 "config": "%s %s" % (codec, rj.get("layout", layout))})
+    hard_cases = stability()
     front = pareto(configurations)
     speedups = []
     for c in cycles_curve:
@@ -352,7 +380,7 @@ def main():
                "views": plan["views"], "view_size": plan["view_size"], "frames": plan["frames"],
                "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
                "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
-               "scaling": scaling, "scaling_sizes": plan["scaling_sizes"],
+               "scaling": scaling, "scaling_sizes": plan["scaling_sizes"], "hard_cases": hard_cases,
                "scaling_config": "N=%d W=%d, one novel view" % (n, w),
                "elapsed_s": time.time() - start}
     with open(os.path.join(outdir, "results.json"), "w") as f:

@@ -16,6 +16,7 @@
 #include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/light_field_file.h"
+#include "cslf/parallel.h"
 
 namespace fs = std::filesystem;
 using namespace cslf;
@@ -181,13 +182,13 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
         std::error_code ec;
         fs::create_directories(fs::path(dir) / "views", ec);
         const int n = f.res.angular, w = f.res.spatial;
-        parallelForThreads(f.views(), threads, [&](int g) {
+        parallelFor(f.views(), [&](int g) {
             const ViewId id = viewOfGlobalIndex(g, n);
             Image img(w, w);
             const auto v = lf.view(id);
             std::copy(v.begin(), v.end(), img.pixels.begin());
             writePng(fs::path(dir) / "views" / (viewName(id) + ".png"), img);
-        });
+        }, threads);
     }
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
                             {"codec", std::string(codecName(f.codec))}};

@@ -1,21 +1,28 @@
 // The box math of lib/include/cslf/box.h and ray_box.h, line for line (tests hold them to
 // each other). Box-local coordinates throughout.
 
-// Face frames: outward normal, u axis, v axis as signed unit vectors (box.h's kFaceFrames).
-const vec3 kFaceNormal[6] = vec3[6](vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, 1), vec3(0, 0, -1));
-const vec3 kFaceU[6] = vec3[6](vec3(0, 1, 0), vec3(0, -1, 0), vec3(-1, 0, 0), vec3(1, 0, 0), vec3(1, 0, 0), vec3(1, 0, 0));
-const vec3 kFaceV[6] = vec3[6](vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 0, 1), vec3(0, 1, 0), vec3(0, -1, 0));
+// Face frames: outward normal, u axis, v axis as signed unit vectors (box.h's kFaceFrames),
+// by selects rather than indexed constant arrays (which llvmpipe runs lane by lane).
+vec3 faceNormal(int f) {
+    return vec3(equal(ivec3(f >> 1), ivec3(0, 1, 2))) * ((f & 1) == 0 ? 1.0 : -1.0);
+}
+vec3 faceU(int f) {
+    return f < 2 ? vec3(0.0, f == 0 ? 1.0 : -1.0, 0.0) : vec3(f == 2 ? -1.0 : 1.0, 0.0, 0.0);
+}
+vec3 faceV(int f) {
+    return f < 4 ? vec3(0.0, 0.0, 1.0) : vec3(0.0, f == 4 ? 1.0 : -1.0, 0.0);
+}
 
 int facePairIndex(int m, int n) { return 5 * m + (n < m ? n : n - 1); }
 
 vec2 faceUV(int f, vec3 q, vec3 halfExtents) {
-    vec3 u = kFaceU[f], v = kFaceV[f];
+    vec3 u = faceU(f), v = faceV(f);
     return vec2(0.5 + dot(q, u) / (2.0 * dot(abs(u), halfExtents)),
                 0.5 + dot(q, v) / (2.0 * dot(abs(v), halfExtents)));
 }
 
 vec3 snapToFace(int f, vec3 p, vec3 halfExtents) {
-    vec3 n = kFaceNormal[f];
+    vec3 n = faceNormal(f);
     return mix(clamp(p, -halfExtents, halfExtents), n * halfExtents, abs(n));
 }
 
@@ -55,9 +62,10 @@ RayCoords rayCoordsFromBoxPoint(vec3 o, vec3 d, vec3 halfExtents) {
     float tEnter = max(tNear.x, max(tNear.y, tNear.z));
     float tExit = min(tFar.x, min(tFar.y, tFar.z));
     if (!(tEnter < tExit)) return r;
-    bvec3 positive = greaterThan(d, vec3(0.0));
-    r.m = 2 * enterAxis + (positive[enterAxis] ? 1 : 0);
-    r.n = 2 * exitAxis + (positive[exitAxis] ? 0 : 1);
+    float dEnter = enterAxis == 0 ? d.x : (enterAxis == 1 ? d.y : d.z);
+    float dExit = exitAxis == 0 ? d.x : (exitAxis == 1 ? d.y : d.z);
+    r.m = 2 * enterAxis + (dEnter > 0.0 ? 1 : 0);
+    r.n = 2 * exitAxis + (dExit > 0.0 ? 0 : 1);
     if (r.m == r.n) return r;
     r.hit = true;
     r.uv = faceUV(r.m, snapToFace(r.m, o + tEnter * d, halfExtents), halfExtents);

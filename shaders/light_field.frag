@@ -34,12 +34,20 @@ vec2 tileTexel(vec2 st) {
     return clamp(st * w - 0.5, vec2(0.0), vec2(w - 1.0)) + 0.5;
 }
 
+// Quotient and remainder of small non-negative integers in float arithmetic (exact below
+// 2^22): integer division has no vector instruction on CPUs, so llvmpipe would run it lane by
+// lane, several times per fetch.
+vec2 divMod(float a, float b) {
+    float q = floor((a + 0.5) / b);
+    return vec2(q, a - q * b);
+}
+
 vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
-    int g = (pair * uAngular + j) * uAngular + i;
-    int perLayer = uTiles.x * uTiles.y;
-    int k = g % perLayer;
-    ivec2 tile = ivec2(k % uTiles.x, k / uTiles.x);
-    int layer = g / perLayer;
+    float g = float((pair * uAngular + j) * uAngular + i);
+    vec2 layerAndTile = divMod(g, float(uTiles.x * uTiles.y));
+    vec2 rowAndColumn = divMod(layerAndTile.y, float(uTiles.x));
+    ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
+    int layer = int(layerAndTile.x);
     if (nearest) {
         ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
         return texelFetch(uAtlas, ivec3(tile * uSpatial + xy, layer), 0);
@@ -51,8 +59,8 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
 // Volume: tile (pair N + j), slice coordinate a along u (sample i at a = i), clamped to the
 // grid so the filter's clamp-to-edge matches the clamped taps of taps1D.
 vec4 fetchVolume(int pair, int j, float a, vec2 st, bool nearest) {
-    int k = pair * uAngular + j;
-    ivec2 tile = ivec2(k % uTiles.x, k / uTiles.x);
+    vec2 rowAndColumn = divMod(float(pair * uAngular + j), float(uTiles.x));
+    ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
     if (nearest) {
         ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
         return texelFetch(uVolume, ivec3(tile * uSpatial + xy, int(a)), 0);

@@ -3,19 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <fstream>
 #include <limits>
-#include <mutex>
-#include <thread>
 
 #include <unistd.h>
 
 #include "cslf/atomic_file.h"
 #include "cslf/error.h"
+#include "cslf/parallel.h"
 
 namespace cslf {
 
@@ -94,30 +91,6 @@ std::span<const std::uint16_t> LightFieldFile::viewDepth(int g) const {
     if (depthResolution == 0) return {};
     const std::size_t n = std::size_t(depthResolution) * std::size_t(depthResolution);
     return std::span<const std::uint16_t>(depth).subspan(std::size_t(g) * n, n);
-}
-
-void parallelForThreads(int count, int threads, const std::function<void(int)>& body) {
-    if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-    threads = std::clamp(threads, 1, std::max(count, 1));
-    std::atomic<int> next{0};
-    std::exception_ptr failure;
-    std::mutex failureMutex;
-    const auto worker = [&] {
-        for (int k = next++; k < count; k = next++) {
-            try {
-                body(k);
-            } catch (...) {
-                const std::lock_guard lock(failureMutex);
-                if (!failure) failure = std::current_exception();
-                next = count;
-            }
-        }
-    };
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    pool.clear();
-    if (failure) std::rethrow_exception(failure);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -651,7 +624,7 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
                            std::size_t(f.depthResolution),
                        floatToHalf(std::numeric_limits<float>::infinity()));
     }
-    parallelForThreads(f.views(), options.threads, [&](int g) {
+    parallelFor(f.views(), [&](int g) {
         thread_local std::vector<glm::vec4> rgba;
         thread_local std::vector<float> depth;
         rgba.assign(w2, glm::vec4(0.0f));
@@ -659,7 +632,7 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         source(g, rgba, depth);
         encodeTile(f, g, rgba, options.bc1);
         if (div > 0) encodeDepth(f, g, depth);
-    });
+    }, options.threads);
     return f;
 }
 
@@ -730,12 +703,12 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
 LightField decodeLightField(const LightFieldFile& f, int threads) {
     LightField lf(f.box, f.res);
     const int n = f.res.angular;
-    parallelForThreads(f.views(), threads, [&](int g) {
+    parallelFor(f.views(), [&](int g) {
         const int pair = g / (n * n);
         const int r = g % (n * n);
         const FacePair fp = facePairOf(pair);
         decodeView(f, g, lf.view(ViewId{fp.m, r % n, r / n, fp.n}));
-    });
+    }, threads);
     return lf;
 }
 

@@ -9,9 +9,9 @@
 
 namespace cslf {
 
-void parallelFor(int count, const std::function<void(int)>& body) {
-    const int threads =
-        std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, std::max(count, 1));
+void parallelFor(int count, const std::function<void(int)>& body, int threads) {
+    if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+    threads = std::clamp(threads, 1, std::max(count, 1));
     std::atomic<int> next{0};
     std::exception_ptr failure;
     std::mutex failureMutex;

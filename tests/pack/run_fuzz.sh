@@ -2,7 +2,7 @@
 # Builds the .cslf reader fuzzer with clang (libFuzzer + ASan + UBSan) and runs it for a
 # bounded time. The main build never uses clang; this script compiles only what the reader
 # needs (block_codec.cpp, light_field_file.cpp, atomic_file.cpp, light_field.cpp,
-# interpolation.cpp) and links libsquish (the seed writer encodes BC1).
+# interpolation.cpp, parallel.cpp) and links libsquish (the seed writer encodes BC1).
 #   tests/pack/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)]
 # Seeds: small valid files of each codec with and without depth (fuzz_seeds.cpp). The fuzz
 # build defines FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION, which turns the CRC checks off so
@@ -18,8 +18,8 @@ FLAGS=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 [ "${MODE:-nocrc}" = crc ] || FLAGS+=(-DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 SRC=("$ROOT/lib/src/block_codec.cpp" "$ROOT/lib/src/light_field_file.cpp"
      "$ROOT/lib/src/atomic_file.cpp" "$ROOT/lib/src/light_field.cpp"
-     "$ROOT/lib/src/interpolation.cpp")
-clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -o "$OUT/fuzz_reader"
+     "$ROOT/lib/src/interpolation.cpp" "$ROOT/lib/src/parallel.cpp")
+clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -pthread -o "$OUT/fuzz_reader"
 # Seed writer: same sources without the fuzzer main.
 clang++ -std=c++20 -O1 -I"$ROOT/lib/include" "${SRC[@]}" "$ROOT/tests/pack/fuzz_seeds.cpp" \
     -lsquish -pthread -o "$OUT/fuzz_seeds"

@@ -90,9 +90,9 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
         const Image gpu = target.read();
         const Image cpu = renderReference(lf, camera, mode, kBackground).image;
         const Comparison r = compare(gpu, cpu, camera, lf.box());
-        std::printf("%-14s %-4s compared %5d px, max error %.2e, %d over %.0e\n", what.c_str(),
-                    std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                    r.overTolerance, kPixelTolerance);
+        std::printf("%-14s %-4s compared %5d px, max error %.2e, %d over %.0e, %d non-finite\n",
+                    what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
+                    r.overTolerance, kPixelTolerance, r.nonFinite);
         EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
         EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
         EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);

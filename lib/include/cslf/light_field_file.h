@@ -123,7 +123,5 @@ std::vector<float> decodeDepth(const LightFieldFile& file);
 // Decodes one view (W*W pixels) into out.
 void decodeView(const LightFieldFile& file, int g, std::span<glm::vec4> out);
 
-// Runs body(k) for k in [0, count) on `threads` threads (0: all hardware threads).
-void parallelForThreads(int count, int threads, const std::function<void(int)>& body);
 
 }  // namespace cslf
