@@ -44,7 +44,6 @@ public:
     GpuLayout layout() const { return layout_; }
     glm::ivec2 tiles() const { return tiles_; }  // tiles across and down one layer or slice
     std::size_t gpuBytes() const { return bytes_; }
-    const std::string& formatName() const { return formatName_; }
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);

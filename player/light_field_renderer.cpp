@@ -120,18 +120,22 @@ void OffscreenTarget::bind() const {
     }
 }
 
-Image OffscreenTarget::read() const {
-    Image image(width_, height_);
+Image readPixels(int width, int height) {
+    Image image(width, height);
     std::vector<glm::vec4> rows(image.pixels.size());
-    glNamedFramebufferReadBuffer(framebuffer_, GL_COLOR_ATTACHMENT0);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, rows.data());
-    for (int y = 0; y < height_; ++y) {  // GL's row 0 is at the bottom
-        std::copy_n(rows.begin() + std::ptrdiff_t(height_ - 1 - y) * width_, width_,
-                    image.pixels.begin() + std::ptrdiff_t(y) * width_);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    for (int y = 0; y < height; ++y) {  // GL's row 0 is at the bottom
+        std::copy_n(rows.begin() + std::ptrdiff_t(height - 1 - y) * width, width,
+                    image.pixels.begin() + std::ptrdiff_t(y) * width);
     }
     return image;
+}
+
+Image OffscreenTarget::read() const {
+    glNamedFramebufferReadBuffer(framebuffer_, GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
+    return readPixels(width_, height_);
 }
 
 }  // namespace cslf

@@ -62,6 +62,9 @@ private:
     GLuint framebuffer_ = 0, colour_ = 0;
 };
 
+// Reads the bound read framebuffer's colour as float RGBA, row 0 on top as Image holds it.
+Image readPixels(int width, int height);
+
 // Box-local view-projection of a camera, computed in double precision.
 glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box);
 

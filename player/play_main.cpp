@@ -70,19 +70,12 @@ private:
     double lastMs_ = 0.0;
 };
 
+// The window's back buffer holds sRGB-encoded values; Image holds linear ones.
 Image readWindow(int width, int height) {
-    Image image(width, height);
-    std::vector<glm::vec4> rows(image.pixels.size());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
     glReadBuffer(GL_BACK);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
-    for (int y = 0; y < height; ++y) {
-        for (int x = 0; x < width; ++x) {
-            glm::vec4 p = rows[std::size_t(height - 1 - y) * width + x];
-            // The window holds sRGB-encoded values; Image holds linear ones.
-            image.at(x, y) = {srgbDecode(p.r), srgbDecode(p.g), srgbDecode(p.b), 1.0f};
-        }
-    }
+    Image image = readPixels(width, height);
+    for (glm::vec4& p : image.pixels) p = {srgbDecode(p.r), srgbDecode(p.g), srgbDecode(p.b), 1.0f};
     return image;
 }
 
