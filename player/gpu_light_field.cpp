@@ -76,7 +76,7 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
     for (int i = 0; i < n; ++i) {
         for (int k = 0; k < kFacePairCount * n; ++k) {
             const int pair = k / n, j = k % n;
-            const int g = (pair * n + j) * n + i;
+            const int g = globalViewIndex(pair, i, j, n);
             const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;
             for (int y = 0; y < w; ++y) {
                 std::copy_n(viewRow(g, y), std::size_t(w) * texelBytes,
@@ -90,10 +90,7 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
 GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     : box_(lf.box()), res_(lf.resolution()), layout_(layout), formatName_("rgba32f") {
     const int n = res_.angular, w = res_.spatial;
-    const auto viewOf = [&](int g) {
-        const FacePair fp = facePairOf(g / (n * n));
-        return lf.view({fp.m, g % n, (g / n) % n, fp.n});
-    };
+    const auto viewOf = [&](int g) { return lf.view(viewOfGlobalIndex(g, n)); };
     if (layout == GpuLayout::Volume) {
         uploadVolume(GL_RGBA32F, GL_FLOAT, sizeof(glm::vec4), [&](int g, int row) {
             return reinterpret_cast<const std::byte*>(viewOf(g).data() + std::size_t(row) * w);

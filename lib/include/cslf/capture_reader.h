@@ -82,11 +82,5 @@ std::string viewName(const ViewId& v);  // m{m}_i{i}_j{j}_n{n}
 constexpr int globalIndex(const ViewId& v, int angular) {
     return globalViewIndex(facePairIndex(v.m, v.n), v.i, v.j, angular);
 }
-// The view with global index g.
-constexpr ViewId viewOfGlobalIndex(int g, int angular) {
-    const int pair = g / (angular * angular), r = g % (angular * angular);
-    const FacePair fp = facePairOf(pair);
-    return {fp.m, r % angular, r / angular, fp.n};
-}
 
 }  // namespace cslf

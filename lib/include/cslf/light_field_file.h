@@ -44,6 +44,12 @@ inline constexpr std::size_t kPayloadAlignment = 4096;
 constexpr int globalViewIndex(int pair, int i, int j, int angular) {
     return (pair * angular + j) * angular + i;
 }
+// The view with global index g.
+constexpr ViewId viewOfGlobalIndex(int g, int angular) {
+    const int pair = g / (angular * angular), r = g % (angular * angular);
+    const FacePair fp = facePairOf(pair);
+    return {fp.m, r % angular, r / angular, fp.n};
+}
 constexpr int viewCount(Resolution res) { return kFacePairCount * res.angular * res.angular; }
 
 struct AtlasLayout {
