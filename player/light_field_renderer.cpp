@@ -27,8 +27,8 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
     return glm::mat4(projection * view);
 }
 
-LightFieldRenderer::LightFieldRenderer()
-    : program_(std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource())) {
+LightFieldRenderer::LightFieldRenderer() {
+    program(Interp::BLI, GpuLayout::Atlas);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -36,6 +36,14 @@ LightFieldRenderer::LightFieldRenderer()
 LightFieldRenderer::~LightFieldRenderer() {
     glDeleteQueries(1, &timerQuery_);
     glDeleteVertexArrays(1, &vertexArray_);
+}
+
+const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout) {
+    const int m = static_cast<int>(mode);
+    const bool volume = layout == GpuLayout::Volume;
+    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0];
+    if (!p) p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(m, volume));
+    return *p;
 }
 
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
@@ -51,26 +59,25 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    program_->use();
+    const GlProgram& prog = program(mode, lf.layout());
+    prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
-    glUniformMatrix4fv(program_->uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
+    glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
     const glm::vec3 half(lf.box().halfExtents);
-    glUniform3fv(program_->uniform("uHalfExtents"), 1, &half[0]);
+    glUniform3fv(prog.uniform("uHalfExtents"), 1, &half[0]);
     const CameraBasis basis = cameraBasis(camera);
     const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
     const glm::vec2 viewport(camera.width, camera.height);
-    glUniform3fv(program_->uniform("uForward"), 1, &forward[0]);
-    glUniform3fv(program_->uniform("uRight"), 1, &right[0]);
-    glUniform3fv(program_->uniform("uUp"), 1, &up[0]);
-    glUniform2fv(program_->uniform("uViewportSize"), 1, &viewport[0]);
-    glUniform1i(program_->uniform("uAngular"), lf.resolution().angular);
-    glUniform1i(program_->uniform("uSpatial"), lf.resolution().spatial);
-    glUniform2iv(program_->uniform("uTiles"), 1, &lf.tiles()[0]);
-    glUniform1i(program_->uniform("uVolumeLayout"), lf.layout() == GpuLayout::Volume ? 1 : 0);
-    glUniform1i(program_->uniform("uMode"), static_cast<int>(mode));
-    glUniform3fv(program_->uniform("uBackground"), 1, &background[0]);
-    glUniform1i(program_->uniform("uAtlas"), 0);
-    glUniform1i(program_->uniform("uVolume"), 1);
+    glUniform3fv(prog.uniform("uForward"), 1, &forward[0]);
+    glUniform3fv(prog.uniform("uRight"), 1, &right[0]);
+    glUniform3fv(prog.uniform("uUp"), 1, &up[0]);
+    glUniform2fv(prog.uniform("uViewportSize"), 1, &viewport[0]);
+    glUniform1i(prog.uniform("uAngular"), lf.resolution().angular);
+    glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
+    glUniform2iv(prog.uniform("uTiles"), 1, &lf.tiles()[0]);
+    glUniform3fv(prog.uniform("uBackground"), 1, &background[0]);
+    glUniform1i(prog.uniform("uAtlas"), 0);
+    glUniform1i(prog.uniform("uVolume"), 1);
     lf.bind();
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 36);

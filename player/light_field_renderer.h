@@ -36,7 +36,9 @@ public:
                         glm::vec3 background, bool* eyeInside = nullptr);
 
 private:
-    std::unique_ptr<GlProgram> program_;
+    // One program per (mode, layout), compiled on first use.
+    const GlProgram& program(Interp mode, GpuLayout layout);
+    std::unique_ptr<GlProgram> programs_[5][2];
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
 };

@@ -9,9 +9,14 @@
 //   filter is linear in u too. Pairs of u taps with weights of one sign become one fetch at
 //   the weighted position (GPU Gems 2, ch. 20): 1, 1, 2, 12, 8 fetches. Uncompressed only.
 // Both evaluate the same taps1D weights as the CPU reference.
+//
+// The mode and the layout are compile-time constants (CSLF_MODE, CSLF_VOLUME, defined by the
+// renderer before this source): one program per combination, so each runs only its own code.
+// llvmpipe, for one, executes both sides of a branch on a uniform.
+const int kMode = CSLF_MODE;
+const bool kVolumeLayout = CSLF_VOLUME != 0;
 uniform sampler2DArray uAtlas;
 uniform sampler3D uVolume;
-uniform bool uVolumeLayout;
 uniform vec3 uHalfExtents;
 uniform vec3 uForward;          // camera basis: forward, and right and up scaled so that
 uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
@@ -20,7 +25,6 @@ uniform vec2 uViewportSize;
 uniform int uAngular;           // N
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
-uniform int uMode;
 uniform vec3 uBackground;
 
 in vec3 vBoxPoint;
@@ -77,7 +81,7 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
     if (tu.count == 1) return fetchVolume(pair, j, float(tu.index[0]), st, nearest);
     if (tu.count == 2) return fetchVolume(pair, j, tu.base + tu.weight[1], st, false);
     vec4 w = tu.weight;  // taps at base - 1 .. base + 2
-    if (uMode == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
+    if (kMode == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
         return (w.x + w.y) * fetchVolume(pair, j, tu.base - 1.0 + w.y / (w.x + w.y), st, false) +
                (w.z + w.w) * fetchVolume(pair, j, tu.base + 1.0 + w.w / (w.z + w.w), st, false);
     }
@@ -99,13 +103,13 @@ void main() {
         return;
     }
     int pair = facePairIndex(c.m, c.n);
-    int kernel = angularKernel(uMode);
+    int kernel = angularKernel(kMode);
     Taps1D tu = taps1D(kernel, c.uv.x * float(uAngular) - 0.5, uAngular);
     Taps1D tv = taps1D(kernel, c.uv.y * float(uAngular) - 0.5, uAngular);
-    bool nearest = uMode == kNNI;
+    bool nearest = kMode == kNNI;
     vec4 sum = vec4(0.0);
     for (int b = 0; b < tv.count; ++b) {
-        if (uVolumeLayout) {
+        if (kVolumeLayout) {
             sum += tv.weight[b] * volumeRow(pair, tv.index[b], tu, c.st, nearest);
             continue;
         }
