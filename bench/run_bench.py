@@ -158,6 +158,11 @@ def pareto(points):
     return front
 
 
+def save_figure(fig, outdir, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, name), dpi=110)
+
+
 def plots(results, outdir):
     try:
         import matplotlib
@@ -165,8 +170,7 @@ def plots(results, outdir):
         import matplotlib.pyplot as plt
     except ImportError:
         log("matplotlib missing (python3-matplotlib): no plots")
-        return []
-    files = []
+        return
     pts = results["configurations"]
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for codec, marker in (("bc1", "o"), ("rgba8", "s"), ("rgba16f", "^")):
@@ -189,10 +193,7 @@ def plots(results, outdir):
                                                        results["renderer"]), fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    f = os.path.join(outdir, "error_vs_speed.png")
-    fig.tight_layout()
-    fig.savefig(f, dpi=110)
-    files.append(f)
+    save_figure(fig, outdir, "error_vs_speed.png")
     if results["scaling"]:
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for config, style in zip(sorted({r["config"] for r in results["scaling"]}), ("-o", "--s")):
@@ -207,11 +208,7 @@ def plots(results, outdir):
         ax.set_title("resolution scaling (%s)" % results["renderer"], fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
-        f = os.path.join(outdir, "resolution_scaling.png")
-        fig.tight_layout()
-        fig.savefig(f, dpi=110)
-        files.append(f)
-    return files
+        save_figure(fig, outdir, "resolution_scaling.png")
 
 
 def report(results, outdir):
