@@ -5,6 +5,7 @@ add_library(cslf
   src/atomic_file.cpp
   src/block_codec.cpp
   src/capture_reader.cpp
+  src/depth_correction.cpp
   src/camera.cpp
   src/image.cpp
   src/interpolation.cpp

@@ -8,7 +8,8 @@ set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/common_box.glsl
   ${PROJECT_SOURCE_DIR}/shaders/interpolation.glsl
   ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
-  ${PROJECT_SOURCE_DIR}/shaders/light_field.frag)
+  ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
+  ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl)
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_custom_command(
   OUTPUT ${shader_cpp}

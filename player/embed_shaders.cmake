@@ -14,7 +14,7 @@ std::string lightFieldVertexSource() {
 std::string lightFieldFragmentSource(int mode, bool volumeLayout) {
     return std::string(\"#version 450 core\\n#define CSLF_MODE \") + std::to_string(mode) +
            \"\\n#define CSLF_VOLUME \" + (volumeLayout ? \"1\" : \"0\") + \"\\n\" +
-           k_common_box_glsl + k_interpolation_glsl + k_light_field_frag;
+           k_common_box_glsl + k_interpolation_glsl + k_light_field_frag + k_depth_correction_glsl;
 }
 
 }  // namespace cslf\n")

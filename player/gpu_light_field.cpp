@@ -87,10 +87,39 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
     }
 }
 
+void GpuLightField::uploadDepth(int resolution, GLenum internalFormat, GLenum type,
+                                std::size_t texelBytes,
+                                const std::function<const void*(int g)>& view) {
+    const AtlasLayout atlas = chooseAtlasLayout(res_);
+    depthResolution_ = resolution;
+    depthTiles_ = atlas.tilesPerSide;
+    const int side = atlas.tilesPerSide * resolution;
+    depthBytes_ = std::size_t(side) * side * atlas.layers * texelBytes;
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &depthTexture_);
+    glTextureStorage3D(depthTexture_, 1, internalFormat, side, side, atlas.layers);
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+        throw Error("light field depth of " + mib(depthBytes_) +
+                    " does not fit in GPU memory (GL error " + std::to_string(e) + ")");
+    }
+    const int perLayer = atlas.tilesPerSide * atlas.tilesPerSide;
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int g = 0; g < viewCount(res_); ++g) {
+        const int k = g % perLayer;
+        glTextureSubImage3D(depthTexture_, 0, (k % atlas.tilesPerSide) * resolution,
+                            (k / atlas.tilesPerSide) * resolution, g / perLayer, resolution,
+                            resolution, 1, GL_RED, type, view(g));
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+}
+
 GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     : box_(lf.box()), res_(lf.resolution()), layout_(layout), formatName_("rgba32f") {
     const int n = res_.angular, w = res_.spatial;
     const auto viewOf = [&](int g) { return lf.view(viewOfGlobalIndex(g, n)); };
+    if (lf.hasDepth()) {
+        uploadDepth(lf.depthResolution(), GL_R32F, GL_FLOAT, sizeof(float),
+                    [&](int g) { return lf.viewDepth(viewOfGlobalIndex(g, n)).data(); });
+    }
     if (layout == GpuLayout::Volume) {
         uploadVolume(GL_RGBA32F, GL_FLOAT, sizeof(glm::vec4), [&](int g, int row) {
             return reinterpret_cast<const std::byte*>(viewOf(g).data() + std::size_t(row) * w);
@@ -118,6 +147,10 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
         case Codec::Rgba8: break;
         case Codec::Rgba16f: internalFormat = GL_RGBA16F; type = GL_HALF_FLOAT; texelBytes = 8; break;
         case Codec::Bc1: internalFormat = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT; break;
+    }
+    if (file.depthResolution > 0) {
+        uploadDepth(file.depthResolution, GL_R16F, GL_HALF_FLOAT, sizeof(std::uint16_t),
+                    [&](int g) { return file.viewDepth(g).data(); });
     }
     if (layout == GpuLayout::Volume) {
         if (isBlockCodec(file.codec)) {
@@ -147,8 +180,14 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
     }
 }
 
-GpuLightField::~GpuLightField() { glDeleteTextures(1, &texture_); }
+GpuLightField::~GpuLightField() {
+    glDeleteTextures(1, &texture_);
+    glDeleteTextures(1, &depthTexture_);
+}
 
-void GpuLightField::bind() const { glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_); }
+void GpuLightField::bind() const {
+    glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_);
+    if (depthTexture_ != 0) glBindTextureUnit(2, depthTexture_);
+}
 
 }  // namespace cslf

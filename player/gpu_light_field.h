@@ -5,6 +5,8 @@
 // - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (pair N + j) of each
 //   slice holds view (pair, i = slice, j). Uncompressed payloads only (no GPU filters BC1
 //   across slices of a 3D texture portably).
+// Depth, when the light field has it, is a third texture in either layout: a
+// GL_TEXTURE_2D_ARRAY of D x D tiles in the atlas's tile order, read with texelFetch.
 #pragma once
 
 #include <cstddef>
@@ -37,18 +39,26 @@ public:
     GpuLightField(const GpuLightField&) = delete;
     GpuLightField& operator=(const GpuLightField&) = delete;
 
-    // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1).
+    // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1),
+    // and depth to unit 2.
     void bind() const;
     const Box& box() const { return box_; }
     Resolution resolution() const { return res_; }
     GpuLayout layout() const { return layout_; }
     glm::ivec2 tiles() const { return tiles_; }  // tiles across and down one layer or slice
-    std::size_t gpuBytes() const { return bytes_; }
+    std::size_t gpuBytes() const { return bytes_ + depthBytes_; }  // colour and depth
+    std::size_t depthBytes() const { return depthBytes_; }
+    bool hasDepth() const { return depthResolution_ > 0; }
+    int depthResolution() const { return depthResolution_; }  // D
+    int depthTiles() const { return depthTiles_; }            // T of the depth atlas
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);
     void uploadVolume(GLenum internalFormat, GLenum type, std::size_t texelBytes,
                       const std::function<const std::byte*(int g, int row)>& viewRow);
+    // view(g) gives D x D values of `type` in the view's row order.
+    void uploadDepth(int resolution, GLenum internalFormat, GLenum type, std::size_t texelBytes,
+                     const std::function<const void*(int g)>& view);
 
     Box box_;
     Resolution res_;
@@ -58,6 +68,10 @@ private:
     std::string formatName_;
     GLenum target_ = GL_TEXTURE_2D_ARRAY;
     GLuint texture_ = 0;
+    int depthResolution_ = 0;
+    int depthTiles_ = 0;
+    std::size_t depthBytes_ = 0;
+    GLuint depthTexture_ = 0;
 };
 
 }  // namespace cslf

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "cslf/depth_correction.h"
 #include "cslf/error.h"
 #include "cslf/ray_coords.h"
 #include "shader_sources.h"
@@ -54,6 +55,10 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     const glm::dvec3 eye = camera.eye - lf.box().center;
     if (insideClosedBox(eye, lf.box().halfExtents)) return false;
 
+    if (isDepthCorrected(mode) && !lf.hasDepth()) {
+        throw Error(std::string(interpName(mode)) + " needs the light field's depth, and it has none "
+                    "(pack with --depth full, half or quarter)");
+    }
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
@@ -78,6 +83,15 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform3fv(prog.uniform("uBackground"), 1, &background[0]);
     glUniform1i(prog.uniform("uAtlas"), 0);
     glUniform1i(prog.uniform("uVolume"), 1);
+    if (isDepthCorrected(mode)) {
+        const glm::dvec3 h = lf.box().halfExtents;
+        const double faceSize = 2.0 * std::max(h.x, std::max(h.y, h.z));
+        glUniform1i(prog.uniform("uDepth"), 2);
+        glUniform1i(prog.uniform("uDepthResolution"), lf.depthResolution());
+        glUniform1i(prog.uniform("uDepthTiles"), lf.depthTiles());
+        glUniform1f(prog.uniform("uDepthTolerance"),
+                    float(kDepthTolerance * faceSize / lf.depthResolution()));
+    }
     lf.bind();
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 36);

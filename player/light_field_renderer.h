@@ -29,7 +29,7 @@ public:
 
     // Draws into the bound framebuffer (viewport camera.width x camera.height), clearing it
     // to the background first. Returns false, drawing only the background, if the eye is
-    // inside the box.
+    // inside the box. Throws Error for a depth-corrected mode on a light field without depth.
     bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, glm::vec3 background);
     // draw() with glFinish and a timer query around it.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
@@ -38,7 +38,7 @@ public:
 private:
     // One program per (mode, layout), compiled on first use.
     const GlProgram& program(Interp mode, GpuLayout layout);
-    std::unique_ptr<GlProgram> programs_[5][2];
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2];
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
 };

@@ -3,7 +3,8 @@
 //
 //   middle mouse: orbit     Shift + middle mouse: pan     wheel: zoom
 //   F: fly mode on/off (WASD, Q/E down/up, right mouse: look)
-//   1-5: NNI, LI, BLI, BCI, CBSI     P: play the camera path     F12: screenshot     Esc: quit
+//   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off (files with depth)
+//   P: play the camera path     F12: screenshot     Esc: quit
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -196,7 +197,12 @@ int run(const Options& o) {
             }
             if (!io.WantCaptureKeyboard) {
                 for (int k = 0; k < 5; ++k) {
-                    if (keys->pressed(GLFW_KEY_1 + k)) mode = kAllInterps[k];
+                    if (keys->pressed(GLFW_KEY_1 + k)) {
+                        mode = isDepthCorrected(mode) ? depthCorrected(kAllInterps[k]) : kAllInterps[k];
+                    }
+                }
+                if (keys->pressed(GLFW_KEY_C) && lf.hasDepth()) {
+                    mode = isDepthCorrected(mode) ? paperMode(mode) : depthCorrected(mode);
                 }
                 if (keys->pressed(GLFW_KEY_F)) fly = !fly;
                 if (keys->pressed(GLFW_KEY_P)) path.playing = !path.playing;
@@ -226,12 +232,18 @@ int run(const Options& o) {
             ImGui::Text("render %d x %d", fbWidth, fbHeight);
             ImGui::Text("light field N=%d W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
                         lf.resolution().spatial, source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
-            int modeIndex = static_cast<int>(mode);
+            int modeIndex = static_cast<int>(paperMode(mode));
             for (int k = 0; k < 5; ++k) {
                 if (k) ImGui::SameLine();
                 ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
             }
-            mode = kAllInterps[modeIndex];
+            bool corrected = isDepthCorrected(mode);
+            if (lf.hasDepth()) {
+                ImGui::Checkbox("depth-corrected (C)", &corrected);
+            } else {
+                ImGui::TextDisabled("depth-corrected: this light field has no depth");
+            }
+            mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
             ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                         fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
             if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
@@ -276,7 +288,7 @@ int main(int argc, char** argv) {
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
-    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI");
+    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected)");
     app.add_option("--layout", o.layout, "GPU layout: auto, atlas (the paper's way), volume")
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");

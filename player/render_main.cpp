@@ -110,6 +110,12 @@ int run(const Options& o) {
         const Camera& c = cameras[k];
         const std::optional<Image> truth =
             o.truth.empty() ? std::nullopt : std::optional<Image>(truthImage(o, k, c, background));
+        if (o.truth == "analytic") {  // the exact image beside the renders, to look at
+            char name[64];
+            std::snprintf(name, sizeof name, "view_%03zu_truth", k);
+            writeExr(o.outDir / (std::string(name) + ".exr"), *truth);
+            writePng(o.outDir / (std::string(name) + ".png"), *truth);
+        }
         for (Interp mode : modes) {
             Image image;
             bool eyeInside = false;
@@ -188,7 +194,7 @@ int main(int argc, char** argv) {
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
     app.add_option("--views", o.views, "camera views JSON (docs/conventions.md)")->required()->check(CLI::ExistingFile);
     app.add_option("-o,--out", o.outDir, "output folder")->required();
-    app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI")->delimiter(',');
+    app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected)")->delimiter(',');
     app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));
     app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")->check(CLI::Range(1, 4096));
     app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));

@@ -7,7 +7,7 @@
 namespace cslf {
 
 std::string lightFieldVertexSource();
-// The fragment shader specialised for an interpolation mode (0..4, Interp's order) and layout.
+// The fragment shader specialised for an interpolation mode (0..9, Interp's order) and layout.
 std::string lightFieldFragmentSource(int mode, bool volumeLayout);
 
 }  // namespace cslf

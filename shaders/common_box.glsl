@@ -21,6 +21,13 @@ vec2 faceUV(int f, vec3 q, vec3 halfExtents) {
                 0.5 + dot(q, v) / (2.0 * dot(abs(v), halfExtents)));
 }
 
+// Box-local point of face f at (u, v): the inverse of faceUV.
+vec3 facePoint(int f, vec2 uv, vec3 halfExtents) {
+    vec3 u = faceU(f), v = faceV(f);
+    return faceNormal(f) * halfExtents + u * ((uv.x - 0.5) * 2.0 * dot(abs(u), halfExtents)) +
+           v * ((uv.y - 0.5) * 2.0 * dot(abs(v), halfExtents));
+}
+
 vec3 snapToFace(int f, vec3 p, vec3 halfExtents) {
     vec3 n = faceNormal(f);
     return mix(clamp(p, -halfExtents, halfExtents), n * halfExtents, abs(n));

@@ -10,10 +10,15 @@
 //   the weighted position (GPU Gems 2, ch. 20): 1, 1, 2, 12, 8 fetches. Uncompressed only.
 // Both evaluate the same taps1D weights as the CPU reference.
 //
+// The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
+// the surface point (shaders/depth_correction.glsl, appended after this source).
+//
 // The mode and the layout are compile-time constants (CSLF_MODE, CSLF_VOLUME, defined by the
 // renderer before this source): one program per combination, so each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
-const int kMode = CSLF_MODE;
+const int kMode = CSLF_MODE;  // Interp's order: the paper's five, then the same depth-corrected
+const bool kDepthCorrected = kMode >= 5;
+const int kKernels = kDepthCorrected ? kMode - 5 : kMode;  // the paper's mode it filters like
 const bool kVolumeLayout = CSLF_VOLUME != 0;
 uniform sampler2DArray uAtlas;
 uniform sampler3D uVolume;
@@ -81,7 +86,7 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
     if (tu.count == 1) return fetchVolume(pair, j, float(tu.index[0]), st, nearest);
     if (tu.count == 2) return fetchVolume(pair, j, tu.base + tu.weight[1], st, false);
     vec4 w = tu.weight;  // taps at base - 1 .. base + 2
-    if (kMode == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
+    if (kKernels == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
         return (w.x + w.y) * fetchVolume(pair, j, tu.base - 1.0 + w.y / (w.x + w.y), st, false) +
                (w.z + w.w) * fetchVolume(pair, j, tu.base + 1.0 + w.w / (w.z + w.w), st, false);
     }
@@ -90,6 +95,8 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
            (w.y + w.z) * fetchVolume(pair, j, tu.base + w.z / (w.y + w.z), st, false) +
            w.w * fetchVolume(pair, j, float(tu.index[3]), st, false);
 }
+
+vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents);
 
 void main() {
     // The ray's direction comes from the camera basis: vBoxPoint - eye would cancel
@@ -103,10 +110,15 @@ void main() {
         return;
     }
     int pair = facePairIndex(c.m, c.n);
-    int kernel = angularKernel(kMode);
+    int kernel = angularKernel(kKernels);
     Taps1D tu = taps1D(kernel, c.uv.x * float(uAngular) - 0.5, uAngular);
     Taps1D tv = taps1D(kernel, c.uv.y * float(uAngular) - 0.5, uAngular);
-    bool nearest = kMode == kNNI;
+    if (kDepthCorrected) {
+        vec4 corrected = depthCorrectedSample(c, tu, tv, uHalfExtents);
+        fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * uBackground, corrected.a);
+        return;
+    }
+    bool nearest = kKernels == kNNI;
     vec4 sum = vec4(0.0);
     for (int b = 0; b < tv.count; ++b) {
         if (kVolumeLayout) {

@@ -89,6 +89,7 @@ std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name) {
 
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res) {
     LightField lf(box, res);
+    lf.allocateDepth(res.spatial);
     const int n = res.angular, w = res.spatial;
     parallelFor(kFacePairCount * n, [&](int job) {
         const FacePair fp = facePairOf(job / n);
@@ -97,13 +98,15 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
             const glm::dvec3 from = box.center + facePoint<double>(
                 fp.m, {cellCentre(i, n), cellCentre(j, n)}, box.halfExtents);
             auto pixels = lf.view({fp.m, i, j, fp.n});
+            auto depth = lf.viewDepth({fp.m, i, j, fp.n});
             for (int y = 0; y < w; ++y) {
                 for (int x = 0; x < w; ++x) {
                     const glm::dvec3 to = box.center + facePoint<double>(
                         fp.n, {cellCentre(x, w), cellCentre(y, w)}, box.halfExtents);
                     const auto hit = scene.trace(from, glm::normalize(to - from));
-                    pixels[static_cast<std::size_t>(y) * w + x] =
-                        hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(0.0f);
+                    const std::size_t k = static_cast<std::size_t>(y) * w + x;
+                    pixels[k] = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(0.0f);
+                    if (hit) depth[k] = static_cast<float>(hit->distance);
                 }
             }
         }

@@ -13,6 +13,11 @@ std::string_view interpName(Interp mode) {
         case Interp::BLI: return "BLI";
         case Interp::BCI: return "BCI";
         case Interp::CBSI: return "CBSI";
+        case Interp::DNNI: return "DNNI";
+        case Interp::DLI: return "DLI";
+        case Interp::DBLI: return "DBLI";
+        case Interp::DBCI: return "DBCI";
+        case Interp::DCBSI: return "DCBSI";
     }
     return "?";
 }
@@ -21,7 +26,7 @@ std::optional<Interp> parseInterp(std::string_view name) {
     std::string upper(name);
     std::transform(upper.begin(), upper.end(), upper.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::toupper(ch)); });
-    for (Interp mode : kAllInterps) {
+    for (Interp mode : kEveryInterp) {
         if (interpName(mode) == upper) return mode;
     }
     return std::nullopt;

@@ -1,5 +1,10 @@
 #include "cslf/light_field.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cslf/depth_correction.h"
 #include "cslf/error.h"
 
 namespace cslf {
@@ -22,24 +27,63 @@ std::span<const glm::vec4> LightField::view(const ViewId& v) const {
     return {texels_.data() + texelIndex(facePairIndex(v.m, v.n), v.i, v.j, 0, 0), w * w};
 }
 
+void LightField::allocateDepth(int resolution) {
+    const int w = res_.spatial;
+    if (resolution < 1 || resolution > w || w % resolution != 0 ||
+        (w / resolution != 1 && w / resolution != 2 && w / resolution != 4)) {
+        throw Error("depth resolution " + std::to_string(resolution) + " is not W, W/2 or W/4 (W = " +
+                    std::to_string(w) + ")");
+    }
+    depthResolution_ = resolution;
+    depth_.assign(texels_.size() / (std::size_t(w) * std::size_t(w)) * std::size_t(resolution) *
+                      std::size_t(resolution),
+                  std::numeric_limits<float>::infinity());
+}
+
+std::span<float> LightField::viewDepth(const ViewId& v) {
+    const std::size_t d2 = std::size_t(depthResolution_) * std::size_t(depthResolution_);
+    return {depth_.data() + viewIndex(facePairIndex(v.m, v.n), v.i, v.j) * d2, d2};
+}
+
+std::span<const float> LightField::viewDepth(const ViewId& v) const {
+    const std::size_t d2 = std::size_t(depthResolution_) * std::size_t(depthResolution_);
+    return {depth_.data() + viewIndex(facePairIndex(v.m, v.n), v.i, v.j) * d2, d2};
+}
+
+float LightField::depthAt(int pair, int i, int j, const glm::dvec2& st) const {
+    const int d = depthResolution_;
+    const int x = std::clamp(static_cast<int>(std::floor(st.x * d)), 0, d - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(st.y * d)), 0, d - 1);
+    return depth_[viewIndex(pair, i, j) * std::size_t(d) * std::size_t(d) +
+                  std::size_t(y) * std::size_t(d) + std::size_t(x)];
+}
+
+glm::dvec4 LightField::sampleView(int pair, int i, int j, const glm::dvec2& st,
+                                  Kernel1D spatial) const {
+    const int w = res_.spatial;
+    const auto ts = taps1D(spatial, gridCoordinate(st.x, w), w);
+    const auto tt = taps1D(spatial, gridCoordinate(st.y, w), w);
+    glm::dvec4 sum(0.0);
+    for (int y = 0; y < tt.count; ++y) {
+        for (int x = 0; x < ts.count; ++x) {
+            sum += ts.weight[x] * tt.weight[y] *
+                   glm::dvec4(texel(pair, i, j, ts.index[x], tt.index[y]));
+        }
+    }
+    return sum;
+}
+
 glm::vec4 LightField::sample(const RayCoords<double>& c, Interp mode) const {
+    if (isDepthCorrected(mode)) return sampleDepthCorrected(*this, c, mode);
     const int pair = facePairIndex(c.m, c.n);
-    const int n = res_.angular, w = res_.spatial;
+    const int n = res_.angular;
     const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n), n);
     const auto tv = taps1D(angularKernel(mode), gridCoordinate(c.uv.y, n), n);
-    const auto ts = taps1D(spatialKernel(mode), gridCoordinate(c.st.x, w), w);
-    const auto tt = taps1D(spatialKernel(mode), gridCoordinate(c.st.y, w), w);
     glm::dvec4 sum(0.0);
     for (int b = 0; b < tv.count; ++b) {
         for (int a = 0; a < tu.count; ++a) {
-            const double wuv = tu.weight[a] * tv.weight[b];
-            for (int y = 0; y < tt.count; ++y) {
-                for (int x = 0; x < ts.count; ++x) {
-                    const double wt = wuv * ts.weight[x] * tt.weight[y];
-                    sum += wt * glm::dvec4(texel(pair, tu.index[a], tv.index[b], ts.index[x],
-                                                 tt.index[y]));
-                }
-            }
+            sum += tu.weight[a] * tv.weight[b] *
+                   sampleView(pair, tu.index[a], tv.index[b], c.st, spatialKernel(mode));
         }
     }
     return glm::vec4(sum);

@@ -640,14 +640,22 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads) 
     EncodeOptions options;
     options.codec = codec;
     options.threads = threads;
-    const int n = lf.angular();
+    options.depthDivisor = lf.hasDepth() ? lf.spatial() / lf.depthResolution() : 0;
+    const int n = lf.angular(), w = lf.spatial(), div = options.depthDivisor;
     return encodeViews(lf.box(), lf.resolution(), options,
-                       [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
-                           const int pair = g / (n * n);
-                           const int r = g % (n * n);
-                           const FacePair fp = facePairOf(pair);
-                           const auto view = lf.view(ViewId{fp.m, r % n, r / n, fp.n});
+                       [&](int g, std::span<glm::vec4> rgba, std::span<float> depth) {
+                           const ViewId v = viewOfGlobalIndex(g, n);
+                           const auto view = lf.view(v);
                            std::copy(view.begin(), view.end(), rgba.begin());
+                           if (div == 0) return;
+                           // Each depth texel stands for its div x div pixels.
+                           const auto d = lf.viewDepth(v);
+                           for (int y = 0; y < w; ++y) {
+                               for (int x = 0; x < w; ++x) {
+                                   depth[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                                       d[std::size_t(y / div) * std::size_t(w / div) + std::size_t(x / div)];
+                               }
+                           }
                        });
 }
 
@@ -702,12 +710,15 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
 
 LightField decodeLightField(const LightFieldFile& f, int threads) {
     LightField lf(f.box, f.res);
+    if (f.depthResolution > 0) lf.allocateDepth(f.depthResolution);
     const int n = f.res.angular;
     parallelFor(f.views(), [&](int g) {
-        const int pair = g / (n * n);
-        const int r = g % (n * n);
-        const FacePair fp = facePairOf(pair);
-        decodeView(f, g, lf.view(ViewId{fp.m, r % n, r / n, fp.n}));
+        const ViewId v = viewOfGlobalIndex(g, n);
+        decodeView(f, g, lf.view(v));
+        if (f.depthResolution == 0) return;
+        const auto in = f.viewDepth(g);
+        const auto out = lf.viewDepth(v);
+        for (std::size_t k = 0; k < in.size(); ++k) out[k] = halfToFloat(in[k]);
     }, threads);
     return lf;
 }

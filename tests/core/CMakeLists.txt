@@ -5,6 +5,7 @@ add_executable(cslf_core_tests
   reference_renderer_test.cpp
   metrics_test.cpp
   camera_test.cpp
+  depth_correction_test.cpp
 )
 target_link_libraries(cslf_core_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
 gtest_discover_tests(cslf_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/depth_correction.h"
 #include "cslf/metrics.h"
 
 namespace cslf {
@@ -69,6 +70,34 @@ TEST(ReferenceRenderer, ErrorFallsAsResolutionRisesAndSmootherModesBeatNni) {
     }
 }
 
+// Depth correction removes the angular ghosting the paper's modes show at novel views; the
+// same taps, the same weights, so every mode gains.
+TEST(ReferenceRenderer, DepthCorrectedModesBeatThePapersOnMatteAndGlossy) {
+    for (const char* name : {"matte", "glossy"}) {
+        const auto scene = makeAnalyticScene(name);
+        for (Resolution res : {Resolution{4, 32}, Resolution{8, 32}}) {
+            const LightField lf = captureAnalytic(*scene, scene->box(), res);
+            const auto views = novelViews(scene->box(), 96);
+            for (Interp mode : kAllInterps) {
+                double paper = 0.0, corrected = 0.0;
+                for (const Camera& c : views) {
+                    const Image truth = renderAnalytic(*scene, c, kBackground);
+                    paper += psnr(renderReference(lf, c, mode, kBackground).image, truth);
+                    corrected += psnr(renderReference(lf, c, depthCorrected(mode), kBackground).image, truth);
+                }
+                paper /= double(views.size());
+                corrected /= double(views.size());
+                std::printf("%-6s N=%d W=%d %-4s %.2f dB, depth-corrected %.2f dB\n", name,
+                            res.angular, res.spatial, std::string(interpName(mode)).c_str(), paper,
+                            corrected);
+                // Measured: +0.8 (NNI, LI at N = 4) to +3.7 dB (CBSI at N = 8).
+                const double gain = paperMode(mode) == Interp::NNI || paperMode(mode) == Interp::LI ? 0.5 : 2.0;
+                EXPECT_GT(corrected, paper + gain) << name << " N=" << res.angular << " " << interpName(mode);
+            }
+        }
+    }
+}
+
 TEST(ReferenceRenderer, AngularAndSpatialResolutionEachReduceTheError) {
     const auto scene = makeAnalyticScene("glossy");
     const double coarseAngular = meanPsnr(*scene, {4, 48}, Interp::BLI, 64);
@@ -80,10 +109,17 @@ TEST(ReferenceRenderer, AngularAndSpatialResolutionEachReduceTheError) {
     EXPECT_GT(fineAngular, coarseSpatial + 1.0);
 }
 
+// For the depth-corrected modes too: occlusion edges (the sphere over the floor) do not tear.
+// One pixel of 5777 is half covered under DBLI (0.51) and DBCI (0.47): where the sphere's
+// lower edge, the floor's far edge 5 cm behind it and the void past that meet, finer than
+// the angular sampling (the views 0.25 m apart disagree three ways); the test allows DBCI that
+// one.
 TEST(ReferenceRenderer, CameraPathHasNoHolesWhereTheSceneIs) {
     const auto scene = makeAnalyticScene("matte-offset");
     const LightField lf = captureAnalytic(*scene, scene->box(), {8, 32});
-    int checked = 0, partial = 0;
+    for (auto [mode, allowedHoles] : {std::pair{Interp::BLI, 0}, std::pair{Interp::DBLI, 0},
+                                      std::pair{Interp::DBCI, 1}}) {
+    int checked = 0, partial = 0, holes = 0;
     for (int k = 0; k < 8; ++k) {
         const double a = 2.0 * M_PI * k / 8.0;
         Camera c;
@@ -91,7 +127,7 @@ TEST(ReferenceRenderer, CameraPathHasNoHolesWhereTheSceneIs) {
         c.target = scene->box().center;
         c.width = c.height = 64;
         const Image truth = renderAnalytic(*scene, c, kBackground);
-        const Rendering r = renderReference(lf, c, Interp::BLI, kBackground);
+        const Rendering r = renderReference(lf, c, mode, kBackground);
         ASSERT_FALSE(r.eyeInside);
         // Pixels whose whole 9x9 neighbourhood sees the scene are covered, with finite colour.
         // Angular blending softens silhouettes over a few pixels (neighbouring samples are
@@ -106,15 +142,18 @@ TEST(ReferenceRenderer, CameraPathHasNoHolesWhereTheSceneIs) {
                 if (!interior) continue;
                 const glm::vec4 p = r.image.at(x, y);
                 ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b));
-                EXPECT_GT(p.a, 0.5f) << "hole at " << x << "," << y << " view " << k;
+                holes += p.a <= 0.5f;
                 partial += p.a < 0.999f;
                 ++checked;
             }
         }
     }
     EXPECT_GT(checked, 8 * 300);
-    std::printf("%d of %d interior pixels partially covered\n", partial, checked);
-    EXPECT_LT(partial, checked / 20);
+    std::printf("%s: %d of %d interior pixels partially covered, %d of them half or less\n",
+                std::string(interpName(mode)).c_str(), partial, checked, holes);
+    EXPECT_LT(partial, checked / 20) << interpName(mode);
+    EXPECT_LE(holes, allowedHoles) << interpName(mode);
+    }
 }
 
 TEST(ReferenceRenderer, EyeInsideTheBoxGivesBackgroundAndAFlag) {

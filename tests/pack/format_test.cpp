@@ -153,8 +153,10 @@ TEST(RoundTrip, Rgba8WithinSrgbQuantisation) {
 TEST(RoundTrip, Bc1AbovePsnrThresholdAndKeepsOneBitAlpha) {
     const LightField& lf = analyticLightField({4, 32});
     const RoundTrip rt = roundTrip(lf, Codec::Bc1, scratchDir());
-    // 480 views: 22 x 22 tiles of 32 texels, 8 bytes per 4x4 block, after the 4096-byte header
-    EXPECT_EQ(rt.bytes, 4096u + (22u * 32 / 4) * (22u * 32 / 4) * 8);
+    // 480 views: 22 x 22 tiles of 32 texels, 8 bytes per 4x4 block, after the 4096-byte header;
+    // then, at the next multiple of 4096, the analytic scene's depth: 32 x 32 halves per view
+    const std::size_t payloadEnd = 4096u + (22u * 32 / 4) * (22u * 32 / 4) * 8;
+    EXPECT_EQ(rt.bytes, (payloadEnd + 4095) / 4096 * 4096 + 480u * 32 * 32 * 2);
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
         const ViewId id = viewOfGlobalIndex(g, 4);
         const auto a = lf.view(id), b = rt.decoded.view(id);
@@ -233,6 +235,29 @@ TEST(RoundTrip, DepthSectionAtEachResolution) {
             }
         }
     }
+}
+
+// A light field with depth keeps it through encodeLightField and decodeLightField, the path
+// the player and the depth-corrected modes read it by.
+TEST(RoundTrip, InMemoryDepthSurvivesEncodeAndDecode) {
+    const LightField& lf = analyticLightField({2, 8});
+    ASSERT_TRUE(lf.hasDepth());
+    const LightField back = decodeLightField(encodeLightField(lf, Codec::Bc1));
+    ASSERT_EQ(back.depthResolution(), 8);
+    int finite = 0;
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        const ViewId v = viewOfGlobalIndex(g, 2);
+        const auto a = lf.viewDepth(v), b = back.viewDepth(v);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            if (std::isinf(a[k])) {
+                EXPECT_TRUE(std::isinf(b[k])) << g << " " << k;
+            } else {
+                EXPECT_NEAR(b[k], a[k], a[k] * 1e-3f) << g << " " << k;
+                ++finite;
+            }
+        }
+    }
+    EXPECT_GT(finite, viewCount(lf.resolution()) * 64 / 4);
 }
 
 TEST(Encode, RejectsWhatTheFormatCannotHold) {

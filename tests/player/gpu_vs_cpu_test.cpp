@@ -1,5 +1,5 @@
-// The shader against the CPU reference, pixel for pixel, per mode, on analytic light fields
-// and the hard cases: axis-aligned, edge and corner eyes, far and near eyes, an off-origin box.
+// The shader against the CPU reference, pixel for pixel, per mode (the paper's and the
+// depth-corrected ones), on analytic light fields and the hard cases: axis-aligned, edge and corner eyes, far and near eyes, an off-origin box.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -41,6 +41,7 @@ bool onBoxOutline(const Camera& c, const Box& box, int x, int y) {
 struct Comparison {
     int compared = 0;
     int overTolerance = 0;
+    int overCrackError = 0;
     double maxError = 0.0;
     int nonFinite = 0;
 };
@@ -52,6 +53,23 @@ struct Comparison {
 constexpr double kPixelTolerance = 4e-3;
 constexpr double kFlippedShare = 0.005;  // of pixels allowed over the tolerance
 constexpr double kCrackError = 0.1;      // no pixel off the outline may be off by this (a crack)
+// The depth-corrected modes make discrete choices per tap (which depth texel, which side of
+// the depth tolerance, which side of the weighted majority). At an exact tie float and double
+// may choose differently, and the pixel then shows another surface's colour: on llvmpipe 1 to
+// 4 pixels of 8296 with an axis-aligned eye, none elsewhere. This bounds how many may.
+constexpr double kDepthChoiceShare = 0.001;
+
+// Whether r passes for a mode: within tolerance but for rare flips, and no cracks (for the
+// depth-corrected modes: rare flips of a choice, counted by kDepthChoiceShare).
+void expectPasses(const Comparison& r, Interp mode, const std::string& what) {
+    EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
+    EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);
+    if (isDepthCorrected(mode)) {
+        EXPECT_LE(r.overCrackError, kDepthChoiceShare * r.compared) << what << " " << interpName(mode);
+    } else {
+        EXPECT_LT(r.maxError, kCrackError) << what << " " << interpName(mode);
+    }
+}
 
 Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Box& box,
                    double tolerance = kPixelTolerance) {
@@ -69,6 +87,7 @@ Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Bo
             const double err = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
             r.maxError = std::max(r.maxError, err);
             r.overTolerance += err > tolerance;
+            r.overCrackError += err >= kCrackError;
             ++r.compared;
         }
     }
@@ -84,7 +103,7 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
     const std::string what = label + (layout == GpuLayout::Atlas ? "/atlas" : "/volume");
     LightFieldRenderer renderer;
     OffscreenTarget target(camera.width, camera.height);
-    for (Interp mode : kAllInterps) {
+    for (Interp mode : kEveryInterp) {
         target.bind();
         ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
         const Image gpu = target.read();
@@ -93,10 +112,8 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
         std::printf("%-14s %-4s compared %5d px, max error %.2e, %d over %.0e, %d non-finite\n",
                     what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
                     r.overTolerance, kPixelTolerance, r.nonFinite);
-        EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
         EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
-        EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);
-        EXPECT_LT(r.maxError, kCrackError) << what << " " << interpName(mode);
+        expectPasses(r, mode, what);
     }
     }
 }
@@ -164,7 +181,7 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
             const GpuLightField gpuLf(file, layout);
             LightFieldRenderer renderer;
             OffscreenTarget target(camera.width, camera.height);
-            for (Interp mode : kAllInterps) {
+            for (Interp mode : kEveryInterp) {
                 target.bind();
                 ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
                 const Comparison r = compare(target.read(),
@@ -174,9 +191,7 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
                             std::string(codecName(codec)).c_str(),
                             layout == GpuLayout::Atlas ? "atlas" : "volume",
                             std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
-                EXPECT_EQ(r.nonFinite, 0);
-                EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
-                EXPECT_LT(r.maxError, kCrackError) << codecName(codec) << " " << interpName(mode);
+                expectPasses(r, mode, std::string(codecName(codec)));
             }
         }
     }

@@ -38,7 +38,8 @@ public:
 std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name);
 std::vector<std::string> analyticSceneNames();
 
-// Samples the light field of `scene` on `box` at resolution `res` (multithreaded).
+// Samples the light field of `scene` on `box` at resolution `res`, with full-resolution depth
+// (multithreaded).
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res);
 
 // The exact image of a camera: every pixel's colour composited over `background`.

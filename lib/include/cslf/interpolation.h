@@ -9,9 +9,27 @@
 
 namespace cslf {
 
-enum class Interp { NNI, LI, BLI, BCI, CBSI };
+// The paper's five modes, then each of them depth-corrected (lib/include/cslf/depth_correction.h):
+// the same kernels over the same taps, but every angular tap reads its view where the ray
+// from its sample point through the ray's surface point leaves the box.
+enum class Interp { NNI, LI, BLI, BCI, CBSI, DNNI, DLI, DBLI, DBCI, DCBSI };
 inline constexpr std::array<Interp, 5> kAllInterps = {Interp::NNI, Interp::LI, Interp::BLI,
                                                       Interp::BCI, Interp::CBSI};
+inline constexpr std::array<Interp, 5> kDepthCorrectedInterps = {
+    Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI};
+inline constexpr int kInterpCount = 10;
+inline constexpr std::array<Interp, kInterpCount> kEveryInterp = {
+    Interp::NNI,  Interp::LI,  Interp::BLI,  Interp::BCI,  Interp::CBSI,
+    Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI};
+
+constexpr bool isDepthCorrected(Interp mode) { return static_cast<int>(mode) >= 5; }
+// The paper's mode whose kernels a mode uses: itself, or the mode it depth-corrects.
+constexpr Interp paperMode(Interp mode) {
+    return isDepthCorrected(mode) ? static_cast<Interp>(static_cast<int>(mode) - 5) : mode;
+}
+constexpr Interp depthCorrected(Interp mode) {
+    return static_cast<Interp>(static_cast<int>(paperMode(mode)) + 5);
+}
 
 std::string_view interpName(Interp mode);
 std::optional<Interp> parseInterp(std::string_view name);  // case-insensitive
@@ -47,17 +65,18 @@ enum class Kernel1D { Nearest, Linear, Keys, BSpline };
 
 // How each mode filters the angular (u, v) and the spatial (s, t) grids.
 constexpr Kernel1D angularKernel(Interp mode) {
-    switch (mode) {
+    switch (paperMode(mode)) {
         case Interp::NNI:
         case Interp::LI: return Kernel1D::Nearest;
         case Interp::BLI: return Kernel1D::Linear;
         case Interp::BCI: return Kernel1D::Keys;
         case Interp::CBSI: return Kernel1D::BSpline;
+        default: break;
     }
     return Kernel1D::Nearest;
 }
 constexpr Kernel1D spatialKernel(Interp mode) {
-    return mode == Interp::NNI ? Kernel1D::Nearest : Kernel1D::Linear;
+    return paperMode(mode) == Interp::NNI ? Kernel1D::Nearest : Kernel1D::Linear;
 }
 
 // Taps of kernel k at continuous grid coordinate a (sample k sits at a = k), clamped to edge.

@@ -1,5 +1,6 @@
 // An in-memory cube surface light field: for each ordered face pair (m, n), an N x N grid of
-// views, each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md).
+// views, each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md), and
+// optionally each view's depth map.
 #pragma once
 
 #include <cstddef>
@@ -32,10 +33,25 @@ public:
         return texels_[texelIndex(pair, i, j, x, y)];
     }
 
-    // Colour of the ray with coordinates c under an interpolation mode.
+    // Colour of the ray with coordinates c under an interpolation mode. Depth-corrected modes
+    // need depth (throws Error without it).
     glm::vec4 sample(const RayCoords<double>& c, Interp mode) const;
+    // One view's colour at (s, t) under a spatial kernel (nearest or bilinear), clamped to
+    // the view's edge.
+    glm::dvec4 sampleView(int pair, int i, int j, const glm::dvec2& st, Kernel1D spatial) const;
 
     std::size_t texelCount() const { return texels_.size(); }
+
+    // Depth: per view, D x D distances along the rays from the view's sample point to the
+    // first surface (+inf: nothing hit), D = W, W/2 or W/4, row y = 0 at t smallest; a
+    // coarser map holds the nearest distance of each block (docs/format.md).
+    bool hasDepth() const { return depthResolution_ > 0; }
+    int depthResolution() const { return depthResolution_; }
+    void allocateDepth(int resolution);  // all +inf
+    std::span<float> viewDepth(const ViewId& v);
+    std::span<const float> viewDepth(const ViewId& v) const;
+    // The depth texel that holds (s, t) (nearest, clamped to the view's edge).
+    float depthAt(int pair, int i, int j, const glm::dvec2& st) const;
 
 private:
     std::size_t texelIndex(int pair, int i, int j, int x, int y) const {
@@ -46,9 +62,17 @@ private:
                static_cast<std::size_t>(x);
     }
 
+    std::size_t viewIndex(int pair, int i, int j) const {
+        return (static_cast<std::size_t>(pair) * static_cast<std::size_t>(res_.angular) +
+                static_cast<std::size_t>(j)) * static_cast<std::size_t>(res_.angular) +
+               static_cast<std::size_t>(i);
+    }
+
     Box box_;
     Resolution res_;
     std::vector<glm::vec4> texels_;
+    int depthResolution_ = 0;
+    std::vector<float> depth_;  // view after view in texel order, D x D each
 };
 
 }  // namespace cslf

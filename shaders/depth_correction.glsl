@@ -1,0 +1,112 @@
+// The depth-corrected modes of lib/include/cslf/depth_correction.h (where the method and
+// its reasons are written up), line for line in float. Appended after light_field.frag,
+// whose fetches it uses; main() there calls depthCorrectedSample.
+uniform sampler2DArray uDepth;  // per view D x D distances, in the atlas's tile order
+uniform int uDepthResolution;   // D
+uniform int uDepthTiles;        // T: tiles per depth layer side
+uniform float uDepthTolerance;  // kDepthTolerance depth texels of the box's longest side
+
+const int kDepthIterations = 2;
+
+float depthAt(int pair, int i, int j, vec2 st) {
+    float g = float((pair * uAngular + j) * uAngular + i);
+    vec2 layerAndTile = divMod(g, float(uDepthTiles * uDepthTiles));
+    vec2 rowAndColumn = divMod(layerAndTile.y, float(uDepthTiles));
+    ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
+    ivec2 xy = clamp(ivec2(floor(st * float(uDepthResolution))), ivec2(0), ivec2(uDepthResolution - 1));
+    return texelFetch(uDepth, ivec3(tile * uDepthResolution + xy, int(layerAndTile.x)), 0).r;
+}
+
+vec4 sampleView(int pair, int i, int j, vec2 st) {
+    bool nearest = kKernels == kNNI;
+    return kVolumeLayout ? fetchVolume(pair, j, float(i), st, nearest)
+                         : fetchAtlas(pair, i, j, st, nearest);
+}
+
+vec3 samplePoint(int m, int i, int j, vec3 halfExtents) {
+    return facePoint(m, (vec2(i, j) + 0.5) / float(uAngular), halfExtents);
+}
+
+bool isFiniteDepth(float d) { return d < kBig; }
+
+// Where the ray from sample point p (on face m) through x leaves the box.
+struct Reprojection {
+    bool ok;
+    int n;
+    vec2 st;
+};
+Reprojection reproject(int m, vec3 p, vec3 x, vec3 halfExtents) {
+    RayCoords r = rayCoordsFromBoxPoint(p, x - p, halfExtents);
+    Reprojection q;
+    q.ok = r.hit && r.m == m;
+    q.n = r.n;
+    q.st = r.st;
+    return q;
+}
+
+vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents) {
+    vec3 a = facePoint(c.m, c.uv, halfExtents);
+    vec3 b = facePoint(c.n, c.st, halfExtents);
+    float len = length(b - a);
+    vec3 dir = (b - a) / len;
+    int i0 = clamp(int(floor(c.uv.x * float(uAngular))), 0, uAngular - 1);
+    int j0 = clamp(int(floor(c.uv.y * float(uAngular))), 0, uAngular - 1);
+    vec3 p0 = samplePoint(c.m, i0, j0, halfExtents);
+
+    // 1. The surface point: the nearest surface the four closest sample points see towards
+    // b, then refined from the nearest sample point.
+    float z = len;
+    bool surface = false;
+    Taps1D bu = taps1D(kLinear, c.uv.x * float(uAngular) - 0.5, uAngular);
+    Taps1D bv = taps1D(kLinear, c.uv.y * float(uAngular) - 0.5, uAngular);
+    int pairN = facePairIndex(c.m, c.n);
+    for (int q = 0; q < 4; ++q) {
+        int i = bu.index[q & 1], j = bv.index[q >> 1];
+        float d = depthAt(pairN, i, j, c.st);
+        if (!isFiniteDepth(d)) continue;
+        vec3 p = samplePoint(c.m, i, j, halfExtents);
+        vec3 seen = p + d * normalize(b - p);
+        float zk = clamp(dot(seen - a, dir), 1e-3 * len, len);
+        z = surface ? min(z, zk) : zk;
+        surface = true;
+    }
+    for (int iteration = 0; surface && iteration < kDepthIterations; ++iteration) {
+        vec3 x = a + z * dir;
+        Reprojection r = reproject(c.m, p0, x, halfExtents);
+        if (!r.ok) break;
+        float d = depthAt(facePairIndex(c.m, r.n), i0, j0, r.st);
+        if (!isFiniteDepth(d)) break;
+        vec3 seen = p0 + d * normalize(x - p0);
+        z = clamp(dot(seen - a, dir), 1e-3 * len, len);
+    }
+    vec3 x = a + z * dir;
+
+    // 2 and 3. Every tap through x; where some disagree, the side with the larger share.
+    vec4 all = vec4(0.0), agreeing = vec4(0.0), disagreeing = vec4(0.0);
+    float agreeingWeight = 0.0, disagreeingWeight = 0.0;
+    for (int tb = 0; tb < tv.count; ++tb) {
+        for (int ta = 0; ta < tu.count; ++ta) {
+            int i = tu.index[ta], j = tv.index[tb];
+            vec3 p = samplePoint(c.m, i, j, halfExtents);
+            Reprojection r = reproject(c.m, p, x, halfExtents);
+            int pair = facePairIndex(c.m, r.ok ? r.n : c.n);
+            vec2 st = r.ok ? r.st : c.st;
+            float d = depthAt(pair, i, j, st);
+            bool consistent = surface ? abs(d - length(x - p)) <= uDepthTolerance : !isFiniteDepth(d);
+            float w = tu.weight[ta] * tv.weight[tb];
+            float share = max(w, 0.0);
+            vec4 colour = sampleView(pair, i, j, st);
+            all += w * colour;
+            if (consistent) {
+                agreeing += share * colour;
+                agreeingWeight += share;
+            } else {
+                disagreeing += share * colour;
+                disagreeingWeight += share;
+            }
+        }
+    }
+    return disagreeingWeight == 0.0 ? all
+         : (agreeingWeight >= disagreeingWeight ? agreeing / agreeingWeight
+                                                : disagreeing / disagreeingWeight);
+}
