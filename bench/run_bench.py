@@ -17,7 +17,12 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(os.environ.get("CSLF_BUILD", os.path.join(ROOT, "build")), "bin")
-MODES = ["NNI", "LI", "BLI", "BCI", "CBSI"]
+PAPER_MODES = ["NNI", "LI", "BLI", "BCI", "CBSI"]
+DEPTH_MODES = ["D" + m for m in PAPER_MODES]  # depth-corrected (lib/include/cslf/depth_correction.h)
+MODES = PAPER_MODES + DEPTH_MODES
+# Depth is packed at W/4 (--depth quarter): 1/8 byte per colour texel, a quarter of bc1's own
+# size. The paper's modes do not read it, so their memory is the colour payload alone.
+DEPTH = "quarter"
 BACKGROUND = "0,0,0"  # the Cornell box's world is black; comparisons composite over it
 
 # What each run covers. quick: the CI smoke (under 5 minutes here). full: the report.
@@ -96,8 +101,9 @@ def capture(scene_file, cache, n, w, samples):
 
 
 def pack(capture_dir, codec):
-    out = os.path.join(capture_dir, "packed_%s.cslf" % codec)
-    text = run([os.path.join(BIN, "cslf-pack"), "pack", capture_dir, "-o", out, "--codec", codec])
+    out = os.path.join(capture_dir, "packed_%s_depth_%s.cslf" % (codec, DEPTH))
+    text = run([os.path.join(BIN, "cslf-pack"), "pack", capture_dir, "-o", out, "--codec", codec,
+                "--depth", DEPTH])
     mpix = re.search(r"([0-9.]+) Mpixel/s", text)
     return out, {"codec": codec, "file_bytes": os.path.getsize(out),
                  "mpixel_per_s": float(mpix.group(1)) if mpix else None}
@@ -135,12 +141,18 @@ def stability():
     """The GPU-vs-CPU hard cases (tests/player/gpu_vs_cpu_test.cpp), as a table."""
     text = run([os.path.join(BIN, "cslf_gpu_tests"), "--gtest_filter=GpuVsCpu.*"])
     rows = []
-    for m in re.finditer(r"^(\S+)/(atlas|volume)\s+(NNI|LI|BLI|BCI|CBSI)\s+compared\s+(\d+) px, max error "
-                         r"([0-9.e+-]+), (\d+) over [0-9.e+-]+, (\d+) non-finite", text, re.M):
+    for m in re.finditer(r"^(\S+)/(atlas|volume)\s+(D?(?:NNI|LI|BLI|BCI|CBSI))\s+compared\s+(\d+) px, max error "
+                         r"([0-9.e+-]+), (\d+) over [0-9.e+-]+, (\d+) non-finite, (\d+) at or over", text, re.M):
         rows.append({"case": m.group(1), "layout": m.group(2), "mode": m.group(3), "pixels": int(m.group(4)),
                      "max_error": float(m.group(5)), "over_tolerance": int(m.group(6)),
-                     "non_finite": int(m.group(7))})
+                     "non_finite": int(m.group(7)), "large": int(m.group(8))})
     return rows
+
+
+def gpu_bytes_for(render_json, mode):
+    """GPU memory a mode needs: the colour payload, plus the depth texture if it reads it."""
+    total, depth = render_json.get("gpu_bytes", 0), render_json.get("gpu_depth_bytes", 0)
+    return total if mode in DEPTH_MODES else total - depth
 
 
 def mean(xs):
@@ -211,6 +223,49 @@ def plots(results, outdir):
         save_figure(fig, outdir, "resolution_scaling.png")
 
 
+def depth_correction_section(r):
+    """Issue 7's comparison: the depth-corrected modes against the paper's uniform CBSI, at the
+    memory each needs (depth included), and their frame time at 1024 beside CBSI's."""
+    cfg = r["configurations"]
+    lines = ["## Depth-corrected interpolation against the paper's CBSI", "",
+             "Memory is what the mode reads on the GPU: the colour payload, plus for the depth-corrected "
+             "modes the depth texture (W/4 per side, half floats).", "",
+             "| N | W | codec | layout | CBSI MiB | CBSI dB | DBLI MiB | DBLI dB | DBLI - CBSI | DCBSI dB | DCBSI - CBSI |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def find(p, mode):
+        return next((q for q in cfg if q["mode"] == mode and all(q[k] == p[k] for k in ("N", "W", "codec", "layout"))), None)
+    for p in sorted((q for q in cfg if q["mode"] == "CBSI"), key=lambda q: (q["N"], q["W"], q["codec"], q["layout"])):
+        dbli, dcbsi = find(p, "DBLI"), find(p, "DCBSI")
+        if not dbli or not dcbsi:
+            continue
+        lines.append("| %d | %d | %s | %s | %.1f | %.2f | %.1f | %.2f | %+.2f | %.2f | %+.2f |" % (
+            p["N"], p["W"], p["codec"], p["layout"], p["gpu_bytes"] / 2 ** 20, p["psnr_db"],
+            dbli["gpu_bytes"] / 2 ** 20, dbli["psnr_db"], dbli["psnr_db"] - p["psnr_db"], dcbsi["psnr_db"],
+            dcbsi["psnr_db"] - p["psnr_db"]))
+    cbsi = [q for q in cfg if q["mode"] == "CBSI"]
+    depth = [q for q in cfg if q["mode"] in DEPTH_MODES]
+    if cbsi and depth:
+        best = max(cbsi, key=lambda q: q["psnr_db"])
+        reach = [q for q in depth if q["psnr_db"] >= best["psnr_db"]]
+        lines += ["", "Best uniform CBSI at any memory: %.2f dB (N=%d W=%d %s %s, %.1f MiB)." % (
+            best["psnr_db"], best["N"], best["W"], best["codec"], best["layout"], best["gpu_bytes"] / 2 ** 20)]
+        if reach:
+            small = min(reach, key=lambda q: q["gpu_bytes"])
+            lines.append("Smallest depth-corrected configuration at or above it: %s N=%d W=%d %s %s, %.2f dB in "
+                         "%.1f MiB (%.2fx the memory)." % (small["mode"], small["N"], small["W"], small["codec"],
+                                                           small["layout"], small["psnr_db"], small["gpu_bytes"] / 2 ** 20,
+                                                           small["gpu_bytes"] / best["gpu_bytes"]))
+    at1024 = {(x["config"], x["mode"]): x["frame_ms"] for x in r["scaling"] if x["size"] == 1024}
+    for config in sorted({c for c, _ in at1024}):
+        base = at1024.get((config, "CBSI"))
+        if base:
+            lines.append("")
+            lines.append("Frame time at 1024x1024, %s: CBSI %.1f ms; " % (config, base) + ", ".join(
+                "%s %.1f ms (%.2fx)" % (m, at1024[(config, m)], at1024[(config, m)] / base)
+                for m in DEPTH_MODES if (config, m) in at1024) + ".")
+    return lines + [""]
+
+
 def report(results, outdir):
     r = results
     lines = ["# cslf benchmark: %s (%s run)" % (r["scene"], r["plan"]), "",
@@ -266,21 +321,25 @@ def report(results, outdir):
                           "%.1f" % c["overhead_ms_per_view"] if c["overhead_ms_per_view"] else "-",
                           p["codec"], p["file_bytes"] / 2 ** 20,
                           "%.1f" % p["mpixel_per_s"] if p["mpixel_per_s"] else "-"))
-    lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", "",
-              "## Numerical stability: the hard cases, GPU against the CPU reference", "",
+    lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", ""]
+    lines += depth_correction_section(r)
+    lines += ["## Numerical stability: the hard cases, GPU against the CPU reference", "",
               "Analytic light fields (exact float texels), 96x96 views; the CPU reference works in double "
-              "precision. Largest per-pixel error off the box's outline (a crack would be >= 0.1), pixels "
-              "over the 4e-3 tolerance, and non-finite pixels, over all five modes.", "",
-              "| case | layout | pixels per mode | max error | over tolerance | non-finite | cracks |",
-              "|---|---|---|---|---|---|---|"]
+              "precision. Largest per-pixel error off the box's outline, pixels over the 4e-3 tolerance, "
+              "non-finite pixels, and pixels off by 0.1 or more: for the paper's modes a crack; for the "
+              "depth-corrected ones a per-tap choice (depth texel, tolerance, majority) that float and "
+              "double make differently at an exact tie.", "",
+              "| case | layout | modes | pixels per mode | max error | over tolerance | non-finite | off by >= 0.1 |",
+              "|---|---|---|---|---|---|---|---|"]
     cases = {}
     for h in r["hard_cases"]:
-        cases.setdefault((h["case"], h["layout"]), []).append(h)
-    for (case, layout), hs in cases.items():
-        worst = max(x["max_error"] for x in hs)
-        lines.append("| %s | %s | %d | %.1e | %d | %d | %s |" % (case, layout, hs[0]["pixels"], worst,
-                     sum(x["over_tolerance"] for x in hs), sum(x["non_finite"] for x in hs),
-                     "none" if worst < 0.1 else "YES"))
+        family = "depth-corrected" if h["mode"] in DEPTH_MODES else "paper's"
+        cases.setdefault((h["case"], h["layout"], family), []).append(h)
+    for (case, layout, family), hs in cases.items():
+        lines.append("| %s | %s | %s | %d | %.1e | %d | %d | %d |" % (
+            case, layout, family, hs[0]["pixels"], max(x["max_error"] for x in hs),
+            sum(x["over_tolerance"] for x in hs), sum(x["non_finite"] for x in hs),
+            sum(x["large"] for x in hs)))
     lines.append("")
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(lines))
@@ -339,7 +398,7 @@ def main():
                          "frame_ms": mean([x["wall_ms"] for x in rs]),
                          "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs]),
                          "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
-                         "gpu_bytes": rj.get("gpu_bytes", 0), "file_bytes": info["file_bytes"]}
+                         "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)
                     by_layout.setdefault(mode, {})[layout] = p
             for mode, d in by_layout.items():
@@ -356,7 +415,7 @@ def main():
     one_view = sized_views(views_file, 1, 256, os.path.join(outdir, "one_view.json"))
     for codec, layout in (("bc1", "atlas"), ("rgba8", "volume")):
         for size in plan["scaling_sizes"]:
-            rj = render(os.path.join(cap_dir, "packed_%s.cslf" % codec), one_view,
+            rj = render(os.path.join(cap_dir, "packed_%s_depth_%s.cslf" % (codec, DEPTH)), one_view,
                         os.path.join(outdir, "scaling", "%s_%s_%d" % (codec, layout, size)), layout,
                         max(3, plan["frames"] // 3), size=size)
             for x in rj["results"]:

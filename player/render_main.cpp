@@ -172,7 +172,8 @@ int run(const Options& o) {
                               {"results", results}};
         if (gpuLf) {
             doc["layout"] = gpuLf->layout() == GpuLayout::Volume ? "volume" : "atlas";
-            doc["gpu_bytes"] = gpuLf->gpuBytes();
+            doc["gpu_bytes"] = gpuLf->gpuBytes();  // colour and depth
+            doc["gpu_depth_bytes"] = gpuLf->depthBytes();
         }
         writeFileAtomically(o.json, doc.dump(2) + "\n");
     }

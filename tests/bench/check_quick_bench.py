@@ -29,7 +29,7 @@ def main():
         check("## Error against speed" in report and "## Against path tracing" in report, "report sections")
         check(os.path.exists(os.path.join(out, "error_vs_speed.png")), "error_vs_speed.png")
         configs = r["configurations"]
-        check(len(configs) == 15, "15 configurations (bc1 atlas, rgba8 atlas and volume, 5 modes)")
+        check(len(configs) == 30, "30 configurations (bc1 atlas, rgba8 atlas and volume, 10 modes)")
         for p in configs:
             name = "%s %s %s" % (p["codec"], p["layout"], p["mode"])
             check(p["frame_ms"] > 0 and math.isfinite(p["frame_ms"]), name + ": frame time")
@@ -43,6 +43,9 @@ def main():
         # Smoother modes beat nearest neighbour on the same light field.
         by = {(p["codec"], p["layout"], p["mode"]): p["psnr_db"] for p in configs}
         check(by[("bc1", "atlas", "BLI")] > by[("bc1", "atlas", "NNI")], "BLI beats NNI")
+        # Depth correction beats the paper's blend on the same light field.
+        check(by[("bc1", "atlas", "DBLI")] > by[("bc1", "atlas", "BLI")], "DBLI beats BLI")
+        check("## Depth-corrected interpolation against the paper's CBSI" in report, "depth-correction section")
         cyc = [c["psnr_db"] for c in r["cycles_curve"]]
         check(all(b > a for a, b in zip(cyc, cyc[1:])), "Cycles' PSNR rises with samples: %s" % cyc)
         check(bool(r["pareto"]), "a Pareto front")

@@ -109,9 +109,10 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
         const Image gpu = target.read();
         const Image cpu = renderReference(lf, camera, mode, kBackground).image;
         const Comparison r = compare(gpu, cpu, camera, lf.box());
-        std::printf("%-14s %-4s compared %5d px, max error %.2e, %d over %.0e, %d non-finite\n",
+        std::printf("%-14s %-5s compared %5d px, max error %.2e, %d over %.0e, %d non-finite, "
+                    "%d at or over %.0e\n",
                     what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                    r.overTolerance, kPixelTolerance, r.nonFinite);
+                    r.overTolerance, kPixelTolerance, r.nonFinite, r.overCrackError, kCrackError);
         EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
         expectPasses(r, mode, what);
     }
