@@ -1,5 +1,7 @@
 #include "cslf/light_field.h"
 
+#include <algorithm>
+
 #include "cslf/error.h"
 
 namespace cslf {
@@ -10,6 +12,23 @@ LightField::LightField(const Box& box, Resolution res) : box_(box), res_(res) {
     }
     texels_.resize(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular *
                    res.spatial * res.spatial);
+    states_.assign(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular,
+                   ViewState::Stored);
+}
+
+void LightField::setViewState(const ViewId& v, ViewState s) {
+    states_[stateIndex(v)] = s;
+    if (s != ViewState::Stored) {
+        const auto pixels = view(v);
+        std::fill(pixels.begin(), pixels.end(), glm::vec4(0.0f));
+    }
+}
+
+bool LightField::covers(const RayCoords<double>& c) const {
+    const int n = res_.angular;
+    const int i = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.x, n), n).index[0];
+    const int j = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.y, n), n).index[0];
+    return viewState({c.m, i, j, c.n}) != ViewState::Missing;
 }
 
 std::span<glm::vec4> LightField::view(const ViewId& v) {

@@ -1,5 +1,7 @@
 #include "cslf/reference_renderer.h"
 
+#include <atomic>
+
 #include "cslf/parallel.h"
 #include "cslf/ray_coords.h"
 
@@ -7,21 +9,28 @@ namespace cslf {
 
 Rendering renderReference(const LightField& lf, const Camera& camera, Interp mode,
                           glm::vec3 background) {
-    Rendering r{Image(camera.width, camera.height, glm::vec4(background, 0.0f)), false};
+    Rendering r{Image(camera.width, camera.height, glm::vec4(background, 0.0f)), false, 0};
     const glm::dvec3 half = lf.box().halfExtents;
     const glm::dvec3 eye = camera.eye - lf.box().center;
     if (insideClosedBox(eye, half)) {
         r.eyeInside = true;
         return r;
     }
+    std::atomic<int> uncovered{0};
     parallelFor(camera.height, [&](int y) {
         for (int x = 0; x < camera.width; ++x) {
             const ClassifiedRay<double> ray = classifyRay(eye, camera.rayDirection(x, y), half);
             if (ray.kind != RayClass::Hit) continue;
+            if (!lf.covers(ray.coords)) {
+                r.image.at(x, y) = glm::vec4(background, kUncoveredAlpha);
+                ++uncovered;
+                continue;
+            }
             const glm::vec4 c = lf.sample(ray.coords, mode);
             r.image.at(x, y) = glm::vec4(glm::vec3(c) + (1.0f - c.a) * background, c.a);
         }
     });
+    r.uncoveredPixels = uncovered.load();
     return r;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -14,6 +15,11 @@
 #include "cslf/sample_grid.h"
 
 namespace cslf {
+
+// What a view holds. Empty: nothing is hit anywhere in it (transparent black, depth +inf).
+// Missing: it was not captured, so rays that need it are uncovered (docs/conventions.md).
+// Empty and Missing views read as zeros.
+enum class ViewState : std::uint8_t { Stored, Empty, Missing };
 
 class LightField {
 public:
@@ -35,6 +41,13 @@ public:
     // Colour of the ray with coordinates c under an interpolation mode.
     glm::vec4 sample(const RayCoords<double>& c, Interp mode) const;
 
+    ViewState viewState(const ViewId& v) const { return states_[stateIndex(v)]; }
+    // Marks a view; Empty and Missing also zero its pixels.
+    void setViewState(const ViewId& v, ViewState s);
+    // False when the view of the ray's nearest angular sample (nearest i, j of its pair) is
+    // Missing: the light field cannot answer that ray.
+    bool covers(const RayCoords<double>& c) const;
+
     std::size_t texelCount() const { return texels_.size(); }
 
 private:
@@ -46,9 +59,15 @@ private:
                static_cast<std::size_t>(x);
     }
 
+    std::size_t stateIndex(const ViewId& v) const {  // the global view index g
+        return (static_cast<std::size_t>(facePairIndex(v.m, v.n)) * res_.angular + v.j) *
+                   res_.angular + v.i;
+    }
+
     Box box_;
     Resolution res_;
     std::vector<glm::vec4> texels_;
+    std::vector<ViewState> states_;
 };
 
 }  // namespace cslf

@@ -10,9 +10,15 @@
 
 namespace cslf {
 
+// Alpha of a pixel whose ray the light field cannot answer (its view was not captured); the
+// pixel's rgb is the background. Any alpha < 0 means uncovered (docs/conventions.md).
+inline constexpr float kUncoveredAlpha = -1.0f;
+
 struct Rendering {
-    Image image;             // rgb composited over the background; alpha = coverage
+    Image image;             // rgb composited over the background; alpha = coverage, or -1
+                             // where the ray is uncovered (docs/conventions.md)
     bool eyeInside = false;  // the eye is inside the box: image is all background
+    int uncoveredPixels = 0; // rays whose nearest angular sample's view is Missing
 };
 
 Rendering renderReference(const LightField& lf, const Camera& camera, Interp mode,
