@@ -1,6 +1,7 @@
 // cslf-pack: packs a capture directory (manifest.json + views/*.exr) into a .cslf file in the
 // GPU layout (docs/format.md), prints a .cslf file's header (info) and unpacks one back into
 // a capture directory of EXRs (unpack). Every Error is printed and exits 1.
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
@@ -46,6 +47,21 @@ std::string_view glFormat(Codec c) {
     return "?";
 }
 
+struct ViewCounts {
+    int stored = 0, empty = 0, missing = 0;
+};
+ViewCounts countViews(const LightFieldFile& f) {
+    ViewCounts c;
+    for (int g = 0; g < f.views(); ++g) {
+        switch (f.viewState(g)) {
+            case ViewState::Stored: ++c.stored; break;
+            case ViewState::Empty: ++c.empty; break;
+            case ViewState::Missing: ++c.missing; break;
+        }
+    }
+    return c;
+}
+
 struct PackArgs {
     std::string dir, output, codec = "bc1", bc1Encoder = "squish", depth = "auto";
     int threads = 0;
@@ -70,7 +86,9 @@ int runPack(const PackArgs& a) {
     else {
         opt.depthDivisor = a.depth == "full" ? 1 : a.depth == "half" ? 2 : 4;
         if (!cap.hasDepth) {
-            throw Error(cap.views[0].file.string() + ": --depth " + a.depth +
+            const auto first = std::find_if(cap.views.begin(), cap.views.end(),
+                                            [](const CaptureView& v) { return !v.file.empty(); });
+            throw Error(first->file.string() + ": --depth " + a.depth +
                         " asked for, but the views have no Z channel");
         }
     }
@@ -79,12 +97,14 @@ int runPack(const PackArgs& a) {
     ropt.sanitize = a.sanitize;
     std::atomic<std::int64_t> readNs{0};
     const auto encodeStart = Clock::now();
-    const LightFieldFile f =
+    opt.captured = [&](int g) { return cap.captured(g); };
+    LightFieldFile f =
         encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
             const auto t0 = Clock::now();
             readCaptureView(cap, g, rgba, d, ropt, stats);
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
         });
+    f.background = cap.background;
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
     writeLightFieldFile(a.output, f);
@@ -119,6 +139,13 @@ int runPack(const PackArgs& a) {
                                      std::to_string(f.depthResolution) + " per view").c_str()
                                   : "none",
                 bytesText(size).c_str());
+    const ViewCounts n = countViews(f);
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution);
+    std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
+                n.empty, n.missing);
+    std::printf("saved %s against storing every view (%s, %.1f%%)\n",
+                bytesText(dense - std::min(dense, size)).c_str(), bytesText(dense).c_str(),
+                100.0 * double(dense - std::min(dense, size)) / double(dense));
     std::printf("time %.3f s: read+encode %.3f s (EXR reading %.3f thread-s), write %.3f s; "
                 "%.2f Mpixel/s\n",
                 total, encodeWall, double(readNs.load()) * 1e-9, writeWall, mpix / total);
@@ -131,13 +158,18 @@ int runInfo(const std::string& file) {
     const auto& c = f.box.center;
     const auto& h = f.box.halfExtents;
     std::printf("file: %s\n", file.c_str());
-    std::printf("format: cslf version %u, %" PRIu64 " bytes (%s)\n", kLightFieldFileVersion,
-                size, bytesText(size).c_str());
+    std::printf("format: cslf version %u, %" PRIu64 " bytes (%s)\n", f.formatVersion, size,
+                bytesText(size).c_str());
     std::printf("box center: %.17g %.17g %.17g\n", c.x, c.y, c.z);
     std::printf("box half_extents: %.17g %.17g %.17g\n", h.x, h.y, h.z);
     std::printf("angular resolution (N): %d\n", f.res.angular);
     std::printf("spatial resolution (W): %d\n", f.res.spatial);
+    const ViewCounts n = countViews(f);
     std::printf("views: %d\n", f.views());
+    std::printf("stored views (S): %d\n", n.stored);
+    std::printf("empty views: %d\n", n.empty);
+    std::printf("missing views: %d\n", n.missing);
+    std::printf("background: %.9g %.9g %.9g\n", f.background.r, f.background.g, f.background.b);
     std::printf("codec: %s (%s)\n", std::string(codecName(f.codec)).c_str(),
                 std::string(glFormat(f.codec)).c_str());
     std::printf("tiles per side (T): %d\n", f.tilesPerSide);
@@ -150,6 +182,9 @@ int runInfo(const std::string& file) {
     } else {
         std::printf("depth: none\n");
     }
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution);
+    std::printf("bytes saved against storing every view: %" PRIu64 " of %" PRIu64 "\n",
+                dense - std::min(dense, size), dense);
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
     std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
                 double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
@@ -184,6 +219,7 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
         const int n = f.res.angular, w = f.res.spatial;
         parallelFor(f.views(), [&](int g) {
             const ViewId id = viewOfGlobalIndex(g, n);
+            if (lf.viewState(id) == ViewState::Missing) return;  // not in the capture either
             Image img(w, w);
             const auto v = lf.view(id);
             std::copy(v.begin(), v.end(), img.pixels.begin());
@@ -191,7 +227,8 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
         }, threads);
     }
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
-                            {"codec", std::string(codecName(f.codec))}};
+                            {"codec", std::string(codecName(f.codec))},
+                            {"world_colour", {f.background.r, f.background.g, f.background.b}}};
     writeCapture(dir, lf, depth, false, extra);
     std::printf("unpacked %d views of %dx%d (%s) from %s into %s%s in %.3f s\n", f.views(),
                 f.res.spatial, f.res.spatial, std::string(codecName(f.codec)).c_str(),

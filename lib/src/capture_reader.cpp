@@ -196,6 +196,32 @@ Capture openCapture(const fs::path& dirIn) {
                                     "spatial_resolution", 1, kMaxCaptureSpatial));
     const int n = cap.res.angular;
     const std::size_t total = std::size_t(kFacePairCount) * std::size_t(n) * std::size_t(n);
+    cap.pairCaptured.fill(true);
+    if (const auto it = man.find("captured_pairs"); it != man.end()) {
+        if (!it->is_array() || it->empty() || it->size() > std::size_t(kFacePairCount)) {
+            fail(mf, "\"captured_pairs\" must be an array of 1 to 30 pair indices, got " +
+                         typeName(*it));
+        }
+        cap.pairCaptured.fill(false);
+        for (std::size_t k = 0; k < it->size(); ++k) {
+            const std::string what = "captured_pairs[" + std::to_string(k) + "]";
+            const auto pair = std::size_t(integerIn(mf, (*it)[k], what, 0, kFacePairCount - 1));
+            if (cap.pairCaptured[pair]) fail(mf, "\"" + what + "\": pair " + std::to_string(pair) + " is listed twice");
+            cap.pairCaptured[pair] = true;
+        }
+    }
+    if (const auto it = man.find("world_colour"); it != man.end() && !it->is_null()) {
+        const json& c = *it;
+        bool ok = c.is_array() && c.size() == 3;
+        for (std::size_t k = 0; ok && k < 3; ++k) {
+            ok = c[k].is_number() && std::isfinite(c[k].get<double>()) && c[k].get<double>() >= 0.0;
+            if (ok) cap.background[int(k)] = c[k].get<float>();
+        }
+        if (!ok) {
+            fail(mf, "\"world_colour\" must be null or an array of 3 finite numbers >= 0, got " +
+                         typeName(c));
+        }
+    }
     if (views.size() > total) {
         fail(mf, "lists " + std::to_string(views.size()) + " views, more than the " +
                      std::to_string(total) + " of an N = " + std::to_string(n) + " capture");
@@ -225,13 +251,19 @@ Capture openCapture(const fs::path& dirIn) {
             fail(mf, "\"" + where + "file\" must be a non-empty string");
         }
         const int g = globalIndex(id, n);
+        if (!cap.captured(g)) {
+            fail(mf, "view " + name + " is of pair " + std::to_string(facePairIndex(id.m, id.n)) +
+                         ", which \"captured_pairs\" leaves out");
+        }
         if (seen[std::size_t(g)]) fail(mf, "view " + name + " is listed twice");
         seen[std::size_t(g)] = true;
         cap.views[std::size_t(g)] = {id, dirIn / fs::path(file.get<std::string>())};
     }
-    std::size_t missing = 0;
+    std::size_t missing = 0, expected = 0;
     std::string example;
     for (std::size_t g = 0; g < total; ++g) {
+        if (!cap.captured(int(g))) continue;
+        ++expected;
         if (!seen[g]) {
             const int pair = int(g) / (n * n), r = int(g) % (n * n);
             const FacePair fp = facePairOf(pair);
@@ -239,21 +271,26 @@ Capture openCapture(const fs::path& dirIn) {
         }
     }
     if (missing > 0) {
-        fail(mf, "lists " + std::to_string(total - missing) + " of the " + std::to_string(total) +
-                     " views; missing " + std::to_string(missing) + ", e.g. " + example);
+        fail(mf, "lists " + std::to_string(expected - missing) + " of the " +
+                     std::to_string(expected) + " views" +
+                     (expected < total ? " of the captured pairs" : "") + "; missing " +
+                     std::to_string(missing) + ", e.g. " + example);
     }
     missing = 0;
+    const CaptureView* first = nullptr;
     for (const CaptureView& v : cap.views) {
+        if (v.file.empty()) continue;
+        if (!first) first = &v;
         if (!fs::is_regular_file(v.file, ec) && missing++ == 0) example = v.file.string();
     }
     if (missing > 0) {
         fail(example, "view image is missing" +
                           (missing > 1 ? " (" + std::to_string(missing) + " of " +
-                                             std::to_string(total) + " view images are missing)"
+                                             std::to_string(expected) + " view images are missing)"
                                        : std::string()));
     }
     ExrChannels ch;
-    cap.hasDepth = openExr(cap.views[0].file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
+    cap.hasDepth = openExr(first->file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
     return cap;
 }
 
@@ -330,7 +367,12 @@ LightField readCapture(const fs::path& dir, const CaptureReadOptions& options,
     CaptureStats local;
     CaptureStats& stats = statsOut ? *statsOut : local;
     parallelFor(int(cap.views.size()), [&](int g) {
-        readCaptureView(cap, g, lf.view(cap.views[std::size_t(g)].id), {}, options, stats);
+        const ViewId id = viewOfGlobalIndex(g, cap.res.angular);
+        if (!cap.captured(g)) {
+            lf.setViewState(id, ViewState::Missing);
+            return;
+        }
+        readCaptureView(cap, g, lf.view(id), {}, options, stats);
     });
     return lf;
 }
@@ -375,6 +417,21 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     std::error_code ec;
     fs::create_directories(dir / "views", ec);
     if (ec) fail(dir / "views", "cannot create directory: " + ec.message());
+    // Pairs whose views are all Missing are left out; a pair partly Missing cannot be said.
+    json capturedPairs = json::array();
+    for (int pair = 0; pair < kFacePairCount; ++pair) {
+        int missing = 0;
+        for (int k = 0; k < n * n; ++k) {
+            missing += lf.viewState(viewOfGlobalIndex(pair * n * n + k, n)) == ViewState::Missing;
+        }
+        if (missing != 0 && missing != n * n) {
+            throw Error(dir.string() + ": face pair " + std::to_string(pair) + " is missing " +
+                        std::to_string(missing) + " of its " + std::to_string(n * n) +
+                        " views; a capture holds whole pairs only");
+        }
+        if (missing == 0) capturedPairs.push_back(pair);
+    }
+    if (capturedPairs.empty()) throw Error(dir.string() + ": no view was captured, nothing to write");
     json views = json::array();
     std::vector<ViewId> ids;
     for (int m = 0; m < 6; ++m) {
@@ -383,6 +440,7 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
                 for (int nn = 0; nn < 6; ++nn) {
                     if (nn == m) continue;
                     const ViewId id{m, i, j, nn};
+                    if (lf.viewState(id) == ViewState::Missing) continue;
                     const std::string name = viewName(id);
                     views.push_back({{"index", ids.size()}, {"name", name}, {"m", m}, {"i", i},
                                      {"j", j}, {"n", nn}, {"pair", facePairIndex(m, nn)},
@@ -411,6 +469,7 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
                 {"pair_numbering", "pair = 5*m + (n < m ? n : n - 1)"},
                 {"total_views", total},
                 {"views", views}};
+    if (capturedPairs.size() < std::size_t(kFacePairCount)) man["captured_pairs"] = capturedPairs;
     for (const auto& [key, value] : extra.items()) man[key] = value;
     writeFileAtomically(dir / "manifest.json", man.dump(1) + "\n");
 }

@@ -41,7 +41,7 @@ namespace {
 bool knownCodec(std::uint32_t c) { return c >= 1 && c <= 3; }
 }  // namespace
 
-AtlasLayout chooseAtlasLayout(Resolution res) {
+AtlasLayout chooseAtlasLayout(Resolution res, long long tiles) {
     if (res.angular < 1 || res.angular > kMaxAngular) {
         throw Error("angular resolution " + std::to_string(res.angular) + " is outside 1.." +
                     std::to_string(kMaxAngular));
@@ -50,19 +50,19 @@ AtlasLayout chooseAtlasLayout(Resolution res) {
         throw Error("spatial resolution " + std::to_string(res.spatial) + " is outside 1.." +
                     std::to_string(kMaxLayerSize) + " (a view must fit one texture layer)");
     }
-    const long long views = viewCount(res);
+    const long long views = std::max(1ll, tiles);
     long long side = static_cast<long long>(std::ceil(std::sqrt(double(views))));
     while (side * side < views) ++side;
     while (side > 1 && (side - 1) * (side - 1) >= views) --side;
-    const long long tiles = std::min<long long>(side, kMaxLayerSize / res.spatial);
-    const long long layers = (views + tiles * tiles - 1) / (tiles * tiles);
+    const long long across = std::min<long long>(side, kMaxLayerSize / res.spatial);
+    const long long layers = (views + across * across - 1) / (across * across);
     if (layers > kMaxLayers) {
-        throw Error("light field of " + std::to_string(views) + " views of " +
+        throw Error("light field of " + std::to_string(views) + " stored views of " +
                     std::to_string(res.spatial) + "x" + std::to_string(res.spatial) +
                     " needs " + std::to_string(layers) + " texture layers, more than " +
                     std::to_string(kMaxLayers));
     }
-    return {static_cast<int>(tiles), static_cast<int>(layers)};
+    return {static_cast<int>(across), static_cast<int>(layers)};
 }
 
 std::uint64_t layerByteSize(Codec codec, std::uint64_t size) {
@@ -81,16 +81,27 @@ std::span<std::byte> LightFieldFile::layer(int l) {
     return std::span<std::byte>(payload).subspan(std::size_t(l) * layerBytes, layerBytes);
 }
 
+int LightFieldFile::storedViews() const {
+    return int(std::count_if(viewSlots.begin(), viewSlots.end(),
+                             [](std::uint32_t s) { return s < kMissingView; }));
+}
+
+ViewState LightFieldFile::viewState(int g) const {
+    const std::uint32_t s = viewSlots[std::size_t(g)];
+    return s == kEmptyView ? ViewState::Empty : s == kMissingView ? ViewState::Missing : ViewState::Stored;
+}
+
 TileLocation LightFieldFile::tile(int g) const {
+    const int slot = int(viewSlots[std::size_t(g)]);
     const int perLayer = tilesPerSide * tilesPerSide;
-    const int k = g % perLayer;
-    return {g / perLayer, (k % tilesPerSide) * res.spatial, (k / tilesPerSide) * res.spatial};
+    const int k = slot % perLayer;
+    return {slot / perLayer, (k % tilesPerSide) * res.spatial, (k / tilesPerSide) * res.spatial};
 }
 
 std::span<const std::uint16_t> LightFieldFile::viewDepth(int g) const {
-    if (depthResolution == 0) return {};
+    if (depthResolution == 0 || viewState(g) != ViewState::Stored) return {};
     const std::size_t n = std::size_t(depthResolution) * std::size_t(depthResolution);
-    return std::span<const std::uint16_t>(depth).subspan(std::size_t(g) * n, n);
+    return std::span<const std::uint16_t>(depth).subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -125,6 +136,11 @@ struct Header {
     std::uint32_t depthResolution = 0, depthEncoding = kDepthNone;
     std::uint32_t payloadCrc = 0, depthCrc = 0;
     std::uint64_t fileSize = 0;
+    // Version 2: the view table and the world colour. A version-1 file reads as all views
+    // stored (slot g = g, no table section) over a black world.
+    std::uint64_t tableOffset = 0, tableSize = 0;
+    std::uint32_t tableCrc = 0, storedViews = 0;
+    float background[3]{};
 };
 
 class Writer {
@@ -137,6 +153,7 @@ public:
         for (int k = 0; k < 8; ++k) p_[at + k] = std::byte((v >> (8 * k)) & 0xffu);
     }
     void f64(std::size_t at, double v) { u64(at, std::bit_cast<std::uint64_t>(v)); }
+    void f32(std::size_t at, float v) { u32(at, std::bit_cast<std::uint32_t>(v)); }
 
 private:
     std::byte* p_;
@@ -156,6 +173,7 @@ public:
         return v;
     }
     double f64(std::size_t at) const { return std::bit_cast<double>(u64(at)); }
+    float f32(std::size_t at) const { return std::bit_cast<float>(u32(at)); }
 
 private:
     const std::byte* p_;
@@ -185,6 +203,11 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     w.u32(136, h.payloadCrc);
     w.u32(140, h.depthCrc);
     w.u64(144, h.fileSize);
+    w.u64(152, h.tableOffset);
+    w.u64(160, h.tableSize);
+    w.u32(168, h.tableCrc);
+    w.u32(172, h.storedViews);
+    for (int k = 0; k < 3; ++k) w.f32(176 + 4 * std::size_t(k), h.background[k]);
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     return b;
 }
@@ -211,13 +234,13 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     const Reader r(bytes.data());
     Header h;
     h.version = r.u32(8);
-    if (h.version != kLightFieldFileVersion) {
-        fail(name, "unsupported .cslf version " + str(h.version) + " (this program reads " +
+    if (h.version != 1 && h.version != kLightFieldFileVersion) {
+        fail(name, "unsupported .cslf version " + str(h.version) + " (this program reads 1 to " +
                        str(kLightFieldFileVersion) + ")");
     }
     h.headerSize = r.u32(12);
     if (h.headerSize != kHeaderSize) {
-        fail(name, "bad header size " + str(h.headerSize) + " (version 1 has " +
+        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 and 2 have " +
                        str(kHeaderSize) + ")");
     }
     const std::uint32_t headerCrc = r.u32(kHeaderCrcOffset);
@@ -242,6 +265,13 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     h.payloadCrc = r.u32(136);
     h.depthCrc = r.u32(140);
     h.fileSize = r.u64(144);
+    if (h.version >= 2) {
+        h.tableOffset = r.u64(152);
+        h.tableSize = r.u64(160);
+        h.tableCrc = r.u32(168);
+        h.storedViews = r.u32(172);
+        for (int k = 0; k < 3; ++k) h.background[k] = r.f32(176 + 4 * std::size_t(k));
+    }
 
     if (actualSize < h.fileSize) {
         fail(name, "truncated: " + str(actualSize) + " bytes, the header says " +
@@ -271,14 +301,25 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
                        std::string(codecName(codec)) + ")");
     }
     const std::uint64_t views = 30ull * h.angular * h.angular;
+    if (h.version == 1) h.storedViews = std::uint32_t(views);
+    if (h.storedViews > views) {
+        fail(name, "stored view count " + str(h.storedViews) + " is more than the " + str(views) +
+                       " views of the light field");
+    }
+    for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(h.background[k]) || h.background[k] < 0.0f) {
+            fail(name, "bad background colour (must be finite and >= 0)");
+        }
+    }
+    const std::uint64_t tilesNeeded = std::max<std::uint64_t>(h.storedViews, 1);
     if (h.tiles < 1 || std::uint64_t(h.tiles) * h.spatial > std::uint64_t(kMaxLayerSize)) {
         fail(name, "bad tiles per side " + str(h.tiles));
     }
     const std::uint64_t perLayer = std::uint64_t(h.tiles) * h.tiles;
-    if (h.layers < 1 || h.layers > std::uint32_t(kMaxLayers) || perLayer * h.layers < views ||
-        perLayer * (h.layers - 1) >= views) {
-        fail(name, "layer count " + str(h.layers) + " does not fit " + str(views) +
-                       " views of " + str(perLayer) + " tiles per layer");
+    if (h.layers < 1 || h.layers > std::uint32_t(kMaxLayers) || perLayer * h.layers < tilesNeeded ||
+        perLayer * (h.layers - 1) >= tilesNeeded) {
+        fail(name, "layer count " + str(h.layers) + " does not fit " + str(h.storedViews) +
+                       " stored views of " + str(perLayer) + " tiles per layer");
     }
     const std::uint64_t layerSide = std::uint64_t(h.tiles) * h.spatial;
     if (h.layerBytes != layerByteSize(codec, layerSide)) {
@@ -299,6 +340,23 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
                        str(h.payloadOffset) + ") runs past the end of the file (" +
                        str(actualSize) + " bytes)");
     }
+    // The section before the depth section: the payload (version 1) or the view table.
+    std::uint64_t sectionsEnd = h.payloadOffset + h.payloadSize;
+    if (h.version >= 2) {
+        if (h.tableSize != views * 4) {
+            fail(name, "view table size " + str(h.tableSize) + " is not 4 bytes x " + str(views) +
+                           " views");
+        }
+        if (h.tableOffset % kPayloadAlignment != 0 || h.tableOffset < sectionsEnd) {
+            fail(name, "view table offset " + str(h.tableOffset) +
+                           " is not aligned to 4096 after the payload");
+        }
+        if (h.tableOffset > actualSize || h.tableSize > actualSize - h.tableOffset) {
+            fail(name, "truncated: the view table (" + str(h.tableSize) + " bytes at " +
+                           str(h.tableOffset) + ") runs past the end of the file");
+        }
+        sectionsEnd = h.tableOffset + h.tableSize;
+    }
     if (h.depthResolution == 0) {
         if (h.depthEncoding != kDepthNone || h.depthSize != 0 || h.depthOffset != 0) {
             fail(name, "depth section given without a depth resolution");
@@ -312,13 +370,13 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
              h.spatial / h.depthResolution != 4)) {
             fail(name, "depth resolution " + str(h.depthResolution) + " is not W, W/2 or W/4");
         }
-        if (h.depthSize != views * h.depthResolution * h.depthResolution * 2) {
-            fail(name, "depth size " + str(h.depthSize) + " is not views x resolution^2 x 2");
+        if (h.depthSize != std::uint64_t(h.storedViews) * h.depthResolution * h.depthResolution * 2) {
+            fail(name, "depth size " + str(h.depthSize) +
+                           " is not stored views x resolution^2 x 2");
         }
-        if (h.depthOffset % kPayloadAlignment != 0 ||
-            h.depthOffset < h.payloadOffset + h.payloadSize) {
-            fail(name, "depth offset " + str(h.depthOffset) +
-                           " is not aligned to 4096 after the payload");
+        if (h.depthOffset % kPayloadAlignment != 0 || h.depthOffset < sectionsEnd) {
+            fail(name, "depth offset " + str(h.depthOffset) + " is not aligned to 4096 after the " +
+                           (h.version >= 2 ? "view table" : "payload"));
         }
         if (h.depthOffset > actualSize || h.depthSize > actualSize - h.depthOffset) {
             fail(name, "truncated: the depth section (" + str(h.depthSize) + " bytes at " +
@@ -330,6 +388,7 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
 
 LightFieldFile fromHeader(const Header& h) {
     LightFieldFile f;
+    f.formatVersion = h.version;
     f.box.center = {h.center[0], h.center[1], h.center[2]};
     f.box.halfExtents = {h.half[0], h.half[1], h.half[2]};
     f.res = {int(h.angular), int(h.spatial)};
@@ -338,7 +397,42 @@ LightFieldFile fromHeader(const Header& h) {
     f.layers = int(h.layers);
     f.layerBytes = static_cast<std::size_t>(h.layerBytes);
     f.depthResolution = int(h.depthResolution);
+    f.background = {h.background[0], h.background[1], h.background[2]};
     return f;
+}
+
+// Every entry is a slot, kEmptyView or kMissingView; slots 0 .. S-1 each once, in increasing
+// g, so that the depth section and the atlas are in view order too. Returns the problem, or
+// an empty string.
+std::string viewTableProblem(const std::vector<std::uint32_t>& slots, std::uint64_t stored) {
+    std::uint64_t next = 0;
+    for (std::size_t g = 0; g < slots.size(); ++g) {
+        const std::uint32_t s = slots[g];
+        if (s == kEmptyView || s == kMissingView) continue;
+        if (s != next) {
+            return "view table entry " + str(g) + " is slot " + str(s) + ", expected slot " +
+                   str(next) + " (slots must be 0, 1, ... in view order, below " + str(stored) + ")";
+        }
+        ++next;
+    }
+    if (next != stored) {
+        return "view table holds " + str(next) + " stored views, the header says " + str(stored);
+    }
+    return "";
+}
+
+void decodeViewTable(std::span<const std::byte> bytes, const Header& h, LightFieldFile& f,
+                     const std::string& name) {
+    if (h.version == 1) {  // every view stored, in view order
+        f.viewSlots.resize(std::size_t(f.views()));
+        for (std::size_t g = 0; g < f.viewSlots.size(); ++g) f.viewSlots[g] = std::uint32_t(g);
+        return;
+    }
+    if (kVerifyChecksums && crc32(bytes) != h.tableCrc) fail(name, "view table checksum mismatch (corrupt file)");
+    const Reader r(bytes.data());
+    f.viewSlots.resize(bytes.size() / 4);
+    for (std::size_t g = 0; g < f.viewSlots.size(); ++g) f.viewSlots[g] = r.u32(4 * g);
+    if (const std::string p = viewTableProblem(f.viewSlots, h.storedViews); !p.empty()) fail(name, p);
 }
 
 void decodeDepthBytes(std::span<const std::byte> bytes, std::vector<std::uint16_t>& out) {
@@ -358,29 +452,47 @@ std::vector<std::byte> depthBytes(const std::vector<std::uint16_t>& depth) {
     return out;
 }
 
+std::vector<std::byte> viewTableBytes(const std::vector<std::uint32_t>& slots) {
+    std::vector<std::byte> out(slots.size() * 4);
+    Writer w(out.data());
+    for (std::size_t g = 0; g < slots.size(); ++g) w.u32(4 * g, slots[g]);
+    return out;
+}
+
 std::uint64_t alignUp(std::uint64_t v) {
     return (v + kPayloadAlignment - 1) / kPayloadAlignment * kPayloadAlignment;
 }
 
 void checkConsistent(const LightFieldFile& lf) {
-    const AtlasLayout layout{lf.tilesPerSide, lf.layers};
-    if (layout.tilesPerSide < 1 || lf.layers < 1 ||
+    if (lf.viewSlots.size() != std::size_t(lf.views())) {
+        throw Error("light field file: the view table has " + std::to_string(lf.viewSlots.size()) +
+                    " entries for " + std::to_string(lf.views()) + " views");
+    }
+    const int stored = lf.storedViews();
+    if (const std::string p = viewTableProblem(lf.viewSlots, std::uint64_t(stored)); !p.empty()) {
+        throw Error("light field file: " + p);
+    }
+    const long long perLayer = (long long)lf.tilesPerSide * lf.tilesPerSide;
+    if (lf.tilesPerSide < 1 || lf.layers < 1 || perLayer * lf.layers < std::max(stored, 1) ||
         lf.layerBytes != layerByteSize(lf.codec, std::uint64_t(lf.layerSize())) ||
         lf.payload.size() != lf.layerBytes * std::size_t(lf.layers)) {
         throw Error("light field file: inconsistent layout or payload size");
     }
     const std::size_t d = std::size_t(lf.depthResolution);
-    if (lf.depth.size() != std::size_t(lf.views()) * d * d) {
+    if (lf.depth.size() != std::size_t(stored) * d * d) {
         throw Error("light field file: depth size does not match its resolution");
     }
 }
 
-Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& depth) {
+// The sections in file order: payload, view table, depth, each at a multiple of 4096.
+Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
+                  const std::vector<std::byte>& depth) {
     checkConsistent(lf);
     Header h;
     for (int k = 0; k < 3; ++k) {
         h.center[k] = lf.box.center[k];
         h.half[k] = lf.box.halfExtents[k];
+        h.background[k] = lf.background[k];
     }
     h.angular = std::uint32_t(lf.res.angular);
     h.spatial = std::uint32_t(lf.res.spatial);
@@ -391,7 +503,11 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& depth)
     h.payloadOffset = kPayloadAlignment;
     h.payloadSize = lf.payload.size();
     h.payloadCrc = crc32(lf.payload);
-    std::uint64_t end = h.payloadOffset + h.payloadSize;
+    h.storedViews = std::uint32_t(lf.storedViews());
+    h.tableOffset = alignUp(h.payloadOffset + h.payloadSize);
+    h.tableSize = table.size();
+    h.tableCrc = crc32(table);
+    std::uint64_t end = h.tableOffset + h.tableSize;
     if (lf.depthResolution > 0) {
         h.depthResolution = std::uint32_t(lf.depthResolution);
         h.depthEncoding = kDepthHalf;
@@ -406,12 +522,24 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& depth)
 
 }  // namespace
 
+// The layout of makeHeader with S = 30 N^2.
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution) {
+    const std::uint64_t views = std::uint64_t(viewCount(res));
+    const AtlasLayout a = chooseAtlasLayout(res, (long long)views);
+    const std::uint64_t payload =
+        layerByteSize(codec, std::uint64_t(a.tilesPerSide) * std::uint64_t(res.spatial)) * std::uint64_t(a.layers);
+    const std::uint64_t tableEnd = alignUp(kPayloadAlignment + payload) + views * 4;
+    if (depthResolution == 0) return tableEnd;
+    return alignUp(tableEnd) + views * std::uint64_t(depthResolution) * std::uint64_t(depthResolution) * 2;
+}
+
 LightFieldFile parseLightFieldFile(std::span<const std::byte> bytes, const std::string& name) {
     const Header h = decodeHeader(bytes, bytes.size(), name);
     LightFieldFile f = fromHeader(h);
     const auto payload = bytes.subspan(h.payloadOffset, h.payloadSize);
     if (kVerifyChecksums && crc32(payload) != h.payloadCrc) fail(name, "payload checksum mismatch (corrupt file)");
     f.payload.assign(payload.begin(), payload.end());
+    decodeViewTable(bytes.subspan(h.tableOffset, h.tableSize), h, f, name);
     if (h.depthResolution > 0) {
         const auto depth = bytes.subspan(h.depthOffset, h.depthSize);
         if (kVerifyChecksums && crc32(depth) != h.depthCrc) fail(name, "depth checksum mismatch (corrupt file)");
@@ -443,6 +571,9 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
     };
     readSection(h.payloadOffset, h.payloadSize, f.payload, "payload");
     if (kVerifyChecksums && crc32(f.payload) != h.payloadCrc) fail(name, "payload checksum mismatch (corrupt file)");
+    std::vector<std::byte> table;
+    if (h.tableSize > 0) readSection(h.tableOffset, h.tableSize, table, "view table");
+    decodeViewTable(table, h, f, name);
     if (h.depthResolution > 0) {
         std::vector<std::byte> depth;
         readSection(h.depthOffset, h.depthSize, depth, "depth section");
@@ -453,34 +584,38 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
 }
 
 std::vector<std::byte> serializeLightFieldFile(const LightFieldFile& lf) {
+    const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
     const std::vector<std::byte> depth = depthBytes(lf.depth);
-    const Header h = makeHeader(lf, depth);
+    const Header h = makeHeader(lf, table, depth);
     std::vector<std::byte> out(static_cast<std::size_t>(h.fileSize));
     const auto head = encodeHeader(h);
     std::copy(head.begin(), head.end(), out.begin());
     std::copy(lf.payload.begin(), lf.payload.end(), out.begin() + std::ptrdiff_t(h.payloadOffset));
+    std::copy(table.begin(), table.end(), out.begin() + std::ptrdiff_t(h.tableOffset));
     std::copy(depth.begin(), depth.end(), out.begin() + std::ptrdiff_t(h.depthOffset));
     return out;
 }
 
 void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile& lf) {
+    const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
     const std::vector<std::byte> depth = depthBytes(lf.depth);
-    const Header h = makeHeader(lf, depth);
+    const Header h = makeHeader(lf, table, depth);
     const auto head = encodeHeader(h);
     writeAtomically(file, [&](const std::filesystem::path& temp) {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
         if (!out) fail(file.string(), "cannot open for writing");
-        const auto put = [&](const std::byte* p, std::uint64_t n) {
-            out.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n));
-        };
+        std::uint64_t at = 0;
         const std::vector<std::byte> zeros(kPayloadAlignment);
-        put(head.data(), head.size());
-        put(zeros.data(), h.payloadOffset - head.size());
-        put(lf.payload.data(), lf.payload.size());
-        if (h.depthSize > 0) {
-            put(zeros.data(), h.depthOffset - (h.payloadOffset + h.payloadSize));
-            put(depth.data(), depth.size());
-        }
+        // Zeros up to `offset`, then the section.
+        const auto section = [&](std::uint64_t offset, std::span<const std::byte> bytes) {
+            out.write(reinterpret_cast<const char*>(zeros.data()), static_cast<std::streamsize>(offset - at));
+            out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+            at = offset + bytes.size();
+        };
+        section(0, head);
+        section(h.payloadOffset, lf.payload);
+        section(h.tableOffset, table);
+        if (h.depthResolution > 0) section(h.depthOffset, depth);
         out.close();
         if (!out) fail(file.string(), "cannot write (disk full?)");
     });
@@ -506,36 +641,43 @@ float getHalf(const std::byte* p) {
     return halfToFloat(static_cast<std::uint16_t>(std::uint16_t(p[0]) | (std::uint16_t(p[1]) << 8)));
 }
 
-void encodeTile(LightFieldFile& f, int g, std::span<const glm::vec4> px, Bc1Encoder bc1) {
-    const int w = f.res.spatial;
-    const std::size_t side = std::size_t(f.layerSize());
-    const TileLocation t = f.tile(g);
-    std::byte* layer = f.layer(t.layer).data();
-    switch (f.codec) {
+// A tile's bytes as rows of its codec's units (texels, or 4x4 blocks for BC1): `rows` rows of
+// `rowBytes`, contiguous in a tile buffer, `layerRowBytes` apart in the layer from `first`.
+struct TileRows {
+    std::size_t rows = 0, rowBytes = 0, layerRowBytes = 0, first = 0;
+};
+
+TileRows tileRows(const LightFieldFile& f, TileLocation t) {
+    const std::size_t w = std::size_t(f.res.spatial), side = std::size_t(f.layerSize());
+    if (isBlockCodec(f.codec)) {
+        return {w / 4, w / 4 * 8, side / 4 * 8, (std::size_t(t.y0) / 4 * (side / 4) + std::size_t(t.x0) / 4) * 8};
+    }
+    const std::size_t texel = f.codec == Codec::Rgba8 ? 4 : 8;
+    return {w, w * texel, side * texel, (std::size_t(t.y0) * side + std::size_t(t.x0)) * texel};
+}
+
+std::size_t tileBytes(Codec codec, int w) { return std::size_t(layerByteSize(codec, std::uint64_t(w))); }
+
+// Encodes a W x W view into a contiguous tile of its codec.
+void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc1, std::byte* out) {
+    switch (codec) {
         case Codec::Rgba8:
-            for (int y = 0; y < w; ++y) {
-                std::byte* row = layer + ((std::size_t(t.y0 + y)) * side + std::size_t(t.x0)) * 4;
-                for (int x = 0; x < w; ++x) {
-                    const glm::vec4& v = px[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-                    row[4 * x + 0] = std::byte(srgbEncode8(v.r));
-                    row[4 * x + 1] = std::byte(srgbEncode8(v.g));
-                    row[4 * x + 2] = std::byte(srgbEncode8(v.b));
-                    row[4 * x + 3] = std::byte(unorm8(v.a));
-                }
+            for (std::size_t p = 0; p < px.size(); ++p) {
+                const glm::vec4& v = px[p];
+                out[4 * p + 0] = std::byte(srgbEncode8(v.r));
+                out[4 * p + 1] = std::byte(srgbEncode8(v.g));
+                out[4 * p + 2] = std::byte(srgbEncode8(v.b));
+                out[4 * p + 3] = std::byte(unorm8(v.a));
             }
             break;
         case Codec::Rgba16f:
-            for (int y = 0; y < w; ++y) {
-                std::byte* row = layer + ((std::size_t(t.y0 + y)) * side + std::size_t(t.x0)) * 8;
-                for (int x = 0; x < w; ++x) {
-                    const glm::vec4& v = px[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-                    for (int c = 0; c < 3; ++c) putHalf(row + 8 * x + 2 * c, sanitizeColour(v[c], 65504.0f));
-                    putHalf(row + 8 * x + 6, sanitizeColour(v.a, 1.0f));
-                }
+            for (std::size_t p = 0; p < px.size(); ++p) {
+                const glm::vec4& v = px[p];
+                for (int c = 0; c < 3; ++c) putHalf(out + 8 * p + 2 * std::size_t(c), sanitizeColour(v[c], 65504.0f));
+                putHalf(out + 8 * p + 6, sanitizeColour(v.a, 1.0f));
             }
             break;
         case Codec::Bc1: {
-            const std::size_t blocksPerRow = side / 4;
             std::uint8_t rgba[64];
             for (int by = 0; by < w / 4; ++by) {
                 for (int bx = 0; bx < w / 4; ++bx) {
@@ -550,9 +692,8 @@ void encodeTile(LightFieldFile& f, int g, std::span<const glm::vec4> px, Bc1Enco
                             o[3] = unorm8(v.a);
                         }
                     }
-                    const std::size_t block =
-                        (std::size_t(t.y0 / 4 + by)) * blocksPerRow + std::size_t(t.x0 / 4 + bx);
-                    encodeBc1Block(rgba, reinterpret_cast<std::uint8_t*>(layer + block * 8), bc1);
+                    const std::size_t block = std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
+                    encodeBc1Block(rgba, reinterpret_cast<std::uint8_t*>(out + block * 8), bc1);
                 }
             }
             break;
@@ -560,131 +701,28 @@ void encodeTile(LightFieldFile& f, int g, std::span<const glm::vec4> px, Bc1Enco
     }
 }
 
-void encodeDepth(LightFieldFile& f, int g, std::span<const float> d) {
-    const int w = f.res.spatial;
-    const int dr = f.depthResolution;
-    const int div = w / dr;
-    std::uint16_t* out = f.depth.data() + std::size_t(g) * std::size_t(dr) * std::size_t(dr);
-    for (int y = 0; y < dr; ++y) {
-        for (int x = 0; x < dr; ++x) {
-            float m = std::numeric_limits<float>::infinity();
-            for (int yy = 0; yy < div; ++yy) {
-                for (int xx = 0; xx < div; ++xx) {
-                    const float v = d[std::size_t(y * div + yy) * std::size_t(w) +
-                                      std::size_t(x * div + xx)];
-                    if (v >= 0.0f && v < m) m = v;  // NaN and negatives count as nothing hit
-                }
-            }
-            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] = floatToHalf(m);
-        }
-    }
-}
-
-}  // namespace
-
-LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
-                           const ViewSource& source) {
-    const AtlasLayout layout = chooseAtlasLayout(res);
-    if (isBlockCodec(options.codec) && res.spatial % 4 != 0) {
-        throw Error("spatial resolution " + std::to_string(res.spatial) +
-                    " is not a multiple of 4, which " + std::string(codecName(options.codec)) +
-                    " needs (4x4 blocks)");
-    }
-    const int div = options.depthDivisor;
-    if (div != 0 && div != 1 && div != 2 && div != 4) {
-        throw Error("depth divisor must be 0 (none), 1, 2 or 4");
-    }
-    if (div > 1 && res.spatial % div != 0) {
-        throw Error("spatial resolution " + std::to_string(res.spatial) +
-                    " is not divisible by the depth divisor " + std::to_string(div));
-    }
-    const std::uint64_t payloadBytes =
-        layerByteSize(options.codec, std::uint64_t(layout.tilesPerSide) * std::uint64_t(res.spatial)) *
-        std::uint64_t(layout.layers);
-    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
-    if (pages > 0 && pageSize > 0 &&
-        payloadBytes > std::uint64_t(pages) / 10 * 9 * std::uint64_t(pageSize)) {
-        throw Error("the packed light field needs " + std::to_string(payloadBytes >> 20) +
-                    " MiB of memory, more than 90% of this machine's " +
-                    std::to_string((std::uint64_t(pages) * std::uint64_t(pageSize)) >> 20) +
-                    " MiB; use a smaller N or W, or bc1");
-    }
-    LightFieldFile f;
-    f.box = box;
-    f.res = res;
-    f.codec = options.codec;
-    f.tilesPerSide = layout.tilesPerSide;
-    f.layers = layout.layers;
-    f.layerBytes = static_cast<std::size_t>(layerByteSize(options.codec, std::uint64_t(f.layerSize())));
-    f.payload.assign(f.layerBytes * std::size_t(f.layers), std::byte{0});
-    const std::size_t w2 = std::size_t(res.spatial) * std::size_t(res.spatial);
-    if (div > 0) {
-        f.depthResolution = res.spatial / div;
-        f.depth.assign(std::size_t(f.views()) * std::size_t(f.depthResolution) *
-                           std::size_t(f.depthResolution),
-                       floatToHalf(std::numeric_limits<float>::infinity()));
-    }
-    parallelFor(f.views(), [&](int g) {
-        thread_local std::vector<glm::vec4> rgba;
-        thread_local std::vector<float> depth;
-        rgba.assign(w2, glm::vec4(0.0f));
-        depth.assign(div > 0 ? w2 : 0, std::numeric_limits<float>::infinity());
-        source(g, rgba, depth);
-        encodeTile(f, g, rgba, options.bc1);
-        if (div > 0) encodeDepth(f, g, depth);
-    }, options.threads);
-    return f;
-}
-
-LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads) {
-    EncodeOptions options;
-    options.codec = codec;
-    options.threads = threads;
-    const int n = lf.angular();
-    return encodeViews(lf.box(), lf.resolution(), options,
-                       [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
-                           const int pair = g / (n * n);
-                           const int r = g % (n * n);
-                           const FacePair fp = facePairOf(pair);
-                           const auto view = lf.view(ViewId{fp.m, r % n, r / n, fp.n});
-                           std::copy(view.begin(), view.end(), rgba.begin());
-                       });
-}
-
-void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
-    const int w = f.res.spatial;
-    const std::size_t side = std::size_t(f.layerSize());
-    const TileLocation t = f.tile(g);
-    const std::byte* layer = f.layer(t.layer).data();
-    switch (f.codec) {
+// Decodes a contiguous tile of its codec into W x W pixels.
+void decodeTile(Codec codec, int w, const std::byte* in, std::span<glm::vec4> out) {
+    switch (codec) {
         case Codec::Rgba8:
-            for (int y = 0; y < w; ++y) {
-                const std::byte* row = layer + (std::size_t(t.y0 + y) * side + std::size_t(t.x0)) * 4;
-                for (int x = 0; x < w; ++x) {
-                    out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = glm::vec4(
-                        srgbDecode8(std::uint8_t(row[4 * x])), srgbDecode8(std::uint8_t(row[4 * x + 1])),
-                        srgbDecode8(std::uint8_t(row[4 * x + 2])), float(row[4 * x + 3]) / 255.0f);
-                }
+            for (std::size_t p = 0; p < out.size(); ++p) {
+                const std::byte* t = in + 4 * p;
+                out[p] = glm::vec4(srgbDecode8(std::uint8_t(t[0])), srgbDecode8(std::uint8_t(t[1])),
+                                   srgbDecode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
             }
             break;
         case Codec::Rgba16f:
-            for (int y = 0; y < w; ++y) {
-                const std::byte* row = layer + (std::size_t(t.y0 + y) * side + std::size_t(t.x0)) * 8;
-                for (int x = 0; x < w; ++x) {
-                    out[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
-                        glm::vec4(getHalf(row + 8 * x), getHalf(row + 8 * x + 2),
-                                  getHalf(row + 8 * x + 4), getHalf(row + 8 * x + 6));
-                }
+            for (std::size_t p = 0; p < out.size(); ++p) {
+                const std::byte* t = in + 8 * p;
+                out[p] = glm::vec4(getHalf(t), getHalf(t + 2), getHalf(t + 4), getHalf(t + 6));
             }
             break;
         case Codec::Bc1: {
-            const std::size_t blocksPerRow = side / 4;
             std::uint8_t rgba[64];
             for (int by = 0; by < w / 4; ++by) {
                 for (int bx = 0; bx < w / 4; ++bx) {
-                    const std::size_t block =
-                        std::size_t(t.y0 / 4 + by) * blocksPerRow + std::size_t(t.x0 / 4 + bx);
-                    decodeBc1Block(reinterpret_cast<const std::uint8_t*>(layer + block * 8), rgba);
+                    const std::size_t block = std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
+                    decodeBc1Block(reinterpret_cast<const std::uint8_t*>(in + block * 8), rgba);
                     for (int r = 0; r < 4; ++r) {
                         for (int c = 0; c < 4; ++c) {
                             const std::uint8_t* p = rgba + 4 * (4 * r + c);
@@ -700,21 +738,178 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
     }
 }
 
+void encodeDepth(int w, int dr, std::span<const float> d, std::uint16_t* out) {
+    const int div = w / dr;
+    for (int y = 0; y < dr; ++y) {
+        for (int x = 0; x < dr; ++x) {
+            float m = std::numeric_limits<float>::infinity();
+            for (int yy = 0; yy < div; ++yy) {
+                for (int xx = 0; xx < div; ++xx) {
+                    const float v = d[std::size_t(y * div + yy) * std::size_t(w) +
+                                      std::size_t(x * div + xx)];
+                    if (v >= 0.0f && v < m) m = v;  // NaN and negatives count as nothing hit
+                }
+            }
+            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] = floatToHalf(m);
+        }
+    }
+}
+
+// Empty: every value is 0 after any codec's clamp (!(v > 0) is what each of them stores as
+// 0) and no depth is finite (encodeDepth's test), so the view reads back exactly as nothing.
+bool isEmptyView(std::span<const glm::vec4> rgba, std::span<const float> depth) {
+    for (const glm::vec4& v : rgba) {
+        if (v.r > 0.0f || v.g > 0.0f || v.b > 0.0f || v.a > 0.0f) return false;
+    }
+    for (float d : depth) {
+        if (d >= 0.0f && d < std::numeric_limits<float>::infinity()) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
+                           const ViewSource& source) {
+    const AtlasLayout dense = chooseAtlasLayout(res, viewCount(res));
+    if (isBlockCodec(options.codec) && res.spatial % 4 != 0) {
+        throw Error("spatial resolution " + std::to_string(res.spatial) +
+                    " is not a multiple of 4, which " + std::string(codecName(options.codec)) +
+                    " needs (4x4 blocks)");
+    }
+    const int div = options.depthDivisor;
+    if (div != 0 && div != 1 && div != 2 && div != 4) {
+        throw Error("depth divisor must be 0 (none), 1, 2 or 4");
+    }
+    if (div > 1 && res.spatial % div != 0) {
+        throw Error("spatial resolution " + std::to_string(res.spatial) +
+                    " is not divisible by the depth divisor " + std::to_string(div));
+    }
+    // The worst case, every view stored, must fit: the views are encoded before it is known
+    // how many are empty.
+    const std::uint64_t payloadBytes =
+        layerByteSize(options.codec, std::uint64_t(dense.tilesPerSide) * std::uint64_t(res.spatial)) *
+        std::uint64_t(dense.layers);
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && pageSize > 0 &&
+        payloadBytes > std::uint64_t(pages) / 10 * 9 * std::uint64_t(pageSize)) {
+        throw Error("the packed light field needs " + std::to_string(payloadBytes >> 20) +
+                    " MiB of memory, more than 90% of this machine's " +
+                    std::to_string((std::uint64_t(pages) * std::uint64_t(pageSize)) >> 20) +
+                    " MiB; use a smaller N or W, or bc1");
+    }
+    const int views = viewCount(res);
+    const int w = res.spatial;
+    const std::size_t w2 = std::size_t(w) * std::size_t(w);
+    const int dr = div > 0 ? w / div : 0;
+    const std::size_t d2 = std::size_t(dr) * std::size_t(dr);
+    // Pass 1: every captured view into its own tile (the slots depend on which are empty).
+    struct EncodedView {
+        std::uint32_t state = kEmptyView;  // kEmptyView, kMissingView, or 0 for stored
+        std::vector<std::byte> tile;
+        std::vector<std::uint16_t> depth;
+    };
+    std::vector<EncodedView> encoded(static_cast<std::size_t>(views));
+    parallelFor(views, [&](int g) {
+        EncodedView& e = encoded[std::size_t(g)];
+        if (options.captured && !options.captured(g)) {
+            e.state = kMissingView;
+            return;
+        }
+        thread_local std::vector<glm::vec4> rgba;
+        thread_local std::vector<float> depth;
+        rgba.assign(w2, glm::vec4(0.0f));
+        depth.assign(div > 0 ? w2 : 0, std::numeric_limits<float>::infinity());
+        source(g, rgba, depth);
+        if (isEmptyView(rgba, depth)) return;
+        e.state = 0;
+        e.tile.resize(tileBytes(options.codec, w));
+        encodeTile(options.codec, w, rgba, options.bc1, e.tile.data());
+        if (div > 0) {
+            e.depth.resize(d2);
+            encodeDepth(w, dr, depth, e.depth.data());
+        }
+    }, options.threads);
+
+    LightFieldFile f;
+    f.box = box;
+    f.res = res;
+    f.codec = options.codec;
+    f.depthResolution = dr;
+    f.viewSlots.resize(std::size_t(views));
+    std::uint32_t stored = 0;
+    for (int g = 0; g < views; ++g) {
+        const std::uint32_t s = encoded[std::size_t(g)].state;
+        f.viewSlots[std::size_t(g)] = s == 0 ? stored++ : s;
+    }
+    const AtlasLayout layout = chooseAtlasLayout(res, stored);
+    f.tilesPerSide = layout.tilesPerSide;
+    f.layers = layout.layers;
+    f.layerBytes = static_cast<std::size_t>(layerByteSize(options.codec, std::uint64_t(f.layerSize())));
+    f.payload.assign(f.layerBytes * std::size_t(f.layers), std::byte{0});
+    f.depth.resize(std::size_t(stored) * d2);
+    // Pass 2: each stored tile into its slot's place in the atlas, its depth at its slot.
+    parallelFor(views, [&](int g) {
+        EncodedView& e = encoded[std::size_t(g)];
+        if (f.viewState(g) != ViewState::Stored) return;
+        const TileLocation t = f.tile(g);
+        const TileRows r = tileRows(f, t);
+        std::byte* layer = f.layer(t.layer).data() + r.first;
+        for (std::size_t row = 0; row < r.rows; ++row) {
+            std::copy_n(e.tile.data() + row * r.rowBytes, r.rowBytes, layer + row * r.layerRowBytes);
+        }
+        std::copy(e.depth.begin(), e.depth.end(),
+                  f.depth.begin() + std::ptrdiff_t(f.viewSlots[std::size_t(g)] * d2));
+        e = EncodedView{};
+    }, options.threads);
+    return f;
+}
+
+LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads) {
+    EncodeOptions options;
+    options.codec = codec;
+    options.threads = threads;
+    const int n = lf.angular();
+    options.captured = [&](int g) { return lf.viewState(viewOfGlobalIndex(g, n)) != ViewState::Missing; };
+    return encodeViews(lf.box(), lf.resolution(), options,
+                       [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+                           const auto view = lf.view(viewOfGlobalIndex(g, n));
+                           std::copy(view.begin(), view.end(), rgba.begin());
+                       });
+}
+
+void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
+    if (f.viewState(g) != ViewState::Stored) {
+        std::fill(out.begin(), out.end(), glm::vec4(0.0f));
+        return;
+    }
+    const TileRows r = tileRows(f, f.tile(g));
+    const std::byte* layer = f.layer(f.tile(g).layer).data() + r.first;
+    thread_local std::vector<std::byte> tile;
+    tile.resize(r.rows * r.rowBytes);
+    for (std::size_t row = 0; row < r.rows; ++row) {
+        std::copy_n(layer + row * r.layerRowBytes, r.rowBytes, tile.data() + row * r.rowBytes);
+    }
+    decodeTile(f.codec, f.res.spatial, tile.data(), out);
+}
+
 LightField decodeLightField(const LightFieldFile& f, int threads) {
     LightField lf(f.box, f.res);
     const int n = f.res.angular;
-    parallelFor(f.views(), [&](int g) {
-        const int pair = g / (n * n);
-        const int r = g % (n * n);
-        const FacePair fp = facePairOf(pair);
-        decodeView(f, g, lf.view(ViewId{fp.m, r % n, r / n, fp.n}));
-    }, threads);
+    for (int g = 0; g < f.views(); ++g) {
+        if (f.viewState(g) != ViewState::Stored) lf.setViewState(viewOfGlobalIndex(g, n), f.viewState(g));
+    }
+    parallelFor(f.views(), [&](int g) { decodeView(f, g, lf.view(viewOfGlobalIndex(g, n))); }, threads);
     return lf;
 }
 
 std::vector<float> decodeDepth(const LightFieldFile& f) {
-    std::vector<float> out(f.depth.size());
-    for (std::size_t k = 0; k < out.size(); ++k) out[k] = halfToFloat(f.depth[k]);
+    const std::size_t d2 = std::size_t(f.depthResolution) * std::size_t(f.depthResolution);
+    std::vector<float> out(std::size_t(f.views()) * d2, std::numeric_limits<float>::infinity());
+    for (int g = 0; g < f.views(); ++g) {
+        const auto d = f.viewDepth(g);
+        for (std::size_t k = 0; k < d.size(); ++k) out[std::size_t(g) * d2 + k] = halfToFloat(d[k]);
+    }
     return out;
 }
 

@@ -6,9 +6,11 @@ add_executable(cslf_pack_tests
   format_test.cpp
   capture_reader_test.cpp
   cli_test.cpp
+  view_table_test.cpp
 )
 target_link_libraries(cslf_pack_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
-target_compile_definitions(cslf_pack_tests PRIVATE CSLF_PACK_EXE="$<TARGET_FILE:cslf-pack>")
+target_compile_definitions(cslf_pack_tests PRIVATE CSLF_PACK_EXE="$<TARGET_FILE:cslf-pack>"
+                                                   CSLF_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 add_dependencies(cslf_pack_tests cslf-pack)
 gtest_discover_tests(cslf_pack_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -73,6 +73,9 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         ASSERT_EQ(r.status, 0) << r.output;
         EXPECT_NE(r.output.find("Mpixel/s"), std::string::npos) << r.output;
         EXPECT_NE(r.output.find("packed 120 views of 8x8"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("views: 96 stored, 24 empty (not stored), 0 missing (not captured)\n"),
+                  std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("\nsaved "), std::string::npos) << r.output;
 
         r = runPack("info " + q(out));
         ASSERT_EQ(r.status, 0) << r.output;
@@ -80,9 +83,16 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "spatial resolution \\(W\\)"), "8");
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
-        EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "11");
-        EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 88x88 texels");
-        EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 15360 bytes");
+        // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 2, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+            << r.output;
+        EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
+        EXPECT_EQ(infoField(r.output, "empty views"), "24");
+        EXPECT_EQ(infoField(r.output, "missing views"), "0");
+        EXPECT_EQ(infoField(r.output, "background"), "0 0 0");
+        EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "10");
+        EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 80x80 texels");
+        EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 12288 bytes");
         EXPECT_EQ(infoField(r.output, "box center"), "0 0 0");
         EXPECT_EQ(infoField(r.output, "box half_extents"), "1 1 1");
         EXPECT_EQ(infoField(r.output, "checksums"), "ok");

@@ -49,46 +49,56 @@ std::string parseError(const std::vector<std::byte>& b) {
 }
 
 TEST(AtlasLayout, FollowsTheFormula) {
-    AtlasLayout a = chooseAtlasLayout({8, 64});  // 1920 views: ceil(sqrt) = 44
+    AtlasLayout a = chooseAtlasLayout({8, 64}, viewCount({8, 64}));  // 1920 views: ceil(sqrt) = 44
     EXPECT_EQ(a.tilesPerSide, 44);
     EXPECT_EQ(a.layers, 1);
-    a = chooseAtlasLayout({16, 512});  // 7680 views, 16 tiles per 8192 side
+    a = chooseAtlasLayout({16, 512}, viewCount({16, 512}));  // 7680 views, 16 tiles per 8192 side
     EXPECT_EQ(a.tilesPerSide, 16);
     EXPECT_EQ(a.layers, 30);
-    a = chooseAtlasLayout({1, 8192});
+    a = chooseAtlasLayout({1, 8192}, viewCount({1, 8192}));
     EXPECT_EQ(a.tilesPerSide, 1);
     EXPECT_EQ(a.layers, 30);
-    a = chooseAtlasLayout({2, 4});  // 120 views: 11 x 11
+    a = chooseAtlasLayout({2, 4}, viewCount({2, 4}));  // 120 views: 11 x 11
     EXPECT_EQ(a.tilesPerSide, 11);
     EXPECT_EQ(a.layers, 1);
-    EXPECT_THROW(chooseAtlasLayout({8, 8193}), Error);
-    EXPECT_THROW(chooseAtlasLayout({64, 4096}), Error);  // 122880 views, 4 per layer
-    EXPECT_THROW(chooseAtlasLayout({0, 4}), Error);
-    EXPECT_THROW(chooseAtlasLayout({1025, 4}), Error);
+    EXPECT_THROW(chooseAtlasLayout({8, 8193}, viewCount({8, 8193})), Error);
+    EXPECT_THROW(chooseAtlasLayout({64, 4096}, viewCount({64, 4096})), Error);  // 122880 views, 4 per layer
+    EXPECT_THROW(chooseAtlasLayout({0, 4}, viewCount({0, 4})), Error);
+    EXPECT_THROW(chooseAtlasLayout({1025, 4}, viewCount({1025, 4})), Error);
 }
 
-TEST(AtlasLayout, ViewsSitInTheirTiles) {
+TEST(AtlasLayout, ViewsSitInTheirSlotsTiles) {
     const LightField& lf = analyticLightField({3, 8});
     const LightFieldFile f = encodeLightField(lf, Codec::Rgba8, 2);
-    ASSERT_EQ(f.tilesPerSide, 17);  // 270 views
+    const int stored = f.storedViews(), t = f.tilesPerSide;
+    ASSERT_EQ(t, chooseAtlasLayout({3, 8}, stored).tilesPerSide);  // for S tiles, not 270
+    ASSERT_LT(stored, t * t);
     const std::size_t side = std::size_t(f.layerSize());
-    for (int g : {0, 1, 16, 17, 100, 269}) {
+    int checked = 0;
+    for (int g = 0; g < f.views(); ++g) {
+        const int slot = int(f.viewSlots[std::size_t(g)]);
+        if (f.viewState(g) != ViewState::Stored ||
+            (slot != 0 && slot != 1 && slot != t - 1 && slot != t && slot != stored - 1)) {
+            continue;
+        }
+        ++checked;
         const ViewId id = viewOfGlobalIndex(g, 3);
         EXPECT_EQ(globalIndex(id, 3), g);
-        const int tileCol = g % 17, tileRow = g / 17;
+        const int tileCol = slot % t, tileRow = slot / t;
         for (int y : {0, 3, 7}) {
             for (int x : {0, 5, 7}) {
                 const glm::vec4 v = lf.view(id)[std::size_t(y) * 8 + std::size_t(x)];
-                const std::byte* t = f.payload.data() +
+                const std::byte* p = f.payload.data() +
                                      ((std::size_t(tileRow) * 8 + std::size_t(y)) * side +
                                       std::size_t(tileCol) * 8 + std::size_t(x)) * 4;
-                EXPECT_EQ(std::uint8_t(t[0]), srgbEncode8(v.r)) << g;
-                EXPECT_EQ(std::uint8_t(t[3]), unorm8(v.a)) << g;
+                EXPECT_EQ(std::uint8_t(p[0]), srgbEncode8(v.r)) << g;
+                EXPECT_EQ(std::uint8_t(p[3]), unorm8(v.a)) << g;
             }
         }
     }
+    EXPECT_EQ(checked, 5);
     // Unused tiles are zero.
-    const std::byte* last = f.payload.data() + ((16 * 8 + 7) * side + 16 * 8 + 7) * 4;
+    const std::byte* last = f.payload.data() + ((side - 1) * side + side - 1) * 4;
     EXPECT_EQ(std::uint8_t(last[0]) + std::uint8_t(last[3]), 0);
 }
 
@@ -153,8 +163,12 @@ TEST(RoundTrip, Rgba8WithinSrgbQuantisation) {
 TEST(RoundTrip, Bc1AbovePsnrThresholdAndKeepsOneBitAlpha) {
     const LightField& lf = analyticLightField({4, 32});
     const RoundTrip rt = roundTrip(lf, Codec::Bc1, scratchDir());
-    // 480 views: 22 x 22 tiles of 32 texels, 8 bytes per 4x4 block, after the 4096-byte header
-    EXPECT_EQ(rt.bytes, 4096u + (22u * 32 / 4) * (22u * 32 / 4) * 8);
+    // S stored views in T x T tiles of 32 texels, 8 bytes per 4x4 block, after the 4096-byte
+    // header; then the view table (480 x 4 bytes) at the next multiple of 4096.
+    const LightFieldFile enc = encodeLightField(lf, Codec::Bc1, 2);
+    const std::uint64_t t = std::uint64_t(chooseAtlasLayout(lf.resolution(), enc.storedViews()).tilesPerSide);
+    const std::uint64_t payloadEnd = 4096u + (t * 32 / 4) * (t * 32 / 4) * 8;
+    EXPECT_EQ(rt.bytes, (payloadEnd + 4095) / 4096 * 4096 + 480 * 4);
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
         const ViewId id = viewOfGlobalIndex(g, 4);
         const auto a = lf.view(id), b = rt.decoded.view(id);
@@ -309,8 +323,9 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 2);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 2"), std::string::npos);
+    put32(b, kVersion, 3);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 3 (this program reads 1 to 2)"),
+              std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
     EXPECT_NE(parseError(b).find("header checksum"), std::string::npos);

@@ -1,8 +1,11 @@
 // Capture directories (docs/capture.md): DIR/manifest.json and one EXR per view
-// (DIR/views/m{m}_i{i}_j{j}_n{n}.exr, channels R, G, B, A and optionally Z). Reading validates
-// the manifest and every view; every problem is an Error naming the file and what is wrong.
+// (DIR/views/m{m}_i{i}_j{j}_n{n}.exr, channels R, G, B, A and optionally Z). A capture may
+// hold only some face pairs ("captured_pairs"); the views of the others are missing. Reading
+// validates the manifest and every view; every problem is an Error naming the file and what
+// is wrong.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -33,8 +36,15 @@ struct Capture {
     std::filesystem::path manifest;
     Box box;
     Resolution res;
-    bool hasDepth = false;           // the views carry Z (decided by view 0; all must agree)
-    std::vector<CaptureView> views;  // by global view index g = pair N^2 + j N + i
+    bool hasDepth = false;  // the views carry Z (decided by the first view; all must agree)
+    std::array<bool, kFacePairCount> pairCaptured{};  // all true unless "captured_pairs" says
+    glm::vec3 background{0.0f};  // "world_colour": linear RGB of rays that hit nothing, or 0
+    std::vector<CaptureView> views;  // by global view index g = pair N^2 + j N + i; a view of
+                                     // a pair not captured has an empty file name
+
+    bool captured(int g) const {
+        return pairCaptured[std::size_t(g / (res.angular * res.angular))];
+    }
 };
 
 // Pixel values the capture reader does not pass on as they are. Negative RGBA and alpha
@@ -51,17 +61,18 @@ struct CaptureStats {
     std::atomic<std::uint64_t> badDepth{0};     // NaN / negative depth replaced by +inf
 };
 
-// Parses and checks DIR/manifest.json: format, version, complete, box, resolutions, every
-// view listed exactly once, done and present on disk; probes view 0 for its channels.
+// Parses and checks DIR/manifest.json: format, version, complete, box, resolutions, captured
+// pairs, world colour, every view of a captured pair listed exactly once, done and present on
+// disk; probes the first view for its channels.
 Capture openCapture(const std::filesystem::path& dir);
 
-// Reads view g into rgba (W*W, row 0 at t smallest) and, when depth is not empty, its Z
-// (W*W). Thread-safe.
+// Reads captured view g into rgba (W*W, row 0 at t smallest) and, when depth is not empty,
+// its Z (W*W). Thread-safe.
 void readCaptureView(const Capture& capture, int g, std::span<glm::vec4> rgba,
                      std::span<float> depth, const CaptureReadOptions& options,
                      CaptureStats& stats);
 
-// The whole capture in memory (views read in parallel).
+// The whole capture in memory (views read in parallel; views of pairs not captured Missing).
 LightField readCapture(const std::filesystem::path& dir, const CaptureReadOptions& options = {},
                        CaptureStats* stats = nullptr);
 
@@ -70,9 +81,10 @@ LightField readCapture(const std::filesystem::path& dir, const CaptureReadOption
 void writeCaptureView(const std::filesystem::path& file, int width,
                       std::span<const glm::vec4> rgba, std::span<const float> depth, bool half);
 
-// Writes a complete capture directory: views/NAME.exr for every view and manifest.json (with
-// "complete": true). depth: empty, or 30 N^2 W^2 distances in view order g. `extra` entries
-// are merged into the manifest's top level.
+// Writes a complete capture directory: views/NAME.exr for every view that is not Missing and
+// manifest.json (with "complete": true, and "captured_pairs" when some pairs are Missing; a
+// pair only partly Missing is an Error). depth: empty, or 30 N^2 W^2 distances in view order
+// g. `extra` entries are merged into the manifest's top level.
 void writeCapture(const std::filesystem::path& dir, const LightField& lf,
                   std::span<const float> depth = {}, bool half = true,
                   const nlohmann::json& extra = nlohmann::json::object());

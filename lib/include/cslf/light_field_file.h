@@ -1,8 +1,9 @@
 // The .cslf file: a packed light field in the GPU's layout (docs/format.md is the byte-level
-// description). All 30 N^2 views sit in one 2D texture array of square atlas layers of
-// T x T tiles; view g = pair N^2 + j N + i is tile g % T^2 of layer g / T^2, at tile column
-// k % T and tile row k / T. Layer rows are stored from row 0 (t smallest) upward, as
-// glTexImage3D / glCompressedTexSubImage3D take them.
+// description). The S stored views sit in one 2D texture array of square atlas layers of
+// T x T tiles; a view table maps every view g = pair N^2 + j N + i to its slot k (stored
+// views in increasing g), or marks it empty or missing. Slot k is tile k % T^2 of layer
+// k / T^2, at tile column k % T and tile row k / T. Layer rows are stored from row 0
+// (t smallest) upward, as glTexImage3D / glCompressedTexSubImage3D take them.
 #pragma once
 
 #include <cstddef>
@@ -34,7 +35,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 1;
+inline constexpr std::uint32_t kLightFieldFileVersion = 2;  // version 1 is still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -52,16 +53,25 @@ constexpr ViewId viewOfGlobalIndex(int g, int angular) {
 }
 constexpr int viewCount(Resolution res) { return kFacePairCount * res.angular * res.angular; }
 
+// View table entries that are not slots (docs/format.md).
+inline constexpr std::uint32_t kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
+inline constexpr std::uint32_t kMissingView = 0xFFFFFFFEu;  // not captured: rays are uncovered
+
 struct AtlasLayout {
     int tilesPerSide = 0;  // T
     int layers = 0;        // L
 };
-// T = min(ceil(sqrt(30 N^2)), floor(8192 / W)), L = ceil(30 N^2 / T^2). Throws Error when W is
-// over 8192 or L would be over 2048.
-AtlasLayout chooseAtlasLayout(Resolution res);
+// For `tiles` stored views (0 counts as 1: a GL texture cannot be empty):
+// T = min(ceil(sqrt(tiles)), floor(8192 / W)), L = ceil(tiles / T^2). Throws Error when N or
+// W is out of range or L would be over 2048.
+AtlasLayout chooseAtlasLayout(Resolution res, long long tiles);
 
 // Bytes of one layer of `size` x `size` texels in a codec.
 std::uint64_t layerByteSize(Codec codec, std::uint64_t size);
+
+// Bytes of the file of a light field with every view stored: what empty and missing views
+// save against.
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution);
 
 struct TileLocation {
     int layer = 0;
@@ -70,6 +80,7 @@ struct TileLocation {
 };
 
 struct LightFieldFile {
+    std::uint32_t formatVersion = kLightFieldFileVersion;  // of the file it was read from
     Box box;
     Resolution res;
     Codec codec = Codec::Bc1;
@@ -77,18 +88,24 @@ struct LightFieldFile {
     int layers = 0;        // L
     std::size_t layerBytes = 0;
     std::vector<std::byte> payload;  // layers * layerBytes: layer 0, then layer 1, ...
-    // Depth: distance along the ray per view, as half floats (+inf: nothing hit), at
-    // depthResolution x depthResolution per view (W, W/2 or W/4; 0: no depth), in view order
-    // g, each view row-major with row 0 at t smallest.
+    // Per view g: its slot (0, 1, ... in increasing g), kEmptyView or kMissingView.
+    std::vector<std::uint32_t> viewSlots;
+    // Depth: distance along the ray per stored view, as half floats (+inf: nothing hit), at
+    // depthResolution x depthResolution per view (W, W/2 or W/4; 0: no depth), in slot order,
+    // each view row-major with row 0 at t smallest.
     int depthResolution = 0;
     std::vector<std::uint16_t> depth;
+    // Linear RGB of rays that hit nothing: the scene's world colour (0 when unknown).
+    glm::vec3 background{0.0f};
 
     int layerSize() const { return tilesPerSide * res.spatial; }  // texels per layer side
     int views() const { return viewCount(res); }
+    int storedViews() const;  // S
+    ViewState viewState(int g) const;
     std::span<const std::byte> layer(int l) const;
     std::span<std::byte> layer(int l);
-    TileLocation tile(int g) const;
-    std::span<const std::uint16_t> viewDepth(int g) const;  // empty without depth
+    TileLocation tile(int g) const;  // of a stored view g: the tile of its slot
+    std::span<const std::uint16_t> viewDepth(int g) const;  // empty without depth or stored view
 };
 
 // Reads and validates a file: every size is checked against the file size before anything
@@ -107,26 +124,33 @@ struct EncodeOptions {
     int threads = 0;  // 0: all hardware threads
     Bc1Encoder bc1 = Bc1Encoder::Squish;
     int depthDivisor = 0;  // 0: no depth; 1, 2 or 4: depth at W / divisor (min over blocks)
+    // Whether view g was captured; a view it says no to is stored as missing and its source
+    // never asked. Unset: every view was captured.
+    std::function<bool(int g)> captured;
 };
 
 // Fills one view g: rgba gets W*W pixels, row-major, row 0 at t smallest, premultiplied
 // linear; depth (empty when no depth is wanted) gets W*W distances. Called from several
-// threads at once, each g exactly once.
+// threads at once, each captured g exactly once.
 using ViewSource = std::function<void(int g, std::span<glm::vec4> rgba, std::span<float> depth)>;
 
-// Packs views into the atlas; the layout comes from chooseAtlasLayout. Values are clamped to
-// the codec's range (negative to 0; rgba8/bc1 to [0, 1]; rgba16f to +-65504); a NaN is
-// stored as 0. Throws Error for a resolution the layout or codec cannot hold.
+// Packs views into the atlas; the layout comes from chooseAtlasLayout for the stored views.
+// Values are clamped to the codec's range (negative to 0; rgba8/bc1 to [0, 1]; rgba16f to
+// +-65504); a NaN is stored as 0. A view whose every value is 0 after that clamp and whose
+// depth is +inf everywhere is empty: not stored. Throws Error for a resolution the layout or
+// codec cannot hold.
 LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
                            const ViewSource& source);
+// Missing views of lf stay missing.
 LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads = 0);
 
 // CPU decode: linear premultiplied RGBA (sRGB-decoded for rgba8 and bc1), what a GL sampler
-// returns for each texel.
+// returns for each texel; empty and missing views are zeros and carry their ViewState.
 LightField decodeLightField(const LightFieldFile& file, int threads = 0);
-// Depth as floats, view g at g * depthResolution^2; empty without depth.
+// Depth as floats for every view, view g at g * depthResolution^2 (+inf for empty and missing
+// views); empty without depth.
 std::vector<float> decodeDepth(const LightFieldFile& file);
-// Decodes one view (W*W pixels) into out.
+// Decodes one view (W*W pixels) into out; zeros for an empty or missing view.
 void decodeView(const LightFieldFile& file, int g, std::span<glm::vec4> out);
 
 
