@@ -79,25 +79,54 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
             const int g = globalViewIndex(pair, i, j, n);
             const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;
             for (int y = 0; y < w; ++y) {
-                std::copy_n(viewRow(g, y), std::size_t(w) * texelBytes,
-                            slice.begin() + std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes));
+                const auto to = slice.begin() + std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes);
+                const std::byte* from = viewRow(g, y);
+                if (from) {
+                    std::copy_n(from, std::size_t(w) * texelBytes, to);
+                } else {
+                    std::fill_n(to, std::size_t(w) * texelBytes, std::byte{0});
+                }
             }
         }
         glTextureSubImage3D(texture_, 0, 0, 0, i, size.x, size.y, 1, GL_RGBA, type, slice.data());
     }
 }
 
+void GpuLightField::uploadViewTable(const std::vector<std::uint32_t>& viewSlots) {
+    constexpr int kWidth = 4096;  // the shader's g % 4096, g / 4096
+    const int count = int(viewSlots.size());
+    const int width = std::min(count, kWidth), height = (count + kWidth - 1) / kWidth;
+    std::vector<std::uint32_t> texels(std::size_t(width) * std::size_t(height), kMissingView);
+    std::copy(viewSlots.begin(), viewSlots.end(), texels.begin());
+    glCreateTextures(GL_TEXTURE_2D, 1, &viewTable_);
+    glTextureStorage2D(viewTable_, 1, GL_R32UI, width, height);
+    glTextureParameteri(viewTable_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // integer texture
+    glTextureParameteri(viewTable_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureSubImage2D(viewTable_, 0, 0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT,
+                        texels.data());
+    bytes_ += texels.size() * sizeof(std::uint32_t);
+}
+
 GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     : box_(lf.box()), res_(lf.resolution()), layout_(layout), formatName_("rgba32f") {
     const int n = res_.angular, w = res_.spatial;
     const auto viewOf = [&](int g) { return lf.view(viewOfGlobalIndex(g, n)); };
+    // Every view has its own tile (slot g); the table still says which are empty or missing.
+    std::vector<std::uint32_t> slots(std::size_t(viewCount(res_)));
+    for (int g = 0; g < viewCount(res_); ++g) {
+        const ViewState state = lf.viewState(viewOfGlobalIndex(g, n));
+        slots[std::size_t(g)] = state == ViewState::Stored ? std::uint32_t(g)
+                                : state == ViewState::Empty ? kEmptyView
+                                                            : kMissingView;
+    }
     if (layout == GpuLayout::Volume) {
         uploadVolume(GL_RGBA32F, GL_FLOAT, sizeof(glm::vec4), [&](int g, int row) {
             return reinterpret_cast<const std::byte*>(viewOf(g).data() + std::size_t(row) * w);
         });
+        uploadViewTable(slots);
         return;
     }
-    const AtlasLayout atlas = chooseAtlasLayout(res_);
+    const AtlasLayout atlas = chooseAtlasLayout(res_, viewCount(res_));
     tiles_ = glm::ivec2(atlas.tilesPerSide);
     const int side = atlas.tilesPerSide * w;
     bytes_ = std::size_t(side) * side * atlas.layers * sizeof(glm::vec4);
@@ -108,6 +137,7 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
         glTextureSubImage3D(texture_, 0, (k % atlas.tilesPerSide) * w, (k / atlas.tilesPerSide) * w,
                             g / perLayer, w, w, 1, GL_RGBA, GL_FLOAT, viewOf(g).data());
     }
+    uploadViewTable(slots);
 }
 
 GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
@@ -125,11 +155,13 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
                         "this one is " + formatName_ + "; use the atlas layout");
         }
         const std::size_t rowBytes = std::size_t(file.layerSize()) * texelBytes;
-        uploadVolume(internalFormat, type, texelBytes, [&](int g, int row) {
+        uploadVolume(internalFormat, type, texelBytes, [&](int g, int row) -> const std::byte* {
+            if (file.viewState(g) != ViewState::Stored) return nullptr;
             const TileLocation t = file.tile(g);
             return file.layer(t.layer).data() + (std::size_t(t.y0) + row) * rowBytes +
                    std::size_t(t.x0) * texelBytes;
         });
+        uploadViewTable(file.viewSlots);
         return;
     }
     tiles_ = glm::ivec2(file.tilesPerSide);
@@ -145,10 +177,17 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
             glTextureSubImage3D(texture_, 0, 0, 0, l, side, side, 1, GL_RGBA, type, bytes.data());
         }
     }
+    uploadViewTable(file.viewSlots);
 }
 
-GpuLightField::~GpuLightField() { glDeleteTextures(1, &texture_); }
+GpuLightField::~GpuLightField() {
+    glDeleteTextures(1, &viewTable_);
+    glDeleteTextures(1, &texture_);
+}
 
-void GpuLightField::bind() const { glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_); }
+void GpuLightField::bind() const {
+    glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_);
+    glBindTextureUnit(2, viewTable_);
+}
 
 }  // namespace cslf

@@ -4,11 +4,17 @@
 //   payloads included: all views in one GL_TEXTURE_2D_ARRAY of T x T tiles per layer.
 // - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (pair N + j) of each
 //   slice holds view (pair, i = slice, j). Uncompressed payloads only (no GPU filters BC1
-//   across slices of a 3D texture portably).
+//   across slices of a 3D texture portably). Empty and missing views are zero tiles.
+// Both come with the view table (docs/format.md) as a GL_R32UI texture, view g at texel
+// (g % 4096, g / 4096): the atlas maps views to slots through it, and both layouts find
+// missing views (uncovered rays) in it.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include <epoxy/gl.h>
 #include <glm/glm.hpp>
@@ -37,7 +43,8 @@ public:
     GpuLightField(const GpuLightField&) = delete;
     GpuLightField& operator=(const GpuLightField&) = delete;
 
-    // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1).
+    // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1),
+    // and the view table to unit 2.
     void bind() const;
     const Box& box() const { return box_; }
     Resolution resolution() const { return res_; }
@@ -47,8 +54,10 @@ public:
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);
+    // viewRow gives nullptr for a view without pixels (a zero tile).
     void uploadVolume(GLenum internalFormat, GLenum type, std::size_t texelBytes,
                       const std::function<const std::byte*(int g, int row)>& viewRow);
+    void uploadViewTable(const std::vector<std::uint32_t>& viewSlots);
 
     Box box_;
     Resolution res_;
@@ -58,6 +67,7 @@ private:
     std::string formatName_;
     GLenum target_ = GL_TEXTURE_2D_ARRAY;
     GLuint texture_ = 0;
+    GLuint viewTable_ = 0;
 };
 
 }  // namespace cslf

@@ -78,6 +78,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform3fv(prog.uniform("uBackground"), 1, &background[0]);
     glUniform1i(prog.uniform("uAtlas"), 0);
     glUniform1i(prog.uniform("uVolume"), 1);
+    glUniform1i(prog.uniform("uViewTable"), 2);
     lf.bind();
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 36);

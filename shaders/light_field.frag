@@ -26,6 +26,7 @@ uniform int uAngular;           // N
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
 uniform vec3 uBackground;
+uniform usampler2D uViewTable;  // view g at texel (g % 4096, g / 4096): slot, empty or missing
 
 in vec3 vBoxPoint;
 flat in int vFace;
@@ -46,9 +47,18 @@ vec2 divMod(float a, float b) {
     return vec2(q, a - q * b);
 }
 
+// The view table (docs/format.md): the atlas slot of view (pair, i, j), or one of these.
+const uint kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
+const uint kMissingView = 0xFFFFFFFEu;  // not captured: the ray is uncovered
+uint viewSlot(int pair, int i, int j) {
+    int g = (pair * uAngular + j) * uAngular + i;
+    return texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r;
+}
+
 vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
-    float g = float((pair * uAngular + j) * uAngular + i);
-    vec2 layerAndTile = divMod(g, float(uTiles.x * uTiles.y));
+    uint slot = viewSlot(pair, i, j);
+    if (slot >= kMissingView) return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
+    vec2 layerAndTile = divMod(float(slot), float(uTiles.x * uTiles.y));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uTiles.x));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
     int layer = int(layerAndTile.x);
@@ -103,6 +113,13 @@ void main() {
         return;
     }
     int pair = facePairIndex(c.m, c.n);
+    // Uncovered (docs/conventions.md): the nearest angular sample's view was not captured.
+    Taps1D nearestU = taps1D(kNearest, c.uv.x * float(uAngular) - 0.5, uAngular);
+    Taps1D nearestV = taps1D(kNearest, c.uv.y * float(uAngular) - 0.5, uAngular);
+    if (viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
+        fragColour = vec4(uBackground, -1.0);
+        return;
+    }
     int kernel = angularKernel(kMode);
     Taps1D tu = taps1D(kernel, c.uv.x * float(uAngular) - 0.5, uAngular);
     Taps1D tv = taps1D(kernel, c.uv.y * float(uAngular) - 0.5, uAngular);

@@ -145,3 +145,45 @@ TEST(ReferenceRenderer, PixelsOutsideTheBoxShowTheBackground) {
 
 }  // namespace
 }  // namespace cslf
+
+namespace cslf {
+namespace {
+
+// Missing views: exactly the rays whose nearest angular sample's view is missing are
+// uncovered (background, alpha -1, counted); every other pixel is what it was.
+TEST(ReferenceRenderer, RaysOfMissingViewsAreUncoveredAndCounted) {
+    const auto scene = makeAnalyticScene("matte");
+    const LightField full = captureAnalytic(*scene, scene->box(), {4, 8});
+    LightField sparse = full;
+    for (int j = 0; j < 4; ++j) sparse.setViewState({3, 1, j, 2}, ViewState::Missing);
+    Camera c;
+    c.eye = {0.2, -3.5, 0.3};
+    c.target = {0, 0, 0};
+    c.width = c.height = 48;
+    const Rendering a = renderReference(full, c, Interp::NNI, kBackground);
+    const Rendering b = renderReference(sparse, c, Interp::NNI, kBackground);
+    EXPECT_EQ(a.uncoveredPixels, 0);
+    int uncovered = 0;
+    for (int y = 0; y < c.height; ++y) {
+        for (int x = 0; x < c.width; ++x) {
+            const ClassifiedRay<double> ray =
+                classifyRay(c.eye - full.box().center, c.rayDirection(x, y), full.box().halfExtents);
+            const bool expectUncovered = ray.kind == RayClass::Hit && !sparse.covers(ray.coords);
+            const bool nearestMissing = ray.kind == RayClass::Hit && ray.coords.m == 3 && ray.coords.n == 2 &&
+                                        std::floor(ray.coords.uv.x * 4) == 1.0;  // nearest i = 1
+            EXPECT_EQ(expectUncovered, nearestMissing) << x << " " << y;
+            if (expectUncovered) {
+                ++uncovered;
+                EXPECT_EQ(b.image.at(x, y), glm::vec4(kBackground, kUncoveredAlpha));
+                EXPECT_TRUE(isUncovered(b.image.at(x, y)));
+            } else {
+                EXPECT_EQ(b.image.at(x, y), a.image.at(x, y)) << x << " " << y;  // NNI reads one view
+            }
+        }
+    }
+    EXPECT_EQ(b.uncoveredPixels, uncovered);
+    EXPECT_GT(uncovered, 48 * 48 / 20);
+}
+
+}  // namespace
+}  // namespace cslf

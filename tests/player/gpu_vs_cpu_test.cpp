@@ -182,6 +182,86 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
     }
 }
 
+// Empty views (not stored; the matte scene has whole views that see nothing) and missing
+// views (not captured): the shader maps views to slots through the view table, and marks a
+// pixel whose nearest angular sample's view is missing as uncovered (background, alpha -1),
+// as the CPU reference does. Missing here: the views of pair (-Y, +Y) with i < 2, so the
+// coverage edge runs through the image between samples 1 and 2.
+TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
+    const auto scene = makeAnalyticScene("matte");
+    const Resolution res{5, 20};
+    const LightField lf = captureAnalytic(*scene, scene->box(), res);
+    const int missingPair = facePairIndex(3, 2);
+    const auto captured = [&](int g) { return !(g / 25 == missingPair && g % 5 < 2); };
+    const Camera camera = lookingAt({0.4, -3.6, 0.5}, {0, 0, 0}, 50);
+    for (Codec codec : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
+        EncodeOptions o;
+        o.codec = codec;
+        o.captured = captured;
+        const LightFieldFile file = encodeViews(lf.box(), res, o,
+            [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+                const auto v = lf.view(viewOfGlobalIndex(g, res.angular));
+                std::copy(v.begin(), v.end(), rgba.begin());
+            });
+        int empty = 0, missing = 0;
+        for (int g = 0; g < file.views(); ++g) {
+            empty += file.viewState(g) == ViewState::Empty;
+            missing += file.viewState(g) == ViewState::Missing;
+        }
+        EXPECT_GT(empty, 0) << codecName(codec);
+        EXPECT_EQ(missing, 10);
+        const LightField decoded = decodeLightField(file);
+        for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
+            if (layout == GpuLayout::Volume && isBlockCodec(codec)) continue;
+            const GpuLightField gpuLf(file, layout);
+            LightFieldRenderer renderer;
+            OffscreenTarget target(camera.width, camera.height);
+            for (Interp mode : kAllInterps) {
+                target.bind();
+                ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+                const Image gpu = target.read();
+                const Rendering cpu = renderReference(decoded, camera, mode, kBackground);
+                int gpuUncovered = 0;
+                for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
+                const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+                std::printf("sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
+                            "max error %.2e, %d over tolerance\n",
+                            std::string(codecName(codec)).c_str(),
+                            layout == GpuLayout::Atlas ? "atlas" : "volume",
+                            std::string(interpName(mode)).c_str(), file.storedViews(), empty,
+                            cpu.uncoveredPixels, gpuUncovered, r.maxError, r.overTolerance);
+                EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
+                EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
+                EXPECT_EQ(r.nonFinite, 0);
+                EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
+            }
+        }
+    }
+}
+
+// The same from an in-memory light field, whose missing views the upload also marks.
+TEST_F(GpuVsCpu, InMemoryMissingViewsAreUncoveredToo) {
+    const auto scene = makeAnalyticScene("matte");
+    LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
+    for (int i = 0; i < 2; ++i) {
+        for (int j = 0; j < 5; ++j) lf.setViewState({3, i, j, 2}, ViewState::Missing);
+    }
+    const Camera camera = lookingAt({0.4, -3.6, 0.5}, {0, 0, 0}, 50);
+    for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
+        const GpuLightField gpuLf(lf, layout);
+        LightFieldRenderer renderer;
+        OffscreenTarget target(camera.width, camera.height);
+        for (Interp mode : {Interp::NNI, Interp::BLI, Interp::CBSI}) {
+            target.bind();
+            ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+            const Rendering cpu = renderReference(lf, camera, mode, kBackground);
+            const Comparison r = compare(target.read(), cpu.image, camera, lf.box());
+            EXPECT_GT(cpu.uncoveredPixels, 0);
+            EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << interpName(mode);
+        }
+    }
+}
+
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {
     const auto scene = makeAnalyticScene("matte");
     const LightField lf = captureAnalytic(*scene, scene->box(), {2, 4});

@@ -11,8 +11,11 @@
 namespace cslf {
 
 // Alpha of a pixel whose ray the light field cannot answer (its view was not captured); the
-// pixel's rgb is the background. Any alpha < 0 means uncovered (docs/conventions.md).
+// pixel's rgb is the background (docs/conventions.md).
 inline constexpr float kUncoveredAlpha = -1.0f;
+// Tests for it below -0.5, not below 0: BCI's negative lobes can take a covered pixel's alpha
+// a little below 0 next to empty space.
+constexpr bool isUncovered(const glm::vec4& pixel) { return pixel.a < -0.5f; }
 
 struct Rendering {
     Image image;             // rgb composited over the background; alpha = coverage, or -1
