@@ -3,7 +3,7 @@
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
       [--box cube|tight] [--margin F] [--depth half|float] [--denoise scene|on|off] \
-      [--seed S] [--max-views K] [--verbose]
+      [--seed S] [--max-views K] [--pairs M:N,...] [--verbose]
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       truth --views VIEWS.json -o DIR [--samples S]
   python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
@@ -47,6 +47,9 @@ def parse(argv):
     c.add_argument("--seed", type=int, default=None)
     c.add_argument("--max-views", type=int, default=None,
                    help="stop after rendering this many views (resume later)")
+    c.add_argument("--pairs", default=None,
+                   help="render only these ordered face pairs, e.g. -Y:+Y,3:2 (faces +X -X +Y "
+                        "-Y +Z -Z or 0..5); the packer marks the others missing")
     c.add_argument("--verbose", action="store_true", help="show Blender's render output")
     t = sub.add_parser("truth")
     t.add_argument("--views", required=True)
@@ -84,8 +87,10 @@ def main(argv):
     if a.shard:
         k, m = manifest.parse_shard(a.shard)
         shard = {"k": k, "m": m}
+    pairs = manifest.parse_pairs(a.pairs) if a.pairs else None
     cap = render.Capture(scene, a.output, a.angular, a.spatial, a.samples, a.box, a.margin,
-                         a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose)
+                         a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
+                         pairs=pairs)
     cap.prepare()
     cap.run()
     return 0

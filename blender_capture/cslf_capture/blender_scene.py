@@ -120,6 +120,29 @@ def cycles_settings(scene):
     return out
 
 
+def world_colour(scene):
+    """Linear RGB of the rays that hit nothing, when the world is one uniform colour: the
+    Background node feeding the active World Output (colour x strength, neither linked), or
+    world.color for a world without nodes; black without a world or without a surface; None
+    for anything else (a texture, an HDRI, a shader mix)."""
+    w = scene.world
+    if w is None:
+        return (0.0, 0.0, 0.0)
+    if not w.use_nodes or w.node_tree is None:
+        return tuple(float(c) for c in w.color[:3])
+    outputs = [n for n in w.node_tree.nodes if n.type == "OUTPUT_WORLD"]
+    active = [n for n in outputs if getattr(n, "is_active_output", False)] or outputs
+    if not active or not active[0].inputs["Surface"].is_linked:
+        return (0.0, 0.0, 0.0)
+    node = active[0].inputs["Surface"].links[0].from_node
+    if node.type != "BACKGROUND":
+        return None
+    colour, strength = node.inputs["Color"], node.inputs["Strength"]
+    if colour.is_linked or strength.is_linked:
+        return None
+    return tuple(float(c) * float(strength.default_value) for c in colour.default_value[:3])
+
+
 def colour_settings(scene):
     vs, ds = scene.view_settings, scene.display_settings
     return {"display_device": ds.display_device, "view_transform": vs.view_transform,

@@ -34,21 +34,50 @@ def view_index(N, m, i, j, n):
     return ((m * N + i) * N + j) * 5 + (n if n < m else n - 1)
 
 
-def all_views(N):
-    """Every view of an N x N capture, in view_index order (6 * N * N * 5 of them)."""
+def all_views(N, pairs=None):
+    """Every view of an N x N capture, in view_index order (6 * N * N * 5 of them), or only
+    those of the face pairs listed in pairs (their index stays view_index)."""
     out = []
     for m in range(6):
         for i in range(N):
             for j in range(N):
                 for n in range(6):
-                    if n == m:
+                    if n == m or (pairs is not None and geometry.pair_index(m, n) not in pairs):
                         continue
                     name = view_name(m, i, j, n)
                     out.append({
-                        "index": len(out), "name": name, "m": m, "i": i, "j": j, "n": n,
-                        "pair": geometry.pair_index(m, n), "file": view_file(name),
+                        "index": view_index(N, m, i, j, n), "name": name, "m": m, "i": i,
+                        "j": j, "n": n, "pair": geometry.pair_index(m, n), "file": view_file(name),
                     })
     return out
+
+
+def _parse_face(text, whole):
+    names = [geometry.face_name(f) for f in range(6)]
+    t = text.strip().upper()
+    if t in names:
+        return names.index(t)
+    if t.isdigit() and int(t) < 6:
+        return int(t)
+    raise ManifestError("bad --pairs %r: %r is not a face (+X, -X, +Y, -Y, +Z, -Z or 0..5)"
+                        % (whole, text))
+
+
+def parse_pairs(text):
+    """--pairs 'M:N,M:N,...' (faces by name, e.g. -Y:+Y, or index, e.g. 3:2) -> the sorted
+    ordered pair indices."""
+    pairs = set()
+    for item in text.split(","):
+        if item.count(":") != 1:
+            raise ManifestError("bad --pairs %r: %r is not M:N (e.g. -Y:+Y or 3:2)" % (text, item))
+        m, n = (_parse_face(f, text) for f in item.split(":"))
+        if m == n:
+            raise ManifestError("bad --pairs %r: %r pairs a face with itself" % (text, item))
+        p = geometry.pair_index(m, n)
+        if p in pairs:
+            raise ManifestError("bad --pairs %r: %r is listed twice" % (text, item))
+        pairs.add(p)
+    return sorted(pairs)
 
 
 def parse_shard(text):
@@ -106,8 +135,12 @@ def faces_table():
              "u": list(geometry.face_u(f)), "v": list(geometry.face_v(f))} for f in range(6)]
 
 
-def new_manifest(box, N, W, depth_type, render_info, scene_info, shard):
-    views = all_views(N)
+def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=None,
+                 world_colour=None):
+    """pairs: the ordered face pairs to capture (None: all 30); world_colour: linear RGB of
+    the scene's world when it is uniform, else None."""
+    pairs = list(range(geometry.NUM_PAIRS)) if pairs is None else sorted(pairs)
+    views = all_views(N, pairs)
     total = len(views)
     if shard is not None:
         views = shard_views(views, shard["k"], shard["m"])
@@ -126,6 +159,8 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard):
         "pairs": [{"pair": p, "m": geometry.pair_faces(p)[0], "n": geometry.pair_faces(p)[1]}
                   for p in range(geometry.NUM_PAIRS)],
         "view_order": "index = ((m*N + i)*N + j)*5 + (n < m ? n : n - 1)",
+        "captured_pairs": pairs,
+        "world_colour": None if world_colour is None else [float(c) for c in world_colour],
         "image": image_info(W, depth_type),
         "render": render_info,
         "scene": scene_info,
@@ -139,12 +174,19 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard):
 
 # Keys that must agree for two manifests to describe the same capture.
 _SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "spatial_resolution",
-                  "image", "render", "scene", "total_views")
+                  "image", "render", "scene", "total_views", "captured_pairs")
+
+
+def captured_pairs(man):
+    """The pairs a manifest captures (all 30 in manifests older than captured_pairs)."""
+    p = man.get("captured_pairs")
+    return list(range(geometry.NUM_PAIRS)) if p is None else p
 
 
 def settings_of(man):
     s = {k: man.get(k) for k in _SETTINGS_KEYS}
     s = copy.deepcopy(s)
+    s["captured_pairs"] = captured_pairs(man)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
         s["scene"] = {"sha256": s["scene"].get("sha256")}
@@ -218,7 +260,7 @@ def merge(indirs, outdir, move=False, log=print):
         if diff:
             raise ManifestError("%s does not match %s: %s" % (p, parts[0][1], "; ".join(diff)))
     N = ref["angular_resolution"]
-    planned = all_views(N)
+    planned = all_views(N, captured_pairs(ref))
     have = {}
     for d, p, man in parts:
         for v in man["views"]:

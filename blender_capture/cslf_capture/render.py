@@ -214,7 +214,7 @@ class Capture:
 
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
                  margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
-                 max_views=None, quiet=True, log=None):
+                 max_views=None, quiet=True, log=None, pairs=None):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -229,6 +229,7 @@ class Capture:
         self.denoise = denoise
         self.seed = seed
         self.max_views = max_views
+        self.pairs = pairs  # ordered face pairs to render (None: all 30)
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
         self.cancelled = False
@@ -273,8 +274,14 @@ class Capture:
                       "sha256": manifest.sha256_file(path) if path else "unsaved",
                       "scene": sc.name, "visible_objects": names,
                       "bounds": {"min": list(bmin), "max": list(bmax)}}
+        world = blender_scene.world_colour(sc)
         self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
-                                         scene_info, self.shard)
+                                         scene_info, self.shard, self.pairs, world)
+        if self.pairs is not None:
+            self.log("cslf capture: %d of %d face pairs (%s); the others will be missing"
+                     % (len(self.pairs), geometry.NUM_PAIRS,
+                        ", ".join("%s:%s" % tuple(geometry.face_name(f) for f in geometry.pair_faces(p))
+                                  for p in self.pairs)))
         os.makedirs(os.path.join(self.outdir, "views"), exist_ok=True)
         self.man_path = os.path.join(self.outdir, manifest.manifest_name(self.shard))
         if os.path.exists(self.man_path):

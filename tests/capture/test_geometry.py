@@ -218,6 +218,53 @@ class Manifest(unittest.TestCase):
                 mf.merge(dirs, os.path.join(t, "bad2"), log=lambda s: None)
             self.assertIn("samples", str(cm.exception))
 
+    def test_pairs(self):
+        self.assertEqual(mf.parse_pairs("-Y:+Y"), [g.pair_index(3, 2)])
+        self.assertEqual(mf.parse_pairs("3:2, +x:-z,0:1"), [0, 4, 17])
+        for bad, why in (("-Y", "not M:N"), ("-Y:-Y", "with itself"), ("+W:+X", "not a face"),
+                         ("0:6", "not a face"), ("3:2,-Y:+Y", "listed twice")):
+            with self.assertRaises(mf.ManifestError) as cm:
+                mf.parse_pairs(bad)
+            self.assertIn(why, str(cm.exception))
+        vs = mf.all_views(2, [17, 4])
+        self.assertEqual(len(vs), 8)
+        self.assertEqual({v["pair"] for v in vs}, {4, 17})
+        for v in vs:  # the index stays the whole capture's, so shards of a subset are disjoint
+            self.assertEqual(v["index"], mf.view_index(2, v["m"], v["i"], v["j"], v["n"]))
+        box = g.fit_box((-1, -1, -1), (1, 1, 1))
+        man = mf.new_manifest(box, 2, 8, "float", {}, {"sha256": "00"}, None, [17, 4], (0.5, 0, 1))
+        self.assertEqual(man["captured_pairs"], [4, 17])
+        self.assertEqual(man["world_colour"], [0.5, 0.0, 1.0])
+        self.assertEqual(man["total_views"], 8)
+        self.assertEqual(len(man["views"]), 8)
+        # Other pairs are another capture; a manifest from before captured_pairs is all 30.
+        whole = self._man()
+        self.assertEqual(whole["captured_pairs"], list(range(30)))
+        self.assertIsNone(whole["world_colour"])
+        self.assertTrue(any("captured_pairs" in d for d in mf.settings_diff(whole, man)))
+        old = dict(whole)
+        del old["captured_pairs"]
+        self.assertEqual(mf.settings_diff(old, whole), [])
+
+    def test_merge_of_a_pairs_capture(self):
+        with tempfile.TemporaryDirectory() as t:
+            box = g.fit_box((-1, -1, -1), (1, 1, 1))
+            dirs = []
+            for k in (1, 2):
+                d = os.path.join(t, "s%d" % k)
+                os.makedirs(os.path.join(d, "views"))
+                man = mf.new_manifest(box, 2, 8, "float", {}, {"sha256": "00"},
+                                      {"k": k, "m": 2}, [3, 17])
+                for v in man["views"]:
+                    with open(os.path.join(d, v["file"]), "w") as f:
+                        f.write(v["name"])
+                mf.write_atomic(os.path.join(d, mf.manifest_name(man["shard"])), man)
+                dirs.append(d)
+            res = mf.merge(dirs, os.path.join(t, "all"), log=lambda s: None)
+            self.assertTrue(res["complete"])
+            self.assertEqual(len(res["views"]), 8)
+            self.assertEqual(res["captured_pairs"], [3, 17])
+
     def test_json_is_plain(self):
         man = self._man()
         s = json.dumps(man)

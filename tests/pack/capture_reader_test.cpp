@@ -71,6 +71,42 @@ std::string readError(const fs::path& dir, bool sanitize = false, CaptureStats* 
         EXPECT_NE(e_.find(problem), std::string::npos) << e_;                         \
     } while (0)
 
+TEST(CaptureReader, CapturedPairsAndWorldColourAreChecked) {
+    const fs::path dir = makeCapture(scratchDir());
+    json good = loadManifest(dir);
+    json j = good;
+    j["captured_pairs"] = json::array({0, 0});
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs[1]\": pair 0 is listed twice");
+    j["captured_pairs"] = json::array();
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs\" must be an array of 1 to 30");
+    j["captured_pairs"] = json::array({30});
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs[0]\" is 30, outside 0..29");
+    j["captured_pairs"] = json::array({1, 2});  // the manifest still lists pair 0's views
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "view m0_i0_j0_n1 is of pair 0, which \"captured_pairs\" leaves out");
+    j = good;
+    j["captured_pairs"] = json::array({0});  // pair 0 captured, but only 3 of its views listed
+    json views = json::array();
+    for (const json& v : good["views"]) {
+        if (v["pair"] == 0 && !(v["i"] == 1 && v["j"] == 1)) views.push_back(v);
+    }
+    j["views"] = views;
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "lists 3 of the 4 views of the captured pairs; missing 1, e.g. m0_i1_j1_n1");
+    j = good;
+    j["world_colour"] = json::array({0.1, -1.0, 0.2});
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"world_colour\" must be null or an array of 3 finite numbers >= 0");
+    j["world_colour"] = nullptr;
+    saveManifest(dir, j);
+    EXPECT_EQ(openCapture(dir).background, glm::vec3(0.0f));
+}
+
 TEST(CaptureReader, SyntheticCaptureReadsBack) {
     const fs::path dir = makeCapture(scratchDir());
     const Capture cap = openCapture(dir);

@@ -253,3 +253,57 @@ TEST(Cli, BadPackedFilesFailCleanly) {
 
 }  // namespace
 }  // namespace cslf
+
+namespace cslf {
+namespace {
+
+// A capture of only some face pairs ("captured_pairs", as `capture --pairs` writes it) packs
+// with the other pairs missing; the world colour becomes the file's background; unpack gives
+// the same pairs back.
+TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
+    const fs::path dir = scratchDir();
+    LightField lf = analyticLightField(kRes);
+    for (int g = 0; g < viewCount(kRes); ++g) {
+        const int pair = g / 4;
+        if (pair != facePairIndex(3, 2) && pair != facePairIndex(0, 1) && pair != facePairIndex(4, 5)) {
+            lf.setViewState(viewOfGlobalIndex(g, 2), ViewState::Missing);
+        }
+    }
+    const fs::path cap = dir / "capture";
+    writeCapture(cap, lf, {}, true, {{"world_colour", {0.25, 0.5, 0.75}}});
+    const json man = json::parse(std::ifstream(cap / "manifest.json"));
+    EXPECT_EQ(man["captured_pairs"], json({0, 17, 24}));
+    EXPECT_EQ(man["views"].size(), 12u);
+    const fs::path out = dir / "some.cslf";
+    Result r = runPack(q(cap) + " -o " + q(out) + " --codec rgba8");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const LightFieldFile f = readLightFieldFile(out);
+    int empty = 0;
+    for (int g = 0; g < f.views(); ++g) {
+        const bool captured = lf.viewState(viewOfGlobalIndex(g, 2)) != ViewState::Missing;
+        EXPECT_EQ(f.viewState(g) == ViewState::Missing, !captured) << g;
+        empty += f.viewState(g) == ViewState::Empty;
+    }
+    EXPECT_NE(r.output.find("views: " + std::to_string(12 - empty) + " stored, " + std::to_string(empty) +
+                            " empty (not stored), 108 missing (not captured)\n"),
+              std::string::npos) << r.output;
+    EXPECT_EQ(f.background, glm::vec3(0.25f, 0.5f, 0.75f));
+    r = runPack("info " + q(out));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "missing views"), "108");
+    EXPECT_EQ(infoField(r.output, "background"), "0.25 0.5 0.75");
+    const fs::path un = dir / "unpacked";
+    r = runPack("unpack " + q(out) + " -o " + q(un) + " --png");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Capture back = openCapture(un);
+    EXPECT_EQ(back.background, glm::vec3(0.25f, 0.5f, 0.75f));
+    for (int g = 0; g < viewCount(kRes); ++g) EXPECT_EQ(back.captured(g), f.viewState(g) != ViewState::Missing) << g;
+    EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.exr"));
+    EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.png"));
+    const LightField unpacked = readCapture(un);
+    EXPECT_EQ(unpacked.viewState({1, 0, 0, 0}), ViewState::Missing);
+    EXPECT_EQ(unpacked.viewState({3, 1, 1, 2}), ViewState::Stored);
+}
+
+}  // namespace
+}  // namespace cslf

@@ -1,4 +1,5 @@
-// Writes small valid .cslf files (every codec, with and without depth) as fuzzer seeds.
+// Writes small valid .cslf files (every codec, with and without depth, every view table
+// entry: stored, empty and missing views) as fuzzer seeds.
 #include <cstdio>
 #include <string>
 
@@ -13,8 +14,10 @@ int main(int argc, char** argv) {
             o.codec = c;
             o.depthDivisor = div;
             o.threads = 1;
+            o.captured = [](int g) { return g % 7 != 3; };
             const auto f = cslf::encodeViews(cslf::Box{}, {1, 4}, o,
                 [](int g, std::span<glm::vec4> p, std::span<float> d) {
+                    if (g % 5 == 1) return;  // empty
                     for (std::size_t i = 0; i < p.size(); ++i) {
                         p[i] = glm::vec4(float(g) / 30.0f, float(i) / 16.0f, 0.5f, i % 3 ? 1.0f : 0.0f);
                         if (!d.empty()) d[i] = float(i);

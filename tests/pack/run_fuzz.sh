@@ -4,7 +4,8 @@
 # needs (block_codec.cpp, light_field_file.cpp, atomic_file.cpp, light_field.cpp,
 # interpolation.cpp, parallel.cpp) and links libsquish (the seed writer encodes BC1).
 #   tests/pack/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)]
-# Seeds: small valid files of each codec with and without depth (fuzz_seeds.cpp). The fuzz
+# Seeds: small valid files of each codec with and without depth, with stored, empty and
+# missing views (fuzz_seeds.cpp), and the version-1 fixtures (tests/pack/fixtures). The fuzz
 # build defines FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION, which turns the CRC checks off so
 # mutations get past them to the size checks and decoders; with MODE=crc the checks stay on.
 set -euo pipefail
@@ -24,6 +25,7 @@ clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -p
 clang++ -std=c++20 -O1 -I"$ROOT/lib/include" "${SRC[@]}" "$ROOT/tests/pack/fuzz_seeds.cpp" \
     -lsquish -pthread -o "$OUT/fuzz_seeds"
 "$OUT/fuzz_seeds" "$OUT/seeds"
+cp "$ROOT"/tests/pack/fixtures/*.cslf "$OUT/seeds/"
 cd "$OUT"
 set +e
 ./fuzz_reader -max_total_time="$SECONDS_TO_RUN" -max_len=65536 -rss_limit_mb=2048 \
