@@ -32,14 +32,14 @@ if(CSLF_CAPTURE_PYTHON)
 endif()
 
 if(CSLF_CAPTURE_PYTHON AND CSLF_BLENDER)
-  foreach(group Marker NearEdge TightBox Reliability Truth Examples Driver Addon AddonGui)
+  foreach(group Marker NearEdge TightBox Reliability Pairs Truth Examples Driver Addon AddonGui)
     string(TOLOWER ${group} _name)
     add_test(NAME capture.blender.${_name}
              COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_blender.${group}
              WORKING_DIRECTORY ${_dir})
     set_tests_properties(capture.blender.${_name} PROPERTIES
                          LABELS blender TIMEOUT 180
-                         ENVIRONMENT "${_env};BLENDER=${CSLF_BLENDER}")
+                         ENVIRONMENT "${_env};BLENDER=${CSLF_BLENDER};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
   endforeach()
 else()
   message(STATUS "cslf capture: Blender or python3 not found, the `blender` capture tests are off")

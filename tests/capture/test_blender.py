@@ -323,6 +323,66 @@ class Reliability(unittest.TestCase):
         self.assertIn("visible to camera rays", p.stderr)
 
 
+class Pairs(unittest.TestCase):
+    """--pairs at N=1: only those pairs rendered, resume, shards and merge keep to them, the
+    world colour is recorded, and cslf-pack marks the other pairs missing."""
+
+    def test_pairs_capture_resume_shards_merge_and_pack(self):
+        tmp = tempfile.mkdtemp(prefix="cslf_pairs_")
+        try:
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            # A uniform world: Background colour (0.2, 0.3, 0.4) at strength 2.
+            run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                 "--python-expr",
+                 "import bpy; bg = bpy.context.scene.world.node_tree.nodes['Background']; "
+                 "bg.inputs[0].default_value = (0.2, 0.3, 0.4, 1); "
+                 "bg.inputs[1].default_value = 2.0; bpy.ops.wm.save_mainfile()"])
+            args = ["--angular", "1", "--spatial", "8", "--samples", "1", "--seed", "3",
+                    "--pairs=-Y:+Y,0:1"]
+            out = os.path.join(tmp, "cap")
+            p = capture(blend, out, *args)
+            self.assertIn("2 of 30 face pairs (+X:-X, -Y:+Y)", p.stdout)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertTrue(man["complete"])
+            self.assertEqual(man["captured_pairs"], [0, 17])
+            self.assertEqual(sorted(v["name"] for v in man["views"]), ["m0_i0_j0_n1", "m3_i0_j0_n2"])
+            for want, got in zip((0.4, 0.6, 0.8), man["world_colour"]):
+                self.assertAlmostEqual(got, want, places=6)
+            self.assertEqual(sorted(os.listdir(os.path.join(out, "views"))),
+                             ["m0_i0_j0_n1.exr", "m3_i0_j0_n2.exr"])
+            # resume renders nothing; other pairs into the same directory are other settings
+            p = capture(blend, out, *args)
+            self.assertNotIn("rendered", p.stdout)
+            p = capture(blend, out, *args[:-1], "--pairs=3:2", check=False)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("captured_pairs", p.stderr)
+            p = capture(blend, out, *args[:-1], "--pairs=3:3", check=False)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("pairs a face with itself", p.stderr)
+            # shards of a pairs capture merge into the same capture
+            sh = os.path.join(tmp, "shards")
+            capture(blend, sh, *args, "--shard", "1/2")
+            capture(blend, sh, *args, "--shard", "2/2")
+            merged = os.path.join(tmp, "merged")
+            run([sys.executable, CLI, "merge", sh, "-o", merged])
+            mm = mf.read(os.path.join(merged, "manifest.json"))
+            self.assertEqual(mf.settings_diff(mm, man), [])
+            self.assertEqual(len(mm["views"]), 2)
+            # the packer: 28 views missing, the world colour as the file's background
+            pack = os.environ.get("CSLF_PACK")
+            if pack:
+                f = os.path.join(tmp, "pairs.cslf")
+                p = run([pack, merged, "-o", f, "--codec", "rgba8"])
+                self.assertRegex(p.stdout, r"views: \d stored, \d empty \(not stored\), "
+                                           r"28 missing \(not captured\)")
+                p = run([pack, "info", f])
+                self.assertIn("missing views: 28\n", p.stdout)
+                self.assertIn("background: 0.4", p.stdout)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class Truth(unittest.TestCase):
     def test_truth_views(self):
         tmp = tempfile.mkdtemp(prefix="cslf_truth_")
