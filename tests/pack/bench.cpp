@@ -1,5 +1,6 @@
 // Measures each codec on an analytic light field: encode speed, file size, PSNR against the
-// uncompressed views, and the BC1 encoders against each other.
+// uncompressed views, the BC1 encoders against each other, and what not storing empty views
+// saves against storing every view.
 //   cslf_pack_bench [N W [threads [scene [CAPTURE_DIR]]]]   (default 8 64, all threads, glossy)
 // With CAPTURE_DIR it also writes the light field there as a capture (half EXRs + manifest),
 // for timing cslf-pack on it.
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
     const double mpix = double(lf.texelCount()) / 1e6;
     std::printf("scene %s N=%d W=%d: %d views, %.2f Mpixel, threads %d\n", sceneName.c_str(), n,
                 w, viewCount(lf.resolution()), mpix, threads);
-    std::printf("%-22s %10s %12s %9s %10s\n", "codec", "encode s", "Mpixel/s", "PSNR dB", "bytes");
+    std::printf("%-22s %10s %12s %9s %10s %7s %7s %10s\n", "codec", "encode s", "Mpixel/s",
+                "PSNR dB", "bytes", "stored", "empty", "saved");
     struct Run {
         Codec codec;
         Bc1Encoder enc;
@@ -67,7 +69,10 @@ int main(int argc, char** argv) {
         const double db = psnr(ref, asImage(decodeLightField(f)));
         std::string name(codecName(r.codec));
         if (r.codec == Codec::Bc1) name += " (" + std::string(bc1EncoderName(r.enc)) + ")";
-        std::printf("%-22s %10.3f %12.2f %9.2f %10zu\n", name.c_str(), s, mpix / s, db, bytes);
+        const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution);
+        std::printf("%-22s %10.3f %12.2f %9.2f %10zu %7d %7d %10llu\n", name.c_str(), s, mpix / s,
+                    db, bytes, f.storedViews(), f.views() - f.storedViews(),
+                    static_cast<unsigned long long>(dense - bytes));
     }
     return 0;
 }
