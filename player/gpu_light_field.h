@@ -4,13 +4,19 @@
 //   payloads included: all views in one GL_TEXTURE_2D_ARRAY of T x T tiles per layer.
 // - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (pair N + j) of each
 //   slice holds view (pair, i = slice, j). Uncompressed payloads only (no GPU filters BC1
-//   across slices of a 3D texture portably).
-// Depth, when the light field has it, is a third texture in either layout: a
-// GL_TEXTURE_2D_ARRAY of D x D tiles in the atlas's tile order, read with texelFetch.
+//   across slices of a 3D texture portably). Empty and missing views are zero tiles.
+// Both come with the view table (docs/format.md) as a GL_R32UI texture, view g at texel
+// (g % 4096, g / 4096): the atlas maps views to slots through it, and both layouts find
+// missing views (uncovered rays) in it.
+// Depth, when the light field has it, is one more texture in either layout: a
+// GL_TEXTURE_2D_ARRAY of D x D tiles in the atlas's slot order, read with texelFetch.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include <epoxy/gl.h>
 #include <glm/glm.hpp>
@@ -40,13 +46,13 @@ public:
     GpuLightField& operator=(const GpuLightField&) = delete;
 
     // Binds the texture to the unit the shader samples for this layout (atlas 0, volume 1),
-    // and depth to unit 2.
+    // the view table to unit 2 and depth to unit 3.
     void bind() const;
     const Box& box() const { return box_; }
     Resolution resolution() const { return res_; }
     GpuLayout layout() const { return layout_; }
     glm::ivec2 tiles() const { return tiles_; }  // tiles across and down one layer or slice
-    std::size_t gpuBytes() const { return bytes_ + depthBytes_; }  // colour and depth
+    std::size_t gpuBytes() const { return bytes_ + depthBytes_; }  // colour, view table, depth
     std::size_t depthBytes() const { return depthBytes_; }
     bool hasDepth() const { return depthResolution_ > 0; }
     int depthResolution() const { return depthResolution_; }  // D
@@ -54,11 +60,14 @@ public:
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);
+    // viewRow gives nullptr for a view without pixels (a zero tile).
     void uploadVolume(GLenum internalFormat, GLenum type, std::size_t texelBytes,
                       const std::function<const std::byte*(int g, int row)>& viewRow);
-    // view(g) gives D x D values of `type` in the view's row order.
-    void uploadDepth(int resolution, GLenum internalFormat, GLenum type, std::size_t texelBytes,
-                     const std::function<const void*(int g)>& view);
+    void uploadViewTable(const std::vector<std::uint32_t>& viewSlots);
+    // Depth tiles of `slots` stored views, T per layer side; slotDepth(s) gives D x D values
+    // of `type` in the view's row order.
+    void uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat, GLenum type,
+                     std::size_t texelBytes, const std::function<const void*(int slot)>& slotDepth);
 
     Box box_;
     Resolution res_;
@@ -68,6 +77,7 @@ private:
     std::string formatName_;
     GLenum target_ = GL_TEXTURE_2D_ARRAY;
     GLuint texture_ = 0;
+    GLuint viewTable_ = 0;
     int depthResolution_ = 0;
     int depthTiles_ = 0;
     std::size_t depthBytes_ = 0;

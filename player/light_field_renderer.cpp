@@ -83,10 +83,11 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform3fv(prog.uniform("uBackground"), 1, &background[0]);
     glUniform1i(prog.uniform("uAtlas"), 0);
     glUniform1i(prog.uniform("uVolume"), 1);
+    glUniform1i(prog.uniform("uViewTable"), 2);
     if (isDepthCorrected(mode)) {
         const glm::dvec3 h = lf.box().halfExtents;
         const double faceSize = 2.0 * std::max(h.x, std::max(h.y, h.z));
-        glUniform1i(prog.uniform("uDepth"), 2);
+        glUniform1i(prog.uniform("uDepth"), 3);
         glUniform1i(prog.uniform("uDepthResolution"), lf.depthResolution());
         glUniform1i(prog.uniform("uDepthTiles"), lf.depthTiles());
         glUniform1f(prog.uniform("uDepthTolerance"),

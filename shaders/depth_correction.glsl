@@ -1,16 +1,18 @@
 // The depth-corrected modes of lib/include/cslf/depth_correction.h (where the method and
 // its reasons are written up), line for line in float. Appended after light_field.frag,
 // whose fetches it uses; main() there calls depthCorrectedSample.
-uniform sampler2DArray uDepth;  // per view D x D distances, in the atlas's tile order
+uniform sampler2DArray uDepth;  // per stored view D x D distances, in the atlas's slot order
 uniform int uDepthResolution;   // D
 uniform int uDepthTiles;        // T: tiles per depth layer side
 uniform float uDepthTolerance;  // kDepthTolerance depth texels of the box's longest side
 
 const int kDepthIterations = 2;
 
+// Empty and missing views are not stored: they see nothing (+inf).
 float depthAt(int pair, int i, int j, vec2 st) {
-    float g = float((pair * uAngular + j) * uAngular + i);
-    vec2 layerAndTile = divMod(g, float(uDepthTiles * uDepthTiles));
+    uint slot = viewSlot(pair, i, j);
+    if (slot >= kMissingView) return 1.0 / 0.0;
+    vec2 layerAndTile = divMod(float(slot), float(uDepthTiles * uDepthTiles));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uDepthTiles));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
     ivec2 xy = clamp(ivec2(floor(st * float(uDepthResolution))), ivec2(0), ivec2(uDepthResolution - 1));

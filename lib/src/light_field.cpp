@@ -15,6 +15,27 @@ LightField::LightField(const Box& box, Resolution res) : box_(box), res_(res) {
     }
     texels_.resize(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular *
                    res.spatial * res.spatial);
+    states_.assign(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular,
+                   ViewState::Stored);
+}
+
+void LightField::setViewState(const ViewId& v, ViewState s) {
+    states_[viewIndex(v)] = s;
+    if (s != ViewState::Stored) {
+        const auto pixels = view(v);
+        std::fill(pixels.begin(), pixels.end(), glm::vec4(0.0f));
+        if (hasDepth()) {
+            const auto depth = viewDepth(v);
+            std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
+        }
+    }
+}
+
+bool LightField::covers(const RayCoords<double>& c) const {
+    const int n = res_.angular;
+    const int i = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.x, n), n).index[0];
+    const int j = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.y, n), n).index[0];
+    return viewState({c.m, i, j, c.n}) != ViewState::Missing;
 }
 
 std::span<glm::vec4> LightField::view(const ViewId& v) {
@@ -42,12 +63,12 @@ void LightField::allocateDepth(int resolution) {
 
 std::span<float> LightField::viewDepth(const ViewId& v) {
     const std::size_t d2 = std::size_t(depthResolution_) * std::size_t(depthResolution_);
-    return {depth_.data() + viewIndex(facePairIndex(v.m, v.n), v.i, v.j) * d2, d2};
+    return {depth_.data() + viewIndex(v) * d2, d2};
 }
 
 std::span<const float> LightField::viewDepth(const ViewId& v) const {
     const std::size_t d2 = std::size_t(depthResolution_) * std::size_t(depthResolution_);
-    return {depth_.data() + viewIndex(facePairIndex(v.m, v.n), v.i, v.j) * d2, d2};
+    return {depth_.data() + viewIndex(v) * d2, d2};
 }
 
 float LightField::depthAt(int pair, int i, int j, const glm::dvec2& st) const {

@@ -73,6 +73,9 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         ASSERT_EQ(r.status, 0) << r.output;
         EXPECT_NE(r.output.find("Mpixel/s"), std::string::npos) << r.output;
         EXPECT_NE(r.output.find("packed 120 views of 8x8"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("views: 96 stored, 24 empty (not stored), 0 missing (not captured)\n"),
+                  std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("\nsaved "), std::string::npos) << r.output;
 
         r = runPack("info " + q(out));
         ASSERT_EQ(r.status, 0) << r.output;
@@ -80,9 +83,16 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "spatial resolution \\(W\\)"), "8");
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
-        EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "11");
-        EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 88x88 texels");
-        EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 15360 bytes");
+        // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 2, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+            << r.output;
+        EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
+        EXPECT_EQ(infoField(r.output, "empty views"), "24");
+        EXPECT_EQ(infoField(r.output, "missing views"), "0");
+        EXPECT_EQ(infoField(r.output, "background"), "0 0 0");
+        EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "10");
+        EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 80x80 texels");
+        EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 12288 bytes");
         EXPECT_EQ(infoField(r.output, "box center"), "0 0 0");
         EXPECT_EQ(infoField(r.output, "box half_extents"), "1 1 1");
         EXPECT_EQ(infoField(r.output, "checksums"), "ok");
@@ -239,6 +249,60 @@ TEST(Cli, BadPackedFilesFailCleanly) {
     expectPackFails("info " + q(f), out, f.string(), "payload checksum mismatch");
     expectPackFails("unpack " + q(f) + " -o " + q(out / "views"), out, f.string(), "payload checksum mismatch");
     expectPackFails("info " + q(dir / "none.cslf"), out, "none.cslf", "no such file");
+}
+
+}  // namespace
+}  // namespace cslf
+
+namespace cslf {
+namespace {
+
+// A capture of only some face pairs ("captured_pairs", as `capture --pairs` writes it) packs
+// with the other pairs missing; the world colour becomes the file's background; unpack gives
+// the same pairs back.
+TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
+    const fs::path dir = scratchDir();
+    LightField lf = analyticLightField(kRes);
+    for (int g = 0; g < viewCount(kRes); ++g) {
+        const int pair = g / 4;
+        if (pair != facePairIndex(3, 2) && pair != facePairIndex(0, 1) && pair != facePairIndex(4, 5)) {
+            lf.setViewState(viewOfGlobalIndex(g, 2), ViewState::Missing);
+        }
+    }
+    const fs::path cap = dir / "capture";
+    writeCapture(cap, lf, {}, true, {{"world_colour", {0.25, 0.5, 0.75}}});
+    const json man = json::parse(std::ifstream(cap / "manifest.json"));
+    EXPECT_EQ(man["captured_pairs"], json({0, 17, 24}));
+    EXPECT_EQ(man["views"].size(), 12u);
+    const fs::path out = dir / "some.cslf";
+    Result r = runPack(q(cap) + " -o " + q(out) + " --codec rgba8");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const LightFieldFile f = readLightFieldFile(out);
+    int empty = 0;
+    for (int g = 0; g < f.views(); ++g) {
+        const bool captured = lf.viewState(viewOfGlobalIndex(g, 2)) != ViewState::Missing;
+        EXPECT_EQ(f.viewState(g) == ViewState::Missing, !captured) << g;
+        empty += f.viewState(g) == ViewState::Empty;
+    }
+    EXPECT_NE(r.output.find("views: " + std::to_string(12 - empty) + " stored, " + std::to_string(empty) +
+                            " empty (not stored), 108 missing (not captured)\n"),
+              std::string::npos) << r.output;
+    EXPECT_EQ(f.background, glm::vec3(0.25f, 0.5f, 0.75f));
+    r = runPack("info " + q(out));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "missing views"), "108");
+    EXPECT_EQ(infoField(r.output, "background"), "0.25 0.5 0.75");
+    const fs::path un = dir / "unpacked";
+    r = runPack("unpack " + q(out) + " -o " + q(un) + " --png");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Capture back = openCapture(un);
+    EXPECT_EQ(back.background, glm::vec3(0.25f, 0.5f, 0.75f));
+    for (int g = 0; g < viewCount(kRes); ++g) EXPECT_EQ(back.captured(g), f.viewState(g) != ViewState::Missing) << g;
+    EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.exr"));
+    EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.png"));
+    const LightField unpacked = readCapture(un);
+    EXPECT_EQ(unpacked.viewState({1, 0, 0, 0}), ViewState::Missing);
+    EXPECT_EQ(unpacked.viewState({3, 1, 1, 2}), ViewState::Stored);
 }
 
 }  // namespace

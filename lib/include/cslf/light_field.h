@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -15,6 +16,11 @@
 #include "cslf/sample_grid.h"
 
 namespace cslf {
+
+// What a view holds. Empty: nothing is hit anywhere in it (transparent black, depth +inf).
+// Missing: it was not captured, so rays that need it are uncovered (docs/conventions.md).
+// Empty and Missing views read as zeros.
+enum class ViewState : std::uint8_t { Stored, Empty, Missing };
 
 class LightField {
 public:
@@ -40,6 +46,13 @@ public:
     // the view's edge.
     glm::dvec4 sampleView(int pair, int i, int j, const glm::dvec2& st, Kernel1D spatial) const;
 
+    ViewState viewState(const ViewId& v) const { return states_[viewIndex(v)]; }
+    // Marks a view; Empty and Missing also zero its pixels.
+    void setViewState(const ViewId& v, ViewState s);
+    // False when the view of the ray's nearest angular sample (nearest i, j of its pair) is
+    // Missing: the light field cannot answer that ray.
+    bool covers(const RayCoords<double>& c) const;
+
     std::size_t texelCount() const { return texels_.size(); }
 
     // Depth: per view, D x D distances along the rays from the view's sample point to the
@@ -62,15 +75,17 @@ private:
                static_cast<std::size_t>(x);
     }
 
-    std::size_t viewIndex(int pair, int i, int j) const {
+    std::size_t viewIndex(int pair, int i, int j) const {  // the global view index g
         return (static_cast<std::size_t>(pair) * static_cast<std::size_t>(res_.angular) +
                 static_cast<std::size_t>(j)) * static_cast<std::size_t>(res_.angular) +
                static_cast<std::size_t>(i);
     }
+    std::size_t viewIndex(const ViewId& v) const { return viewIndex(facePairIndex(v.m, v.n), v.i, v.j); }
 
     Box box_;
     Resolution res_;
     std::vector<glm::vec4> texels_;
+    std::vector<ViewState> states_;
     int depthResolution_ = 0;
     std::vector<float> depth_;  // view after view in texel order, D x D each
 };
