@@ -160,6 +160,24 @@ int run(const Options& o) {
                 r["psnr_db"] = p;
                 r["ssim"] = q;
             }
+            // Rays the light field does not cover (docs/conventions.md): how many, and the
+            // error where it does.
+            std::vector<bool> covered(image.pixels.size());
+            std::size_t uncovered = 0;
+            for (std::size_t p = 0; p < covered.size(); ++p) {
+                covered[p] = !isUncovered(image.pixels[p]);
+                uncovered += !covered[p];
+            }
+            if (uncovered > 0) {
+                const double share = double(uncovered) / double(covered.size());
+                std::printf(", %.1f%% uncovered", 100.0 * share);
+                r["uncovered_share"] = share;
+                if (truth && uncovered < covered.size()) {
+                    const double p = psnr(image, *truth, covered);
+                    std::printf(" (PSNR %.2f dB where covered)", p);
+                    r["covered_psnr_db"] = p;
+                }
+            }
             std::printf("%s\n", eyeInside ? "  [eye inside the box: background only]" : "");
             results.push_back(r);
         }

@@ -16,16 +16,23 @@ void requireSameSize(const Image& a, const Image& b) {
     }
 }
 
-double meanSquaredError(const Image& a, const Image& b) {
+double meanSquaredError(const Image& a, const Image& b, const std::vector<bool>* include = nullptr) {
     requireSameSize(a, b);
     double sum = 0.0;
+    std::size_t count = 0;
     for (std::size_t k = 0; k < a.pixels.size(); ++k) {
+        if (include && !(*include)[k]) continue;
+        ++count;
         for (int c = 0; c < 3; ++c) {
             const double d = double(srgbEncode(a.pixels[k][c])) - srgbEncode(b.pixels[k][c]);
             sum += d * d;
         }
     }
-    return sum / (3.0 * double(a.pixels.size()));
+    return count == 0 ? 0.0 : sum / (3.0 * double(count));
+}
+
+double psnrOfMse(double mse) {
+    return mse == 0.0 ? std::numeric_limits<double>::infinity() : -10.0 * std::log10(mse);
 }
 
 std::vector<double> luma(const Image& im) {
@@ -40,9 +47,11 @@ std::vector<double> luma(const Image& im) {
 
 double rmse(const Image& a, const Image& b) { return std::sqrt(meanSquaredError(a, b)); }
 
-double psnr(const Image& a, const Image& b) {
-    const double mse = meanSquaredError(a, b);
-    return mse == 0.0 ? std::numeric_limits<double>::infinity() : -10.0 * std::log10(mse);
+double psnr(const Image& a, const Image& b) { return psnrOfMse(meanSquaredError(a, b)); }
+
+double psnr(const Image& a, const Image& b, const std::vector<bool>& include) {
+    if (include.size() != a.pixels.size()) throw Error("PSNR mask size differs from the image's");
+    return psnrOfMse(meanSquaredError(a, b, &include));
 }
 
 double ssim(const Image& a, const Image& b) {

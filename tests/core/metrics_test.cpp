@@ -52,6 +52,22 @@ TEST(Metrics, SsimOfAnInvertedPatternIsStronglyNegative) {
     EXPECT_GT(s, -0.9862);
 }
 
+// Where only some pixels count (the covered ones of a partial light field).
+TEST(Metrics, MaskedPsnrCountsOnlyTheIncludedPixels) {
+    Image a(4, 4, glm::vec4(glm::vec3(encodedAs(0.5f)), 1.0f)), b = a;
+    std::vector<bool> include(16, true);
+    for (int k = 0; k < 8; ++k) {
+        b.pixels[std::size_t(k)] = glm::vec4(glm::vec3(encodedAs(0.6f)), 1.0f);  // off by 0.1
+    }
+    b.pixels[15] = glm::vec4(1.0f);  // off by 0.5, but excluded
+    include[15] = false;
+    // 8 of the 15 included pixels off by 0.1 in each channel: MSE = 0.01 * 8 / 15.
+    EXPECT_NEAR(psnr(a, b, include), -10.0 * std::log10(0.01 * 8.0 / 15.0), 1e-4);  // float sRGB round trip
+    EXPECT_LT(psnr(a, b), psnr(a, b, include));
+    EXPECT_TRUE(std::isinf(psnr(a, b, std::vector<bool>(16, false))));
+    EXPECT_THROW(psnr(a, b, std::vector<bool>(15, true)), std::runtime_error);
+}
+
 TEST(Metrics, MismatchedSizesAreAnError) {
     EXPECT_THROW(psnr(Image(4, 4), Image(4, 5)), std::runtime_error);
 }
