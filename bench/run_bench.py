@@ -23,14 +23,19 @@ MODES = PAPER_MODES + DEPTH_MODES
 # Depth is packed at W/4 (--depth quarter): 1/8 byte per colour texel, a quarter of bc1's own
 # size. The paper's modes do not read it, so their memory is the colour payload alone.
 DEPTH = "quarter"
+# The two-parallel-plane light field (Levoy and Hanrahan's light slab) the cube is compared
+# with: one face pair of the same box, front (-Y, the side the camera paths look in from) to
+# back, with all of the cube's memory: N' = ceil(sqrt(30) N) samples per side of the front face.
+TWO_PLANE_PAIRS = "-Y:+Y"
+TWO_PLANE_MODES = ["BLI", "DBLI"]
 BACKGROUND = "0,0,0"  # the Cornell box's world is black; comparisons composite over it
 
 # What each run covers. quick: the CI smoke (under 5 minutes here). full: the report.
 PLANS = {
-    "quick": {"grid": [(4, 32)], "capture_samples": 16, "codecs": ["bc1", "rgba8"],
+    "quick": {"grid": [(4, 32)], "two_plane": (22, 32), "capture_samples": 16, "codecs": ["bc1", "rgba8"],
               "views": 2, "view_size": 128, "truth_samples": 256, "cycles_curve": [1, 4, 16],
               "frames": 5, "scaling_sizes": [256, 512]},
-    "full": {"grid": [(4, 32), (8, 32), (8, 64)], "capture_samples": 64,
+    "full": {"grid": [(4, 32), (8, 32), (8, 64)], "two_plane": (44, 64), "capture_samples": 64,
              "codecs": ["bc1", "rgba8", "rgba16f"], "views": 6, "view_size": 256,
              "truth_samples": 1024, "cycles_curve": [1, 4, 16, 64, 256], "frames": 15,
              "scaling_sizes": [512, 1024, 2048, 4096]},
@@ -82,17 +87,17 @@ def machine():
     return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
 
 
-def capture(scene_file, cache, n, w, samples):
-    out = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, samples))
+def capture(scene_file, cache, n, w, samples, pairs=None):
+    out = os.path.join(cache, "capture_%sN%d_W%d_s%d" % ("2pp_" if pairs else "", n, w, samples))
     manifest = os.path.join(out, "manifest.json")
     if os.path.exists(manifest) and json.load(open(manifest)).get("complete"):
         log("reusing capture %s" % out)
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
-             "--spatial", str(w), "--samples", str(samples)])
+             "--spatial", str(w), "--samples", str(samples)] + (["--pairs=" + pairs] if pairs else []))
     m = json.load(open(manifest))
     t = m.get("timing", {})
-    views = 30 * n * n
+    views = len(m.get("views", [])) or 30 * n * n
     wall = t.get("render_wall_s") or 0.0
     cycles = t.get("cycles_render_s") or 0.0
     return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall,
@@ -119,14 +124,15 @@ def truth(scene_file, views, out, samples):
     return json.load(open(info))
 
 
-def compare(reference, images):
-    text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background", BACKGROUND])
+def compare(reference, images, covered_in=None):
+    text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background", BACKGROUND] +
+               (["--covered-in", covered_in] if covered_in else []))
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
 
 
-def render(packed, views, out, layout, frames, truth_dir=None, size=None):
+def render(packed, views, out, layout, frames, truth_dir=None, size=None, modes=MODES):
     cmd = [os.path.join(BIN, "cslf-render"), packed, "--views", views, "-o", out,
-           "--interp", ",".join(MODES), "--layout", layout, "--frames", str(frames),
+           "--interp", ",".join(modes), "--layout", layout, "--frames", str(frames),
            "--background", BACKGROUND, "--json", os.path.join(out, "render.json")]
     if truth_dir:
         cmd += ["--truth", truth_dir]
@@ -135,6 +141,27 @@ def render(packed, views, out, layout, frames, truth_dir=None, size=None):
     os.makedirs(out, exist_ok=True)
     run(cmd)
     return json.load(open(os.path.join(out, "render.json")))
+
+
+def two_plane(scene_file, cache, plan, views, ref_dir, outdir, cube_dir):
+    """The same code on a light slab of one face pair with the cube's memory: where its rays
+    are uncovered, and its error where they are not, beside the cube's on the same pixels."""
+    n, w = plan["two_plane"]
+    cap_dir, cap = capture(scene_file, cache, n, w, plan["capture_samples"], pairs=TWO_PLANE_PAIRS)
+    packed, info = pack(cap_dir, "bc1")
+    out = os.path.join(outdir, "renders", "2pp_N%d_W%d_bc1_atlas" % (n, w))
+    rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TWO_PLANE_MODES)
+    rows = []
+    for x in rj["results"]:
+        name = "view_%03d_%s.exr" % (x["view"], x["mode"])
+        truth_view = os.path.join(ref_dir, "view_%03d.exr" % x["view"])
+        cube = compare(truth_view, [os.path.join(cube_dir, name)], covered_in=os.path.join(out, name))[0]
+        rows.append({"view": x["view"], "mode": x["mode"], "uncovered_share": x.get("uncovered_share", 0.0),
+                     "covered_psnr_db": x.get("covered_psnr_db", x.get("psnr_db")),
+                     "cube_psnr_same_pixels_db": cube["psnr_db"], "frame_ms": x["wall_ms"]})
+    return {"N": n, "W": w, "pairs": TWO_PLANE_PAIRS, "views_captured": cap["views"],
+            "render_wall_s": cap["render_wall_s"], "file_bytes": info["file_bytes"],
+            "gpu_bytes": {m: gpu_bytes_for(rj, m) for m in TWO_PLANE_MODES}, "rows": rows}
 
 
 def stability():
@@ -266,6 +293,32 @@ def depth_correction_section(r):
     return lines + [""]
 
 
+def two_plane_section(t, views):
+    """Paper, Table 1: the light slab's coverage failures and its error where it answers."""
+    c = t["cube"]
+    lines = ["", "## Against 2PP (the paper's Table 1)", "",
+             "A two-parallel-plane light field of the same box: only face pair %s, N'=%d, W=%d (%d views, "
+             "captured in %.0f s), bc1, rendered by the same code: %s MiB on the GPU against the cube's "
+             "(N=%d, W=%d, bc1) %s MiB. A ray is uncovered when it does not pass through both planes. "
+             "PSNR where covered is over the 2PP's covered pixels only, for both light fields." % (
+                 t["pairs"], t["N"], t["W"], t["views_captured"], t["render_wall_s"],
+                 " / ".join("%.1f (%s)" % (t["gpu_bytes"][m] / 2 ** 20, m) for m in TWO_PLANE_MODES),
+                 c["N"], c["W"], " / ".join("%.1f" % (c["gpu_bytes"][m] / 2 ** 20) for m in TWO_PLANE_MODES)), "",
+             "| view | mode | uncovered | 2PP PSNR where covered | cube PSNR, same pixels |",
+             "|---|---|---|---|---|"]
+    for x in sorted(t["rows"], key=lambda x: (x["mode"], x["view"])):
+        lines.append("| %d | %s | %.1f%% | %.2f | %.2f |" % (x["view"], x["mode"], 100 * x["uncovered_share"],
+                                                             x["covered_psnr_db"], x["cube_psnr_same_pixels_db"]))
+    for m in TWO_PLANE_MODES:
+        xs = [x for x in t["rows"] if x["mode"] == m]
+        lines.append("| mean | %s | %.1f%% | %.2f | %.2f |" % (
+            m, 100 * mean([x["uncovered_share"] for x in xs]), mean([x["covered_psnr_db"] for x in xs]),
+            mean([x["cube_psnr_same_pixels_db"] for x in xs])))
+    full = sum(1 for x in t["rows"] if x["mode"] == TWO_PLANE_MODES[0] and x["uncovered_share"] == 0.0)
+    lines += ["", "%d of %d novel views are fully covered by the 2PP; the cube covers all of them." % (full, views)]
+    return lines
+
+
 def report(results, outdir):
     r = results
     lines = ["# cslf benchmark: %s (%s run)" % (r["scene"], r["plan"]), "",
@@ -301,6 +354,7 @@ def report(results, outdir):
         lines.append("| %d | %d | %s | %s | %.2f | %.2f | %.2fx | %.2f | %.2f |" %
                      (b["N"], b["W"], b["codec"], b["mode"], b["atlas_ms"], b["volume_ms"],
                       b["atlas_ms"] / b["volume_ms"], b["atlas_psnr"], b["volume_psnr"]))
+    lines += two_plane_section(r["two_plane"], r["views"])
     lines += ["", "## Resolution scaling (frame ms)", "",
               "| payload | mode | " + " | ".join(str(s) for s in r["scaling_sizes"]) + " |",
               "|---|---|" + "---|" * len(r["scaling_sizes"])]
@@ -408,8 +462,17 @@ def main():
                                      "atlas_psnr": d["atlas"]["psnr_db"], "volume_psnr": d["volume"]["psnr_db"]})
         captures.append(cap)
 
-    # Resolution scaling on the largest capture: bc1 in the atlas, rgba8 in the volume layout.
+    # Against 2PP, beside the largest cube's bc1 atlas renders.
     n, w = plan["grid"][-1]
+    two = two_plane(scene_file, cache, plan, views, ref_dir, outdir,
+                    os.path.join(outdir, "renders", "N%d_W%d_bc1_atlas" % (n, w)))
+    cube_bytes = {m: next(p["gpu_bytes"] for p in configurations if p["N"] == n and p["W"] == w and
+                          p["codec"] == "bc1" and p["mode"] == m) for m in TWO_PLANE_MODES}
+    two["cube"] = {"N": n, "W": w, "gpu_bytes": cube_bytes,
+                   "psnr_db": {m: next(p["psnr_db"] for p in configurations if p["N"] == n and p["W"] == w and
+                                       p["codec"] == "bc1" and p["mode"] == m) for m in TWO_PLANE_MODES}}
+
+    # Resolution scaling on the largest capture: bc1 in the atlas, rgba8 in the volume layout.
     cap_dir = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, plan["capture_samples"]))
     scaling = []
     one_view = sized_views(views_file, 1, 256, os.path.join(outdir, "one_view.json"))
@@ -437,6 +500,7 @@ def main():
                "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
                "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
                "scaling": scaling, "scaling_sizes": plan["scaling_sizes"], "hard_cases": hard_cases,
+               "two_plane": two,
                "scaling_config": "N=%d W=%d, one novel view" % (n, w),
                "elapsed_s": time.time() - start}
     with open(os.path.join(outdir, "results.json"), "w") as f:

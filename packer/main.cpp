@@ -81,7 +81,9 @@ int runPack(const PackArgs& a) {
     else throw Error("unknown BC1 encoder \"" + a.bc1Encoder + "\"");
 
     const Capture cap = openCapture(a.dir);
-    if (a.depth == "auto") opt.depthDivisor = cap.hasDepth ? 1 : 0;
+    // auto: half resolution, the best the depth-corrected modes measured (docs/format.md) at a
+    // quarter of full depth's size; full where W is odd.
+    if (a.depth == "auto") opt.depthDivisor = !cap.hasDepth ? 0 : cap.res.spatial % 2 == 0 ? 2 : 1;
     else if (a.depth == "none") opt.depthDivisor = 0;
     else {
         opt.depthDivisor = a.depth == "full" ? 1 : a.depth == "half" ? 2 : 4;
@@ -257,7 +259,7 @@ int main(int argc, char** argv) {
                         "squish (default), squish-iter or stb")
         ->check(CLI::IsMember({"squish", "squish-iter", "stb"}));
     packCmd->add_option("--depth", pack.depth,
-                        "depth section: auto (full if the views have Z), full, half, quarter, none")
+                        "depth section: auto (half if the views have Z), full, half, quarter, none")
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "none"}));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");

@@ -46,6 +46,13 @@ def main():
         # Depth correction beats the paper's blend on the same light field.
         check(by[("bc1", "atlas", "DBLI")] > by[("bc1", "atlas", "BLI")], "DBLI beats BLI")
         check("## Depth-corrected interpolation against the paper's CBSI" in report, "depth-correction section")
+        # The light slab fails where rays miss one of its two planes, and answers elsewhere.
+        two = r["two_plane"]["rows"]
+        check("## Against 2PP" in report, "2PP section")
+        check(any(x["uncovered_share"] > 0.01 for x in two), "2PP leaves some rays uncovered")
+        check(all(x["uncovered_share"] < 0.99 for x in two), "2PP covers part of every view")
+        check(all(10.0 < x["covered_psnr_db"] < 60.0 and 10.0 < x["cube_psnr_same_pixels_db"] < 60.0 for x in two),
+              "2PP and cube PSNR where covered within 10..60 dB")
         cyc = [c["psnr_db"] for c in r["cycles_curve"]]
         check(all(b > a for a, b in zip(cyc, cyc[1:])), "Cycles' PSNR rises with samples: %s" % cyc)
         check(bool(r["pareto"]), "a Pareto front")

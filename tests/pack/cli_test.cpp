@@ -69,7 +69,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
     const LightField& lf = analyticLightField(kRes);
     for (const char* codec : {"bc1", "rgba8", "rgba16f"}) {
         const fs::path out = dir / (std::string(codec) + ".cslf");
-        Result r = runPack(q(cap) + " -o " + q(out) + " --codec " + codec + " --threads 2");
+        Result r = runPack(q(cap) + " -o " + q(out) + " --codec " + codec + " --threads 2 --depth full");
         ASSERT_EQ(r.status, 0) << r.output;
         EXPECT_NE(r.output.find("Mpixel/s"), std::string::npos) << r.output;
         EXPECT_NE(r.output.find("packed 120 views of 8x8"), std::string::npos) << r.output;
@@ -135,6 +135,8 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
     EXPECT_EQ(readLightFieldFile(dir / "nodepth.cslf").depthResolution, 0);
     ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "quarter.cslf") + " --depth quarter --bc1-encoder stb").status, 0);
     EXPECT_EQ(readLightFieldFile(dir / "quarter.cslf").depthResolution, 2);
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "default.cslf")).status, 0);
+    EXPECT_EQ(readLightFieldFile(dir / "default.cslf").depthResolution, 4);  // auto: W/2
 }
 
 // Runs cslf-pack expecting failure: exit 1, `file` and `problem` in the message, and no
