@@ -35,6 +35,10 @@ PLANS = {
     "quick": {"grid": [(4, 32)], "two_plane": (22, 32), "capture_samples": 16, "codecs": ["bc1", "rgba8"],
               "views": 2, "view_size": 128, "truth_samples": 256, "cycles_curve": [1, 4, 16],
               "frames": 5, "scaling_sizes": [256, 512]},
+    # lite: for scenes that render slowly (glass, glossy): W = 32 only, 3 views, 512-spp truth.
+    "lite": {"grid": [(4, 32), (8, 32)], "two_plane": (44, 32), "capture_samples": 64,
+             "codecs": ["bc1", "rgba8"], "views": 3, "view_size": 256, "truth_samples": 512,
+             "cycles_curve": [1, 4, 16, 64], "frames": 9, "scaling_sizes": [512, 1024]},
     "full": {"grid": [(4, 32), (8, 32), (8, 64)], "two_plane": (44, 64), "capture_samples": 64,
              "codecs": ["bc1", "rgba8", "rgba16f"], "views": 6, "view_size": 256,
              "truth_samples": 1024, "cycles_curve": [1, 4, 16, 64, 256], "frames": 15,
@@ -403,16 +407,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="cornell")
     ap.add_argument("--quick", action="store_true", help="the CI smoke run (small, under 5 minutes)")
+    ap.add_argument("--plan", choices=sorted(PLANS), help="quick, lite (slow scenes) or full (default)")
     ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
     ap.add_argument("--cache", help="captures and ground truth to reuse (default bench/cache/<scene>)")
     a = ap.parse_args()
-    plan_name = "quick" if a.quick else "full"
+    plan_name = "quick" if a.quick else (a.plan or "full")
     plan = PLANS[plan_name]
     start = time.time()
     scene_file, views_file = scene_paths(a.scene)
     name = os.path.splitext(os.path.basename(a.scene))[0]
     cache = a.cache or os.path.join(ROOT, "bench", "cache", name)
-    outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("-quick" if a.quick else ""))
+    outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("" if plan_name == "full" else "-" + plan_name))
     os.makedirs(cache, exist_ok=True)
     if os.path.isdir(outdir):
         shutil.rmtree(outdir)
@@ -495,7 +500,7 @@ def main():
                              "config": "N=%d W=%d %s %s %s" % (best["N"], best["W"], best["codec"], best["layout"], best["mode"]),
                              "lf_ms": best["frame_ms"], "speedup": 1e3 * c["seconds_per_frame"] / best["frame_ms"]})
     results = {"scene": name, "plan": plan_name, "machine": machine(), "renderer": renderer,
-               "command": "./cslf bench --scene %s%s" % (a.scene, " --quick" if a.quick else ""),
+               "command": "./cslf bench --scene %s%s" % (a.scene, "" if plan_name == "full" else " --plan " + plan_name),
                "views": plan["views"], "view_size": plan["view_size"], "frames": plan["frames"],
                "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
                "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,

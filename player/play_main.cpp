@@ -43,7 +43,7 @@ struct Options {
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
     std::filesystem::path screenshot;
-    std::string mode = "BLI";
+    std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
 };
 
@@ -147,11 +147,12 @@ int run(const Options& o) {
             path.views = loadCameras(o.path);
             nav.setView(path.views.front());
         }
-        Interp mode = parseInterp(o.mode).value_or(Interp::BLI);
+        Interp mode = o.mode == "auto" ? (lf.hasDepth() ? Interp::DBLI : Interp::BLI) : *parseInterp(o.mode);
         double fovDeg = path.views.empty() ? 40.0 : path.views.front().fovDeg;
         bool fly = false;
         int screenshots = 0;
-        const glm::vec3 background(0.02f, 0.02f, 0.03f);
+        // The scene's world colour from the file (what rays that miss see); analytic: dark blue.
+        const glm::vec3 background = source.file ? source.file->background : glm::vec3(0.02f, 0.02f, 0.03f);
 
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
@@ -288,13 +289,14 @@ int main(int argc, char** argv) {
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
-    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected)");
+    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected); "
+                                       "default auto: DBLI with depth, else BLI");
     app.add_option("--layout", o.layout, "GPU layout: auto, atlas (the paper's way), volume")
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
     CLI11_PARSE(app, argc, argv);
-    if (!parseInterp(o.mode)) {
+    if (o.mode != "auto" && !parseInterp(o.mode)) {
         std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());
         return 1;
     }

@@ -36,7 +36,7 @@ struct Options {
     std::string backend = "gpu";
     int size = 0;  // 0: the views' own size
     int frames = 1;
-    std::vector<float> background{0.0f, 0.0f, 0.0f};
+    std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
 };
@@ -72,10 +72,9 @@ int run(const Options& o) {
     std::vector<Interp> modes;
     for (const std::string& name : o.modes) {
         const auto mode = parseInterp(name);
-        if (!mode) throw Error("unknown interpolation mode '" + name + "' (NNI, LI, BLI, BCI, CBSI)");
+        if (!mode) throw Error("unknown interpolation mode '" + name + "' (NNI, LI, BLI, BCI, CBSI, or D and one of them)");
         modes.push_back(*mode);
     }
-    const glm::vec3 background(o.background[0], o.background[1], o.background[2]);
     std::optional<Codec> codec;
     if (!o.codec.empty()) {
         codec = parseCodec(o.codec);
@@ -84,6 +83,9 @@ int run(const Options& o) {
     const LightFieldSource source = o.scene.empty()
                                         ? analyticSource(o.analytic, {o.angular, o.spatial}, codec)
                                         : fileSource(o.scene);
+    const glm::vec3 background = !o.background.empty() ? glm::vec3(o.background[0], o.background[1], o.background[2])
+                                 : source.file      ? source.file->background
+                                                    : glm::vec3(0.0f);
     std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
@@ -219,7 +221,7 @@ int main(int argc, char** argv) {
     app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));
     app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
-    app.add_option("--background", o.background, "background colour r,g,b")->delimiter(',')->expected(3);
+    app.add_option("--background", o.background, "background colour r,g,b (default: the file's world colour)")->delimiter(',')->expected(3);
     CLI11_PARSE(app, argc, argv);
     try {
         return run(o);
