@@ -93,6 +93,7 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
 }
 
 void GpuLightField::uploadViewTable(const std::vector<std::uint32_t>& viewSlots) {
+    for (std::size_t g = 0; g < viewSlots.size(); ++g) sparse_ |= viewSlots[g] != std::uint32_t(g);
     constexpr int kWidth = 4096;  // the shader's g % 4096, g / 4096
     const int count = int(viewSlots.size());
     const int width = std::min(count, kWidth), height = (count + kWidth - 1) / kWidth;

@@ -54,6 +54,8 @@ public:
     glm::ivec2 tiles() const { return tiles_; }  // tiles across and down one layer or slice
     std::size_t gpuBytes() const { return bytes_ + depthBytes_; }  // colour, view table, depth
     std::size_t depthBytes() const { return depthBytes_; }
+    // Some view is empty or missing: the shader must read the view table.
+    bool sparse() const { return sparse_; }
     bool hasDepth() const { return depthResolution_ > 0; }
     int depthResolution() const { return depthResolution_; }  // D
     int depthTiles() const { return depthTiles_; }            // T of the depth atlas
@@ -78,6 +80,7 @@ private:
     GLenum target_ = GL_TEXTURE_2D_ARRAY;
     GLuint texture_ = 0;
     GLuint viewTable_ = 0;
+    bool sparse_ = false;
     int depthResolution_ = 0;
     int depthTiles_ = 0;
     std::size_t depthBytes_ = 0;

@@ -29,7 +29,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas);  // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -39,11 +39,13 @@ LightFieldRenderer::~LightFieldRenderer() {
     glDeleteVertexArrays(1, &vertexArray_);
 }
 
-const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout) {
+const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
-    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0];
-    if (!p) p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(m, volume));
+    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0][sparse ? 1 : 0];
+    if (!p) {
+        p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(m, volume, sparse));
+    }
     return *p;
 }
 
@@ -64,7 +66,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog = program(mode, lf.layout());
+    const GlProgram& prog = program(mode, lf.layout(), lf.sparse());
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);

@@ -36,9 +36,9 @@ public:
                         glm::vec3 background, bool* eyeInside = nullptr);
 
 private:
-    // One program per (mode, layout), compiled on first use.
-    const GlProgram& program(Interp mode, GpuLayout layout);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2];
+    // One program per (mode, layout, sparse), compiled on first use.
+    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse);
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2];
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
 };

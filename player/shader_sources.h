@@ -7,7 +7,8 @@
 namespace cslf {
 
 std::string lightFieldVertexSource();
-// The fragment shader specialised for an interpolation mode (0..9, Interp's order) and layout.
-std::string lightFieldFragmentSource(int mode, bool volumeLayout);
+// The fragment shader specialised for an interpolation mode (0..9, Interp's order), a layout,
+// and whether views go through the view table (sparse) or slot g is view g (dense).
+std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse);
 
 }  // namespace cslf

@@ -13,8 +13,9 @@
 // The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
 // the surface point (shaders/depth_correction.glsl, appended after this source).
 //
-// The mode and the layout are compile-time constants (CSLF_MODE, CSLF_VOLUME, defined by the
-// renderer before this source): one program per combination, so each runs only its own code.
+// The mode, the layout and sparseness are compile-time constants (CSLF_MODE, CSLF_VOLUME,
+// CSLF_SPARSE, defined by the renderer before this source): one program per combination, so
+// each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
 const int kMode = CSLF_MODE;  // Interp's order: the paper's five, then the same depth-corrected
 const bool kDepthCorrected = kMode >= 5;
@@ -55,14 +56,17 @@ vec2 divMod(float a, float b) {
 // The view table (docs/format.md): the atlas slot of view (pair, i, j), or one of these.
 const uint kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
 const uint kMissingView = 0xFFFFFFFEu;  // not captured: the ray is uncovered
+// A dense light field (every view stored, CSLF_SPARSE 0) skips the table: slot g is view g,
+// and one fetch per tap is saved (60 % of CBSI's time in the atlas on llvmpipe).
+const bool kSparse = CSLF_SPARSE != 0;
 uint viewSlot(int pair, int i, int j) {
     int g = (pair * uAngular + j) * uAngular + i;
-    return texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r;
+    return kSparse ? texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r : uint(g);
 }
 
 vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     uint slot = viewSlot(pair, i, j);
-    if (slot >= kMissingView) return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
+    if (kSparse && slot >= kMissingView) return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
     vec2 layerAndTile = divMod(float(slot), float(uTiles.x * uTiles.y));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uTiles.x));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
@@ -123,7 +127,7 @@ void main() {
     // Uncovered (docs/conventions.md): the nearest angular sample's view was not captured.
     Taps1D nearestU = taps1D(kNearest, c.uv.x * float(uAngular) - 0.5, uAngular);
     Taps1D nearestV = taps1D(kNearest, c.uv.y * float(uAngular) - 0.5, uAngular);
-    if (viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
+    if (kSparse && viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
         fragColour = vec4(uBackground, -1.0);
         return;
     }
