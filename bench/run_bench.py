@@ -310,14 +310,19 @@ def two_plane_section(t, views):
                  c["N"], c["W"], " / ".join("%.1f" % (c["gpu_bytes"][m] / 2 ** 20) for m in TWO_PLANE_MODES)), "",
              "| view | mode | uncovered | 2PP PSNR where covered | cube PSNR, same pixels |",
              "|---|---|---|---|---|"]
+    def db(v):  # None: no pixel to measure (a view the 2PP does not cover at all)
+        return "-" if v is None else "%.2f" % v
+    for x in t["rows"]:
+        if x["uncovered_share"] >= 1.0:
+            x["covered_psnr_db"] = x["cube_psnr_same_pixels_db"] = None
     for x in sorted(t["rows"], key=lambda x: (x["mode"], x["view"])):
-        lines.append("| %d | %s | %.1f%% | %.2f | %.2f |" % (x["view"], x["mode"], 100 * x["uncovered_share"],
-                                                             x["covered_psnr_db"], x["cube_psnr_same_pixels_db"]))
+        lines.append("| %d | %s | %.1f%% | %s | %s |" % (x["view"], x["mode"], 100 * x["uncovered_share"],
+                                                         db(x["covered_psnr_db"]), db(x["cube_psnr_same_pixels_db"])))
     for m in TWO_PLANE_MODES:
         xs = [x for x in t["rows"] if x["mode"] == m]
-        lines.append("| mean | %s | %.1f%% | %.2f | %.2f |" % (
-            m, 100 * mean([x["uncovered_share"] for x in xs]), mean([x["covered_psnr_db"] for x in xs]),
-            mean([x["cube_psnr_same_pixels_db"] for x in xs])))
+        lines.append("| mean | %s | %.1f%% | %s | %s |" % (
+            m, 100 * mean([x["uncovered_share"] for x in xs]), db(mean([x["covered_psnr_db"] for x in xs])),
+            db(mean([x["cube_psnr_same_pixels_db"] for x in xs]))))
     full = sum(1 for x in t["rows"] if x["mode"] == TWO_PLANE_MODES[0] and x["uncovered_share"] == 0.0)
     lines += ["", "%d of %d novel views are fully covered by the 2PP; the cube covers all of them." % (full, views)]
     return lines

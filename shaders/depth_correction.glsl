@@ -11,7 +11,7 @@ const int kDepthIterations = 2;
 // Empty and missing views are not stored: they see nothing (+inf).
 float depthAt(int pair, int i, int j, vec2 st) {
     uint slot = viewSlot(pair, i, j);
-    if (slot >= kMissingView) return 1.0 / 0.0;
+    if (kSparse && slot >= kMissingView) return kBig;  // not below kBig: no surface (isFiniteDepth)
     vec2 layerAndTile = divMod(float(slot), float(uDepthTiles * uDepthTiles));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uDepthTiles));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -166,6 +167,25 @@ TEST_F(GpuVsCpu, OffOriginBox) {
                     lookingAt(centre + glm::dvec3(-2.8, -2.2, 1.5), centre, 50), "offset");
 }
 
+// Draws each mode from a packed file in each layout that can hold it, and hands the GPU's
+// image and the CPU reference's rendering of the file's own decode to check.
+template <typename Check>
+void forEachLayoutAndMode(const LightFieldFile& file, const Camera& camera, std::span<const Interp> modes,
+                          const Check& check) {
+    const LightField decoded = decodeLightField(file);
+    for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
+        if (layout == GpuLayout::Volume && isBlockCodec(file.codec)) continue;
+        const GpuLightField gpuLf(file, layout);
+        LightFieldRenderer renderer;
+        OffscreenTarget target(camera.width, camera.height);
+        for (Interp mode : modes) {
+            target.bind();
+            ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+            check(layout, mode, target.read(), renderReference(decoded, camera, mode, kBackground));
+        }
+    }
+}
+
 // A packed light field: the GPU samples the payload as stored (BC1 decoded by the GPU), the
 // CPU reference renders the packer's own decode of it. They differ by how each rounds BC1's
 // palette and the sRGB decode (the GPU may filter before or after it): on llvmpipe up to
@@ -176,25 +196,14 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
     const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
     for (Codec codec : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
         const LightFieldFile file = encodeLightField(lf, codec);
-        const LightField decoded = decodeLightField(file);
-        for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
-            if (layout == GpuLayout::Volume && isBlockCodec(codec)) continue;
-            const GpuLightField gpuLf(file, layout);
-            LightFieldRenderer renderer;
-            OffscreenTarget target(camera.width, camera.height);
-            for (Interp mode : kEveryInterp) {
-                target.bind();
-                ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
-                const Comparison r = compare(target.read(),
-                                             renderReference(decoded, camera, mode, kBackground).image,
-                                             camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
-                std::printf("%-8s %-6s %-4s compared %5d px, max error %.2e, %d over tolerance\n",
-                            std::string(codecName(codec)).c_str(),
-                            layout == GpuLayout::Atlas ? "atlas" : "volume",
-                            std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
-                expectPasses(r, mode, std::string(codecName(codec)));
-            }
-        }
+        forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
+                                                             const Rendering& cpu) {
+            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            std::printf("%-8s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
+                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
+            expectPasses(r, mode, std::string(codecName(codec)));
+        });
     }
 }
 
@@ -226,32 +235,21 @@ TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
         }
         EXPECT_GT(empty, 0) << codecName(codec);
         EXPECT_EQ(missing, 10);
-        const LightField decoded = decodeLightField(file);
-        for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
-            if (layout == GpuLayout::Volume && isBlockCodec(codec)) continue;
-            const GpuLightField gpuLf(file, layout);
-            LightFieldRenderer renderer;
-            OffscreenTarget target(camera.width, camera.height);
-            for (Interp mode : kAllInterps) {
-                target.bind();
-                ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
-                const Image gpu = target.read();
-                const Rendering cpu = renderReference(decoded, camera, mode, kBackground);
-                int gpuUncovered = 0;
-                for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
-                const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
-                std::printf("sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
-                            "max error %.2e, %d over tolerance\n",
-                            std::string(codecName(codec)).c_str(),
-                            layout == GpuLayout::Atlas ? "atlas" : "volume",
-                            std::string(interpName(mode)).c_str(), file.storedViews(), empty,
-                            cpu.uncoveredPixels, gpuUncovered, r.maxError, r.overTolerance);
-                EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
-                EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
-                EXPECT_EQ(r.nonFinite, 0);
-                EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
-            }
-        }
+        forEachLayoutAndMode(file, camera, kAllInterps, [&](GpuLayout layout, Interp mode, const Image& gpu,
+                                                            const Rendering& cpu) {
+            int gpuUncovered = 0;
+            for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
+            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            std::printf("sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
+                        "max error %.2e, %d over tolerance\n",
+                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        std::string(interpName(mode)).c_str(), file.storedViews(), empty,
+                        cpu.uncoveredPixels, gpuUncovered, r.maxError, r.overTolerance);
+            EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
+            EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
+            EXPECT_EQ(r.nonFinite, 0);
+            EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
+        });
     }
 }
 
