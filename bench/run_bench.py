@@ -36,7 +36,7 @@ PLANS = {
               "views": 2, "view_size": 128, "truth_samples": 256, "cycles_curve": [1, 4, 16],
               "frames": 5, "scaling_sizes": [256, 512]},
     # lite: for scenes that render slowly (glass, glossy): W = 32 only, 3 views, 512-spp truth.
-    "lite": {"grid": [(4, 32), (8, 32)], "two_plane": (44, 32), "capture_samples": 64,
+    "lite": {"grid": [(4, 32), (8, 32)], "two_plane": (44, 32), "tight_box": True, "capture_samples": 64,
              "codecs": ["bc1", "rgba8"], "views": 3, "view_size": 256, "truth_samples": 512,
              "cycles_curve": [1, 4, 16, 64], "frames": 9, "scaling_sizes": [512, 1024]},
     "full": {"grid": [(4, 32), (8, 32), (8, 64)], "two_plane": (44, 64), "capture_samples": 64,
@@ -91,20 +91,22 @@ def machine():
     return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
 
 
-def capture(scene_file, cache, n, w, samples, pairs=None):
-    out = os.path.join(cache, "capture_%sN%d_W%d_s%d" % ("2pp_" if pairs else "", n, w, samples))
+def capture(scene_file, cache, n, w, samples, pairs=None, box="cube"):
+    kind = ("2pp_" if pairs else "") + ("tight_" if box == "tight" else "")
+    out = os.path.join(cache, "capture_%sN%d_W%d_s%d" % (kind, n, w, samples))
     manifest = os.path.join(out, "manifest.json")
     if os.path.exists(manifest) and json.load(open(manifest)).get("complete"):
         log("reusing capture %s" % out)
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
-             "--spatial", str(w), "--samples", str(samples)] + (["--pairs=" + pairs] if pairs else []))
+             "--spatial", str(w), "--samples", str(samples), "--box", box] +
+            (["--pairs=" + pairs] if pairs else []))
     m = json.load(open(manifest))
     t = m.get("timing", {})
     views = len(m.get("views", [])) or 30 * n * n
     wall = t.get("render_wall_s") or 0.0
     cycles = t.get("cycles_render_s") or 0.0
-    return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall,
+    return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall, "box": m.get("box"),
                  "cycles_render_s": cycles, "views_per_s": views / wall if wall else None,
                  "overhead_ms_per_view": 1e3 * (wall - cycles) / views if wall and cycles else None}
 
@@ -166,6 +168,42 @@ def two_plane(scene_file, cache, plan, views, ref_dir, outdir, cube_dir):
     return {"N": n, "W": w, "pairs": TWO_PLANE_PAIRS, "views_captured": cap["views"],
             "render_wall_s": cap["render_wall_s"], "file_bytes": info["file_bytes"],
             "gpu_bytes": {m: gpu_bytes_for(rj, m) for m in TWO_PLANE_MODES}, "rows": rows}
+
+
+TIGHT_MODES = ["BLI", "CBSI", "DBLI"]
+
+
+def tight_box(scene_file, cache, plan, views, ref_dir, outdir, cube):
+    """The largest configuration again in a box fitted to the scene on each axis (--box tight)
+    instead of the cube around it: same N, W and codec, the samples closer together."""
+    n, w = plan["grid"][-1]
+    cap_dir, cap = capture(scene_file, cache, n, w, plan["capture_samples"], box="tight")
+    packed, info = pack(cap_dir, "bc1")
+    out = os.path.join(outdir, "renders", "tight_N%d_W%d_bc1_atlas" % (n, w))
+    rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TIGHT_MODES)
+    rows = []
+    for m in TIGHT_MODES:
+        rs = [x for x in rj["results"] if x["mode"] == m]
+        c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1" and p["mode"] == m)
+        rows.append({"mode": m, "tight_psnr_db": mean([x["psnr_db"] for x in rs]), "cube_psnr_db": c["psnr_db"],
+                     "tight_gpu_bytes": gpu_bytes_for(rj, m), "cube_gpu_bytes": c["gpu_bytes"]})
+    return {"N": n, "W": w, "box": cap["box"], "render_wall_s": cap["render_wall_s"], "rows": rows}
+
+
+def tight_box_section(t):
+    if not t:
+        return []
+    h = t["box"]["half_extents"]
+    lines = ["", "## Tight box against the cube", "",
+             "N=%d, W=%d, bc1, the same views: the box fitted per axis (half extents %.2f x %.2f x %.2f m, "
+             "captured in %.0f s) against the cube around the scene." % (t["N"], t["W"], h[0], h[1], h[2],
+                                                                        t["render_wall_s"]), "",
+             "| mode | cube dB | tight dB | gain | GPU MiB (both) |", "|---|---|---|---|---|"]
+    for x in t["rows"]:
+        lines.append("| %s | %.2f | %.2f | %+.2f | %.1f |" % (x["mode"], x["cube_psnr_db"], x["tight_psnr_db"],
+                                                             x["tight_psnr_db"] - x["cube_psnr_db"],
+                                                             x["tight_gpu_bytes"] / 2 ** 20))
+    return lines
 
 
 def stability():
@@ -364,6 +402,7 @@ def report(results, outdir):
                      (b["N"], b["W"], b["codec"], b["mode"], b["atlas_ms"], b["volume_ms"],
                       b["atlas_ms"] / b["volume_ms"], b["atlas_psnr"], b["volume_psnr"]))
     lines += two_plane_section(r["two_plane"], r["views"])
+    lines += tight_box_section(r.get("tight_box"))
     lines += ["", "## Resolution scaling (frame ms)", "",
               "| payload | mode | " + " | ".join(str(s) for s in r["scaling_sizes"]) + " |",
               "|---|---|" + "---|" * len(r["scaling_sizes"])]
@@ -482,6 +521,8 @@ def main():
                    "psnr_db": {m: next(p["psnr_db"] for p in configurations if p["N"] == n and p["W"] == w and
                                        p["codec"] == "bc1" and p["mode"] == m) for m in TWO_PLANE_MODES}}
 
+    tight = tight_box(scene_file, cache, plan, views, ref_dir, outdir, configurations) if plan.get("tight_box") else None
+
     # Resolution scaling on the largest capture: bc1 in the atlas, rgba8 in the volume layout.
     cap_dir = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, plan["capture_samples"]))
     scaling = []
@@ -510,7 +551,7 @@ def main():
                "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
                "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
                "scaling": scaling, "scaling_sizes": plan["scaling_sizes"], "hard_cases": hard_cases,
-               "two_plane": two,
+               "two_plane": two, "tight_box": tight,
                "scaling_config": "N=%d W=%d, one novel view" % (n, w),
                "elapsed_s": time.time() - start}
     with open(os.path.join(outdir, "results.json"), "w") as f:
