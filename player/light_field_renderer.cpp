@@ -103,6 +103,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
                                         Interp mode, glm::vec3 background, bool* eyeInside) {
+    program(mode, lf.layout(), lf.sparse());  // compiled on first use: not part of a frame
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
