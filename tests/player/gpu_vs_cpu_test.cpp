@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/ray_coords.h"
 #include "cslf/reference_renderer.h"
@@ -274,6 +275,23 @@ TEST_F(GpuVsCpu, InMemoryMissingViewsAreUncoveredToo) {
             EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << interpName(mode);
         }
     }
+}
+
+TEST_F(GpuVsCpu, DepthCorrectedModesWithoutDepthSayWhatIsMissing) {
+    const LightField lf(Box{}, {2, 4});  // no depth
+    const GpuLightField gpuLf(lf, GpuLayout::Atlas);
+    LightFieldRenderer renderer;
+    const Camera c = lookingAt({0, -4, 0}, {0, 0, 0}, 40, 16);
+    OffscreenTarget target(c.width, c.height);
+    target.bind();
+    try {
+        renderer.draw(gpuLf, c, Interp::DBLI, kBackground);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "DBLI needs the light field's depth, and it has none "
+                               "(pack with --depth full, half or quarter)");
+    }
+    EXPECT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, kBackground));
 }
 
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {
