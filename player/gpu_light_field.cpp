@@ -146,8 +146,9 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
                                 : state == ViewState::Empty ? kEmptyView
                                                             : kMissingView;
     }
-    if (lf.hasDepth()) {  // slot g is view g, as in the atlas below
-        uploadDepth(chooseAtlasLayout(res_, viewCount(res_)), viewCount(res_), lf.depthResolution(),
+    const AtlasLayout atlas = chooseAtlasLayout(res_, viewCount(res_));  // slot g is view g
+    if (lf.hasDepth()) {
+        uploadDepth(atlas, viewCount(res_), lf.depthResolution(),
                     GL_R32F, GL_FLOAT, sizeof(float),
                     [&](int g) { return lf.viewDepth(viewOfGlobalIndex(g, n)).data(); });
     }
@@ -158,7 +159,6 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
         uploadViewTable(slots);
         return;
     }
-    const AtlasLayout atlas = chooseAtlasLayout(res_, viewCount(res_));
     tiles_ = glm::ivec2(atlas.tilesPerSide);
     const int side = atlas.tilesPerSide * w;
     bytes_ = std::size_t(side) * side * atlas.layers * sizeof(glm::vec4);

@@ -13,6 +13,11 @@ namespace cslf {
 namespace {
 
 using test::asImage;
+using test::fixHeaderCrc;
+using test::get64;
+using test::parseError;
+using test::put32;
+using test::put64;
 using test::analyticLightField;
 using test::readBytes;
 using test::scratchDir;
@@ -21,32 +26,8 @@ using test::writeBytes;
 // Header field offsets (docs/format.md).
 constexpr std::size_t kVersion = 8, kAngular = 64, kSpatial = 68, kCodec = 72, kTiles = 80,
                       kLayers = 84, kLayerBytes = 88, kPayloadOffset = 96, kPayloadSize = 104,
-                      kDepthOffset = 112, kDepthSize = 120, kDepthRes = 128, kFileSize = 144,
-                      kHeaderCrc = 252;
+                      kDepthOffset = 112, kDepthSize = 120, kDepthRes = 128, kFileSize = 144;
 
-void put32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
-}
-void put64(std::vector<std::byte>& b, std::size_t at, std::uint64_t v) {
-    for (int k = 0; k < 8; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
-}
-std::uint64_t get64(const std::vector<std::byte>& b, std::size_t at) {
-    std::uint64_t v = 0;
-    for (int k = 0; k < 8; ++k) v |= std::uint64_t(b[at + std::size_t(k)]) << (8 * k);
-    return v;
-}
-void fixHeaderCrc(std::vector<std::byte>& b) {
-    put32(b, kHeaderCrc, crc32(std::span(b).first(kHeaderCrc)));
-}
-
-std::string parseError(const std::vector<std::byte>& b) {
-    try {
-        parseLightFieldFile(b, "scene.cslf");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(AtlasLayout, FollowsTheFormula) {
     AtlasLayout a = chooseAtlasLayout({8, 64}, viewCount({8, 64}));  // 1920 views: ceil(sqrt) = 44

@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/block_codec.h"
+#include "cslf/error.h"
 #include "cslf/capture_reader.h"
 #include "cslf/image.h"
 #include "cslf/light_field.h"
@@ -96,6 +98,38 @@ inline std::vector<std::byte> readBytes(const fs::path& f) {
 inline void writeBytes(const fs::path& f, const std::vector<std::byte>& b) {
     std::ofstream out(f, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+// Little-endian fields of a .cslf header in memory (docs/format.md), for the tests that
+// corrupt files on purpose.
+inline constexpr std::size_t kHeaderCrcOffset = 252;
+inline void put32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
+}
+inline void put64(std::vector<std::byte>& b, std::size_t at, std::uint64_t v) {
+    put32(b, at, std::uint32_t(v));
+    put32(b, at + 4, std::uint32_t(v >> 32));
+}
+inline std::uint32_t get32(const std::vector<std::byte>& b, std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v |= std::uint32_t(b[at + std::size_t(k)]) << (8 * k);
+    return v;
+}
+inline std::uint64_t get64(const std::vector<std::byte>& b, std::size_t at) {
+    return std::uint64_t(get32(b, at)) | (std::uint64_t(get32(b, at + 4)) << 32);
+}
+// After editing header fields: the header checksum that makes the edit reach the checks.
+inline void fixHeaderCrc(std::vector<std::byte>& b) {
+    put32(b, kHeaderCrcOffset, crc32(std::span(b).first(kHeaderCrcOffset)));
+}
+// The reader's error for these bytes, named "scene.cslf" ("" if they parse).
+inline std::string parseError(const std::vector<std::byte>& b) {
+    try {
+        parseLightFieldFile(b, "scene.cslf");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
 }
 
 }  // namespace cslf::test

@@ -12,36 +12,20 @@
 namespace cslf {
 namespace {
 
+using test::fixHeaderCrc;
+using test::get32;
+using test::get64;
+using test::parseError;
+using test::put32;
 using test::readBytes;
 
 // Header fields of version 2 (docs/format.md).
 constexpr std::size_t kTableOffset = 152, kTableSize = 160, kTableCrc = 168, kStoredViews = 172,
-                      kBackground = 176, kHeaderCrc = 252;
+                      kBackground = 176;
 
-void put32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) b[at + std::size_t(k)] = std::byte((v >> (8 * k)) & 0xffu);
-}
-std::uint32_t get32(const std::vector<std::byte>& b, std::size_t at) {
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= std::uint32_t(b[at + std::size_t(k)]) << (8 * k);
-    return v;
-}
-std::uint64_t get64(const std::vector<std::byte>& b, std::size_t at) {
-    return std::uint64_t(get32(b, at)) | (std::uint64_t(get32(b, at + 4)) << 32);
-}
-void fixHeaderCrc(std::vector<std::byte>& b) { put32(b, kHeaderCrc, crc32(std::span(b).first(kHeaderCrc))); }
 void fixTableCrc(std::vector<std::byte>& b) {
     put32(b, kTableCrc, crc32(std::span(b).subspan(get64(b, kTableOffset), get64(b, kTableSize))));
     fixHeaderCrc(b);
-}
-
-std::string parseError(const std::vector<std::byte>& b) {
-    try {
-        parseLightFieldFile(b, "sparse.cslf");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 const LightField& matte() {
@@ -245,12 +229,12 @@ TEST_F(BadTable, ChecksumSlotsAndCountsAreChecked) {
     ASSERT_EQ(get32(good, table + 4), 1u);
     auto b = good;
     b[table + 4] ^= std::byte{1};
-    EXPECT_EQ(parseError(b), "sparse.cslf: view table checksum mismatch (corrupt file)");
+    EXPECT_EQ(parseError(b), "scene.cslf: view table checksum mismatch (corrupt file)");
     b = good;
     put32(b, table, 1);
     put32(b, table + 4, 0);
     fixTableCrc(b);
-    EXPECT_EQ(parseError(b), "sparse.cslf: view table entry 0 is slot 1, expected slot 0 (slots "
+    EXPECT_EQ(parseError(b), "scene.cslf: view table entry 0 is slot 1, expected slot 0 (slots "
                              "must be 0, 1, ... in view order, below 88)");
     b = good;
     put32(b, table + 4, 0xFFFFFFFDu);  // neither a slot in range nor empty / missing
@@ -267,14 +251,14 @@ TEST_F(BadTable, ChecksumSlotsAndCountsAreChecked) {
     b = good;
     put32(b, kStoredViews, 121);
     fixHeaderCrc(b);
-    EXPECT_EQ(parseError(b), "sparse.cslf: stored view count 121 is more than the 120 views of the light field");
+    EXPECT_EQ(parseError(b), "scene.cslf: stored view count 121 is more than the 120 views of the light field");
 }
 
 TEST_F(BadTable, SectionSizesOffsetsAndBackgroundAreChecked) {
     auto b = good;
     put32(b, kTableSize, 476);
     fixHeaderCrc(b);
-    EXPECT_EQ(parseError(b), "sparse.cslf: view table size 476 is not 4 bytes x 120 views");
+    EXPECT_EQ(parseError(b), "scene.cslf: view table size 476 is not 4 bytes x 120 views");
     b = good;
     put32(b, kTableOffset, std::uint32_t(table + 4));
     fixHeaderCrc(b);
@@ -286,7 +270,7 @@ TEST_F(BadTable, SectionSizesOffsetsAndBackgroundAreChecked) {
     b = good;
     put32(b, kBackground + 4, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN()));
     fixHeaderCrc(b);
-    EXPECT_EQ(parseError(b), "sparse.cslf: bad background colour (must be finite and >= 0)");
+    EXPECT_EQ(parseError(b), "scene.cslf: bad background colour (must be finite and >= 0)");
 }
 
 TEST(Background, RoundTripsThroughTheHeader) {

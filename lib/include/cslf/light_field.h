@@ -68,11 +68,8 @@ public:
 
 private:
     std::size_t texelIndex(int pair, int i, int j, int x, int y) const {
-        const std::size_t n = static_cast<std::size_t>(res_.angular);
         const std::size_t w = static_cast<std::size_t>(res_.spatial);
-        return (((static_cast<std::size_t>(pair) * n + static_cast<std::size_t>(j)) * n +
-                 static_cast<std::size_t>(i)) * w + static_cast<std::size_t>(y)) * w +
-               static_cast<std::size_t>(x);
+        return (viewIndex(pair, i, j) * w + static_cast<std::size_t>(y)) * w + static_cast<std::size_t>(x);
     }
 
     std::size_t viewIndex(int pair, int i, int j) const {  // the global view index g
