@@ -107,6 +107,7 @@ int runPack(const PackArgs& a) {
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
         });
     f.background = cap.background;
+    if (!cap.environmentFile.empty()) setEnvironment(f, readCaptureEnvironment(cap, ropt, stats));
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
     writeLightFieldFile(a.output, f);
@@ -141,8 +142,12 @@ int runPack(const PackArgs& a) {
                                      std::to_string(f.depthResolution) + " per view").c_str()
                                   : "none",
                 bytesText(size).c_str());
+    if (f.environmentWidth > 0) {
+        std::printf("environment map %dx%d, RGB half float, %s\n", f.environmentWidth,
+                    f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
+    }
     const ViewCounts n = countViews(f);
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution);
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
                 n.empty, n.missing);
     std::printf("saved %s against storing every view (%s, %.1f%%)\n",
@@ -184,7 +189,13 @@ int runInfo(const std::string& file) {
     } else {
         std::printf("depth: none\n");
     }
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution);
+    if (f.environmentWidth > 0) {
+        std::printf("environment: %dx%d equirectangular, RGB half float, %zu bytes\n",
+                    f.environmentWidth, f.environmentHeight(), f.environment.size() * 2);
+    } else {
+        std::printf("environment: none (the background colour)\n");
+    }
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth);
     std::printf("bytes saved against storing every view: %" PRIu64 " of %" PRIu64 "\n",
                 dense - std::min(dense, size), dense);
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
@@ -231,6 +242,13 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
                             {"codec", std::string(codecName(f.codec))},
                             {"world_colour", {f.background.r, f.background.g, f.background.b}}};
+    if (f.environmentWidth > 0) {
+        extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},
+                                {"height", f.environmentHeight()}};
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        writeEnvironmentExr(fs::path(dir) / "environment.exr", decodeEnvironment(f));
+    }
     writeCapture(dir, lf, depth, false, extra);
     std::printf("unpacked %d views of %dx%d (%s) from %s into %s%s in %.3f s\n", f.views(),
                 f.res.spatial, f.res.spatial, std::string(codecName(f.codec)).c_str(),

@@ -7,6 +7,9 @@ pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/common_box.glsl
   ${PROJECT_SOURCE_DIR}/shaders/interpolation.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/environment.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/background.vert
+  ${PROJECT_SOURCE_DIR}/shaders/background.frag
   ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
   ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
   ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl)
@@ -22,6 +25,7 @@ add_custom_command(
 add_library(cslf_gl STATIC
   egl_context.cpp
   gl_program.cpp
+  gpu_environment.cpp
   gpu_light_field.cpp
   light_field_renderer.cpp
   light_field_source.cpp

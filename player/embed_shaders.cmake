@@ -11,11 +11,22 @@ std::string lightFieldVertexSource() {
     return std::string(\"#version 450 core\\n\") + k_light_field_vert;
 }
 
-std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse) {
+std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment) {
     return std::string(\"#version 450 core\\n#define CSLF_MODE \") + std::to_string(mode) +
            \"\\n#define CSLF_VOLUME \" + (volumeLayout ? \"1\" : \"0\") +
-           \"\\n#define CSLF_SPARSE \" + (sparse ? \"1\" : \"0\") + \"\\n\" +
-           k_common_box_glsl + k_interpolation_glsl + k_light_field_frag + k_depth_correction_glsl;
+           \"\\n#define CSLF_SPARSE \" + (sparse ? \"1\" : \"0\") +
+           \"\\n#define CSLF_ENVIRONMENT \" + (environment ? \"1\" : \"0\") + \"\\n\" +
+           k_common_box_glsl + k_interpolation_glsl + k_environment_glsl + k_light_field_frag +
+           k_depth_correction_glsl;
+}
+
+std::string backgroundVertexSource() {
+    return std::string(\"#version 450 core\\n\") + k_background_vert;
+}
+
+std::string backgroundFragmentSource() {
+    return std::string(\"#version 450 core\\n#define CSLF_ENVIRONMENT 1\\n\") + k_environment_glsl +
+           k_background_frag;
 }
 
 }  // namespace cslf\n")

@@ -29,7 +29,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true);  // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -39,21 +39,62 @@ LightFieldRenderer::~LightFieldRenderer() {
     glDeleteVertexArrays(1, &vertexArray_);
 }
 
-const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse) {
+const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
+                                            bool environment) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
-    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0][sparse ? 1 : 0];
+    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0];
     if (!p) {
-        p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(m, volume, sparse));
+        p = std::make_unique<GlProgram>(lightFieldVertexSource(),
+                                        lightFieldFragmentSource(m, volume, sparse, environment));
     }
     return *p;
 }
 
+namespace {
+
+// Sets the camera basis of a program's per-pixel rays (docs/conventions.md).
+void setRayUniforms(const GlProgram& prog, const Camera& camera) {
+    const CameraBasis basis = cameraBasis(camera);
+    const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
+    const glm::vec2 viewport(camera.width, camera.height);
+    glUniform3fv(prog.uniform("uForward"), 1, &forward[0]);
+    glUniform3fv(prog.uniform("uRight"), 1, &right[0]);
+    glUniform3fv(prog.uniform("uUp"), 1, &up[0]);
+    glUniform2fv(prog.uniform("uViewportSize"), 1, &viewport[0]);
+}
+
+}  // namespace
+
+const GlProgram& LightFieldRenderer::backgroundProgram() {
+    if (!backgroundProgram_) {
+        backgroundProgram_ = std::make_unique<GlProgram>(backgroundVertexSource(), backgroundFragmentSource());
+    }
+    return *backgroundProgram_;
+}
+
+void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironment& environment) {
+    const GlProgram& prog = backgroundProgram();
+    prog.use();
+    setRayUniforms(prog, camera);
+    glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
+    environment.bind();
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glBindVertexArray(vertexArray_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
-                              glm::vec3 background) {
+                              const GpuBackground& world) {
     glViewport(0, 0, camera.width, camera.height);
-    glClearColor(background.r, background.g, background.b, 0.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    if (world.environment) {
+        drawEnvironment(camera, *world.environment);
+    } else {
+        glClearColor(world.colour.r, world.colour.g, world.colour.b, 0.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+    }
     const glm::dvec3 eye = camera.eye - lf.box().center;
     if (insideClosedBox(eye, lf.box().halfExtents)) return false;
 
@@ -66,23 +107,22 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog = program(mode, lf.layout(), lf.sparse());
+    const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr);
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
     const glm::vec3 half(lf.box().halfExtents);
     glUniform3fv(prog.uniform("uHalfExtents"), 1, &half[0]);
-    const CameraBasis basis = cameraBasis(camera);
-    const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
-    const glm::vec2 viewport(camera.width, camera.height);
-    glUniform3fv(prog.uniform("uForward"), 1, &forward[0]);
-    glUniform3fv(prog.uniform("uRight"), 1, &right[0]);
-    glUniform3fv(prog.uniform("uUp"), 1, &up[0]);
-    glUniform2fv(prog.uniform("uViewportSize"), 1, &viewport[0]);
+    setRayUniforms(prog, camera);
     glUniform1i(prog.uniform("uAngular"), lf.resolution().angular);
     glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
     glUniform2iv(prog.uniform("uTiles"), 1, &lf.tiles()[0]);
-    glUniform3fv(prog.uniform("uBackground"), 1, &background[0]);
+    if (world.environment) {
+        glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
+        world.environment->bind();
+    } else {
+        glUniform3fv(prog.uniform("uBackground"), 1, &world.colour[0]);
+    }
     glUniform1i(prog.uniform("uAtlas"), 0);
     glUniform1i(prog.uniform("uVolume"), 1);
     glUniform1i(prog.uniform("uViewTable"), 2);
@@ -102,12 +142,14 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 }
 
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
-                                        Interp mode, glm::vec3 background, bool* eyeInside) {
-    program(mode, lf.layout(), lf.sparse());  // compiled on first use: not part of a frame
+                                        Interp mode, const GpuBackground& world, bool* eyeInside) {
+    // Compiled on first use: not part of a frame.
+    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr);
+    if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
-    const bool drawn = draw(lf, camera, mode, background);
+    const bool drawn = draw(lf, camera, mode, world);
     glEndQuery(GL_TIME_ELAPSED);
     glFinish();
     const auto end = std::chrono::steady_clock::now();

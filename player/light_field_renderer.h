@@ -11,6 +11,7 @@
 #include "cslf/image.h"
 #include "cslf/interpolation.h"
 #include "gl_program.h"
+#include "gpu_environment.h"
 #include "gpu_light_field.h"
 
 namespace cslf {
@@ -27,18 +28,22 @@ public:
     LightFieldRenderer(const LightFieldRenderer&) = delete;
     LightFieldRenderer& operator=(const LightFieldRenderer&) = delete;
 
-    // Draws into the bound framebuffer (viewport camera.width x camera.height), clearing it
-    // to the background first. Returns false, drawing only the background, if the eye is
-    // inside the box. Throws Error for a depth-corrected mode on a light field without depth.
-    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, glm::vec3 background);
+    // Draws into the bound framebuffer (viewport camera.width x camera.height): the world
+    // first (cleared to its colour, or the environment map drawn), then the box. Returns
+    // false, drawing only the world, if the eye is inside the box. Throws Error for a
+    // depth-corrected mode on a light field without depth.
+    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world);
     // draw() with glFinish and a timer query around it.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
-                        glm::vec3 background, bool* eyeInside = nullptr);
+                        const GpuBackground& world, bool* eyeInside = nullptr);
 
 private:
-    // One program per (mode, layout, sparse), compiled on first use.
-    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2];
+    // One program per (mode, layout, sparse, environment), compiled on first use.
+    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment);
+    const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
+    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment);
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2];
+    std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
 };

@@ -151,8 +151,15 @@ int run(const Options& o) {
         double fovDeg = path.views.empty() ? 40.0 : path.views.front().fovDeg;
         bool fly = false;
         int screenshots = 0;
-        // The scene's world colour from the file (what rays that miss see); analytic: dark blue.
-        const glm::vec3 background = source.file ? source.file->background : glm::vec3(0.02f, 0.02f, 0.03f);
+        // What rays that miss see: the file's environment map, else its world colour;
+        // analytic: dark blue.
+        std::unique_ptr<GpuEnvironment> environment;
+        if (source.file && source.file->environmentWidth > 0) {
+            environment = std::make_unique<GpuEnvironment>(*source.file);
+        }
+        const GpuBackground background = environment ? GpuBackground(*environment)
+                                          : source.file ? GpuBackground(source.file->background)
+                                                        : GpuBackground(glm::vec3(0.02f, 0.02f, 0.03f));
 
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();

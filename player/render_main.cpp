@@ -43,9 +43,9 @@ struct Options {
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
 // Cycles render (premultiplied RGBA) composited the way the light field's pixels are.
-cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, glm::vec3 background) {
+cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, const cslf::Background& world) {
     using namespace cslf;
-    if (o.truth == "analytic") return renderAnalytic(*makeAnalyticScene(o.analytic), c, background);
+    if (o.truth == "analytic") return renderAnalytic(*makeAnalyticScene(o.analytic), c, world);
     char name[32];
     std::snprintf(name, sizeof name, "view_%03zu.exr", k);
     Image t = readImage(std::filesystem::path(o.truth) / name);
@@ -54,7 +54,12 @@ cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, g
                     std::to_string(t.width) + "x" + std::to_string(t.height) + ", the view " +
                     std::to_string(c.width) + "x" + std::to_string(c.height));
     }
-    for (glm::vec4& p : t.pixels) p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * background, p.a);
+    for (int y = 0; y < t.height; ++y) {
+        for (int x = 0; x < t.width; ++x) {
+            glm::vec4& p = t.at(x, y);
+            p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * world.radiance(c.rayDirection(x, y)), p.a);
+        }
+    }
     return t;
 }
 
@@ -83,24 +88,35 @@ int run(const Options& o) {
     const LightFieldSource source = o.scene.empty()
                                         ? analyticSource(o.analytic, {o.angular, o.spatial}, codec)
                                         : fileSource(o.scene);
-    const glm::vec3 background = !o.background.empty() ? glm::vec3(o.background[0], o.background[1], o.background[2])
-                                 : source.file      ? source.file->background
-                                                    : glm::vec3(0.0f);
+    // The world: --background, else the file's environment map, else its world colour.
+    const bool useEnvironment = o.background.empty() && source.file && source.file->environmentWidth > 0;
+    const EnvironmentMap environment = useEnvironment ? decodeEnvironment(*source.file) : EnvironmentMap{};
+    const Background background = useEnvironment ? Background(environment)
+                                  : !o.background.empty()
+                                      ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
+                                  : source.file ? Background(source.file->background)
+                                                : Background(glm::vec3(0.0f));
     std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
     std::unique_ptr<GpuLightField> gpuLf;
     std::unique_ptr<LightFieldRenderer> renderer;
+    std::unique_ptr<GpuEnvironment> gpuEnvironment;
     std::optional<LightField> cpuLf;
     if (o.backend == "gpu") {
         context = std::make_unique<EglContext>();
         gpuLf = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
         renderer = std::make_unique<LightFieldRenderer>();
+        if (useEnvironment) gpuEnvironment = std::make_unique<GpuEnvironment>(*source.file);
         std::printf("renderer: %s\nlight field: %s, N=%d W=%d, %s layout, %.1f MiB on the GPU\n",
                     context->description().c_str(), source.description.c_str(),
                     gpuLf->resolution().angular, gpuLf->resolution().spatial,
                     gpuLf->layout() == GpuLayout::Volume ? "volume" : "atlas",
                     double(gpuLf->gpuBytes()) / (1 << 20));
+        if (gpuEnvironment) {
+            std::printf("environment map: %dx%d, %.1f MiB on the GPU\n", environment.width,
+                        environment.height, double(gpuEnvironment->gpuBytes()) / (1 << 20));
+        }
     } else {
         cpuLf = source.decoded();
     }
@@ -126,14 +142,16 @@ int run(const Options& o) {
                 // Timed on the display format a window uses; saved from a float target.
                 OffscreenTarget display(c.width, c.height, TargetFormat::Display);
                 display.bind();
+                const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
+                                                           : GpuBackground(background.colour);
                 for (int f = 0; f < o.frames; ++f) {
-                    const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, background, &eyeInside);
+                    const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &eyeInside);
                     wall.push_back(t.wallMs);
                     gpu.push_back(t.gpuMs);
                 }
                 OffscreenTarget linear(c.width, c.height, TargetFormat::Float);
                 linear.bind();
-                renderer->draw(*gpuLf, c, mode, background);
+                renderer->draw(*gpuLf, c, mode, world);
                 image = linear.read();
             } else {
                 for (int f = 0; f < o.frames; ++f) {
@@ -221,7 +239,7 @@ int main(int argc, char** argv) {
     app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));
     app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
-    app.add_option("--background", o.background, "background colour r,g,b (default: the file's world colour)")->delimiter(',')->expected(3);
+    app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
     CLI11_PARSE(app, argc, argv);
     try {
         return run(o);

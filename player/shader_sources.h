@@ -8,7 +8,11 @@ namespace cslf {
 
 std::string lightFieldVertexSource();
 // The fragment shader specialised for an interpolation mode (0..9, Interp's order), a layout,
-// and whether views go through the view table (sparse) or slot g is view g (dense).
-std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse);
+// whether views go through the view table (sparse) or slot g is view g (dense), and whether
+// the world is an environment map or one colour.
+std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment);
+// The background pass: the environment map behind the box (shaders/background.frag).
+std::string backgroundVertexSource();
+std::string backgroundFragmentSource();
 
 }  // namespace cslf

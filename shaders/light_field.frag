@@ -13,8 +13,9 @@
 // The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
 // the surface point (shaders/depth_correction.glsl, appended after this source).
 //
-// The mode, the layout and sparseness are compile-time constants (CSLF_MODE, CSLF_VOLUME,
-// CSLF_SPARSE, defined by the renderer before this source): one program per combination, so
+// The mode, the layout, sparseness and the environment are compile-time constants
+// (CSLF_MODE, CSLF_VOLUME, CSLF_SPARSE, CSLF_ENVIRONMENT, defined by the renderer before this
+// source): one program per combination, so
 // each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
 const int kMode = CSLF_MODE;  // Interp's order: the paper's five, then the same depth-corrected
@@ -31,7 +32,6 @@ uniform vec2 uViewportSize;
 uniform int uAngular;           // N
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
-uniform vec3 uBackground;
 uniform usampler2D uViewTable;  // view g at texel (g % 4096, g / 4096): slot, empty or missing
 
 in vec3 vBoxPoint;
@@ -120,7 +120,7 @@ void main() {
     vec3 d = uForward + ndc.x * uRight + ndc.y * uUp;
     RayCoords c = rayCoordsFromBoxPoint(snapToFace(vFace, vBoxPoint, uHalfExtents), d, uHalfExtents);
     if (!c.hit) {
-        fragColour = vec4(uBackground, 0.0);
+        fragColour = vec4(backgroundRadiance(d), 0.0);
         return;
     }
     int pair = facePairIndex(c.m, c.n);
@@ -128,7 +128,7 @@ void main() {
     Taps1D nearestU = taps1D(kNearest, c.uv.x * float(uAngular) - 0.5, uAngular);
     Taps1D nearestV = taps1D(kNearest, c.uv.y * float(uAngular) - 0.5, uAngular);
     if (kSparse && viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
-        fragColour = vec4(uBackground, -1.0);
+        fragColour = vec4(backgroundRadiance(d), -1.0);
         return;
     }
     int kernel = angularKernel(kKernels);
@@ -136,7 +136,7 @@ void main() {
     Taps1D tv = taps1D(kernel, c.uv.y * float(uAngular) - 0.5, uAngular);
     if (kDepthCorrected) {
         vec4 corrected = depthCorrectedSample(c, tu, tv, uHalfExtents);
-        fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * uBackground, corrected.a);
+        fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * backgroundRadiance(d), corrected.a);
         return;
     }
     bool nearest = kKernels == kNNI;
@@ -150,5 +150,5 @@ void main() {
             sum += tu.weight[a] * tv.weight[b] * fetchAtlas(pair, tu.index[a], tv.index[b], c.st, nearest);
         }
     }
-    fragColour = vec4(sum.rgb + (1.0 - sum.a) * uBackground, sum.a);
+    fragColour = vec4(sum.rgb + (1.0 - sum.a) * backgroundRadiance(d), sum.a);
 }

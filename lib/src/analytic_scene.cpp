@@ -1,5 +1,6 @@
 #include "cslf/analytic_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cslf/error.h"
@@ -114,15 +115,42 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
     return lf;
 }
 
-Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, glm::vec3 background) {
+Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, const Background& world) {
     Image image(camera.width, camera.height);
     parallelFor(camera.height, [&](int y) {
         for (int x = 0; x < camera.width; ++x) {
-            const auto hit = scene.trace(camera.eye, glm::normalize(camera.rayDirection(x, y)));
-            image.at(x, y) = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(background, 0.0f);
+            const glm::dvec3 direction = camera.rayDirection(x, y);
+            const auto hit = scene.trace(camera.eye, glm::normalize(direction));
+            image.at(x, y) = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(world.radiance(direction), 0.0f);
         }
     });
     return image;
+}
+
+glm::vec3 analyticSkyRadiance(const glm::dvec3& direction) {
+    const glm::dvec3 d = glm::normalize(direction);
+    const glm::dvec3 ground(0.30, 0.25, 0.20), zenith(0.35, 0.55, 1.00);
+    const glm::dvec3 tint = 0.1 * glm::dvec3(d.x, d.y, -d.x);
+    const double elevation = glm::radians(40.0), azimuth = glm::radians(30.0);
+    const glm::dvec3 sun(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                         std::sin(elevation));
+    const double glow = 8.0 * std::pow(std::max(0.0, glm::dot(d, sun)), 64.0);
+    return glm::vec3(glm::mix(ground, zenith, 0.5 + 0.5 * d.z) + tint + glow);
+}
+
+EnvironmentMap analyticSky(int width) {
+    EnvironmentMap map;
+    map.width = width;
+    map.height = width / 2;
+    map.texels.resize(std::size_t(map.width) * std::size_t(map.height));
+    for (int y = 0; y < map.height; ++y) {
+        for (int x = 0; x < map.width; ++x) {
+            const glm::dvec2 uv((x + 0.5) / map.width, (y + 0.5) / map.height);
+            map.texels[std::size_t(y) * std::size_t(map.width) + std::size_t(x)] =
+                analyticSkyRadiance(equirectDirection(uv));
+        }
+    }
+    return map;
 }
 
 }  // namespace cslf

@@ -222,6 +222,24 @@ Capture openCapture(const fs::path& dirIn) {
                          typeName(c));
         }
     }
+    if (const auto it = man.find("environment"); it != man.end() && !it->is_null()) {
+        if (!it->is_object()) fail(mf, "\"environment\" must be null or an object, got " + typeName(*it));
+        const json& file = member(mf, *it, "file", "environment.");
+        if (!file.is_string() || file.get<std::string>().empty()) {
+            fail(mf, "\"environment.file\" must be a non-empty string");
+        }
+        const long long w = integerIn(mf, member(mf, *it, "width", "environment."), "environment.width",
+                                      2, kMaxEnvironmentWidth);
+        const long long h = integerIn(mf, member(mf, *it, "height", "environment."), "environment.height",
+                                      1, kMaxEnvironmentWidth / 2);
+        if (w % 2 != 0 || 2 * h != w) {
+            fail(mf, "\"environment\" is " + std::to_string(w) + "x" + std::to_string(h) +
+                         ", not W x W/2 with W even");
+        }
+        cap.environmentFile = dirIn / fs::path(file.get<std::string>());
+        cap.environmentWidth = int(w);
+        if (!fs::is_regular_file(cap.environmentFile, ec)) fail(cap.environmentFile, "environment map is missing");
+    }
     if (views.size() > total) {
         fail(mf, "lists " + std::to_string(views.size()) + " views, more than the " +
                      std::to_string(total) + " of an N = " + std::to_string(n) + " capture");
@@ -292,6 +310,83 @@ Capture openCapture(const fs::path& dirIn) {
     ExrChannels ch;
     cap.hasDepth = openExr(first->file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
     return cap;
+}
+
+EnvironmentMap readCaptureEnvironment(const Capture& cap, const CaptureReadOptions& options,
+                                      CaptureStats& stats) {
+    EnvironmentMap map;
+    if (cap.environmentFile.empty()) return map;
+    const fs::path& file = cap.environmentFile;
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) {
+        std::string e = OIIO::geterror();
+        std::replace(e.begin(), e.end(), '\n', ' ');
+        fail(file, "cannot read the environment map (truncated, corrupt or not an image): " + e);
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    const int w = cap.environmentWidth, h = w / 2;
+    if (spec.width != w || spec.height != h || spec.depth != 1) {
+        fail(file, "environment map is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                       ", the manifest says " + std::to_string(w) + "x" + std::to_string(h));
+    }
+    const ExrChannels ch = channelsOf(spec);
+    if (ch.r < 0 || ch.g < 0 || ch.b < 0) {
+        fail(file, "wrong channel set (" + channelList(spec) + "): an environment map needs R, G and B");
+    }
+    std::vector<float> pixels(std::size_t(w) * std::size_t(h) * std::size_t(spec.nchannels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
+        std::string e = in->geterror();
+        std::replace(e.begin(), e.end(), '\n', ' ');
+        fail(file, "cannot read the environment map's pixels: " + e);
+    }
+    map.width = w;
+    map.height = h;
+    map.texels.resize(std::size_t(w) * std::size_t(h));
+    const int channel[3] = {ch.r, ch.g, ch.b};
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            // EXR rows run from the top; the map's row 0 is at v = 0, looking down.
+            const float* p = &pixels[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * std::size_t(spec.nchannels)];
+            glm::vec3& out = map.texels[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+            for (int c = 0; c < 3; ++c) {
+                float v = p[channel[c]];
+                if (!std::isfinite(v)) {
+                    if (!options.sanitize) {
+                        fail(file, "non-finite value at pixel (" + std::to_string(x) + ", " +
+                                       std::to_string(h - 1 - y) + ") (use --sanitize to replace by 0)");
+                    }
+                    ++stats.nonFinite;
+                    v = 0.0f;
+                } else if (v < 0.0f) {
+                    ++stats.negative;
+                    v = 0.0f;
+                }
+                out[c] = v;
+            }
+        }
+    }
+    return map;
+}
+
+void writeEnvironmentExr(const fs::path& file, const EnvironmentMap& map) {
+    const int w = map.width, h = map.height;
+    std::vector<float> rows(std::size_t(w) * std::size_t(h) * 3);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const glm::vec3& t = map.texels[std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)];
+            for (int c = 0; c < 3; ++c) rows[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3 + std::size_t(c)] = t[c];
+        }
+    }
+    OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B"};
+    spec.attribute("compression", "zip");
+    writeAtomically(file, [&](const fs::path& temp) {
+        auto out = OIIO::ImageOutput::create("openexr");
+        if (!out || !out->open(temp.string(), spec) ||
+            !out->write_image(OIIO::TypeDesc::FLOAT, rows.data()) || !out->close()) {
+            fail(file, "cannot write the environment map: " + (out ? out->geterror() : OIIO::geterror()));
+        }
+    });
 }
 
 void readCaptureView(const Capture& cap, int g, std::span<glm::vec4> rgba, std::span<float> depth,

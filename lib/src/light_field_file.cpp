@@ -115,6 +115,8 @@ constexpr std::size_t kHeaderCrcOffset = 252;
 constexpr std::uint32_t kLayoutAtlas = 1;
 constexpr std::uint32_t kDepthNone = 0;
 constexpr std::uint32_t kDepthHalf = 1;
+constexpr std::uint32_t kEnvironmentNone = 0;
+constexpr std::uint32_t kEnvironmentRgbHalf = 1;
 
 // The fuzzer build (tests/pack/run_fuzz.sh) skips the CRC checks so that mutated inputs reach
 // every size check and decoder behind them; everything else is the same code.
@@ -141,6 +143,10 @@ struct Header {
     std::uint64_t tableOffset = 0, tableSize = 0;
     std::uint32_t tableCrc = 0, storedViews = 0;
     float background[3]{};
+    // Version 3: the environment map.
+    std::uint64_t environmentOffset = 0, environmentSize = 0;
+    std::uint32_t environmentWidth = 0, environmentHeight = 0;
+    std::uint32_t environmentEncoding = kEnvironmentNone, environmentCrc = 0;
 };
 
 class Writer {
@@ -208,6 +214,12 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     w.u32(168, h.tableCrc);
     w.u32(172, h.storedViews);
     for (int k = 0; k < 3; ++k) w.f32(176 + 4 * std::size_t(k), h.background[k]);
+    w.u64(188, h.environmentOffset);
+    w.u64(196, h.environmentSize);
+    w.u32(204, h.environmentWidth);
+    w.u32(208, h.environmentHeight);
+    w.u32(212, h.environmentEncoding);
+    w.u32(216, h.environmentCrc);
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     return b;
 }
@@ -217,6 +229,37 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
 }
 
 std::string str(std::uint64_t v) { return std::to_string(v); }
+
+// The environment section (version 3) follows the last of the others.
+void checkEnvironmentSection(const Header& h, std::uint64_t sectionsEnd, std::uint64_t actualSize,
+                             const std::string& name) {
+    if (h.environmentWidth == 0) {
+        if (h.environmentEncoding != kEnvironmentNone || h.environmentHeight != 0 ||
+            h.environmentSize != 0 || h.environmentOffset != 0) {
+            fail(name, "environment section given without an environment width");
+        }
+        return;
+    }
+    if (h.environmentEncoding != kEnvironmentRgbHalf) {
+        fail(name, "unknown environment encoding " + str(h.environmentEncoding));
+    }
+    if (h.environmentWidth % 2 != 0 || h.environmentWidth > std::uint32_t(kMaxEnvironmentWidth) ||
+        h.environmentHeight * 2 != h.environmentWidth) {
+        fail(name, "environment map " + str(h.environmentWidth) + "x" + str(h.environmentHeight) +
+                       " is not W x W/2 with W even, 2.." + str(kMaxEnvironmentWidth));
+    }
+    if (h.environmentSize != std::uint64_t(h.environmentWidth) * h.environmentHeight * 6) {
+        fail(name, "environment size " + str(h.environmentSize) + " is not width x height x 6");
+    }
+    if (h.environmentOffset % kPayloadAlignment != 0 || h.environmentOffset < sectionsEnd) {
+        fail(name, "environment offset " + str(h.environmentOffset) +
+                       " is not aligned to 4096 after the other sections");
+    }
+    if (h.environmentOffset > actualSize || h.environmentSize > actualSize - h.environmentOffset) {
+        fail(name, "truncated: the environment map (" + str(h.environmentSize) + " bytes at " +
+                       str(h.environmentOffset) + ") runs past the end of the file");
+    }
+}
 
 // Validates everything in the header against the real file size; after this, every section
 // lies inside the file and every size is consistent, so allocating them is safe.
@@ -234,13 +277,13 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     const Reader r(bytes.data());
     Header h;
     h.version = r.u32(8);
-    if (h.version != 1 && h.version != kLightFieldFileVersion) {
+    if (h.version < 1 || h.version > kLightFieldFileVersion) {
         fail(name, "unsupported .cslf version " + str(h.version) + " (this program reads 1 to " +
                        str(kLightFieldFileVersion) + ")");
     }
     h.headerSize = r.u32(12);
     if (h.headerSize != kHeaderSize) {
-        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 and 2 have " +
+        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 to 3 have " +
                        str(kHeaderSize) + ")");
     }
     const std::uint32_t headerCrc = r.u32(kHeaderCrcOffset);
@@ -271,6 +314,14 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         h.tableCrc = r.u32(168);
         h.storedViews = r.u32(172);
         for (int k = 0; k < 3; ++k) h.background[k] = r.f32(176 + 4 * std::size_t(k));
+    }
+    if (h.version >= 3) {
+        h.environmentOffset = r.u64(188);
+        h.environmentSize = r.u64(196);
+        h.environmentWidth = r.u32(204);
+        h.environmentHeight = r.u32(208);
+        h.environmentEncoding = r.u32(212);
+        h.environmentCrc = r.u32(216);
     }
 
     if (actualSize < h.fileSize) {
@@ -382,7 +433,9 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
             fail(name, "truncated: the depth section (" + str(h.depthSize) + " bytes at " +
                            str(h.depthOffset) + ") runs past the end of the file");
         }
+        sectionsEnd = h.depthOffset + h.depthSize;
     }
+    checkEnvironmentSection(h, sectionsEnd, actualSize, name);
     return h;
 }
 
@@ -398,6 +451,7 @@ LightFieldFile fromHeader(const Header& h) {
     f.layerBytes = static_cast<std::size_t>(h.layerBytes);
     f.depthResolution = int(h.depthResolution);
     f.background = {h.background[0], h.background[1], h.background[2]};
+    f.environmentWidth = int(h.environmentWidth);
     return f;
 }
 
@@ -435,7 +489,8 @@ void decodeViewTable(std::span<const std::byte> bytes, const Header& h, LightFie
     if (const std::string p = viewTableProblem(f.viewSlots, h.storedViews); !p.empty()) fail(name, p);
 }
 
-void decodeDepthBytes(std::span<const std::byte> bytes, std::vector<std::uint16_t>& out) {
+// Depth and the environment map: little-endian binary16 values.
+void decodeHalfBytes(std::span<const std::byte> bytes, std::vector<std::uint16_t>& out) {
     out.resize(bytes.size() / 2);
     for (std::size_t k = 0; k < out.size(); ++k) {
         out[k] = static_cast<std::uint16_t>(std::uint16_t(bytes[2 * k]) |
@@ -443,11 +498,11 @@ void decodeDepthBytes(std::span<const std::byte> bytes, std::vector<std::uint16_
     }
 }
 
-std::vector<std::byte> depthBytes(const std::vector<std::uint16_t>& depth) {
-    std::vector<std::byte> out(depth.size() * 2);
-    for (std::size_t k = 0; k < depth.size(); ++k) {
-        out[2 * k] = std::byte(depth[k] & 0xffu);
-        out[2 * k + 1] = std::byte(depth[k] >> 8);
+std::vector<std::byte> halfBytes(const std::vector<std::uint16_t>& values) {
+    std::vector<std::byte> out(values.size() * 2);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+        out[2 * k] = std::byte(values[k] & 0xffu);
+        out[2 * k + 1] = std::byte(values[k] >> 8);
     }
     return out;
 }
@@ -482,11 +537,17 @@ void checkConsistent(const LightFieldFile& lf) {
     if (lf.depth.size() != std::size_t(stored) * d * d) {
         throw Error("light field file: depth size does not match its resolution");
     }
+    const std::size_t ew = std::size_t(lf.environmentWidth);
+    if (lf.environmentWidth < 0 || lf.environmentWidth % 2 != 0 ||
+        lf.environmentWidth > kMaxEnvironmentWidth || lf.environment.size() != ew * (ew / 2) * 3) {
+        throw Error("light field file: environment size does not match its width");
+    }
 }
 
-// The sections in file order: payload, view table, depth, each at a multiple of 4096.
+// The sections in file order: payload, view table, depth, environment, each at a multiple
+// of 4096.
 Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
-                  const std::vector<std::byte>& depth) {
+                  const std::vector<std::byte>& depth, const std::vector<std::byte>& environment) {
     checkConsistent(lf);
     Header h;
     for (int k = 0; k < 3; ++k) {
@@ -516,6 +577,15 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
         h.depthCrc = crc32(depth);
         end = h.depthOffset + h.depthSize;
     }
+    if (lf.environmentWidth > 0) {
+        h.environmentWidth = std::uint32_t(lf.environmentWidth);
+        h.environmentHeight = std::uint32_t(lf.environmentHeight());
+        h.environmentEncoding = kEnvironmentRgbHalf;
+        h.environmentOffset = alignUp(end);
+        h.environmentSize = environment.size();
+        h.environmentCrc = crc32(environment);
+        end = h.environmentOffset + h.environmentSize;
+    }
     h.fileSize = end;
     return h;
 }
@@ -523,14 +593,20 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
 }  // namespace
 
 // The layout of makeHeader with S = 30 N^2.
-std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution) {
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth) {
     const std::uint64_t views = std::uint64_t(viewCount(res));
     const AtlasLayout a = chooseAtlasLayout(res, (long long)views);
     const std::uint64_t payload =
         layerByteSize(codec, std::uint64_t(a.tilesPerSide) * std::uint64_t(res.spatial)) * std::uint64_t(a.layers);
-    const std::uint64_t tableEnd = alignUp(kPayloadAlignment + payload) + views * 4;
-    if (depthResolution == 0) return tableEnd;
-    return alignUp(tableEnd) + views * std::uint64_t(depthResolution) * std::uint64_t(depthResolution) * 2;
+    std::uint64_t end = alignUp(kPayloadAlignment + payload) + views * 4;
+    if (depthResolution > 0) {
+        end = alignUp(end) + views * std::uint64_t(depthResolution) * std::uint64_t(depthResolution) * 2;
+    }
+    if (environmentWidth > 0) {
+        const std::uint64_t w = std::uint64_t(environmentWidth);
+        end = alignUp(end) + w * (w / 2) * 6;
+    }
+    return end;
 }
 
 LightFieldFile parseLightFieldFile(std::span<const std::byte> bytes, const std::string& name) {
@@ -543,7 +619,12 @@ LightFieldFile parseLightFieldFile(std::span<const std::byte> bytes, const std::
     if (h.depthResolution > 0) {
         const auto depth = bytes.subspan(h.depthOffset, h.depthSize);
         if (kVerifyChecksums && crc32(depth) != h.depthCrc) fail(name, "depth checksum mismatch (corrupt file)");
-        decodeDepthBytes(depth, f.depth);
+        decodeHalfBytes(depth, f.depth);
+    }
+    if (h.environmentWidth > 0) {
+        const auto env = bytes.subspan(h.environmentOffset, h.environmentSize);
+        if (kVerifyChecksums && crc32(env) != h.environmentCrc) fail(name, "environment checksum mismatch (corrupt file)");
+        decodeHalfBytes(env, f.environment);
     }
     return f;
 }
@@ -578,28 +659,37 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
         std::vector<std::byte> depth;
         readSection(h.depthOffset, h.depthSize, depth, "depth section");
         if (kVerifyChecksums && crc32(depth) != h.depthCrc) fail(name, "depth checksum mismatch (corrupt file)");
-        decodeDepthBytes(depth, f.depth);
+        decodeHalfBytes(depth, f.depth);
+    }
+    if (h.environmentWidth > 0) {
+        std::vector<std::byte> env;
+        readSection(h.environmentOffset, h.environmentSize, env, "environment map");
+        if (kVerifyChecksums && crc32(env) != h.environmentCrc) fail(name, "environment checksum mismatch (corrupt file)");
+        decodeHalfBytes(env, f.environment);
     }
     return f;
 }
 
 std::vector<std::byte> serializeLightFieldFile(const LightFieldFile& lf) {
     const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
-    const std::vector<std::byte> depth = depthBytes(lf.depth);
-    const Header h = makeHeader(lf, table, depth);
+    const std::vector<std::byte> depth = halfBytes(lf.depth);
+    const std::vector<std::byte> environment = halfBytes(lf.environment);
+    const Header h = makeHeader(lf, table, depth, environment);
     std::vector<std::byte> out(static_cast<std::size_t>(h.fileSize));
     const auto head = encodeHeader(h);
     std::copy(head.begin(), head.end(), out.begin());
     std::copy(lf.payload.begin(), lf.payload.end(), out.begin() + std::ptrdiff_t(h.payloadOffset));
     std::copy(table.begin(), table.end(), out.begin() + std::ptrdiff_t(h.tableOffset));
     std::copy(depth.begin(), depth.end(), out.begin() + std::ptrdiff_t(h.depthOffset));
+    std::copy(environment.begin(), environment.end(), out.begin() + std::ptrdiff_t(h.environmentOffset));
     return out;
 }
 
 void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile& lf) {
     const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
-    const std::vector<std::byte> depth = depthBytes(lf.depth);
-    const Header h = makeHeader(lf, table, depth);
+    const std::vector<std::byte> depth = halfBytes(lf.depth);
+    const std::vector<std::byte> environment = halfBytes(lf.environment);
+    const Header h = makeHeader(lf, table, depth, environment);
     const auto head = encodeHeader(h);
     writeAtomically(file, [&](const std::filesystem::path& temp) {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
@@ -616,6 +706,7 @@ void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile
         section(h.payloadOffset, lf.payload);
         section(h.tableOffset, table);
         if (h.depthResolution > 0) section(h.depthOffset, depth);
+        if (h.environmentWidth > 0) section(h.environmentOffset, environment);
         out.close();
         if (!out) fail(file.string(), "cannot write (disk full?)");
     });
@@ -930,6 +1021,33 @@ std::vector<float> decodeDepth(const LightFieldFile& f) {
         for (std::size_t k = 0; k < d.size(); ++k) out[std::size_t(g) * d2 + k] = halfToFloat(d[k]);
     }
     return out;
+}
+
+EnvironmentMap decodeEnvironment(const LightFieldFile& f) {
+    EnvironmentMap map;
+    map.width = f.environmentWidth;
+    map.height = f.environmentHeight();
+    map.texels.resize(f.environment.size() / 3);
+    for (std::size_t k = 0; k < map.texels.size(); ++k) {
+        for (std::size_t c = 0; c < 3; ++c) map.texels[k][int(c)] = halfToFloat(f.environment[3 * k + c]);
+    }
+    return map;
+}
+
+void setEnvironment(LightFieldFile& f, const EnvironmentMap& map) {
+    if (map.width < 2 || map.width % 2 != 0 || map.width > kMaxEnvironmentWidth ||
+        map.height * 2 != map.width ||
+        map.texels.size() != std::size_t(map.width) * std::size_t(map.height)) {
+        throw Error("environment map " + std::to_string(map.width) + "x" + std::to_string(map.height) +
+                    " is not W x W/2 with W even, 2.." + std::to_string(kMaxEnvironmentWidth));
+    }
+    f.environmentWidth = map.width;
+    f.environment.resize(map.texels.size() * 3);
+    for (std::size_t k = 0; k < map.texels.size(); ++k) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            f.environment[3 * k + c] = floatToHalf(sanitizeColour(map.texels[k][int(c)], 65504.0f));
+        }
+    }
 }
 
 }  // namespace cslf

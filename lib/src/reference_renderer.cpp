@@ -8,18 +8,19 @@
 namespace cslf {
 
 Rendering renderReference(const LightField& lf, const Camera& camera, Interp mode,
-                          glm::vec3 background) {
-    Rendering r{Image(camera.width, camera.height, glm::vec4(background, 0.0f)), false, 0};
+                          const Background& world) {
+    Rendering r{Image(camera.width, camera.height), false, 0};
     const glm::dvec3 half = lf.box().halfExtents;
     const glm::dvec3 eye = camera.eye - lf.box().center;
-    if (insideClosedBox(eye, half)) {
-        r.eyeInside = true;
-        return r;
-    }
+    r.eyeInside = insideClosedBox(eye, half);
     std::atomic<int> uncovered{0};
     parallelFor(camera.height, [&](int y) {
         for (int x = 0; x < camera.width; ++x) {
-            const ClassifiedRay<double> ray = classifyRay(eye, camera.rayDirection(x, y), half);
+            const glm::dvec3 direction = camera.rayDirection(x, y);
+            const glm::vec3 background = world.radiance(direction);
+            r.image.at(x, y) = glm::vec4(background, 0.0f);
+            if (r.eyeInside) continue;
+            const ClassifiedRay<double> ray = classifyRay(eye, direction, half);
             if (ray.kind != RayClass::Hit) continue;
             if (!lf.covers(ray.coords)) {
                 r.image.at(x, y) = glm::vec4(background, kUncoveredAlpha);

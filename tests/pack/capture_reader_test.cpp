@@ -107,6 +107,78 @@ TEST(CaptureReader, CapturedPairsAndWorldColourAreChecked) {
     EXPECT_EQ(openCapture(dir).background, glm::vec3(0.0f));
 }
 
+// Writes an EXR of RGB floats, top row first, as Blender does.
+void writeRgbExr(const fs::path& file, int w, int h, const std::vector<float>& rgb) {
+    EnvironmentMap m;
+    m.width = w;
+    m.height = h;
+    for (int y = 0; y < h; ++y) {  // writeEnvironmentExr flips row 0 (v = 0) to the bottom
+        for (int x = 0; x < w; ++x) {
+            const std::size_t top = (std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * 3;
+            m.texels.push_back({rgb[top], rgb[top + 1], rgb[top + 2]});
+        }
+    }
+    writeEnvironmentExr(file, m);
+}
+
+TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
+    const fs::path dir = makeCapture(scratchDir());
+    json j = loadManifest(dir);
+    j["environment"] = {{"file", "environment.exr"}, {"width", 8}, {"height", 4}};
+    saveManifest(dir, j);
+    std::vector<float> rgb;  // the EXR's rows from the top: red = column, green = row from the top
+    for (int r = 0; r < 4; ++r) {
+        for (int x = 0; x < 8; ++x) rgb.insert(rgb.end(), {float(x), float(r), 0.5f});
+    }
+    writeRgbExr(dir / "environment.exr", 8, 4, rgb);
+    const Capture cap = openCapture(dir);
+    EXPECT_EQ(cap.environmentWidth, 8);
+    CaptureStats stats;
+    const EnvironmentMap m = readCaptureEnvironment(cap, {}, stats);
+    ASSERT_EQ(m.width, 8);
+    ASSERT_EQ(m.height, 4);
+    EXPECT_EQ(m.texels[0], glm::vec3(0.0f, 3.0f, 0.5f));            // row 0: the EXR's bottom row
+    EXPECT_EQ(m.texels[3 * 8 + 5], glm::vec3(5.0f, 0.0f, 0.5f));    // row 3: its top row
+    // Straight up reads the EXR's top row.
+    EXPECT_EQ(m.radiance({0, 0, 1}).y, 0.0f);
+
+    // Problems, each named with its file.
+    rgb[3 * (8 + 2)] = std::nanf("");
+    rgb[3 * 9 + 1] = -2.0f;
+    writeRgbExr(dir / "environment.exr", 8, 4, rgb);
+    try {
+        readCaptureEnvironment(openCapture(dir), {}, stats);
+        ADD_FAILURE() << "NaN accepted";
+    } catch (const Error& e) {
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "non-finite value at pixel (2, 1)");
+    }
+    CaptureReadOptions sanitize;
+    sanitize.sanitize = true;
+    CaptureStats counted;
+    const EnvironmentMap clean = readCaptureEnvironment(openCapture(dir), sanitize, counted);
+    EXPECT_EQ(counted.nonFinite.load(), 1u);
+    EXPECT_EQ(counted.negative.load(), 1u);
+    EXPECT_EQ(clean.texels[2 * 8 + 2].r, 0.0f);
+    writeRgbExr(dir / "environment.exr", 16, 8, std::vector<float>(16 * 8 * 3, 1.0f));
+    try {
+        readCaptureEnvironment(openCapture(dir), {}, stats);
+        ADD_FAILURE() << "wrong size accepted";
+    } catch (const Error& e) {
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "environment map is 16x8, the manifest says 8x4");
+    }
+    fs::remove(dir / "environment.exr");
+    EXPECT_ERROR(openError(dir), dir / "environment.exr", "environment map is missing");
+    j["environment"] = {{"file", "environment.exr"}, {"width", 8}, {"height", 8}};
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"environment\" is 8x8, not W x W/2");
+    j["environment"] = "environment.exr";
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"environment\" must be null or an object");
+    j["environment"] = nullptr;
+    saveManifest(dir, j);
+    EXPECT_TRUE(openCapture(dir).environmentFile.empty());
+}
+
 TEST(CaptureReader, SyntheticCaptureReadsBack) {
     const fs::path dir = makeCapture(scratchDir());
     const Capture cap = openCapture(dir);

@@ -84,7 +84,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
-        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 2, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 3, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
         EXPECT_EQ(infoField(r.output, "empty views"), "24");
@@ -93,6 +93,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "tiles per side \\(T\\)"), "10");
         EXPECT_EQ(infoField(r.output, "layers \\(L\\)"), "1 of 80x80 texels");
         EXPECT_EQ(infoField(r.output, "depth"), "8x8 per view, half float, 12288 bytes");
+        EXPECT_EQ(infoField(r.output, "environment"), "none (the background colour)");
         EXPECT_EQ(infoField(r.output, "box center"), "0 0 0");
         EXPECT_EQ(infoField(r.output, "box half_extents"), "1 1 1");
         EXPECT_EQ(infoField(r.output, "checksums"), "ok");
@@ -152,6 +153,33 @@ void expectPackFails(const std::string& args, const fs::path& outDir, const std:
     if (fs::exists(outDir)) {
         EXPECT_EQ(entries(outDir), before) << args;
     }
+}
+
+TEST(Cli, EnvironmentMapIsPackedShownAndUnpacked) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    writeEnvironmentExr(cap / "environment.exr", analyticSky(32));
+    std::ifstream in(cap / "manifest.json");
+    json man = json::parse(in);
+    in.close();
+    man["environment"] = {{"file", "environment.exr"}, {"width", 32}, {"height", 16}};
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+
+    Result r = runPack(q(cap) + " -o " + q(dir / "sky.cslf") + " --codec rgba8");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("environment map 32x16, RGB half float, 3.0 KiB"), std::string::npos) << r.output;
+    r = runPack("info " + q(dir / "sky.cslf"));
+    EXPECT_EQ(infoField(r.output, "environment"), "32x16 equirectangular, RGB half float, 3072 bytes") << r.output;
+    const LightFieldFile f = readLightFieldFile(dir / "sky.cslf");
+    const EnvironmentMap packed = decodeEnvironment(f), sky = analyticSky(32);
+    for (std::size_t k = 0; k < sky.texels.size(); ++k) {
+        for (int c = 0; c < 3; ++c) ASSERT_NEAR(packed.texels[k][c], sky.texels[k][c], 1e-3f * sky.texels[k][c]);
+    }
+    // Unpacked, it is a capture again, and packs into the same file.
+    ASSERT_EQ(runPack("unpack " + q(dir / "sky.cslf") + " -o " + q(dir / "un")).status, 0);
+    ASSERT_TRUE(fs::exists(dir / "un" / "environment.exr"));
+    ASSERT_EQ(runPack(q(dir / "un") + " -o " + q(dir / "again.cslf") + " --codec rgba8").status, 0);
+    EXPECT_EQ(readLightFieldFile(dir / "again.cslf").environment, f.environment);
 }
 
 TEST(Cli, BadCapturesFailCleanly) {

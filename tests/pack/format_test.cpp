@@ -329,8 +329,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 3);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 3 (this program reads 1 to 2)"),
+    put32(b, kVersion, 4);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 4 (this program reads 1 to 3)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
@@ -419,6 +419,105 @@ TEST_F(Corrupt, FileReaderGivesTheSameErrorsAndNamesTheFile) {
     EXPECT_THROW(readLightFieldFile(dir / "huge.cslf"), Error);
     EXPECT_THROW(readLightFieldFile(dir / "missing.cslf"), Error);
     EXPECT_THROW(readLightFieldFile(dir), Error);  // a directory
+}
+
+// Environment map section (version 3).
+constexpr std::size_t kEnvOffset = 188, kEnvSize = 196, kEnvWidth = 204, kEnvHeight = 208,
+                      kEnvEncoding = 212;
+
+LightFieldFile withSky(int width) {
+    LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2);
+    EnvironmentMap sky = analyticSky(width);
+    sky.texels[0] = glm::vec3(-1.0f, std::nanf(""), 1e6f);  // clamped as the views are
+    setEnvironment(f, sky);
+    return f;
+}
+
+TEST(RoundTrip, EnvironmentMapKeptToHalfPrecision) {
+    const auto dir = scratchDir();
+    const LightFieldFile f = withSky(64);
+    writeLightFieldFile(dir / "sky.cslf", f);
+    const LightFieldFile back = readLightFieldFile(dir / "sky.cslf");
+    EXPECT_EQ(back.formatVersion, 3u);
+    EXPECT_EQ(back.environmentWidth, 64);
+    EXPECT_EQ(back.environmentHeight(), 32);
+    EXPECT_EQ(back.environment, f.environment);
+    EXPECT_EQ(serializeLightFieldFile(f), readBytes(dir / "sky.cslf"));
+    const EnvironmentMap sky = analyticSky(64), decoded = decodeEnvironment(back);
+    ASSERT_EQ(decoded.texels.size(), sky.texels.size());
+    EXPECT_EQ(decoded.texels[0], glm::vec3(0.0f, 0.0f, 65504.0f));
+    for (std::size_t k = 1; k < sky.texels.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(decoded.texels[k][c], sky.texels[k][c], 1e-3f * sky.texels[k][c]) << k;
+        }
+    }
+    // The light field itself is untouched by the map, which sits in its own section.
+    const LightFieldFile plain = encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2);
+    EXPECT_EQ(back.payload, plain.payload);
+    const std::vector<std::byte> bytes = readBytes(dir / "sky.cslf");
+    EXPECT_EQ(get64(bytes, kEnvOffset) % 4096, 0u);
+    EXPECT_EQ(bytes.size(), get64(bytes, kEnvOffset) + 64 * 32 * 6);  // the last section
+}
+
+TEST(RoundTrip, VersionTwoFilesStillRead) {
+    // Version 3 without an environment map is version 2's layout with zeros at 188..219.
+    const LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Bc1, 2);
+    std::vector<std::byte> b = serializeLightFieldFile(f);
+    put32(b, kVersion, 2);
+    fixHeaderCrc(b);
+    const LightFieldFile back = parseLightFieldFile(b, "v2.cslf");
+    EXPECT_EQ(back.formatVersion, 2u);
+    EXPECT_EQ(back.environmentWidth, 0);
+    EXPECT_EQ(back.payload, f.payload);
+    // A version-2 reader's reserved bytes are not read as an environment map.
+    put32(b, kEnvWidth, 64);
+    fixHeaderCrc(b);
+    EXPECT_EQ(parseLightFieldFile(b, "v2.cslf").environmentWidth, 0);
+}
+
+TEST(Environment, SetRejectsMapsTheFormatCannotHold) {
+    LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2);
+    EnvironmentMap odd = analyticSky(64);
+    odd.width = 63;
+    EXPECT_THROW(setEnvironment(f, odd), Error);
+    EnvironmentMap square = analyticSky(64);
+    square.height = 64;
+    EXPECT_THROW(setEnvironment(f, square), Error);
+    EXPECT_THROW(setEnvironment(f, analyticSky(2 * kMaxEnvironmentWidth)), Error);
+    EXPECT_EQ(f.environmentWidth, 0);
+}
+
+TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
+    const std::vector<std::byte> good = serializeLightFieldFile(withSky(16));
+    ASSERT_EQ(parseError(good), "");
+    auto b = good;
+    b[b.size() - 3] ^= std::byte{0x40};
+    EXPECT_NE(parseError(b).find("environment checksum mismatch"), std::string::npos);
+    b = good;
+    put32(b, kEnvHeight, 16);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("environment map 16x16 is not W x W/2"), std::string::npos) << parseError(b);
+    b = good;
+    put32(b, kEnvEncoding, 7);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("unknown environment encoding 7"), std::string::npos);
+    b = good;
+    put64(b, kEnvSize, get64(b, kEnvSize) + 6);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("environment size"), std::string::npos);
+    b = good;
+    put64(b, kEnvOffset, get64(b, kEnvOffset) + (1u << 20));
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("truncated: the environment map"), std::string::npos) << parseError(b);
+    b = good;
+    put64(b, kEnvOffset, 4096);  // over the payload
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("environment offset 4096 is not aligned to 4096 after the other sections"),
+              std::string::npos) << parseError(b);
+    b = good;
+    put32(b, kEnvWidth, 0);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("environment section given without an environment width"), std::string::npos);
 }
 
 TEST(Write, IsAtomicAndNamesTheFile) {

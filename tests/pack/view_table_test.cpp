@@ -63,7 +63,7 @@ void expectSamePixels(const LightField& a, const LightField& b) {
     }
 }
 
-TEST(VersionOne, FixturesDecodeLikeTheSameLightFieldInVersionTwo) {
+TEST(VersionOne, FixturesDecodeLikeTheSameLightFieldInTheCurrentVersion) {
     const std::filesystem::path dir = CSLF_FIXTURES_DIR;
     const LightFieldFile rgba8 = readLightFieldFile(dir / "matte_n2_w4_rgba8_v1.cslf");
     const LightFieldFile bc1 = readLightFieldFile(dir / "matte_n2_w4_bc1_depth_v1.cslf");
@@ -73,14 +73,14 @@ TEST(VersionOne, FixturesDecodeLikeTheSameLightFieldInVersionTwo) {
         for (int g = 0; g < 120; ++g) EXPECT_EQ(f->viewSlots[std::size_t(g)], std::uint32_t(g));
         EXPECT_EQ(f->background, glm::vec3(0.0f));
     }
-    const LightFieldFile rgba8v2 = parseLightFieldFile(serializeLightFieldFile(encodeLightField(matte(), Codec::Rgba8)), "v2");
-    const LightFieldFile bc1v2 = parseLightFieldFile(serializeLightFieldFile(matteBc1WithDepth()), "v2");
-    EXPECT_EQ(rgba8v2.formatVersion, 2u);
-    EXPECT_EQ(rgba8v2.storedViews(), 88);  // the matte scene at N = 2 has 32 empty views
-    EXPECT_EQ(bc1v2.storedViews(), 88);
-    expectSamePixels(decodeLightField(rgba8), decodeLightField(rgba8v2));
-    expectSamePixels(decodeLightField(bc1), decodeLightField(bc1v2));
-    const std::vector<float> d1 = decodeDepth(bc1), d2 = decodeDepth(bc1v2);
+    const LightFieldFile rgba8Now = parseLightFieldFile(serializeLightFieldFile(encodeLightField(matte(), Codec::Rgba8)), "v3");
+    const LightFieldFile bc1Now = parseLightFieldFile(serializeLightFieldFile(matteBc1WithDepth()), "v3");
+    EXPECT_EQ(rgba8Now.formatVersion, 3u);
+    EXPECT_EQ(rgba8Now.storedViews(), 88);  // the matte scene at N = 2 has 32 empty views
+    EXPECT_EQ(bc1Now.storedViews(), 88);
+    expectSamePixels(decodeLightField(rgba8), decodeLightField(rgba8Now));
+    expectSamePixels(decodeLightField(bc1), decodeLightField(bc1Now));
+    const std::vector<float> d1 = decodeDepth(bc1), d2 = decodeDepth(bc1Now);
     ASSERT_EQ(d1.size(), d2.size());
     for (std::size_t k = 0; k < d1.size(); ++k) ASSERT_EQ(d1[k], d2[k]) << k;
     // Written again, a version-1 file becomes version 2 with the same pixels.

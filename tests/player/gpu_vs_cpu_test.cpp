@@ -14,6 +14,7 @@
 #include "cslf/ray_coords.h"
 #include "cslf/reference_renderer.h"
 #include "egl_context.h"
+#include "gpu_environment.h"
 #include "light_field_renderer.h"
 
 namespace cslf {
@@ -292,6 +293,52 @@ TEST_F(GpuVsCpu, DepthCorrectedModesWithoutDepthSayWhatIsMissing) {
                                "(pack with --depth full, half or quarter)");
     }
     EXPECT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, kBackground));
+}
+
+// An HDRI world: the environment map behind the box and through its empty rays, on the GPU
+// as on the CPU; views across the map's -X seam and straight at its poles included.
+TEST_F(GpuVsCpu, EnvironmentMapBehindAndThroughTheBox) {
+    const auto scene = makeAnalyticScene("glossy");
+    const LightField lf = captureAnalytic(*scene, scene->box(), {4, 16});
+    LightFieldFile file = encodeLightField(lf, Codec::Rgba16f);
+    setEnvironment(file, analyticSky(128));
+    const EnvironmentMap sky = decodeEnvironment(file);
+    const GpuEnvironment gpuSky(file);
+    const LightField decoded = decodeLightField(file);
+    const GpuLightField gpuLf(file, GpuLayout::Atlas);
+    ASSERT_TRUE(gpuLf.sparse());  // the glossy scene has empty views: the sky shows through them
+    LightFieldRenderer renderer;
+    const glm::dvec3 c = scene->box().center;
+    const std::pair<const char*, Camera> cameras[] = {
+        {"novel", lookingAt(c + glm::dvec3(2.7, -2.6, 1.1), c, 75)},
+        {"seam", lookingAt(c + glm::dvec3(3.0, 0.0, 0.3), c, 90)},  // looks along -X
+        {"zenith", lookingAt(c + glm::dvec3(0.0, 0.0, -3.0), c, 100)},
+        {"nadir", lookingAt(c + glm::dvec3(0.4, 0.3, 3.0), c + glm::dvec3(0.4, 0.3, 0.0), 100)},
+    };
+    for (const auto& [name, camera] : cameras) {
+        OffscreenTarget target(camera.width, camera.height);
+        for (Interp mode : {Interp::NNI, Interp::BLI, Interp::DBLI}) {
+            target.bind();
+            ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, GpuBackground(gpuSky)));
+            const Image gpu = target.read();
+            const Image cpu = renderReference(decoded, camera, mode, Background(sky)).image;
+            const Comparison r = compare(gpu, cpu, camera, lf.box());
+            int skyPixels = 0;
+            for (const glm::vec4& p : cpu.pixels) skyPixels += p.a == 0.0f;
+            std::printf("%-7s %-5s compared %5d px (%d sky), max error %.2e, %d over tolerance\n", name,
+                        std::string(interpName(mode)).c_str(), r.compared, skyPixels, r.maxError, r.overTolerance);
+            EXPECT_GT(skyPixels, camera.width * camera.height / 10) << name;
+            expectPasses(r, mode, name);
+        }
+    }
+    // From inside the box: only the sky.
+    const Camera inside = lookingAt(c, c + glm::dvec3(-1.0, 0.1, 0.2), 90, 32);
+    OffscreenTarget target(inside.width, inside.height);
+    target.bind();
+    EXPECT_FALSE(renderer.draw(gpuLf, inside, Interp::BLI, GpuBackground(gpuSky)));
+    const Comparison r = compare(target.read(), renderReference(decoded, inside, Interp::BLI, Background(sky)).image,
+                                 inside, lf.box());
+    EXPECT_EQ(r.overTolerance, 0);
 }
 
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {

@@ -12,6 +12,7 @@
 
 #include "cslf/box.h"
 #include "cslf/camera.h"
+#include "cslf/environment_map.h"
 #include "cslf/image.h"
 #include "cslf/light_field.h"
 
@@ -42,7 +43,14 @@ std::vector<std::string> analyticSceneNames();
 // (multithreaded).
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res);
 
-// The exact image of a camera: every pixel's colour composited over `background`.
-Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, glm::vec3 background);
+// A sky for tests and the analytic demo: a ground-to-zenith gradient tinted by longitude,
+// with an HDR sun (peak 8) at azimuth 30 degrees, elevation 40; smooth everywhere, including
+// across the -X seam and at the poles.
+glm::vec3 analyticSkyRadiance(const glm::dvec3& direction);
+// analyticSkyRadiance at the texel centres of a width x width/2 map.
+EnvironmentMap analyticSky(int width);
+
+// The exact image of a camera: a ray that hits nothing sees the world.
+Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, const Background& world);
 
 }  // namespace cslf

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cslf/box.h"
+#include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/light_field_file.h"
 #include "cslf/sample_grid.h"
@@ -39,6 +40,9 @@ struct Capture {
     bool hasDepth = false;  // the views carry Z (decided by the first view; all must agree)
     std::array<bool, kFacePairCount> pairCaptured{};  // all true unless "captured_pairs" says
     glm::vec3 background{0.0f};  // "world_colour": linear RGB of rays that hit nothing, or 0
+    // "environment": the world as an equirectangular map (environment_map.h), or none.
+    std::filesystem::path environmentFile;  // empty: none
+    int environmentWidth = 0;
     std::vector<CaptureView> views;  // by global view index g = pair N^2 + j N + i; a view of
                                      // a pair not captured has an empty file name
 
@@ -71,6 +75,13 @@ Capture openCapture(const std::filesystem::path& dir);
 void readCaptureView(const Capture& capture, int g, std::span<glm::vec4> rgba,
                      std::span<float> depth, const CaptureReadOptions& options,
                      CaptureStats& stats);
+
+// Reads the capture's environment map (EXR, top row first: flipped to row 0 at v smallest),
+// RGB; non-finite and negative values as for views. Empty when the capture has none.
+EnvironmentMap readCaptureEnvironment(const Capture& capture, const CaptureReadOptions& options,
+                                      CaptureStats& stats);
+// Writes an environment map as a float RGB EXR, top row first, atomically.
+void writeEnvironmentExr(const std::filesystem::path& file, const EnvironmentMap& map);
 
 // The whole capture in memory (views read in parallel; views of pairs not captured Missing).
 LightField readCapture(const std::filesystem::path& dir, const CaptureReadOptions& options = {},

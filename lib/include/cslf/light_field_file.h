@@ -20,6 +20,7 @@
 
 #include "cslf/block_codec.h"
 #include "cslf/box.h"
+#include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/sample_grid.h"
 
@@ -35,7 +36,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 2;  // version 1 is still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 3;  // versions 1 and 2 are still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -69,9 +70,9 @@ AtlasLayout chooseAtlasLayout(Resolution res, long long tiles);
 // Bytes of one layer of `size` x `size` texels in a codec.
 std::uint64_t layerByteSize(Codec codec, std::uint64_t size);
 
-// Bytes of the file of a light field with every view stored: what empty and missing views
-// save against.
-std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution);
+// Bytes of the file of a light field with every view stored (and the same environment map):
+// what empty and missing views save against.
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth = 0);
 
 struct TileLocation {
     int layer = 0;
@@ -97,7 +98,13 @@ struct LightFieldFile {
     std::vector<std::uint16_t> depth;
     // Linear RGB of rays that hit nothing: the scene's world colour (0 when unknown).
     glm::vec3 background{0.0f};
+    // The world as an equirectangular environment map (environment_map.h): RGB binary16 per
+    // texel, row 0 at v smallest, environmentWidth x environmentWidth / 2 texels; width 0:
+    // none, the background colour stands for the world (version 3).
+    int environmentWidth = 0;
+    std::vector<std::uint16_t> environment;
 
+    int environmentHeight() const { return environmentWidth / 2; }
     int layerSize() const { return tilesPerSide * res.spatial; }  // texels per layer side
     int views() const { return viewCount(res); }
     int storedViews() const;  // S
@@ -150,6 +157,14 @@ LightField decodeLightField(const LightFieldFile& file, int threads = 0);
 // Depth as floats for every view, view g at g * depthResolution^2 (+inf for empty and missing
 // views); empty without depth.
 std::vector<float> decodeDepth(const LightFieldFile& file);
+// The file's environment map as floats, what a GL sampler of its RGB16F texture returns
+// (empty when it has none).
+EnvironmentMap decodeEnvironment(const LightFieldFile& file);
+// Stores an environment map in the file (binary16; negative and NaN as 0, above 65504 as
+// 65504). Throws Error unless its width is even, 2..8192, and its height half the width.
+void setEnvironment(LightFieldFile& file, const EnvironmentMap& map);
+inline constexpr int kMaxEnvironmentWidth = 8192;
+
 // Decodes one view (W*W pixels) into out; zeros for an empty or missing view.
 void decodeView(const LightFieldFile& file, int g, std::span<glm::vec4> out);
 

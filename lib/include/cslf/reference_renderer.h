@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 
 #include "cslf/camera.h"
+#include "cslf/environment_map.h"
 #include "cslf/image.h"
 #include "cslf/interpolation.h"
 #include "cslf/light_field.h"
@@ -24,7 +25,8 @@ struct Rendering {
     int uncoveredPixels = 0; // rays whose nearest angular sample's view is Missing
 };
 
+// Every pixel over the world's radiance along its ray (a colour or the environment map).
 Rendering renderReference(const LightField& lf, const Camera& camera, Interp mode,
-                          glm::vec3 background);
+                          const Background& world);
 
 }  // namespace cslf

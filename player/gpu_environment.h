@@ -1,0 +1,44 @@
+// An environment map on the GPU (lib/include/cslf/environment_map.h): a GL_RGB16F texture,
+// bilinear, repeating in u and clamped in v, without mipmaps, as EnvironmentMap::radiance
+// samples it. Bound to texture unit 4.
+#pragma once
+
+#include <cstddef>
+
+#include <epoxy/gl.h>
+#include <glm/glm.hpp>
+
+#include "cslf/environment_map.h"
+#include "cslf/light_field_file.h"
+
+namespace cslf {
+
+class GpuEnvironment {
+public:
+    explicit GpuEnvironment(const EnvironmentMap& map);
+    // The file's map as stored (binary16), unconverted. Throws Error if it has none.
+    explicit GpuEnvironment(const LightFieldFile& file);
+    ~GpuEnvironment();
+    GpuEnvironment(const GpuEnvironment&) = delete;
+    GpuEnvironment& operator=(const GpuEnvironment&) = delete;
+
+    static constexpr int kTextureUnit = 4;
+    void bind() const { glBindTextureUnit(kTextureUnit, texture_); }
+    std::size_t gpuBytes() const { return bytes_; }
+
+private:
+    void allocate(int width, int height);
+    GLuint texture_ = 0;
+    std::size_t bytes_ = 0;
+};
+
+// The world behind a light field on the GPU: an environment map, or one colour.
+struct GpuBackground {
+    glm::vec3 colour{0.0f};
+    const GpuEnvironment* environment = nullptr;  // not owned; null: colour
+
+    GpuBackground(glm::vec3 c) : colour(c) {}  // NOLINT: a uniform world converts implicitly
+    explicit GpuBackground(const GpuEnvironment& map) : environment(&map) {}
+};
+
+}  // namespace cslf
