@@ -15,6 +15,8 @@ from . import geometry
 FORMAT = "cslf-capture"
 VERSION = 1
 MANIFEST = "manifest.json"
+ENVIRONMENT = "environment.exr"
+ENVIRONMENT_MODES = ("auto", "always", "never")
 
 
 class ManifestError(Exception):
@@ -130,15 +132,42 @@ def image_info(W, depth_type):
     }
 
 
+def environment_info(width):
+    """The manifest's "environment" member for an environment map of width W (height W/2),
+    or None (not captured) for width None."""
+    if width is None:
+        return None
+    width = int(width)
+    if width < 4 or width % 2:
+        raise ManifestError("the environment map's width must be even and >= 4, not %d" % width)
+    return {"file": ENVIRONMENT, "width": width, "height": width // 2}
+
+
+def wants_environment(mode, world_colour):
+    """Whether a capture renders the environment map: --environment auto renders it only when
+    the world is not one uniform colour (world_colour None), always/never as they say."""
+    if mode not in ENVIRONMENT_MODES:
+        raise ManifestError("--environment must be one of %s, not %r"
+                            % (", ".join(ENVIRONMENT_MODES), mode))
+    return mode == "always" or (mode == "auto" and world_colour is None)
+
+
+def renders_environment(man):
+    """Whether the capture described by man renders environment.exr itself: a capture with an
+    environment map renders it in its whole (unsharded) run or in shard 1 of M."""
+    return man.get("environment") is not None and (man.get("shard") or {}).get("k", 1) == 1
+
+
 def faces_table():
     return [{"index": f, "name": geometry.face_name(f), "normal": list(geometry.face_normal(f)),
              "u": list(geometry.face_u(f)), "v": list(geometry.face_v(f))} for f in range(6)]
 
 
 def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=None,
-                 world_colour=None):
+                 world_colour=None, environment=None):
     """pairs: the ordered face pairs to capture (None: all 30); world_colour: linear RGB of
-    the scene's world when it is uniform, else None."""
+    the scene's world when it is uniform, else None; environment: the width of the
+    equirectangular environment map to render (None: none)."""
     pairs = list(range(geometry.NUM_PAIRS)) if pairs is None else sorted(pairs)
     views = all_views(N, pairs)
     total = len(views)
@@ -161,6 +190,7 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
         "view_order": "index = ((m*N + i)*N + j)*5 + (n < m ? n : n - 1)",
         "captured_pairs": pairs,
         "world_colour": None if world_colour is None else [float(c) for c in world_colour],
+        "environment": environment_info(environment),
         "image": image_info(W, depth_type),
         "render": render_info,
         "scene": scene_info,
@@ -174,7 +204,7 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
 
 # Keys that must agree for two manifests to describe the same capture.
 _SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "spatial_resolution",
-                  "image", "render", "scene", "total_views", "captured_pairs")
+                  "image", "render", "scene", "total_views", "captured_pairs", "environment")
 
 
 def captured_pairs(man):
@@ -304,8 +334,34 @@ def merge(indirs, outdir, move=False, log=print):
                 nv[k] = sv[k]
         views.append(nv)
     out["views"] = views
+    env = _merge_environment(ref, parts, outdir, move)
     out["complete"] = True
     write_atomic(os.path.join(outdir, MANIFEST), out)
-    log("cslf capture: merged %d views from %d manifest(s) into %s"
-        % (len(views), len(parts), outdir))
+    log("cslf capture: merged %d views%s from %d manifest(s) into %s"
+        % (len(views), " and %s" % ENVIRONMENT if env else "", len(parts), outdir))
     return out
+
+
+def _merge_environment(ref, parts, outdir, move):
+    """Copy (move) environment.exr into outdir when the capture has one: from the directory of
+    the part that rendered it (shard 1, or a whole capture), else from any part's directory.
+    Returns whether there is one."""
+    if ref.get("environment") is None:
+        return False
+    dirs = [d for d, _, m in parts if renders_environment(m)] + [d for d, _, _ in parts]
+    srcs = [os.path.join(d, ENVIRONMENT) for d in dirs
+            if os.path.exists(os.path.join(d, ENVIRONMENT))]
+    dst = os.path.join(outdir, ENVIRONMENT)
+    if not srcs:
+        raise ManifestError("the capture has an environment map but no %s is in %s (shard 1 "
+                            "of M renders it: run or resume that shard)"
+                            % (ENVIRONMENT, ", ".join(sorted({d for d, _, _ in parts}))))
+    src = srcs[0]
+    if os.path.abspath(src) != os.path.abspath(dst):
+        tmp = os.path.join(outdir, ".%s.tmp" % ENVIRONMENT)
+        if move:
+            shutil.move(src, tmp)
+        else:
+            shutil.copyfile(src, tmp)
+        os.replace(tmp, dst)
+    return True

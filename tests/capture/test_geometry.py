@@ -265,6 +265,80 @@ class Manifest(unittest.TestCase):
             self.assertEqual(len(res["views"]), 8)
             self.assertEqual(res["captured_pairs"], [3, 17])
 
+    def test_environment_settings(self):
+        self.assertEqual(mf.environment_info(64), {"file": "environment.exr", "width": 64,
+                                                   "height": 32})
+        self.assertIsNone(mf.environment_info(None))
+        for bad in (2, 63, 0, -4):
+            with self.assertRaises(mf.ManifestError):
+                mf.environment_info(bad)
+        uniform, hdri = (0.1, 0.2, 0.3), None
+        self.assertFalse(mf.wants_environment("auto", uniform))
+        self.assertTrue(mf.wants_environment("auto", hdri))
+        self.assertTrue(mf.wants_environment("always", uniform))
+        self.assertFalse(mf.wants_environment("never", hdri))
+        with self.assertRaises(mf.ManifestError):
+            mf.wants_environment("sometimes", hdri)
+        box = g.fit_box((-1, -1, -1), (1, 1, 1))
+
+        def man(env, shard=None):
+            return mf.new_manifest(box, 2, 8, "float", {}, {"sha256": "00"}, shard, None,
+                                   None, env)
+        a = man(64)
+        self.assertEqual(a["environment"]["width"], 64)
+        self.assertIsNone(self._man()["environment"])
+        self.assertEqual(mf.settings_diff(a, man(64)), [])
+        self.assertEqual(mf.settings_diff(a, man(64, {"k": 2, "m": 3})), [])
+        d = mf.settings_diff(a, man(32))
+        self.assertIn("environment.width: 64 != 32", d)
+        self.assertTrue(any(x.startswith("environment: ") for x in mf.settings_diff(a, man(None))))
+        old = dict(man(None))
+        del old["environment"]  # a manifest from before the environment map: none
+        self.assertEqual(mf.settings_diff(old, man(None)), [])
+        self.assertTrue(mf.renders_environment(a))
+        self.assertTrue(mf.renders_environment(man(64, {"k": 1, "m": 3})))
+        self.assertFalse(mf.renders_environment(man(64, {"k": 2, "m": 3})))
+        self.assertFalse(mf.renders_environment(man(None)))
+
+    def test_merge_environment(self):
+        box = g.fit_box((-1, -1, -1), (1, 1, 1))
+        with tempfile.TemporaryDirectory() as t:
+            dirs = []
+            for k in (1, 2):
+                d = os.path.join(t, "s%d" % k)
+                os.makedirs(os.path.join(d, "views"))
+                man = mf.new_manifest(box, 1, 8, "float", {}, {"sha256": "00"},
+                                      {"k": k, "m": 2}, [3], None, 16)
+                for v in man["views"]:
+                    with open(os.path.join(d, v["file"]), "w") as f:
+                        f.write(v["name"])
+                mf.write_atomic(os.path.join(d, mf.manifest_name(man["shard"])), man)
+                dirs.append(d)
+            # shard 1 has not rendered it (yet): the merge says so
+            with self.assertRaises(mf.ManifestError) as cm:
+                mf.merge(dirs, os.path.join(t, "bad"), log=lambda s: None)
+            self.assertIn("environment.exr", str(cm.exception))
+            self.assertIn("shard 1", str(cm.exception))
+            with open(os.path.join(dirs[0], "environment.exr"), "w") as f:
+                f.write("env")
+            for move in (False, True):
+                out = os.path.join(t, "all%d" % move)
+                res = mf.merge(dirs[::-1], out, move=move, log=lambda s: None)
+                self.assertTrue(res["complete"])
+                self.assertEqual(res["environment"], {"file": "environment.exr", "width": 16,
+                                                      "height": 8})
+                with open(os.path.join(out, "environment.exr")) as f:
+                    self.assertEqual(f.read(), "env")
+                self.assertEqual(os.path.exists(os.path.join(dirs[0], "environment.exr")),
+                                 not move)
+                self.assertEqual(sorted(os.listdir(out)), ["environment.exr", "manifest.json",
+                                                           "views"])
+                if move:
+                    break
+                # the merged capture merges into itself as well
+                mf.merge([out], out, log=lambda s: None)
+                self.assertTrue(os.path.exists(os.path.join(out, "environment.exr")))
+
     def test_json_is_plain(self):
         man = self._man()
         s = json.dumps(man)
