@@ -3,7 +3,8 @@
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
       [--box cube|tight] [--margin F] [--depth half|float] [--denoise scene|on|off] \
-      [--seed S] [--max-views K] [--pairs M:N,...] [--verbose]
+      [--seed S] [--max-views K] [--pairs M:N,...] [--environment auto|always|never] \
+      [--environment-size W] [--verbose]
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       truth --views VIEWS.json -o DIR [--samples S]
   python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
@@ -50,6 +51,13 @@ def parse(argv):
     c.add_argument("--pairs", default=None,
                    help="render only these ordered face pairs, e.g. -Y:+Y,3:2 (faces +X -X +Y "
                         "-Y +Z -Z or 0..5); the packer marks the others missing")
+    c.add_argument("--environment", choices=("auto", "always", "never"), default="auto",
+                   help="also render the world as an equirectangular environment map "
+                        "(environment.exr): auto (default) only when the world is not one "
+                        "uniform colour (an HDRI, a sky, a texture), always, never")
+    c.add_argument("--environment-size", type=int, default=1024, metavar="W",
+                   help="the environment map's width in pixels (even, >= 4; height W/2; "
+                        "default 1024)")
     c.add_argument("--verbose", action="store_true", help="show Blender's render output")
     t = sub.add_parser("truth")
     t.add_argument("--views", required=True)
@@ -90,7 +98,8 @@ def main(argv):
     pairs = manifest.parse_pairs(a.pairs) if a.pairs else None
     cap = render.Capture(scene, a.output, a.angular, a.spatial, a.samples, a.box, a.margin,
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
-                         pairs=pairs)
+                         pairs=pairs, environment=a.environment,
+                         environment_size=a.environment_size)
     cap.prepare()
     cap.run()
     return 0

@@ -1,5 +1,6 @@
 """Blender-facing scene helpers: capture box from the evaluated scene, camera, render settings."""
 
+import contextlib
 import math
 import os
 
@@ -273,3 +274,77 @@ def camera_frame_world(scene, cam_obj):
     corners = cam_obj.data.view_frame(scene=scene)
     mw = cam_obj.matrix_world
     return [tuple(mw @ c) for c in corners]
+
+
+# Rotation (Euler XYZ) of the equirectangular camera: the image then follows Blender's own
+# environment-texture convention (docs/capture.md, "Environment map"): the centre column looks
+# along +X, u = 0.25 along +Y, the top row is +Z, so an HDRI looks as it does in Blender.
+ENVIRONMENT_ROTATION = (math.pi / 2, 0.0, -math.pi / 2)
+
+
+def _set_equirectangular(cam):
+    """Make camera data cam a full-sphere equirectangular panorama (Blender 3.x keeps the
+    panorama settings under cam.cycles, 4.x on the camera itself)."""
+    cam.type = "PANO"
+    c = cam if hasattr(cam, "panorama_type") else cam.cycles
+    c.panorama_type = "EQUIRECTANGULAR"
+    for k, v in (("latitude_min", -math.pi / 2), ("latitude_max", math.pi / 2),
+                 ("longitude_min", -math.pi), ("longitude_max", math.pi)):
+        if hasattr(c, k):
+            setattr(c, k, v)
+
+
+@contextlib.contextmanager
+def environment_render(scene, center, width, name="cslf_environment_camera"):
+    """Set the scene up for one render of the world alone as a width x width/2
+    equirectangular image seen from center; everything is put back afterwards.
+
+    A dedicated panoramic camera (removed afterwards) becomes the scene camera; every object
+    is made invisible to camera rays (each gets its own previous visible_camera back); the
+    film is opaque (the world is what the image shows); 100 %, square pixels. Samples,
+    denoising and seed stay the capture's (apply_render_settings)."""
+    r = scene.render
+    saved = [(r, k, getattr(r, k)) for k in ("resolution_x", "resolution_y",
+                                             "resolution_percentage", "pixel_aspect_x",
+                                             "pixel_aspect_y", "film_transparent")]
+    saved_camera = scene.camera
+    hidden = []
+    cam = obj = None
+    try:
+        cam = bpy.data.cameras.new(name)
+        _set_equirectangular(cam)
+        cam.clip_start = 1e-3
+        cam.clip_end = 1e6
+        obj = bpy.data.objects.new(name, cam)
+        scene.collection.objects.link(obj)
+        obj.matrix_world = mathutils.Matrix.LocRotScale(
+            mathutils.Vector(center), mathutils.Euler(ENVIRONMENT_ROTATION, "XYZ"), None)
+        scene.camera = obj
+        # bpy.data.objects, not only scene.objects: the objects of instanced collections
+        # that are not linked into the scene are drawn by their instancer too
+        for o in bpy.data.objects:
+            if o is obj or not getattr(o, "visible_camera", False):
+                continue
+            try:
+                o.visible_camera = False
+            except (AttributeError, RuntimeError, TypeError):
+                continue  # a linked (library) object that cannot be edited
+            hidden.append(o)
+        r.resolution_x = int(width)
+        r.resolution_y = int(width) // 2
+        r.resolution_percentage = 100
+        r.pixel_aspect_x = 1.0
+        r.pixel_aspect_y = 1.0
+        r.film_transparent = False
+        yield obj
+    finally:
+        for o in hidden:
+            o.visible_camera = True
+        for thing, k, v in saved:
+            if getattr(thing, k) != v:
+                setattr(thing, k, v)
+        scene.camera = saved_camera
+        if obj is not None:
+            bpy.data.objects.remove(obj)
+        if cam is not None:
+            bpy.data.cameras.remove(cam)

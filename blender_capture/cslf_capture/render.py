@@ -89,8 +89,9 @@ def _find_channel(names, layer_part, chan):
     raise CaptureError("Blender's EXR lacks a %s.%s channel (has %s)" % (layer_part, chan, names))
 
 
-def read_blender_exr(path):
-    """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR."""
+def read_blender_exr(path, depth=True):
+    """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR
+    (depth None with depth=False)."""
     inp = oiio.ImageInput.open(path)
     if inp is None:
         raise CaptureError("cannot read %s: %s" % (path, oiio.geterror()))
@@ -99,12 +100,12 @@ def read_blender_exr(path):
     inp.close()
     names = list(spec.channelnames)
     idx = [_find_channel(names, "Combined", c) for c in "RGBA"]
-    zi = _find_channel(names, "Depth", "Z")
+    zi = _find_channel(names, "Depth", "Z") if depth else None
     meta = {}
     for a in spec.extra_attribs:
         if a.name.startswith("cycles.") or a.name in ("RenderTime",):
             meta[a.name] = a.value
-    return px[:, :, idx], px[:, :, zi], meta
+    return px[:, :, idx], (px[:, :, zi] if depth else None), meta
 
 
 def write_view_exr(path, rgba, depth, depth_type, attrs):
@@ -135,6 +136,46 @@ def write_view_exr(path, rgba, depth, depth_type, attrs):
         raise CaptureError("cannot write %s: %s" % (tmp, out.geterror()))
     out.close()
     os.replace(tmp, path)
+
+
+FLOAT_MAX = float(np.finfo(np.float32).max)
+
+
+def write_environment_exr(path, rgb, attrs):
+    """Write R, G, B (float) with ZIP compression, row 0 the top row, atomically."""
+    h, w = rgb.shape[:2]
+    spec = oiio.ImageSpec(w, h, 3, oiio.FLOAT)
+    spec.channelnames = ("R", "G", "B")
+    spec.attribute("compression", "zip")
+    for k, v in attrs.items():
+        if isinstance(v, bool):
+            v = int(v)
+        spec.attribute(k, v)
+    data = np.ascontiguousarray(
+        np.nan_to_num(rgb[:, :, :3].astype(np.float32), nan=0.0, posinf=FLOAT_MAX,
+                      neginf=-FLOAT_MAX))
+    d, b = os.path.split(path)
+    tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
+    out = oiio.ImageOutput.create(tmp)
+    if out is None or not out.open(tmp, spec):
+        raise CaptureError("cannot write %s: %s" % (tmp, oiio.geterror()))
+    if not out.write_image(data):
+        raise CaptureError("cannot write %s: %s" % (tmp, out.geterror()))
+    out.close()
+    os.replace(tmp, path)
+
+
+def exr_size(path):
+    """(width, height) of an image file, or None when it is missing or unreadable."""
+    if not os.path.exists(path):
+        return None
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        oiio.geterror()
+        return None
+    spec = inp.spec()
+    inp.close()
+    return spec.width, spec.height
 
 
 def ray_factor_grid(box, N, m, i, j, n, W):
@@ -214,7 +255,8 @@ class Capture:
 
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
                  margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
-                 max_views=None, quiet=True, log=None, pairs=None):
+                 max_views=None, quiet=True, log=None, pairs=None, environment="auto",
+                 environment_size=1024):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -230,6 +272,14 @@ class Capture:
         self.seed = seed
         self.max_views = max_views
         self.pairs = pairs  # ordered face pairs to render (None: all 30)
+        if environment not in manifest.ENVIRONMENT_MODES:
+            raise CaptureError("--environment must be one of %s, not %r"
+                               % (", ".join(manifest.ENVIRONMENT_MODES), environment))
+        self.environment = environment
+        self.environment_size = int(environment_size)
+        if self.environment_size < 4 or self.environment_size % 2:
+            raise CaptureError("--environment-size must be even and >= 4 (the height is half "
+                               "the width), not %d" % self.environment_size)
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
         self.cancelled = False
@@ -275,8 +325,10 @@ class Capture:
                       "scene": sc.name, "visible_objects": names,
                       "bounds": {"min": list(bmin), "max": list(bmax)}}
         world = blender_scene.world_colour(sc)
+        env_w = (self.environment_size if manifest.wants_environment(self.environment, world)
+                 else None)
         self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
-                                         scene_info, self.shard, self.pairs, world)
+                                         scene_info, self.shard, self.pairs, world, env_w)
         if self.pairs is not None:
             self.log("cslf capture: %d of %d face pairs (%s); the others will be missing"
                      % (len(self.pairs), geometry.NUM_PAIRS,
@@ -297,22 +349,72 @@ class Capture:
                     if k in oldv.get(v["name"], {}):
                         v[k] = oldv[v["name"]][k]
             self.man["timing"] = old.get("timing", {})
+        self.env_path = os.path.join(self.outdir, manifest.ENVIRONMENT)
+        self.env_todo = manifest.renders_environment(self.man) and not self._environment_done()
         ndone = manifest.mark_done_from_files(self.man, self.outdir)
-        self.man["complete"] = ndone == len(self.man["views"])
+        self.man["complete"] = ndone == len(self.man["views"]) and not self.env_todo
         self.total = len(self.man["views"])
         self.todo = [v for v in self.man["views"] if not v["done"]]
         if ndone:
             self.log("cslf capture: resuming: %d of %d views already done" % (ndone, self.total))
+        if manifest.renders_environment(self.man) and not self.env_todo:
+            self.log("cslf capture: resuming: %s already done" % manifest.ENVIRONMENT)
         manifest.write_atomic(self.man_path, self.man)
         self.tmp_blender = os.path.join(self.outdir, "views", ".blender_%d.exr" % os.getpid())
         self.done_start = ndone
         self.rendered = 0
         self.stats = {"render_call_s": 0.0, "post_s": 0.0, "cycles_render_s": 0.0,
                       "cycles_sync_s": 0.0, "cycles_total_s": 0.0}
+        self.env_s = None
         self.t_start = time.time()
+        self.t_views = self.t_start  # the views' rate leaves the environment map out
         self.t_prepare = self.t_start - t0
         self.last_manifest = time.time()
         return self
+
+    # -- the environment map ---------------------------------------------------------------
+    def _environment_done(self):
+        """environment.exr exists (written atomically, so complete) with the planned size."""
+        env = self.man["environment"]
+        size = exr_size(self.env_path)
+        if size is not None and size != (env["width"], env["height"]):
+            self.log("cslf capture: %s is %d x %d, not %d x %d: rendering it again"
+                     % (manifest.ENVIRONMENT, size[0], size[1], env["width"], env["height"]))
+            return False
+        return size is not None
+
+    def render_environment(self):
+        """One Cycles render of the world alone, equirectangular, from the box centre."""
+        sc = self.scene
+        env = self.man["environment"]
+        w, h = env["width"], env["height"]
+        self.log("cslf capture: environment map %d x %d (equirectangular, the world only): "
+                 "rendering" % (w, h))
+        t0 = time.time()
+        tmp = os.path.join(self.outdir, ".blender_env_%d.exr" % os.getpid())
+        try:
+            with blender_scene.environment_render(sc, self.box["center"], w):
+                with quiet_stdout(self.quiet):
+                    bpy.ops.render.render(write_still=False)
+                    bpy.data.images["Render Result"].save_render(tmp, scene=sc)
+            rgba, _, meta = read_blender_exr(tmp, depth=False)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+        if rgba.shape[:2] != (h, w):
+            raise CaptureError("the environment render is %d x %d, not %d x %d"
+                               % (rgba.shape[1], rgba.shape[0], w, h))
+        attrs = dict(meta)
+        attrs.update({
+            "cslf.environment": "equirectangular, the world only, seen from the box centre",
+            "cslf.convention": "column x, row r from the top: u = (x + 0.5) / W, "
+                               "v = 1 - (r + 0.5) / H; direction d (world, Z up): "
+                               "u = 0.5 - atan2(d.y, d.x) / (2 pi), v = 0.5 + asin(d.z) / pi",
+        })
+        write_environment_exr(self.env_path, rgba, attrs)
+        self.env_s = time.time() - t0
+        self.env_todo = False
+        self.log("cslf capture: environment map done in %.2f s: %s" % (self.env_s, self.env_path))
 
     # -- one view --------------------------------------------------------------------------
     def render_view(self, v):
@@ -347,7 +449,14 @@ class Capture:
         self.stats["cycles_total_s"] += ct or 0.0
 
     def steps(self):
-        """Render the missing views one by one; yields (done, total, view, text) after each."""
+        """Render the environment map (when planned and missing), then the missing views one by
+        one; yields (done, total, view, text) after each (view None after the environment)."""
+        if self.env_todo and not self.cancelled:
+            self.render_environment()
+            manifest.write_atomic(self.man_path, self.man)
+            self.t_views = time.time()
+            yield (self.done_start, self.total, None,
+                   "cslf capture: environment map done in %.2f s" % self.env_s)
         for v in self.todo:
             if self.cancelled:
                 break
@@ -357,7 +466,7 @@ class Capture:
             self.render_view(v)
             self.rendered += 1
             done = self.done_start + self.rendered
-            el = time.time() - self.t_start
+            el = time.time() - self.t_views
             rate = self.rendered / el if el > 0 else float("inf")
             eta = (self.total - done) / rate if rate > 0 else None
             text = ("cslf capture: %d/%d views  %s  %.2f views/s  ETA %s"
@@ -381,10 +490,13 @@ class Capture:
         if os.path.exists(self.tmp_blender):
             os.remove(self.tmp_blender)
         wall = time.time() - self.t_start
+        vwall = wall - (self.env_s or 0.0)  # the views' share
         n = self.rendered
         ndone = manifest.mark_done_from_files(self.man, self.outdir)
-        self.man["complete"] = ndone == self.total
+        self.man["complete"] = ndone == self.total and not self.env_todo
         t = dict(self.man.get("timing") or {})
+        if self.env_s is not None:
+            t["environment_s"] = round(self.env_s, 3)
         t["render_wall_s"] = round(t.get("render_wall_s", 0.0) + wall, 3)
         t["cycles_render_s"] = round(t.get("cycles_render_s", 0.0) + self.stats["cycles_render_s"], 3)
         t["views_rendered"] = t.get("views_rendered", 0) + n
@@ -396,11 +508,13 @@ class Capture:
             "cycles_sync_s": round(self.stats["cycles_sync_s"], 3),
             "cycles_total_s": round(self.stats["cycles_total_s"], 3),
         }
+        if self.env_s is not None:
+            t["last_session"]["environment_s"] = round(self.env_s, 3)
         if n:
-            per = wall / n
+            per = vwall / n
             cyc = self.stats["cycles_render_s"] / n
             t["last_session"].update({
-                "views_per_s": round(n / wall, 3), "wall_per_view_s": round(per, 4),
+                "views_per_s": round(n / vwall, 3), "wall_per_view_s": round(per, 4),
                 "cycles_render_per_view_s": round(cyc, 4),
                 "overhead_per_view_s": round(per - cyc, 4)})
         self.man["timing"] = t
@@ -410,11 +524,14 @@ class Capture:
             self.log("cslf capture: rendered %d views in %.1f s (%.2f views/s); per view: %.4f s "
                      "wall, %.4f s Cycles render time (sync %.4f s, total %.4f s), %.4f s "
                      "post-processing; overhead over pure render time %.4f s/view"
-                     % (n, wall, n / wall, ls["wall_per_view_s"], ls["cycles_render_per_view_s"],
+                     % (n, vwall, n / vwall, ls["wall_per_view_s"], ls["cycles_render_per_view_s"],
                         self.stats["cycles_sync_s"] / n, self.stats["cycles_total_s"] / n,
                         self.stats["post_s"] / n, ls["overhead_per_view_s"]))
-        self.log("cslf capture: %s: %d of %d views done%s"
-                 % (self.man_path, ndone, self.total, " (complete)" if self.man["complete"] else ""))
+        self.log("cslf capture: %s: %d of %d views done%s%s"
+                 % (self.man_path, ndone, self.total,
+                    "" if not manifest.renders_environment(self.man) else
+                    ", %s %s" % (manifest.ENVIRONMENT, "missing" if self.env_todo else "done"),
+                    " (complete)" if self.man["complete"] else ""))
         return self.man
 
 
