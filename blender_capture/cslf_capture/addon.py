@@ -36,6 +36,18 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     denoise: EnumProperty(name="Denoise", items=(("scene", "Scene", "The scene's setting"),
                                                  ("on", "On", ""), ("off", "Off", "")),
                           default="scene")
+    environment: EnumProperty(
+        name="Environment",
+        items=(("auto", "Auto", "Render the world as an environment map when it is not one "
+                                "uniform colour (an HDRI, a sky, a texture)"),
+               ("always", "Always", "Always render the environment map"),
+               ("never", "Never", "No environment map")),
+        default="auto",
+        description="Also render the world alone as an equirectangular environment map "
+                    "(environment.exr) for the player to show behind the light field")
+    environment_size: IntProperty(name="Environment Width", default=1024, min=4, max=16384,
+                                  step=2, description="Width of the environment map in pixels "
+                                  "(even; the height is half of it)")
     shard_k: IntProperty(name="Shard", default=1, min=1, description="This shard (1-based)")
     shard_m: IntProperty(name="of", default=1, min=1, description="Number of shards (1: all)")
     status: StringProperty(name="Status", default="")
@@ -54,7 +66,8 @@ def _make_capture(context):
     denoise = {"scene": None, "on": True, "off": False}[st.denoise]
     cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
                          st.box_mode, st.margin, st.depth_type, shard, denoise,
-                         quiet=False)
+                         quiet=False, environment=st.environment,
+                         environment_size=st.environment_size)
     cap.prepare()
     return cap
 
@@ -173,11 +186,23 @@ class CSLF_PT_capture(bpy.types.Panel):
         lay.prop(st, "margin")
         lay.prop(st, "depth_type")
         lay.prop(st, "denoise")
+        col = lay.column(align=True)
+        col.prop(st, "environment")
+        sub = col.column(align=True)
+        sub.enabled = st.environment != "never"
+        sub.prop(st, "environment_size")
         row = lay.row(align=True)
         row.prop(st, "shard_k")
         row.prop(st, "shard_m")
         n = 30 * st.angular * st.angular
         lay.label(text="%d views of %d x %d pixels" % (n, st.spatial, st.spatial))
+        if st.environment != "never":
+            uniform = blender_scene.world_colour(context.scene) is not None
+            if st.environment == "always" or not uniform:
+                lay.label(text="environment map %d x %d" % (st.environment_size,
+                                                            st.environment_size // 2))
+            else:
+                lay.label(text="uniform world colour: no environment map")
         lay.operator(CSLF_OT_capture.bl_idname, icon="RENDER_STILL")
         if st.status:
             lay.label(text=st.status)

@@ -18,6 +18,10 @@ const JOB_TYPE = {
     { key: "samples", type: "int32", default: 0, description: "Cycles samples (0: the scene's)" },
     { key: "box", type: "string", default: "cube", choices: ["cube", "tight"] },
     { key: "depth", type: "string", default: "float", choices: ["float", "half"] },
+    { key: "environment", type: "string", default: "auto", choices: ["auto", "always", "never"],
+      description: "Environment map of the world (auto: when it is not one uniform colour); shard 1 renders it" },
+    { key: "environment_size", type: "int32", default: 1024,
+      description: "Environment map width in pixels (even; height = width / 2)" },
     { key: "shards", type: "int32", default: 8, description: "Number of shard tasks" },
     { key: "python", type: "string", default: "python3", description: "Python 3 for the merge task" },
   ],
@@ -28,7 +32,8 @@ function compileJob(job) {
   const cli = path.join(s.cslf_root, "blender_capture", "capture_cli.py");
   const shardDir = path.join(s.output_dir, "shards");
   const common = ["--angular", String(s.angular), "--spatial", String(s.spatial),
-                  "--box", s.box, "--depth", s.depth];
+                  "--box", s.box, "--depth", s.depth,
+                  "--environment", s.environment, "--environment-size", String(s.environment_size)];
   if (s.samples > 0) common.push("--samples", String(s.samples));
 
   const renderTasks = [];

@@ -11,6 +11,27 @@ import addon_utils
 import bpy
 
 
+class StubLayout:
+    def __init__(self, root=None):
+        self.root = root or self
+        if root is None:
+            self.props, self.labels = [], []
+
+    def prop(self, data, name, **kw):
+        self.root.props.append(name)
+
+    def label(self, text="", **kw):
+        self.root.labels.append(text)
+
+    def column(self, **kw):
+        return StubLayout(self.root)
+
+    row = column
+
+    def operator(self, *a, **kw):
+        return None
+
+
 def main():
     out = sys.argv[sys.argv.index("--") + 1]
     mod = addon_utils.enable("cslf_capture", default_set=True, handle_error=None)
@@ -20,14 +41,31 @@ def main():
     assert bpy.types.CSLF_PT_capture.bl_context == "render"
     st = bpy.context.scene.cslf_capture
     st.output_dir = out
+    # the panel draws (with a stand-in layout that records what it is given)
+    for env in ("auto", "always", "never"):
+        st.environment = env
+        lay = StubLayout()
+        bpy.types.CSLF_PT_capture.draw(type("P", (), {"layout": lay})(), bpy.context)
+        assert "environment" in lay.props and "environment_size" in lay.props, lay.props
+        want = {"auto": "uniform world colour: no environment map",
+                "always": "environment map 1024 x 512", "never": None}[env]
+        assert want is None or want in lay.labels, lay.labels
+        assert env != "never" or not any("environment" in t for t in lay.labels), lay.labels
+    st.environment = "auto"
     st.angular = 1
     st.spatial = 8
     st.samples = 2
+    assert st.environment == "auto" and st.environment_size == 1024
+    st.environment = "always"  # the scene's world is uniform: auto would render none
+    st.environment_size = 8
     r = bpy.ops.cslf.capture()
     assert r == {"FINISHED"}, r
     with open(os.path.join(out, "manifest.json")) as f:
         man = json.load(f)
     assert man["complete"] and len(man["views"]) == 30, man["complete"]
+    assert man["environment"] == {"file": "environment.exr", "width": 8, "height": 4}, \
+        man["environment"]
+    assert os.path.exists(os.path.join(out, "environment.exr"))
     assert st.status.startswith("cslf capture: 30/30"), st.status
     addon_utils.disable("cslf_capture", default_set=True)
     assert not hasattr(bpy.types.Scene, "cslf_capture")

@@ -1,5 +1,6 @@
 """With a window (run under xvfb-run): the add-on's modal operator renders view after view
-from timer events, with the progress bar and status text, and finishes.
+from timer events (the environment map first), with the progress bar and status text, and
+finishes.
 
   xvfb-run -a blender --factory-startup SCENE.blend --python blender_addon_gui_check.py -- OUTDIR
 Prints 'ADDON GUI CHECK OK' and exits 0, or exits 1.
@@ -48,6 +49,8 @@ def poll():
         if not (man["complete"] and STATE["seen_running"]):
             quit(1, "ADDON GUI CHECK FAILED: complete=%s seen_running=%s"
                  % (man["complete"], STATE["seen_running"]))
+        if not (man["environment"] and os.path.exists(os.path.join(OUT, "environment.exr"))):
+            quit(1, "ADDON GUI CHECK FAILED: no environment map (%r)" % man["environment"])
         quit(0, "ADDON GUI CHECK OK: %s" % st.status)
     if time.time() - T0 > 90:
         quit(1, "ADDON GUI CHECK FAILED: timeout, status %r" % st.status)
@@ -60,5 +63,7 @@ st.output_dir = OUT
 st.angular = 1
 st.spatial = 8
 st.samples = 2
+st.environment = "always"  # rendered by the first timer step, before the views
+st.environment_size = 8
 bpy.app.timers.register(start, first_interval=1.0)
 bpy.app.timers.register(poll, first_interval=1.5)
