@@ -4,6 +4,8 @@ KIND:
   marker        corners (-1,-1,-1), (1,1,1) (tiny black cubes) + emissive sphere at MARKER
   marker_tight  corners (-1,-.5,-.25), (1,.5,.25) + emissive sphere at MARKER_TIGHT
   marker_edge   corners (-1,-1,-1), (1,1,1) + emissive square at MARKER_EDGE facing -Z
+  marker_dirworld  marker, lit by a world whose colour is its ray direction d: 0.5 d + 0.5
+                (direction_world; not one uniform colour, so capture renders environment.exr)
   empty         only a camera, a light and an object hidden from camera rays
 """
 import sys
@@ -31,6 +33,23 @@ def clear():
     bg = w.node_tree.nodes.get("Background")
     bg.inputs[0].default_value = (0, 0, 0, 1)
     bg.inputs[1].default_value = 0.0
+
+
+def direction_world():
+    """The world's colour is a known function of the ray direction d (unit, world
+    coordinates): RGB = 0.5 d + 0.5 at strength 1. In a world shader the Texture Coordinate
+    node's Generated output is the ray direction."""
+    w = bpy.context.scene.world
+    nt = w.node_tree
+    bg = nt.nodes.get("Background")
+    tc = nt.nodes.new("ShaderNodeTexCoord")
+    vm = nt.nodes.new("ShaderNodeVectorMath")
+    vm.operation = "MULTIPLY_ADD"
+    vm.inputs[1].default_value = (0.5, 0.5, 0.5)
+    vm.inputs[2].default_value = (0.5, 0.5, 0.5)
+    nt.links.new(tc.outputs["Generated"], vm.inputs[0])
+    nt.links.new(vm.outputs["Vector"], bg.inputs["Color"])
+    bg.inputs["Strength"].default_value = 1.0
 
 
 def material(name, emission=None, color=(0, 0, 0, 1)):
@@ -88,6 +107,9 @@ def main():
         marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
     elif kind == "marker_tight":
         marker_scene((-1, -0.5, -0.25), (1, 0.5, 0.25), MARKER_TIGHT, RADIUS_TIGHT)
+    elif kind == "marker_dirworld":
+        marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
+        direction_world()
     elif kind == "marker_edge":
         quad_marker_scene((-1, -1, -1), (1, 1, 1), MARKER_EDGE, QUAD_EDGE)
     elif kind == "empty":
