@@ -6,6 +6,8 @@ KIND:
   marker_edge   corners (-1,-1,-1), (1,1,1) + emissive square at MARKER_EDGE facing -Z
   marker_dirworld  marker, lit by a world whose colour is its ray direction d: 0.5 d + 0.5
                 (direction_world; not one uniform colour, so capture renders environment.exr)
+  marker_hdri   marker, the world an Environment Texture of the HDRI_W x HDRI_H image
+                hdri_pixels() (packed, Closest), pixel filter width 0.01 px
   empty         only a camera, a light and an object hidden from camera rays
 """
 import sys
@@ -18,6 +20,7 @@ except ImportError:  # imported by the tests for the constants only
 MARKER = (0.3, -0.2, 0.1)
 MARKER_TIGHT = (0.4, 0.15, -0.05)
 MARKER_EDGE = (0.3, -0.2, 0.995)
+HDRI_W, HDRI_H = 64, 32  # the marker_hdri scene's world image
 RADIUS = 0.08        # marker: big enough for 4 samples to find it from the opposite face
 RADIUS_TIGHT = 0.04
 QUAD_EDGE = 0.2      # side of a square marker parallel to the +Z face, 0.025 below it: seen
@@ -50,6 +53,35 @@ def direction_world():
     nt.links.new(tc.outputs["Generated"], vm.inputs[0])
     nt.links.new(vm.outputs["Vector"], bg.inputs["Color"])
     bg.inputs["Strength"].default_value = 1.0
+
+
+def hdri_pixels(w=HDRI_W, h=HDRI_H):
+    """An h x w x 3 float image (row 0 the top row) in which neighbouring pixels differ: a
+    flip, shift or transposition of it shows."""
+    import numpy as np
+    r, x = np.mgrid[0:h, 0:w]
+    return np.stack([((7 * x + 3 * r) % 11) / 10.0, ((5 * x + 11 * r) % 13) / 12.0,
+                     ((x * x + 2 * r + 1) % 7) / 6.0], axis=-1).astype(np.float32)
+
+
+def hdri_world(path):
+    """The world: an Environment Texture of hdri_pixels(), written to path (OpenImageIO) and
+    packed into the .blend."""
+    import OpenImageIO as oiio
+    img = hdri_pixels()
+    out = oiio.ImageOutput.create(path)
+    out.open(path, oiio.ImageSpec(HDRI_W, HDRI_H, 3, oiio.FLOAT))
+    out.write_image(img)
+    out.close()
+    ima = bpy.data.images.load(path)
+    ima.colorspace_settings.name = "Linear"
+    ima.pack()
+    nt = bpy.context.scene.world.node_tree
+    tex = nt.nodes.new("ShaderNodeTexEnvironment")
+    tex.image = ima
+    tex.interpolation = "Closest"
+    nt.links.new(tex.outputs["Color"], nt.nodes["Background"].inputs["Color"])
+    nt.nodes["Background"].inputs["Strength"].default_value = 1.0
 
 
 def material(name, emission=None, color=(0, 0, 0, 1)):
@@ -110,6 +142,10 @@ def main():
     elif kind == "marker_dirworld":
         marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
         direction_world()
+    elif kind == "marker_hdri":
+        marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
+        hdri_world(out[:-len(".blend")] + "_hdri.exr")
+        bpy.context.scene.cycles.filter_width = 0.01
     elif kind == "marker_edge":
         quad_marker_scene((-1, -1, -1), (1, 1, 1), MARKER_EDGE, QUAD_EDGE)
     elif kind == "empty":

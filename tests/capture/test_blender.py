@@ -27,8 +27,8 @@ sys.path.insert(0, HERE)
 from cslf_capture import geometry as g  # noqa: E402
 from cslf_capture import manifest as mf  # noqa: E402
 
-from scenes import (MARKER, MARKER_EDGE, MARKER_TIGHT, QUAD_EDGE, RADIUS,  # noqa: E402
-                    RADIUS_TIGHT)
+from scenes import (HDRI_H, HDRI_W, MARKER, MARKER_EDGE, MARKER_TIGHT, QUAD_EDGE,  # noqa: E402
+                    RADIUS, RADIUS_TIGHT, hdri_pixels)
 
 
 def run(args, env=None, check=True):
@@ -528,6 +528,19 @@ class Environment(unittest.TestCase):
         self.assertGreater(px[15:17, 31:33, 0].min(), 0.97)
         self.assertGreater(px[15:17, 15:17, 1].min(), 0.97)
         self.assertGreater(px[0, :, 2].min(), 0.97)
+
+    def test_hdri_comes_out_as_itself(self):
+        # Blender's environment-texture convention is the map's: a world that is an
+        # Environment Texture of an image (Closest, a pixel filter of 0.01 px so that every
+        # sample stays at its pixel's centre) at the image's size gives back that image
+        blend = os.path.join(self.tmp, "hdri.blend")
+        build_scene("marker_hdri", blend)
+        os.remove(os.path.join(self.tmp, "hdri_hdri.exr"))  # the .blend holds it packed
+        out = os.path.join(self.tmp, "hdri")
+        capture(blend, out, *self.ENV[:-1], str(HDRI_W), "--pairs", "0:1")
+        px, spec = read_exr(os.path.join(out, "environment.exr"))
+        self.assertEqual((spec.width, spec.height), (HDRI_W, HDRI_H))
+        self.assertLess(float(np.abs(px - hdri_pixels()).max()), 1e-4)
 
     def test_views_unchanged_by_the_environment_render(self):
         # film transparent and camera visibility are back for the views rendered after it
