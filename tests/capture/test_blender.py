@@ -586,11 +586,10 @@ class Environment(unittest.TestCase):
         px, _ = read_exr(os.path.join(out, "environment.exr"))
         self.assertEqual(px.shape, (4, 8, 3))
         self.assertEqual(float(np.abs(px).max()), 0.0)
-        # bad sizes are refused
-        for bad in ("63", "2"):
-            p = capture(blend, os.path.join(self.tmp, "bad"), *self.ENV[:-1], bad, check=False)
-            self.assertEqual(p.returncode, 1)
-            self.assertIn("--environment-size must be even and >= 4", p.stderr)
+        # a bad size is refused (test_geometry tries more)
+        p = capture(blend, os.path.join(self.tmp, "bad"), *self.ENV[:-1], "63", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--environment-size must be even and >= 4", p.stderr)
 
     def test_resume_and_other_settings(self):
         out = os.path.join(self.tmp, "resume")
