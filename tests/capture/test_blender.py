@@ -529,6 +529,22 @@ class Environment(unittest.TestCase):
         self.assertGreater(px[15:17, 15:17, 1].min(), 0.97)
         self.assertGreater(px[0, :, 2].min(), 0.97)
 
+    def test_packer_stores_the_map(self):
+        pack = os.environ.get("CSLF_PACK")
+        if not pack:
+            self.skipTest("CSLF_PACK (cslf-pack) not given")
+        f = os.path.join(self.tmp, "env.cslf")
+        p = run([pack, self.out, "-o", f, "--codec", "rgba8"])
+        self.assertIn("environment map 64x32, RGB half float", p.stdout)
+        p = run([pack, "info", f])
+        self.assertIn("environment: 64x32 equirectangular, RGB half float, 12288 bytes", p.stdout)
+        un = os.path.join(self.tmp, "unpacked")
+        run([pack, "unpack", f, "-o", un])
+        a, _ = read_exr(os.path.join(self.out, "environment.exr"))
+        b, _ = read_exr(os.path.join(un, "environment.exr"))
+        # half precision: 11 significant bits
+        self.assertLess(np.abs(a[:, :, :3] - b[:, :, :3]).max(), 1e-3)
+
     def test_hdri_comes_out_as_itself(self):
         # Blender's environment-texture convention is the map's: a world that is an
         # Environment Texture of an image (Closest, a pixel filter of 0.01 px so that every

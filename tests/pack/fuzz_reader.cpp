@@ -17,6 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::vector<glm::vec4> view(std::size_t(f.res.spatial) * std::size_t(f.res.spatial));
         for (int g : {0, f.views() - 1}) cslf::decodeView(f, g, view);
         (void)cslf::decodeDepth(f);
+        (void)cslf::decodeEnvironment(f);
     } catch (const cslf::Error&) {
     }
     return 0;

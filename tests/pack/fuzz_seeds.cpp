@@ -1,5 +1,5 @@
-// Writes small valid .cslf files (every codec, with and without depth, every view table
-// entry: stored, empty and missing views) as fuzzer seeds.
+// Writes small valid .cslf files (every codec, with and without depth and an environment map,
+// every view table entry: stored, empty and missing views) as fuzzer seeds.
 #include <cstdio>
 #include <string>
 
@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
             o.depthDivisor = div;
             o.threads = 1;
             o.captured = [](int g) { return g % 7 != 3; };
-            const auto f = cslf::encodeViews(cslf::Box{}, {1, 4}, o,
+            auto f = cslf::encodeViews(cslf::Box{}, {1, 4}, o,
                 [](int g, std::span<glm::vec4> p, std::span<float> d) {
                     if (g % 5 == 1) return;  // empty
                     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -23,6 +23,13 @@ int main(int argc, char** argv) {
                         if (!d.empty()) d[i] = float(i);
                     }
                 });
+            if (div == 1) {  // a 4 x 2 environment map
+                cslf::EnvironmentMap sky;
+                sky.width = 4;
+                sky.height = 2;
+                for (int t = 0; t < 8; ++t) sky.texels.push_back(glm::vec3(float(t), 0.5f, 2.0f));
+                cslf::setEnvironment(f, sky);
+            }
             cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
         }
     }
