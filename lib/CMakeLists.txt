@@ -15,6 +15,7 @@ add_library(cslf
   src/metrics.cpp
   src/parallel.cpp
   src/reference_renderer.cpp
+  src/sample_grid.cpp
 )
 add_library(cslf::cslf ALIAS cslf)
 # libsquish (BC1 encoder) is private to the codec; stb_dxt is header-only. Debian's

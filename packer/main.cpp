@@ -29,6 +29,17 @@ double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// "N x N on every face", or each face's Nu x Nv.
+std::string sampleGridsText(const Resolution& res) {
+    if (res.uniform()) return std::to_string(res.angular) + "x" + std::to_string(res.angular) + " on every face";
+    std::string s;
+    for (int f = 0; f < kFaceCount; ++f) {
+        s += (f ? ", " : "") + std::string(kFaceNames[std::size_t(f)]) + " " + std::to_string(res.samples(f).x) +
+             "x" + std::to_string(res.samples(f).y);
+    }
+    return s;
+}
+
 std::string bytesText(std::uint64_t b) {
     char buf[64];
     if (b >= (1ull << 30)) std::snprintf(buf, sizeof buf, "%.2f GiB", double(b) / double(1ull << 30));
@@ -134,6 +145,7 @@ int runPack(const PackArgs& a) {
     const std::uint64_t size = fs::file_size(a.output);
     std::printf("packed %d views of %dx%d (N=%d, %.2f Mpixel) from %s into %s\n", f.views(),
                 f.res.spatial, f.res.spatial, f.res.angular, mpix, a.dir.c_str(), a.output.c_str());
+    if (!f.res.uniform()) std::printf("sample grids: %s\n", sampleGridsText(f.res).c_str());
     std::printf("codec %s%s, %d layer(s) of %dx%d tiles (%dx%d texels), depth %s, %s\n",
                 std::string(codecName(f.codec)).c_str(),
                 f.codec == Codec::Bc1 ? (" (" + std::string(bc1EncoderName(opt.bc1)) + ")").c_str() : "",
@@ -170,6 +182,7 @@ int runInfo(const std::string& file) {
     std::printf("box center: %.17g %.17g %.17g\n", c.x, c.y, c.z);
     std::printf("box half_extents: %.17g %.17g %.17g\n", h.x, h.y, h.z);
     std::printf("angular resolution (N): %d\n", f.res.angular);
+    std::printf("sample grids: %s\n", sampleGridsText(f.res).c_str());
     std::printf("spatial resolution (W): %d\n", f.res.spatial);
     const ViewCounts n = countViews(f);
     std::printf("views: %d\n", f.views());
@@ -229,9 +242,9 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
     if (png) {
         std::error_code ec;
         fs::create_directories(fs::path(dir) / "views", ec);
-        const int n = f.res.angular, w = f.res.spatial;
+        const int w = f.res.spatial;
         parallelFor(f.views(), [&](int g) {
-            const ViewId id = viewOfGlobalIndex(g, n);
+            const ViewId id = viewOfGlobalIndex(g, f.res);
             if (lf.viewState(id) == ViewState::Missing) return;  // not in the capture either
             Image img(w, w);
             const auto v = lf.view(id);

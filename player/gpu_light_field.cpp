@@ -10,9 +10,10 @@ namespace cslf {
 
 namespace {
 
-// Volume tiles: 30 N tiles of W x W per slice, as square as the GPU's 3D size allows.
+// Volume tiles: one W x W tile per v row of every pair (30 N on uniform grids) per slice, as
+// square as the GPU's 3D size allows.
 glm::ivec2 volumeTiles(Resolution res, int max3D) {
-    const int count = kFacePairCount * res.angular;
+    const int count = volumeRowBase(res, kFacePairCount);
     const int across = std::max(1, std::min(int(std::ceil(std::sqrt(double(count)))), max3D / res.spatial));
     return {across, (count + across - 1) / across};
 }
@@ -26,6 +27,12 @@ int max3DTextureSize() {
 std::string mib(std::size_t bytes) { return std::to_string((bytes + (1 << 19)) >> 20) + " MiB"; }
 
 }  // namespace
+
+int volumeRowBase(const Resolution& res, int pair) {
+    int rows = 0;
+    for (int p = 0; p < pair; ++p) rows += res.samples(facePairOf(p).m).y;
+    return rows;
+}
 
 bool volumeLayoutFits(Resolution res) {
     const int max3D = max3DTextureSize();
@@ -71,16 +78,20 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
     const glm::ivec3 size(tiles_.x * w, tiles_.y * w, n);
     bytes_ = std::size_t(size.x) * size.y * size.z * texelBytes;
     allocate(internalFormat, size);
-    // One slice at a time: slice i holds view (pair, i, j) in tile pair N + j.
+    // One slice at a time: slice i holds view (pair, i, j) in tile rowBase(pair) + j; slices
+    // past a face's Nu are zeros.
     std::vector<std::byte> slice(std::size_t(size.x) * size.y * texelBytes);
     for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < kFacePairCount * n; ++k) {
-            const int pair = k / n, j = k % n;
-            const int g = globalViewIndex(pair, i, j, n);
+        for (int k = 0; k < volumeRowBase(res_, kFacePairCount); ++k) {
+            int pair = 0;
+            while (volumeRowBase(res_, pair + 1) <= k) ++pair;
+            const int j = k - volumeRowBase(res_, pair);
+            const bool exists = i < res_.samples(facePairOf(pair).m).x;
+            const int g = exists ? globalViewIndex(res_, pair, i, j) : -1;
             const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;
             for (int y = 0; y < w; ++y) {
                 const auto to = slice.begin() + std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes);
-                const std::byte* from = viewRow(g, y);
+                const std::byte* from = exists ? viewRow(g, y) : nullptr;
                 if (from) {
                     std::copy_n(from, std::size_t(w) * texelBytes, to);
                 } else {
@@ -136,12 +147,12 @@ void GpuLightField::uploadDepth(AtlasLayout atlas, int slots, int resolution, GL
 
 GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     : box_(lf.box()), res_(lf.resolution()), layout_(layout), formatName_("rgba32f") {
-    const int n = res_.angular, w = res_.spatial;
-    const auto viewOf = [&](int g) { return lf.view(viewOfGlobalIndex(g, n)); };
+    const int w = res_.spatial;
+    const auto viewOf = [&](int g) { return lf.view(viewOfGlobalIndex(g, res_)); };
     // Every view has its own tile (slot g); the table still says which are empty or missing.
     std::vector<std::uint32_t> slots(std::size_t(viewCount(res_)));
     for (int g = 0; g < viewCount(res_); ++g) {
-        const ViewState state = lf.viewState(viewOfGlobalIndex(g, n));
+        const ViewState state = lf.viewState(viewOfGlobalIndex(g, res_));
         slots[std::size_t(g)] = state == ViewState::Stored ? std::uint32_t(g)
                                 : state == ViewState::Empty ? kEmptyView
                                                             : kMissingView;
@@ -150,7 +161,7 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     if (lf.hasDepth()) {
         uploadDepth(atlas, viewCount(res_), lf.depthResolution(),
                     GL_R32F, GL_FLOAT, sizeof(float),
-                    [&](int g) { return lf.viewDepth(viewOfGlobalIndex(g, n)).data(); });
+                    [&](int g) { return lf.viewDepth(viewOfGlobalIndex(g, res_)).data(); });
     }
     if (layout == GpuLayout::Volume) {
         uploadVolume(GL_RGBA32F, GL_FLOAT, sizeof(glm::vec4), [&](int g, int row) {

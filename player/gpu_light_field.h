@@ -2,8 +2,8 @@
 // fetch counts of each):
 // - Atlas: the file's own layout (docs/format.md), uploaded as it is, block-compressed
 //   payloads included: all views in one GL_TEXTURE_2D_ARRAY of T x T tiles per layer.
-// - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (pair N + j) of each
-//   slice holds view (pair, i = slice, j). Uncompressed payloads only (no GPU filters BC1
+// - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (volumeRowBase(pair) + j)
+//   of each slice holds view (pair, i = slice, j) (pair N + j on uniform grids). Uncompressed payloads only (no GPU filters BC1
 //   across slices of a 3D texture portably). Empty and missing views are zero tiles.
 // Both come with the view table (docs/format.md) as a GL_R32UI texture, view g at texel
 // (g % 4096, g / 4096): the atlas maps views to slots through it, and both layouts find
@@ -30,6 +30,8 @@ namespace cslf {
 
 enum class GpuLayout { Atlas, Volume };
 
+// Volume layout: the tile of row j = 0 of `pair` (the v rows of the pairs before it).
+int volumeRowBase(const Resolution& res, int pair);
 // Whether a light field of this resolution fits the current context's 3D texture limit.
 bool volumeLayoutFits(Resolution res);
 

@@ -1,6 +1,7 @@
 #include "light_field_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -114,7 +115,18 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     const glm::vec3 half(lf.box().halfExtents);
     glUniform3fv(prog.uniform("uHalfExtents"), 1, &half[0]);
     setRayUniforms(prog, camera);
-    glUniform1i(prog.uniform("uAngular"), lf.resolution().angular);
+    const Resolution& res = lf.resolution();
+    glUniform1i(prog.uniform("uAngular"), res.angular);
+    std::array<glm::ivec2, kFaceCount> faceSamples{};
+    for (int f = 0; f < kFaceCount; ++f) faceSamples[std::size_t(f)] = res.samples(f);
+    std::array<GLint, kFacePairCount> viewBase{}, rowBase{};
+    for (int p = 0; p < kFacePairCount; ++p) {
+        viewBase[std::size_t(p)] = pairViewBase(res, p);
+        rowBase[std::size_t(p)] = volumeRowBase(res, p);
+    }
+    glUniform2iv(prog.uniform("uFaceSamples"), kFaceCount, &faceSamples[0][0]);
+    glUniform1iv(prog.uniform("uPairViewBase"), kFacePairCount, viewBase.data());
+    glUniform1iv(prog.uniform("uPairRowBase"), kFacePairCount, rowBase.data());
     glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
     glUniform2iv(prog.uniform("uTiles"), 1, &lf.tiles()[0]);
     if (world.environment) {

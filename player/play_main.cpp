@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
     CLI::App app{"cslf-play: walk around a light field"};
     Options o;
     app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")->check(CLI::ExistingFile);
-    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset");
+    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
     app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);

@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
     app.add_option("--codec", o.codec, "analytic scene: store through this codec first (rgba8, bc1, rgba16f)");
     app.add_option("--layout", o.layout, "GPU layout: auto (volume unless block-compressed), atlas (the paper's way), volume")
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
-    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset");
+    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
     app.add_option("--angular", o.angular, "analytic light field: N samples per face side")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
     app.add_option("--views", o.views, "camera views JSON (docs/conventions.md)")->required()->check(CLI::ExistingFile);

@@ -26,7 +26,7 @@ vec4 sampleView(int pair, int i, int j, vec2 st) {
 }
 
 vec3 samplePoint(int m, int i, int j, vec3 halfExtents) {
-    return facePoint(m, (vec2(i, j) + 0.5) / float(uAngular), halfExtents);
+    return facePoint(m, (vec2(i, j) + 0.5) / vec2(uFaceSamples[m]), halfExtents);
 }
 
 bool isFiniteDepth(float d) { return d < kBig; }
@@ -51,16 +51,17 @@ vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents) {
     vec3 b = facePoint(c.n, c.st, halfExtents);
     float len = length(b - a);
     vec3 dir = (b - a) / len;
-    int i0 = clamp(int(floor(c.uv.x * float(uAngular))), 0, uAngular - 1);
-    int j0 = clamp(int(floor(c.uv.y * float(uAngular))), 0, uAngular - 1);
+    ivec2 samples = uFaceSamples[c.m];  // taps on other exit faces share face m's grid
+    int i0 = clamp(int(floor(c.uv.x * float(samples.x))), 0, samples.x - 1);
+    int j0 = clamp(int(floor(c.uv.y * float(samples.y))), 0, samples.y - 1);
     vec3 p0 = samplePoint(c.m, i0, j0, halfExtents);
 
     // 1. The surface point: the nearest surface the four closest sample points see towards
     // b, then refined from the nearest sample point.
     float z = len;
     bool surface = false;
-    Taps1D bu = taps1D(kLinear, c.uv.x * float(uAngular) - 0.5, uAngular);
-    Taps1D bv = taps1D(kLinear, c.uv.y * float(uAngular) - 0.5, uAngular);
+    Taps1D bu = taps1D(kLinear, c.uv.x * float(samples.x) - 0.5, samples.x);
+    Taps1D bv = taps1D(kLinear, c.uv.y * float(samples.y) - 0.5, samples.y);
     int pairN = facePairIndex(c.m, c.n);
     for (int q = 0; q < 4; ++q) {
         int i = bu.index[q & 1], j = bv.index[q >> 1];

@@ -29,7 +29,10 @@ uniform vec3 uForward;          // camera basis: forward, and right and up scale
 uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
 uniform vec3 uUp;               // uForward + x uRight + y uUp (docs/conventions.md)
 uniform vec2 uViewportSize;
-uniform int uAngular;           // N
+uniform int uAngular;           // N: the largest per-face count (the volume's slices)
+uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid (docs/conventions.md)
+uniform int uPairViewBase[30];  // global view index of each pair's first view
+uniform int uPairRowBase[30];   // volume: the tile of each pair's row j = 0
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
 uniform usampler2D uViewTable;  // view g at texel (g % 4096, g / 4096): slot, empty or missing
@@ -60,7 +63,7 @@ const uint kMissingView = 0xFFFFFFFEu;  // not captured: the ray is uncovered
 // and one fetch per tap is saved (60 % of CBSI's time in the atlas on llvmpipe).
 const bool kSparse = CSLF_SPARSE != 0;
 uint viewSlot(int pair, int i, int j) {
-    int g = (pair * uAngular + j) * uAngular + i;
+    int g = uPairViewBase[pair] + j * uFaceSamples[pair / 5].x + i;
     return kSparse ? texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r : uint(g);
 }
 
@@ -79,17 +82,18 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     return texture(uAtlas, vec3(tc, float(layer)));
 }
 
-// Volume: tile (pair N + j), slice coordinate a along u (sample i at a = i), clamped to the
-// grid so the filter's clamp-to-edge matches the clamped taps of taps1D.
+// Volume: tile (row base of the pair + j), slice coordinate a along u (sample i at a = i),
+// clamped to the face's grid so the filter's clamp-to-edge matches the clamped taps of
+// taps1D (slices past a face's Nu are zeros, never read).
 vec4 fetchVolume(int pair, int j, float a, vec2 st, bool nearest) {
-    vec2 rowAndColumn = divMod(float(pair * uAngular + j), float(uTiles.x));
+    vec2 rowAndColumn = divMod(float(uPairRowBase[pair] + j), float(uTiles.x));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
     if (nearest) {
         ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
         return texelFetch(uVolume, ivec3(tile * uSpatial + xy, int(a)), 0);
     }
     vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);
-    float z = (clamp(a, 0.0, float(uAngular - 1)) + 0.5) / float(uAngular);
+    float z = (clamp(a, 0.0, float(uFaceSamples[pair / 5].x - 1)) + 0.5) / float(uAngular);
     return texture(uVolume, vec3(tc, z));
 }
 
@@ -125,15 +129,16 @@ void main() {
     }
     int pair = facePairIndex(c.m, c.n);
     // Uncovered (docs/conventions.md): the nearest angular sample's view was not captured.
-    Taps1D nearestU = taps1D(kNearest, c.uv.x * float(uAngular) - 0.5, uAngular);
-    Taps1D nearestV = taps1D(kNearest, c.uv.y * float(uAngular) - 0.5, uAngular);
+    ivec2 samples = uFaceSamples[c.m];
+    Taps1D nearestU = taps1D(kNearest, c.uv.x * float(samples.x) - 0.5, samples.x);
+    Taps1D nearestV = taps1D(kNearest, c.uv.y * float(samples.y) - 0.5, samples.y);
     if (kSparse && viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
         fragColour = vec4(backgroundRadiance(d), -1.0);
         return;
     }
     int kernel = angularKernel(kKernels);
-    Taps1D tu = taps1D(kernel, c.uv.x * float(uAngular) - 0.5, uAngular);
-    Taps1D tv = taps1D(kernel, c.uv.y * float(uAngular) - 0.5, uAngular);
+    Taps1D tu = taps1D(kernel, c.uv.x * float(samples.x) - 0.5, samples.x);
+    Taps1D tv = taps1D(kernel, c.uv.y * float(samples.y) - 0.5, samples.y);
     if (kDepthCorrected) {
         vec4 corrected = depthCorrectedSample(c, tu, tv, uHalfExtents);
         fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * backgroundRadiance(d), corrected.a);

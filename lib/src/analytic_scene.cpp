@@ -24,11 +24,21 @@ glm::vec3 floorTexture(const glm::dvec3& q) {
     return {0.5 + 0.4 * c, 0.5 + 0.3 * c, 0.35 - 0.25 * c};
 }
 
+// Spheres of radius 0.5 over a textured floor square; the cube scenes have one sphere, the
+// wide one (an elongated scene, for tight boxes) three in a row along X.
 class SphereAndFloor final : public AnalyticScene {
 public:
-    SphereAndFloor(glm::dvec3 offset, bool glossy) : offset_(offset), glossy_(glossy) {}
+    SphereAndFloor(glm::dvec3 offset, bool glossy, bool wide)
+        : offset_(offset), glossy_(glossy), floorHalfX_(wide ? 2.45 : 0.85),
+          halfExtents_(wide ? glm::dvec3(2.6, 1.0, 1.0) : glm::dvec3(1.0)) {
+        if (wide) {
+            centres_ = {{-1.6, 0.05, 0.1}, {0.1, 0.05, 0.1}, {1.7, -0.1, 0.0}};
+        } else {
+            centres_ = {kSphereCentre};
+        }
+    }
 
-    Box box() const override { return {offset_, glm::dvec3(1.0)}; }
+    Box box() const override { return {offset_, halfExtents_}; }
 
     std::optional<SurfaceHit> trace(const glm::dvec3& origin,
                                     const glm::dvec3& dir) const override {
@@ -38,27 +48,30 @@ public:
             if (t > kMinDistance && (!best || t < best->distance)) best = SurfaceHit{t, radiance};
         };
         // Sphere: |o + t d - c|^2 = r^2 with the stable quadratic form.
-        const glm::dvec3 oc = o - kSphereCentre;
-        const double b = glm::dot(oc, dir);
-        const double disc = b * b - (glm::dot(oc, oc) - kSphereRadius * kSphereRadius);
-        if (disc >= 0.0) {
-            const double root = std::sqrt(disc);
-            const double t = (-b - root > kMinDistance) ? -b - root : -b + root;
-            const glm::dvec3 q = o + t * dir - kSphereCentre;
-            glm::vec3 radiance = sphereTexture(q);
-            if (glossy_) {
-                const glm::dvec3 normal = q / kSphereRadius;
-                const glm::dvec3 mirrored = glm::reflect(dir, normal);
-                const double lobe = std::max(0.0, glm::dot(mirrored, kLight));
-                radiance += glm::vec3(float(0.9 * std::pow(lobe, 16.0)));
+        for (const glm::dvec3& centre : centres_) {
+            const glm::dvec3 oc = o - centre;
+            const double b = glm::dot(oc, dir);
+            const double disc = b * b - (glm::dot(oc, oc) - kSphereRadius * kSphereRadius);
+            if (disc >= 0.0) {
+                const double root = std::sqrt(disc);
+                const double t = (-b - root > kMinDistance) ? -b - root : -b + root;
+                const glm::dvec3 q = o + t * dir - centre;
+                glm::vec3 radiance = sphereTexture(q);
+                if (glossy_) {
+                    const glm::dvec3 normal = q / kSphereRadius;
+                    const glm::dvec3 mirrored = glm::reflect(dir, normal);
+                    const double lobe = std::max(0.0, glm::dot(mirrored, kLight));
+                    radiance += glm::vec3(float(0.9 * std::pow(lobe, 16.0)));
+                }
+                consider(t, radiance);
             }
-            consider(t, radiance);
         }
-        // Floor: the square |x|, |y| <= 0.85 at z = -0.7, seen from either side.
+        // Floor: the rectangle |x| <= 0.85 (wide: 2.45), |y| <= 0.85 at z = -0.7, seen from
+        // either side.
         if (dir.z != 0.0) {
             const double t = (kFloorZ - o.z) / dir.z;
             const glm::dvec3 q = o + t * dir;
-            if (std::abs(q.x) <= 0.85 && std::abs(q.y) <= 0.85) consider(t, floorTexture(q));
+            if (std::abs(q.x) <= floorHalfX_ && std::abs(q.y) <= 0.85) consider(t, floorTexture(q));
         }
         return best;
     }
@@ -70,34 +83,44 @@ private:
     inline static const glm::dvec3 kLight = glm::normalize(glm::dvec3(1.0, -1.0, 2.0));
     glm::dvec3 offset_;
     bool glossy_;
+    double floorHalfX_;
+    glm::dvec3 halfExtents_;
+    std::vector<glm::dvec3> centres_;
 };
 
 }  // namespace
 
 std::vector<std::string> analyticSceneNames() {
-    return {"matte", "glossy", "matte-offset", "glossy-offset"};
+    return {"matte", "glossy", "matte-offset", "glossy-offset", "glossy-wide"};
 }
 
 std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name) {
     const glm::dvec3 farAway(1000.0, -2000.0, 500.0);
-    if (name == "matte") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), false);
-    if (name == "glossy") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), true);
-    if (name == "matte-offset") return std::make_unique<SphereAndFloor>(farAway, false);
-    if (name == "glossy-offset") return std::make_unique<SphereAndFloor>(farAway, true);
+    if (name == "matte") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), false, false);
+    if (name == "glossy") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), true, false);
+    if (name == "matte-offset") return std::make_unique<SphereAndFloor>(farAway, false, false);
+    if (name == "glossy-offset") return std::make_unique<SphereAndFloor>(farAway, true, false);
+    if (name == "glossy-wide") return std::make_unique<SphereAndFloor>(glm::dvec3(0.0), true, true);
     throw Error("unknown analytic scene '" + std::string(name) +
-                "' (known: matte, glossy, matte-offset, glossy-offset)");
+                "' (known: matte, glossy, matte-offset, glossy-offset, glossy-wide)");
 }
 
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res) {
     LightField lf(box, res);
     lf.allocateDepth(res.spatial);
-    const int n = res.angular, w = res.spatial;
-    parallelFor(kFacePairCount * n, [&](int job) {
-        const FacePair fp = facePairOf(job / n);
-        const int j = job % n;
-        for (int i = 0; i < n; ++i) {
+    const int w = res.spatial;
+    // One job per row j of a pair's views.
+    std::vector<glm::ivec2> rows;
+    for (int pair = 0; pair < kFacePairCount; ++pair) {
+        for (int j = 0; j < res.samples(facePairOf(pair).m).y; ++j) rows.push_back({pair, j});
+    }
+    parallelFor(int(rows.size()), [&](int job) {
+        const FacePair fp = facePairOf(rows[std::size_t(job)].x);
+        const int j = rows[std::size_t(job)].y;
+        const glm::ivec2 n = res.samples(fp.m);
+        for (int i = 0; i < n.x; ++i) {
             const glm::dvec3 from = box.center + facePoint<double>(
-                fp.m, {cellCentre(i, n), cellCentre(j, n)}, box.halfExtents);
+                fp.m, {cellCentre(i, n.x), cellCentre(j, n.y)}, box.halfExtents);
             auto pixels = lf.view({fp.m, i, j, fp.n});
             auto depth = lf.viewDepth({fp.m, i, j, fp.n});
             for (int y = 0; y < w; ++y) {

@@ -194,8 +194,28 @@ Capture openCapture(const fs::path& dirIn) {
                                     "angular_resolution", 1, kMaxCaptureAngular));
     cap.res.spatial = int(integerIn(mf, member(mf, man, "spatial_resolution", ""),
                                     "spatial_resolution", 1, kMaxCaptureSpatial));
+    if (const auto it = man.find("face_samples"); it != man.end() && !it->is_null()) {
+        if (!it->is_array() || it->size() != std::size_t(kFaceCount)) {
+            fail(mf, "\"face_samples\" must be an array of 6 [Nu, Nv] pairs, got " + typeName(*it));
+        }
+        std::array<glm::ivec2, kFaceCount> samples{};
+        for (std::size_t f = 0; f < std::size_t(kFaceCount); ++f) {
+            const json& s = (*it)[f];
+            const std::string what = "face_samples[" + std::to_string(f) + "]";
+            if (!s.is_array() || s.size() != 2) fail(mf, "\"" + what + "\" must be [Nu, Nv], got " + typeName(s));
+            for (std::size_t k = 0; k < 2; ++k) {
+                samples[f][int(k)] = int(integerIn(mf, s[k], what + "[" + std::to_string(k) + "]", 1, cap.res.angular));
+            }
+        }
+        const Resolution res = withFaceSamples(samples, cap.res.spatial);
+        if (res.angular != cap.res.angular) {
+            fail(mf, "\"face_samples\" count at most " + std::to_string(res.angular) +
+                         " per side, but \"angular_resolution\" is " + std::to_string(cap.res.angular));
+        }
+        cap.res = res;
+    }
     const int n = cap.res.angular;
-    const std::size_t total = std::size_t(kFacePairCount) * std::size_t(n) * std::size_t(n);
+    const std::size_t total = std::size_t(viewCount(cap.res));
     cap.pairCaptured.fill(true);
     if (const auto it = man.find("captured_pairs"); it != man.end()) {
         if (!it->is_array() || it->empty() || it->size() > std::size_t(kFacePairCount)) {
@@ -242,7 +262,8 @@ Capture openCapture(const fs::path& dirIn) {
     }
     if (views.size() > total) {
         fail(mf, "lists " + std::to_string(views.size()) + " views, more than the " +
-                     std::to_string(total) + " of an N = " + std::to_string(n) + " capture");
+                     std::to_string(total) + " of an N = " + std::to_string(n) + " capture" +
+                     (cap.res.uniform() ? "" : " on these face_samples"));
     }
     cap.views.resize(total);
     std::vector<bool> seen(total, false);
@@ -253,8 +274,8 @@ Capture openCapture(const fs::path& dirIn) {
         ViewId id;
         id.m = int(integerIn(mf, member(mf, v, "m", where), where + "m", 0, 5));
         id.n = int(integerIn(mf, member(mf, v, "n", where), where + "n", 0, 5));
-        id.i = int(integerIn(mf, member(mf, v, "i", where), where + "i", 0, n - 1));
-        id.j = int(integerIn(mf, member(mf, v, "j", where), where + "j", 0, n - 1));
+        id.i = int(integerIn(mf, member(mf, v, "i", where), where + "i", 0, cap.res.samples(id.m).x - 1));
+        id.j = int(integerIn(mf, member(mf, v, "j", where), where + "j", 0, cap.res.samples(id.m).y - 1));
         if (id.m == id.n) fail(mf, "\"" + where + "m\" and \"n\" are both " + std::to_string(id.m));
         const std::string name = viewName(id);
         if (v.contains("name") && (!v["name"].is_string() || v["name"].get<std::string>() != name)) {
@@ -268,7 +289,7 @@ Capture openCapture(const fs::path& dirIn) {
         if (!file.is_string() || file.get<std::string>().empty()) {
             fail(mf, "\"" + where + "file\" must be a non-empty string");
         }
-        const int g = globalIndex(id, n);
+        const int g = globalIndex(id, cap.res);
         if (!cap.captured(g)) {
             fail(mf, "view " + name + " is of pair " + std::to_string(facePairIndex(id.m, id.n)) +
                          ", which \"captured_pairs\" leaves out");
@@ -283,9 +304,7 @@ Capture openCapture(const fs::path& dirIn) {
         if (!cap.captured(int(g))) continue;
         ++expected;
         if (!seen[g]) {
-            const int pair = int(g) / (n * n), r = int(g) % (n * n);
-            const FacePair fp = facePairOf(pair);
-            if (missing++ == 0) example = viewName({fp.m, r % n, r / n, fp.n});
+            if (missing++ == 0) example = viewName(viewOfGlobalIndex(int(g), cap.res));
         }
     }
     if (missing > 0) {
@@ -462,7 +481,7 @@ LightField readCapture(const fs::path& dir, const CaptureReadOptions& options,
     CaptureStats local;
     CaptureStats& stats = statsOut ? *statsOut : local;
     parallelFor(int(cap.views.size()), [&](int g) {
-        const ViewId id = viewOfGlobalIndex(g, cap.res.angular);
+        const ViewId id = viewOfGlobalIndex(g, cap.res);
         if (!cap.captured(g)) {
             lf.setViewState(id, ViewState::Missing);
             return;
@@ -502,9 +521,10 @@ void writeCaptureView(const fs::path& file, int width, std::span<const glm::vec4
 
 void writeCapture(const fs::path& dir, const LightField& lf, std::span<const float> depth,
                   bool half, const json& extra) {
-    const int n = lf.angular(), w = lf.spatial();
+    const Resolution res = lf.resolution();
+    const int w = lf.spatial();
     const std::size_t w2 = std::size_t(w) * std::size_t(w);
-    const std::size_t total = std::size_t(kFacePairCount) * std::size_t(n) * std::size_t(n);
+    const std::size_t total = std::size_t(viewCount(res));
     if (!depth.empty() && depth.size() != total * w2) {
         throw Error(dir.string() + ": depth has " + std::to_string(depth.size()) +
                     " values, the light field needs " + std::to_string(total * w2));
@@ -516,12 +536,13 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     json capturedPairs = json::array();
     for (int pair = 0; pair < kFacePairCount; ++pair) {
         int missing = 0;
-        for (int k = 0; k < n * n; ++k) {
-            missing += lf.viewState(viewOfGlobalIndex(pair * n * n + k, n)) == ViewState::Missing;
+        const int views = viewsOfPair(res, pair);
+        for (int k = 0; k < views; ++k) {
+            missing += lf.viewState(viewOfGlobalIndex(pairViewBase(res, pair) + k, res)) == ViewState::Missing;
         }
-        if (missing != 0 && missing != n * n) {
+        if (missing != 0 && missing != views) {
             throw Error(dir.string() + ": face pair " + std::to_string(pair) + " is missing " +
-                        std::to_string(missing) + " of its " + std::to_string(n * n) +
+                        std::to_string(missing) + " of its " + std::to_string(views) +
                         " views; a capture holds whole pairs only");
         }
         if (missing == 0) capturedPairs.push_back(pair);
@@ -530,8 +551,8 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     json views = json::array();
     std::vector<ViewId> ids;
     for (int m = 0; m < 6; ++m) {
-        for (int i = 0; i < n; ++i) {
-            for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < res.samples(m).x; ++i) {
+            for (int j = 0; j < res.samples(m).y; ++j) {
                 for (int nn = 0; nn < 6; ++nn) {
                     if (nn == m) continue;
                     const ViewId id{m, i, j, nn};
@@ -547,7 +568,7 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     }
     parallelFor(int(ids.size()), [&](int k) {
         const ViewId& id = ids[std::size_t(k)];
-        const int g = globalIndex(id, n);
+        const int g = globalIndex(id, res);
         const auto d = depth.empty() ? std::span<const float>()
                                      : depth.subspan(std::size_t(g) * w2, w2);
         writeCaptureView(dir / "views" / (viewName(id) + ".exr"), w, lf.view(id), d, half);
@@ -559,12 +580,16 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
                 {"box",
                  {{"center", {b.center.x, b.center.y, b.center.z}},
                   {"half_extents", {b.halfExtents.x, b.halfExtents.y, b.halfExtents.z}}}},
-                {"angular_resolution", n},
+                {"angular_resolution", res.angular},
                 {"spatial_resolution", w},
                 {"pair_numbering", "pair = 5*m + (n < m ? n : n - 1)"},
                 {"total_views", total},
                 {"views", views}};
     if (capturedPairs.size() < std::size_t(kFacePairCount)) man["captured_pairs"] = capturedPairs;
+    if (!res.uniform()) {
+        man["face_samples"] = json::array();
+        for (int f = 0; f < kFaceCount; ++f) man["face_samples"].push_back({res.samples(f).x, res.samples(f).y});
+    }
     for (const auto& [key, value] : extra.items()) man[key] = value;
     writeFileAtomically(dir / "manifest.json", man.dump(1) + "\n");
 }

@@ -25,8 +25,8 @@ std::optional<Reprojection> reproject(int m, const glm::dvec3& p, const glm::dve
     return Reprojection{r->n, r->st};
 }
 
-glm::dvec3 samplePoint(int m, int i, int j, int angular, const glm::dvec3& half) {
-    return facePoint<double>(m, {cellCentre(i, angular), cellCentre(j, angular)}, half);
+glm::dvec3 samplePoint(int m, int i, int j, glm::ivec2 samples, const glm::dvec3& half) {
+    return facePoint<double>(m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
 }
 
 }  // namespace
@@ -36,16 +36,18 @@ glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords<double>& c,
         throw Error(std::string(interpName(mode)) + " needs the light field's depth, and it has none");
     }
     const glm::dvec3 half = lf.box().halfExtents;
-    const int n = lf.angular();
+    const glm::ivec2 n = lf.samples(c.m);  // taps on other exit faces share face m's grid
     const BoxSegment<double> seg = segmentOf(c, half);
     const glm::dvec3 a = seg.from;
     const double length = glm::length(seg.to - seg.from);
     const glm::dvec3 dir = (seg.to - seg.from) / length;
 
-    const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n), n);
-    const auto tv = taps1D(angularKernel(mode), gridCoordinate(c.uv.y, n), n);
-    const auto nearest = [n](double x) { return taps1D(Kernel1D::Nearest, gridCoordinate(x, n), n).index[0]; };
-    const int i0 = nearest(c.uv.x), j0 = nearest(c.uv.y);
+    const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n.x), n.x);
+    const auto tv = taps1D(angularKernel(mode), gridCoordinate(c.uv.y, n.y), n.y);
+    const auto nearest = [](double x, int count) {
+        return taps1D(Kernel1D::Nearest, gridCoordinate(x, count), count).index[0];
+    };
+    const int i0 = nearest(c.uv.x, n.x), j0 = nearest(c.uv.y, n.y);
     const glm::dvec3 p0 = samplePoint(c.m, i0, j0, n, half);
 
     // 1. The surface point: z along the ray from a. First the nearest surface that the four
@@ -54,8 +56,8 @@ glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords<double>& c,
     // sample point, whose view of x decides which side of the edge the ray is on.
     double z = length;
     bool surface = false;
-    const auto bl = taps1D(Kernel1D::Linear, gridCoordinate(c.uv.x, n), n);
-    const auto bv = taps1D(Kernel1D::Linear, gridCoordinate(c.uv.y, n), n);
+    const auto bl = taps1D(Kernel1D::Linear, gridCoordinate(c.uv.x, n.x), n.x);
+    const auto bv = taps1D(Kernel1D::Linear, gridCoordinate(c.uv.y, n.y), n.y);
     const int pairN = facePairIndex(c.m, c.n);
     for (int b = 0; b < 2; ++b) {
         for (int q = 0; q < 2; ++q) {

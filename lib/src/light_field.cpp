@@ -13,10 +13,15 @@ LightField::LightField(const Box& box, Resolution res) : box_(box), res_(res) {
     if (res.angular < 1 || res.spatial < 1) {
         throw Error("light field resolution must be at least 1x1 samples and 1x1 pixels");
     }
-    texels_.resize(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular *
-                   res.spatial * res.spatial);
-    states_.assign(static_cast<std::size_t>(kFacePairCount) * res.angular * res.angular,
-                   ViewState::Stored);
+    for (int f = 0; f < kFaceCount; ++f) {
+        if (res.samples(f).x < 1 || res.samples(f).y < 1) {
+            throw Error("light field resolution must be at least 1x1 samples on every face");
+        }
+    }
+    for (int p = 0; p < kFacePairCount; ++p) pairBase_[std::size_t(p)] = pairViewBase(res, p);
+    const std::size_t views = static_cast<std::size_t>(viewCount(res));
+    texels_.resize(views * static_cast<std::size_t>(res.spatial) * static_cast<std::size_t>(res.spatial));
+    states_.assign(views, ViewState::Stored);
 }
 
 void LightField::setViewState(const ViewId& v, ViewState s) {
@@ -32,9 +37,9 @@ void LightField::setViewState(const ViewId& v, ViewState s) {
 }
 
 bool LightField::covers(const RayCoords<double>& c) const {
-    const int n = res_.angular;
-    const int i = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.x, n), n).index[0];
-    const int j = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.y, n), n).index[0];
+    const glm::ivec2 n = res_.samples(c.m);
+    const int i = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.x, n.x), n.x).index[0];
+    const int j = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.y, n.y), n.y).index[0];
     return viewState({c.m, i, j, c.n}) != ViewState::Missing;
 }
 
@@ -97,9 +102,9 @@ glm::dvec4 LightField::sampleView(int pair, int i, int j, const glm::dvec2& st,
 glm::vec4 LightField::sample(const RayCoords<double>& c, Interp mode) const {
     if (isDepthCorrected(mode)) return sampleDepthCorrected(*this, c, mode);
     const int pair = facePairIndex(c.m, c.n);
-    const int n = res_.angular;
-    const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n), n);
-    const auto tv = taps1D(angularKernel(mode), gridCoordinate(c.uv.y, n), n);
+    const glm::ivec2 n = res_.samples(c.m);
+    const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n.x), n.x);
+    const auto tv = taps1D(angularKernel(mode), gridCoordinate(c.uv.y, n.y), n.y);
     glm::dvec4 sum(0.0);
     for (int b = 0; b < tv.count; ++b) {
         for (int a = 0; a < tu.count; ++a) {

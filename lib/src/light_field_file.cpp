@@ -147,11 +147,17 @@ struct Header {
     std::uint64_t environmentOffset = 0, environmentSize = 0;
     std::uint32_t environmentWidth = 0, environmentHeight = 0;
     std::uint32_t environmentEncoding = kEnvironmentNone, environmentCrc = 0;
+    // Version 3: the per-face sample grids (Nu, Nv); all 0: N x N on every face.
+    std::uint16_t faceSamples[kFaceCount][2]{};
 };
 
 class Writer {
 public:
     explicit Writer(std::byte* p) : p_(p) {}
+    void u16(std::size_t at, std::uint16_t v) {
+        p_[at] = std::byte(v & 0xffu);
+        p_[at + 1] = std::byte(v >> 8);
+    }
     void u32(std::size_t at, std::uint32_t v) {
         for (int k = 0; k < 4; ++k) p_[at + k] = std::byte((v >> (8 * k)) & 0xffu);
     }
@@ -168,6 +174,9 @@ private:
 class Reader {
 public:
     explicit Reader(const std::byte* p) : p_(p) {}
+    std::uint16_t u16(std::size_t at) const {
+        return std::uint16_t(std::uint16_t(p_[at]) | (std::uint16_t(p_[at + 1]) << 8));
+    }
     std::uint32_t u32(std::size_t at) const {
         std::uint32_t v = 0;
         for (int k = 0; k < 4; ++k) v |= std::uint32_t(p_[at + k]) << (8 * k);
@@ -220,6 +229,9 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     w.u32(208, h.environmentHeight);
     w.u32(212, h.environmentEncoding);
     w.u32(216, h.environmentCrc);
+    for (int f = 0; f < kFaceCount; ++f) {
+        for (int k = 0; k < 2; ++k) w.u16(220 + 4 * std::size_t(f) + 2 * std::size_t(k), h.faceSamples[f][k]);
+    }
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     return b;
 }
@@ -229,6 +241,32 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
 }
 
 std::string str(std::uint64_t v) { return std::to_string(v); }
+
+// The resolution a header gives, its per-face grids checked: all zero (N x N), or each count
+// in 1..N with N the largest.
+Resolution headerResolution(const Header& h, const std::string& name) {
+    const Resolution uniform{int(h.angular), int(h.spatial)};
+    bool any = false;
+    for (const auto& s : h.faceSamples) any = any || s[0] != 0 || s[1] != 0;
+    if (!any) return uniform;
+    std::array<glm::ivec2, kFaceCount> samples{};
+    int largest = 0;
+    for (int f = 0; f < kFaceCount; ++f) {
+        samples[std::size_t(f)] = {h.faceSamples[f][0], h.faceSamples[f][1]};
+        for (int k = 0; k < 2; ++k) {
+            if (h.faceSamples[f][k] < 1 || h.faceSamples[f][k] > h.angular) {
+                fail(name, "face " + std::string(kFaceNames[std::size_t(f)]) + "'s sample grid " +
+                               str(h.faceSamples[f][0]) + "x" + str(h.faceSamples[f][1]) +
+                               " is not within 1.." + str(h.angular) + " (N) on both sides");
+            }
+            largest = std::max<int>(largest, h.faceSamples[f][k]);
+        }
+    }
+    if (largest != int(h.angular)) {
+        fail(name, "the largest face sample count is " + str(std::uint64_t(largest)) + ", N is " + str(h.angular));
+    }
+    return withFaceSamples(samples, int(h.spatial));
+}
 
 // The environment section (version 3) follows the last of the others.
 void checkEnvironmentSection(const Header& h, std::uint64_t sectionsEnd, std::uint64_t actualSize,
@@ -322,6 +360,9 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         h.environmentHeight = r.u32(208);
         h.environmentEncoding = r.u32(212);
         h.environmentCrc = r.u32(216);
+        for (int f = 0; f < kFaceCount; ++f) {
+            for (int k = 0; k < 2; ++k) h.faceSamples[f][k] = r.u16(220 + 4 * std::size_t(f) + 2 * std::size_t(k));
+        }
     }
 
     if (actualSize < h.fileSize) {
@@ -351,7 +392,7 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         fail(name, "spatial resolution " + str(h.spatial) + " is not a multiple of 4 (" +
                        std::string(codecName(codec)) + ")");
     }
-    const std::uint64_t views = 30ull * h.angular * h.angular;
+    const std::uint64_t views = std::uint64_t(viewCount(headerResolution(h, name)));
     if (h.version == 1) h.storedViews = std::uint32_t(views);
     if (h.storedViews > views) {
         fail(name, "stored view count " + str(h.storedViews) + " is more than the " + str(views) +
@@ -439,12 +480,12 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     return h;
 }
 
-LightFieldFile fromHeader(const Header& h) {
+LightFieldFile fromHeader(const Header& h, const std::string& name) {
     LightFieldFile f;
     f.formatVersion = h.version;
     f.box.center = {h.center[0], h.center[1], h.center[2]};
     f.box.halfExtents = {h.half[0], h.half[1], h.half[2]};
-    f.res = {int(h.angular), int(h.spatial)};
+    f.res = headerResolution(h, name);
     f.codec = static_cast<Codec>(h.codec);
     f.tilesPerSide = int(h.tiles);
     f.layers = int(h.layers);
@@ -556,6 +597,11 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
         h.background[k] = lf.background[k];
     }
     h.angular = std::uint32_t(lf.res.angular);
+    if (!lf.res.uniform()) {
+        for (int f = 0; f < kFaceCount; ++f) {
+            for (int k = 0; k < 2; ++k) h.faceSamples[f][k] = std::uint16_t(lf.res.samples(f)[k]);
+        }
+    }
     h.spatial = std::uint32_t(lf.res.spatial);
     h.codec = static_cast<std::uint32_t>(lf.codec);
     h.tiles = std::uint32_t(lf.tilesPerSide);
@@ -611,7 +657,7 @@ std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, in
 
 LightFieldFile parseLightFieldFile(std::span<const std::byte> bytes, const std::string& name) {
     const Header h = decodeHeader(bytes, bytes.size(), name);
-    LightFieldFile f = fromHeader(h);
+    LightFieldFile f = fromHeader(h, name);
     const auto payload = bytes.subspan(h.payloadOffset, h.payloadSize);
     if (kVerifyChecksums && crc32(payload) != h.payloadCrc) fail(name, "payload checksum mismatch (corrupt file)");
     f.payload.assign(payload.begin(), payload.end());
@@ -642,7 +688,7 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(headHave));
     if (!in) fail(name, "cannot read the header");
     const Header h = decodeHeader(std::span<const std::byte>(head.data(), headHave), size, name);
-    LightFieldFile f = fromHeader(h);
+    LightFieldFile f = fromHeader(h, name);
     const auto readSection = [&](std::uint64_t offset, std::uint64_t bytes,
                                  std::vector<std::byte>& out, const char* what) {
         out.resize(static_cast<std::size_t>(bytes));
@@ -961,11 +1007,12 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads) 
     options.codec = codec;
     options.threads = threads;
     options.depthDivisor = lf.hasDepth() ? lf.spatial() / lf.depthResolution() : 0;
-    const int n = lf.angular(), w = lf.spatial(), div = options.depthDivisor;
-    options.captured = [&](int g) { return lf.viewState(viewOfGlobalIndex(g, n)) != ViewState::Missing; };
+    const Resolution res = lf.resolution();
+    const int w = lf.spatial(), div = options.depthDivisor;
+    options.captured = [&](int g) { return lf.viewState(viewOfGlobalIndex(g, res)) != ViewState::Missing; };
     return encodeViews(lf.box(), lf.resolution(), options,
                        [&](int g, std::span<glm::vec4> rgba, std::span<float> depth) {
-                           const ViewId v = viewOfGlobalIndex(g, n);
+                           const ViewId v = viewOfGlobalIndex(g, res);
                            const auto view = lf.view(v);
                            std::copy(view.begin(), view.end(), rgba.begin());
                            if (div == 0) return;
@@ -997,13 +1044,12 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
 
 LightField decodeLightField(const LightFieldFile& f, int threads) {
     LightField lf(f.box, f.res);
-    const int n = f.res.angular;
     for (int g = 0; g < f.views(); ++g) {
-        if (f.viewState(g) != ViewState::Stored) lf.setViewState(viewOfGlobalIndex(g, n), f.viewState(g));
+        if (f.viewState(g) != ViewState::Stored) lf.setViewState(viewOfGlobalIndex(g, f.res), f.viewState(g));
     }
     if (f.depthResolution > 0) lf.allocateDepth(f.depthResolution);  // +inf: nothing hit
     parallelFor(f.views(), [&](int g) {
-        const ViewId v = viewOfGlobalIndex(g, n);
+        const ViewId v = viewOfGlobalIndex(g, f.res);
         decodeView(f, g, lf.view(v));
         if (f.depthResolution == 0) return;
         const auto in = f.viewDepth(g);  // empty for empty and missing views

@@ -7,6 +7,7 @@ add_executable(cslf_core_tests
   camera_test.cpp
   depth_correction_test.cpp
   environment_map_test.cpp
+  sample_grid_test.cpp
 )
 target_link_libraries(cslf_core_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
 gtest_discover_tests(cslf_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

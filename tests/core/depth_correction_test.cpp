@@ -20,7 +20,7 @@ LightField randomLightFieldSeeingNothing(Resolution res) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> c(0.0f, 1.0f);
     for (int g = 0; g < kFacePairCount * res.angular * res.angular; ++g) {
-        for (glm::vec4& t : lf.view(viewOfGlobalIndex(g, res.angular))) t = {c(rng), c(rng), c(rng), c(rng)};
+        for (glm::vec4& t : lf.view(viewOfGlobalIndex(g, res))) t = {c(rng), c(rng), c(rng), c(rng)};
     }
     lf.allocateDepth(res.spatial);
     return lf;

@@ -179,6 +179,37 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
     EXPECT_TRUE(openCapture(dir).environmentFile.empty());
 }
 
+TEST(CaptureReader, PerFaceSampleGridsRoundTripAndAreChecked) {
+    const auto scene = makeAnalyticScene("glossy-wide");
+    const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 4), 8);
+    const LightField lf = captureAnalytic(*scene, scene->box(), res);
+    const fs::path dir = scratchDir();
+    writeCapture(dir, lf);
+    json good = loadManifest(dir);
+    EXPECT_EQ(good["face_samples"], json::parse("[[2,2],[2,2],[4,2],[4,2],[4,2],[4,2]]"));
+    EXPECT_EQ(good["views"].size(), std::size_t(viewCount(res)));
+    const LightField back = readCapture(dir);
+    for (int face = 0; face < kFaceCount; ++face) EXPECT_EQ(back.samples(face), res.samples(face));
+    const ViewId v{0, 1, 1, 3};  // the last sample of face +X's 2 x 2 grid
+    for (std::size_t p = 0; p < 64; ++p) EXPECT_NEAR(back.view(v)[p].r, lf.view(v)[p].r, 1e-3f);
+
+    json j = good;
+    j["face_samples"][2] = json::array({5, 2});
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"face_samples[2][0]\" is 5, outside 1..4");
+    j["face_samples"] = json::array({json::array({2, 2})});
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"face_samples\" must be an array of 6 [Nu, Nv] pairs");
+    j = good;
+    j["face_samples"][0] = json::array({1, 2});  // the manifest still lists m0_i1_j*
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "lists 200 views, more than the 190 of an N = 4 capture on these face_samples");
+    j = good;
+    j.erase("face_samples");  // read as 4 x 4 everywhere: the manifest lists too few views
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "missing");
+}
+
 TEST(CaptureReader, SyntheticCaptureReadsBack) {
     const fs::path dir = makeCapture(scratchDir());
     const Capture cap = openCapture(dir);
@@ -191,7 +222,7 @@ TEST(CaptureReader, SyntheticCaptureReadsBack) {
     EXPECT_EQ(cap.box.halfExtents, lf.box().halfExtents);
     const LightField back = readCapture(dir);
     for (int g = 0; g < 120; ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 2);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(2));
         EXPECT_EQ(cap.views[std::size_t(g)].file, dir / "views" / (viewName(id) + ".exr"));
         const auto a = lf.view(id), b = back.view(id);
         for (std::size_t p = 0; p < a.size(); ++p) {
@@ -386,7 +417,7 @@ TEST(CaptureReader, NanInfAndNegativePixels) {
     const Capture cap = openCapture(dir);
     std::vector<glm::vec4> out(64);
     std::vector<float> d(64);
-    readCaptureView(cap, globalIndex({1, 0, 1, 5}, 2), out, d, {}, s3);
+    readCaptureView(cap, globalIndex({1, 0, 1, 5}, test::uniformGrid(2)), out, d, {}, s3);
     EXPECT_EQ(out[3].b, 0.0f);
     EXPECT_EQ(out[4].a, 1.0f);
     EXPECT_TRUE(std::isinf(d[7]));

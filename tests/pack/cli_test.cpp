@@ -112,7 +112,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         CaptureStats stats;
         const std::vector<float> truthDepth = test::syntheticDepth(lf);
         for (int g = 0; g < 120; ++g) {
-            const ViewId id = viewOfGlobalIndex(g, 2);
+            const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(2));
             const auto a = decoded.view(id), b = unpacked.view(id);
             for (std::size_t p = 0; p < 64; ++p) ASSERT_EQ(a[p], b[p]) << codec << g << " " << p;
             readCaptureView(c, g, rgba, depth, {}, stats);
@@ -296,7 +296,7 @@ TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
     for (int g = 0; g < viewCount(kRes); ++g) {
         const int pair = g / 4;
         if (pair != facePairIndex(3, 2) && pair != facePairIndex(0, 1) && pair != facePairIndex(4, 5)) {
-            lf.setViewState(viewOfGlobalIndex(g, 2), ViewState::Missing);
+            lf.setViewState(viewOfGlobalIndex(g, test::uniformGrid(2)), ViewState::Missing);
         }
     }
     const fs::path cap = dir / "capture";
@@ -310,7 +310,7 @@ TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
     const LightFieldFile f = readLightFieldFile(out);
     int empty = 0;
     for (int g = 0; g < f.views(); ++g) {
-        const bool captured = lf.viewState(viewOfGlobalIndex(g, 2)) != ViewState::Missing;
+        const bool captured = lf.viewState(viewOfGlobalIndex(g, test::uniformGrid(2))) != ViewState::Missing;
         EXPECT_EQ(f.viewState(g) == ViewState::Missing, !captured) << g;
         empty += f.viewState(g) == ViewState::Empty;
     }

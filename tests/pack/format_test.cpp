@@ -63,8 +63,8 @@ TEST(AtlasLayout, ViewsSitInTheirSlotsTiles) {
             continue;
         }
         ++checked;
-        const ViewId id = viewOfGlobalIndex(g, 3);
-        EXPECT_EQ(globalIndex(id, 3), g);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(3));
+        EXPECT_EQ(globalIndex(id, test::uniformGrid(3)), g);
         const int tileCol = slot % t, tileRow = slot / t;
         for (int y : {0, 3, 7}) {
             for (int x : {0, 5, 7}) {
@@ -108,7 +108,7 @@ TEST(RoundTrip, Rgba16fKeepsValuesToHalfPrecision) {
     const RoundTrip rt = roundTrip(lf, Codec::Rgba16f, scratchDir());
     double maxRel = 0.0;
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 4);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(4));
         const auto a = lf.view(id), b = rt.decoded.view(id);
         for (std::size_t p = 0; p < a.size(); ++p) {
             for (int c = 0; c < 4; ++c) {
@@ -125,7 +125,7 @@ TEST(RoundTrip, Rgba8WithinSrgbQuantisation) {
     const LightField& lf = analyticLightField({4, 16});
     const RoundTrip rt = roundTrip(lf, Codec::Rgba8, scratchDir());
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 4);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(4));
         const auto a = lf.view(id), b = rt.decoded.view(id);
         for (std::size_t p = 0; p < a.size(); ++p) {
             for (int c = 0; c < 3; ++c) {
@@ -153,7 +153,7 @@ TEST(RoundTrip, Bc1AbovePsnrThresholdAndKeepsOneBitAlpha) {
     const std::uint64_t tableEnd = (payloadEnd + 4095) / 4096 * 4096 + 480 * 4;
     EXPECT_EQ(rt.bytes, (tableEnd + 4095) / 4096 * 4096 + std::uint64_t(enc.storedViews()) * 32 * 32 * 2);
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 4);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(4));
         const auto a = lf.view(id), b = rt.decoded.view(id);
         for (std::size_t p = 0; p < a.size(); ++p) {
             const float expected = a[p].a >= 127.5f / 255.0f ? 1.0f : 0.0f;
@@ -180,12 +180,12 @@ TEST(RoundTrip, Bc1StbEncoderAlsoAboveThreshold) {
     o.threads = 2;
     const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
         [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
-            const auto v = lf.view(viewOfGlobalIndex(g, 4));
+            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(4)));
             std::copy(v.begin(), v.end(), rgba.begin());
         });
     const LightField d = decodeLightField(parseLightFieldFile(serializeLightFieldFile(f), "mem"));
     for (int g = 0; g < f.views(); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 4);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(4));
         const auto a = lf.view(id), b = d.view(id);
         for (std::size_t p = 0; p < a.size(); ++p) {
             ASSERT_EQ(b[p].a, a[p].a >= 127.5f / 255.0f ? 1.0f : 0.0f) << g << " " << p;
@@ -205,7 +205,7 @@ TEST(RoundTrip, DepthSectionAtEachResolution) {
         o.depthDivisor = div;
         const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
             [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-                const auto v = lf.view(viewOfGlobalIndex(g, 2));
+                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
                 std::copy(v.begin(), v.end(), rgba.begin());
                 std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
             });
@@ -241,7 +241,7 @@ TEST(RoundTrip, InMemoryDepthSurvivesEncodeAndDecode) {
     ASSERT_EQ(back.depthResolution(), 8);
     int finite = 0;
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        const ViewId v = viewOfGlobalIndex(g, 2);
+        const ViewId v = viewOfGlobalIndex(g, test::uniformGrid(2));
         const auto a = lf.viewDepth(v), b = back.viewDepth(v);
         for (std::size_t k = 0; k < a.size(); ++k) {
             if (std::isinf(a[k])) {
@@ -280,7 +280,7 @@ TEST(Encode, NanNegativeAndHdrValuesAreClampedNeverStored) {
         });
         const LightField lf = decodeLightField(f);
         for (int g = 0; g < f.views(); ++g) {
-            for (const glm::vec4& v : lf.view(viewOfGlobalIndex(g, 1))) {
+            for (const glm::vec4& v : lf.view(viewOfGlobalIndex(g, test::uniformGrid(1)))) {
                 for (int k = 0; k < 4; ++k) {
                     EXPECT_TRUE(std::isfinite(v[k])) << codecName(c);
                     EXPECT_GE(v[k], 0.0f) << codecName(c);
@@ -300,7 +300,7 @@ protected:
         const std::vector<float> depth = test::syntheticDepth(lf);
         good = serializeLightFieldFile(encodeViews(lf.box(), lf.resolution(), o,
             [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-                const auto v = lf.view(viewOfGlobalIndex(g, 2));
+                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
                 std::copy(v.begin(), v.end(), rgba.begin());
                 std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
             }));
@@ -518,6 +518,49 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     put32(b, kEnvWidth, 0);
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("environment section given without an environment width"), std::string::npos);
+}
+
+// Per-face sample grids (version 3): header bytes 220..243, six (Nu, Nv) u16 pairs.
+constexpr std::size_t kFaceSamples = 220;
+
+TEST(RoundTrip, PerFaceSampleGrids) {
+    const auto scene = makeAnalyticScene("glossy-wide");
+    const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 6), 8);
+    const LightField lf = captureAnalytic(*scene, scene->box(), res);
+    const LightFieldFile f = encodeLightField(lf, Codec::Rgba16f, 2);
+    EXPECT_EQ(f.views(), viewCount(res));
+    const std::vector<std::byte> bytes = serializeLightFieldFile(f);
+    EXPECT_EQ(test::get32(bytes, kFaceSamples), 2u | (2u << 16));      // +X: 2 x 2
+    EXPECT_EQ(test::get32(bytes, kFaceSamples + 8), 6u | (2u << 16));  // +Y: 6 x 2
+    const LightFieldFile back = parseLightFieldFile(bytes, "grids.cslf");
+    for (int face = 0; face < kFaceCount; ++face) EXPECT_EQ(back.res.samples(face), res.samples(face));
+    const LightField decoded = decodeLightField(back, 2);
+    for (int g = 0; g < viewCount(res); g += 7) {
+        const ViewId v = viewOfGlobalIndex(g, res);
+        const auto a = lf.view(v), d = decoded.view(v);
+        for (std::size_t p = 0; p < a.size(); ++p) {
+            for (int c = 0; c < 4; ++c) ASSERT_NEAR(d[p][c], a[p][c], 1e-3f * a[p][c] + 1e-7f) << g;
+        }
+    }
+    // A uniform file leaves the bytes zero, as versions 1 and 2 had them.
+    const auto uniform = serializeLightFieldFile(encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2));
+    for (std::size_t k = kFaceSamples; k < kFaceSamples + 24; ++k) EXPECT_EQ(uniform[k], std::byte{0});
+
+    // Grids the header cannot mean.
+    auto bad = bytes;
+    put32(bad, kFaceSamples, 7u | (2u << 16));  // Nu = 7 > N = 6
+    fixHeaderCrc(bad);
+    EXPECT_NE(parseError(bad).find("face +X's sample grid 7x2 is not within 1..6 (N) on both sides"),
+              std::string::npos) << parseError(bad);
+    bad = bytes;
+    put32(bad, kFaceSamples + 4, 0u | (2u << 16));
+    fixHeaderCrc(bad);
+    EXPECT_NE(parseError(bad).find("face -X's sample grid 0x2"), std::string::npos) << parseError(bad);
+    bad = bytes;
+    put32(bad, 64, 7);  // N = 7, but no face has 7
+    fixHeaderCrc(bad);
+    EXPECT_NE(parseError(bad).find("the largest face sample count is 6, N is 7"), std::string::npos)
+        << parseError(bad);
 }
 
 TEST(Write, IsAtomicAndNamesTheFile) {

@@ -49,6 +49,9 @@ inline fs::path scratchDir() {
     return d;
 }
 
+// An N x N grid on every face, for view indices (they do not depend on W).
+inline Resolution uniformGrid(int angular) { return {angular, 1}; }
+
 inline const LightField& analyticLightField(Resolution res) {
     static std::vector<std::pair<std::pair<int, int>, LightField>> cache;
     for (const auto& [key, lf] : cache) {
@@ -62,11 +65,11 @@ inline const LightField& analyticLightField(Resolution res) {
 
 // Synthetic depth: finite where something is hit, +inf elsewhere, distinct per view.
 inline std::vector<float> syntheticDepth(const LightField& lf) {
-    const int n = lf.angular(), w = lf.spatial();
+    const int w = lf.spatial();
     const std::size_t w2 = std::size_t(w) * std::size_t(w);
     std::vector<float> d(std::size_t(viewCount(lf.resolution())) * w2);
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        const auto v = lf.view(viewOfGlobalIndex(g, n));
+        const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
         for (std::size_t p = 0; p < w2; ++p) {
             d[std::size_t(g) * w2 + p] = v[p].a > 0.0f ? 0.5f + 0.001f * float(g) + 0.01f * float(p % std::size_t(w))
                                                         : std::numeric_limits<float>::infinity();
@@ -81,7 +84,7 @@ inline Image asImage(const LightField& lf) {
     const int views = viewCount(lf.resolution());
     Image img(w, w * views);
     for (int g = 0; g < views; ++g) {
-        const auto v = lf.view(viewOfGlobalIndex(g, lf.angular()));
+        const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
         std::copy(v.begin(), v.end(), img.pixels.begin() + std::ptrdiff_t(g) * w * w);
     }
     return img;

@@ -49,7 +49,7 @@ LightFieldFile matteBc1WithDepth() {
     o.depthDivisor = 1;
     return encodeViews(lf.box(), lf.resolution(), o,
         [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-            const auto v = lf.view(viewOfGlobalIndex(g, 2));
+            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
             std::copy(v.begin(), v.end(), rgba.begin());
             std::copy_n(depth.begin() + std::ptrdiff_t(g) * 16, 16, d.begin());
         });
@@ -57,7 +57,7 @@ LightFieldFile matteBc1WithDepth() {
 
 void expectSamePixels(const LightField& a, const LightField& b) {
     for (int g = 0; g < viewCount(a.resolution()); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, a.angular());
+        const ViewId id = viewOfGlobalIndex(g, a.resolution());
         const auto va = a.view(id), vb = b.view(id);
         for (std::size_t p = 0; p < va.size(); ++p) ASSERT_EQ(va[p], vb[p]) << g << " " << p;
     }
@@ -94,7 +94,7 @@ TEST(EmptyViews, AreNotStoredAndReadAsTransparentBlack) {
     std::uint32_t next = 0;
     int empty = 0;
     for (int g = 0; g < f.views(); ++g) {
-        const bool isEmpty = allZero(lf.view(viewOfGlobalIndex(g, 2)));
+        const bool isEmpty = allZero(lf.view(viewOfGlobalIndex(g, test::uniformGrid(2))));
         empty += isEmpty;
         EXPECT_EQ(f.viewSlots[std::size_t(g)], isEmpty ? kEmptyView : next++) << g;
     }
@@ -107,7 +107,7 @@ TEST(EmptyViews, AreNotStoredAndReadAsTransparentBlack) {
     int last = f.views() - 1;
     while (f.viewState(last) != ViewState::Stored) --last;
     ASSERT_EQ(f.viewSlots[std::size_t(last)], 87u);
-    const glm::vec4 v = lf.view(viewOfGlobalIndex(last, 2))[1 * 4 + 2];
+    const glm::vec4 v = lf.view(viewOfGlobalIndex(last, test::uniformGrid(2)))[1 * 4 + 2];
     const std::byte* t = f.payload.data() + ((8 * 4 + 1) * std::size_t(f.layerSize()) + 7 * 4 + 2) * 4;
     EXPECT_EQ(std::uint8_t(t[0]), srgbEncode8(v.r));
     EXPECT_EQ(std::uint8_t(t[3]), unorm8(v.a));
@@ -120,7 +120,7 @@ TEST(EmptyViews, AreNotStoredAndReadAsTransparentBlack) {
     EXPECT_EQ(serializeLightFieldFile(encodeLightField(decodeLightField(f), Codec::Rgba8)), bytes);
     const LightField back = decodeLightField(parseLightFieldFile(bytes, "mem"));
     for (int g = 0; g < f.views(); ++g) {
-        const ViewId id = viewOfGlobalIndex(g, 2);
+        const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(2));
         EXPECT_EQ(back.viewState(id), f.viewState(g)) << g;
         if (f.viewState(g) == ViewState::Empty) {
             EXPECT_TRUE(allZero(back.view(id))) << g;
@@ -167,7 +167,7 @@ TEST(MissingViews, AreMarkedAndNeverAskedFor) {
         [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
             ++asked;
             askedMissing += g / 4 == missingPair;
-            const auto v = lf.view(viewOfGlobalIndex(g, 2));
+            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
             std::copy(v.begin(), v.end(), rgba.begin());
         });
     EXPECT_EQ(asked.load(), 116);

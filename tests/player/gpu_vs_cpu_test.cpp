@@ -91,6 +91,7 @@ Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Bo
             r.maxError = std::max(r.maxError, err);
             r.overTolerance += err > tolerance;
             r.overCrackError += err >= kCrackError;
+
             ++r.compared;
         }
     }
@@ -163,6 +164,21 @@ TEST_F(GpuVsCpu, NearEye) {
                     "near");
 }
 
+// Per-face sample grids (a rectangular box, grids proportional to its sides: 2 x 2 on +-X,
+// 6 x 2 on +-Y and +-Z): both layouts, every mode, a novel view and an axis-aligned one. The
+// axis-aligned eye is off the box's diagonal planes: on them (y = +-z here, hy = hz) whole
+// pixel lines leave exactly through an edge, and float and double may pick its two faces
+// differently (the tie rule of docs/conventions.md, decided by rounding).
+TEST_F(GpuVsCpu, PerFaceSampleGrids) {
+    const auto scene = makeAnalyticScene("glossy-wide");
+    const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 6), 16);
+    ASSERT_EQ(res.samples(0), glm::ivec2(2, 2));
+    ASSERT_EQ(res.samples(2), glm::ivec2(6, 2));
+    ASSERT_EQ(res.samples(5), glm::ivec2(6, 2));
+    expectAgreement("glossy-wide", res, lookingAt({2.2, -4.6, 1.6}, {0, 0, -0.1}, 55), "grids");
+    expectAgreement("glossy-wide", res, lookingAt({6.0, 0.2, -0.15}, {0, 0.2, -0.15}, 40), "grids-axis");
+}
+
 TEST_F(GpuVsCpu, OffOriginBox) {
     const glm::dvec3 centre(1000.0, -2000.0, 500.0);
     expectAgreement("glossy-offset", {5, 20},
@@ -209,6 +225,24 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
     }
 }
 
+// A packed file on per-face grids (and so sparse: the wide scene's views past its floor see
+// nothing): the file's atlas and its re-tiled volume against the CPU decode.
+TEST_F(GpuVsCpu, PackedFilesOnPerFaceGrids) {
+    const auto scene = makeAnalyticScene("glossy-wide");
+    const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 5), 16);
+    const LightFieldFile file = encodeLightField(captureAnalytic(*scene, scene->box(), res), Codec::Rgba8);
+    ASSERT_FALSE(file.res.uniform());
+    const Camera camera = lookingAt({-2.9, -4.1, 2.0}, {0, 0, -0.2}, 60);
+    forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
+                                                         const Rendering& cpu) {
+        const Comparison r = compare(gpu, cpu.image, camera, file.box, kPixelTolerance + 2.0 / 255.0);
+        std::printf("grids rgba8 %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
+                    layout == GpuLayout::Atlas ? "atlas" : "volume", std::string(interpName(mode)).c_str(),
+                    r.compared, r.maxError, r.overTolerance);
+        expectPasses(r, mode, "grids rgba8");
+    });
+}
+
 // Empty views (not stored; the matte scene has whole views that see nothing) and missing
 // views (not captured): the shader maps views to slots through the view table, and marks a
 // pixel whose nearest angular sample's view is missing as uncovered (background, alpha -1),
@@ -227,7 +261,7 @@ TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
         o.captured = captured;
         const LightFieldFile file = encodeViews(lf.box(), res, o,
             [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
-                const auto v = lf.view(viewOfGlobalIndex(g, res.angular));
+                const auto v = lf.view(viewOfGlobalIndex(g, res));
                 std::copy(v.begin(), v.end(), rgba.begin());
             });
         int empty = 0, missing = 0;

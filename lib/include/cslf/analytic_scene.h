@@ -35,7 +35,8 @@ public:
 
 // "matte": a textured emissive sphere over a textured floor (view-independent).
 // "glossy": the same with a view-dependent highlight. Suffix "-offset" moves the scene (and
-// its box) 1000 m away from the origin.
+// its box) 1000 m away from the origin. "glossy-wide": three glossy spheres in a row over a
+// floor 4.9 m x 1.7 m, in a box of 5.2 x 2 x 2 m (an elongated scene, for per-face grids).
 std::unique_ptr<AnalyticScene> makeAnalyticScene(std::string_view name);
 std::vector<std::string> analyticSceneNames();
 

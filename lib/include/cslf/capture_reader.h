@@ -47,7 +47,9 @@ struct Capture {
                                      // a pair not captured has an empty file name
 
     bool captured(int g) const {
-        return pairCaptured[std::size_t(g / (res.angular * res.angular))];
+        int pair = 0;
+        while (pair + 1 < kFacePairCount && pairViewBase(res, pair + 1) <= g) ++pair;
+        return pairCaptured[std::size_t(pair)];
     }
 };
 
@@ -101,9 +103,9 @@ void writeCapture(const std::filesystem::path& dir, const LightField& lf,
                   const nlohmann::json& extra = nlohmann::json::object());
 
 std::string viewName(const ViewId& v);  // m{m}_i{i}_j{j}_n{n}
-// Global view index g of a view (light_field_file.h): pair N^2 + j N + i.
-constexpr int globalIndex(const ViewId& v, int angular) {
-    return globalViewIndex(facePairIndex(v.m, v.n), v.i, v.j, angular);
+// Global view index g of a view (sample_grid.h): base(pair) + j Nu + i.
+constexpr int globalIndex(const ViewId& v, const Resolution& res) {
+    return globalViewIndex(res, facePairIndex(v.m, v.n), v.i, v.j);
 }
 
 }  // namespace cslf

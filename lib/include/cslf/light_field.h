@@ -1,8 +1,9 @@
-// An in-memory cube surface light field: for each ordered face pair (m, n), an N x N grid of
-// views, each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md), and
+// An in-memory cube surface light field: for each ordered face pair (m, n), face m's
+// Nu x Nv grid of views (N x N on uniform grids), each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md), and
 // optionally each view's depth map.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -28,7 +29,8 @@ public:
 
     const Box& box() const { return box_; }
     Resolution resolution() const { return res_; }
-    int angular() const { return res_.angular; }
+    int angular() const { return res_.angular; }  // N: the largest count per face side
+    glm::ivec2 samples(int face) const { return res_.samples(face); }
     int spatial() const { return res_.spatial; }
 
     // Pixels of one view, row-major, row y = 0 at t = 0.5 / W.
@@ -73,14 +75,14 @@ private:
     }
 
     std::size_t viewIndex(int pair, int i, int j) const {  // the global view index g
-        return (static_cast<std::size_t>(pair) * static_cast<std::size_t>(res_.angular) +
-                static_cast<std::size_t>(j)) * static_cast<std::size_t>(res_.angular) +
-               static_cast<std::size_t>(i);
+        return static_cast<std::size_t>(pairBase_[std::size_t(pair)] +
+                                        j * res_.samples(facePairOf(pair).m).x + i);
     }
     std::size_t viewIndex(const ViewId& v) const { return viewIndex(facePairIndex(v.m, v.n), v.i, v.j); }
 
     Box box_;
     Resolution res_;
+    std::array<int, kFacePairCount> pairBase_{};  // pairViewBase of each pair
     std::vector<glm::vec4> texels_;
     std::vector<ViewState> states_;
     int depthResolution_ = 0;

@@ -42,17 +42,7 @@ inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
 inline constexpr std::size_t kPayloadAlignment = 4096;
 
-// Global view index of sample (i, j) of face pair `pair`: pair N^2 + j N + i.
-constexpr int globalViewIndex(int pair, int i, int j, int angular) {
-    return (pair * angular + j) * angular + i;
-}
-// The view with global index g.
-constexpr ViewId viewOfGlobalIndex(int g, int angular) {
-    const int pair = g / (angular * angular), r = g % (angular * angular);
-    const FacePair fp = facePairOf(pair);
-    return {fp.m, r % angular, r / angular, fp.n};
-}
-constexpr int viewCount(Resolution res) { return kFacePairCount * res.angular * res.angular; }
+// View indices and counts: sample_grid.h.
 
 // View table entries that are not slots (docs/format.md).
 inline constexpr std::uint32_t kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black

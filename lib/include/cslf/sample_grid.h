@@ -1,5 +1,10 @@
-// The sample grids: N x N sample points per face (angular), W x W pixels per view (spatial).
+// The sample grids: Nu x Nv sample points on each face (angular; N x N in the paper's cube),
+// W x W pixels per view (spatial), and the global numbering of views (docs/conventions.md).
 #pragma once
+
+#include <array>
+
+#include <glm/glm.hpp>
 
 #include "cslf/box.h"
 
@@ -17,11 +22,31 @@ constexpr T gridCoordinate(T x, int count) {
     return x * T(count) - T(0.5);
 }
 
-// The resolution of a light field: N sample points per face side, W pixels per view side.
+// The resolution of a light field. Face f carries samples(f) = (Nu, Nv) sample points along
+// its u and v axes: N x N on every face unless faceSamples says otherwise (a tight box's
+// grids proportional to its sides). W x W pixels per view.
 struct Resolution {
-    int angular = 0;  // N
+    int angular = 0;  // N: the count along the box's longest side (the largest of all counts)
     int spatial = 0;  // W
+    std::array<glm::ivec2, kFaceCount> faceSamples{};  // all (0, 0): N x N on every face
+
+    constexpr glm::ivec2 samples(int face) const {
+        const glm::ivec2 s = faceSamples[std::size_t(face)];
+        return s.x > 0 ? s : glm::ivec2(angular);
+    }
+    constexpr bool uniform() const {
+        for (int f = 0; f < kFaceCount; ++f) {
+            if (samples(f) != glm::ivec2(angular)) return false;
+        }
+        return true;
+    }
 };
+
+// The same resolution with these per-face counts; N is their largest.
+Resolution withFaceSamples(const std::array<glm::ivec2, kFaceCount>& samples, int spatial);
+// The grids proportional to the box's sides, N along the longest (docs/conventions.md):
+// Nu = max(1, floor(N Lu / Lmax + 0.5)), Nv likewise, Lu and Lv the face's side lengths.
+std::array<glm::ivec2, kFaceCount> proportionalFaceSamples(const Box& box, int angular);
 
 // One captured view: from sample (i, j) of face m toward face n.
 struct ViewId {
@@ -30,5 +55,25 @@ struct ViewId {
     int j = 0;
     int n = 0;
 };
+
+// Views of pair (m, n): the sample points of face m.
+constexpr int viewsOfPair(const Resolution& res, int pair) {
+    const glm::ivec2 s = res.samples(facePairOf(pair).m);
+    return s.x * s.y;
+}
+// Global view index of the first view of `pair`: the views of the pairs before it.
+constexpr int pairViewBase(const Resolution& res, int pair) {
+    int base = 0;
+    for (int p = 0; p < pair; ++p) base += viewsOfPair(res, p);
+    return base;
+}
+constexpr int viewCount(const Resolution& res) { return pairViewBase(res, kFacePairCount); }
+// Global view index of sample (i, j) of face pair `pair`: base(pair) + j Nu + i (pair N^2 +
+// j N + i on uniform grids).
+constexpr int globalViewIndex(const Resolution& res, int pair, int i, int j) {
+    return pairViewBase(res, pair) + j * res.samples(facePairOf(pair).m).x + i;
+}
+// The view with global index g.
+ViewId viewOfGlobalIndex(int g, const Resolution& res);
 
 }  // namespace cslf
