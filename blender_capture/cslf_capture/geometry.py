@@ -7,6 +7,7 @@ Vectors are 3-tuples of floats. "Box-local" means relative to the box centre.
 """
 
 import math
+import numbers
 
 # Face table, in the order of docs/conventions.md.
 # (name, axis index of the normal, sign of the normal, U axis, V axis)
@@ -99,6 +100,31 @@ def pair_faces(p):
     return m, n
 
 
+def pair_views(samples, pair):
+    """Views of face pair `pair`: the Nu_m x Nv_m sample points of its face m."""
+    nu, nv = face_grid(samples, pair_faces(pair)[0])
+    return nu * nv
+
+
+def pair_view_base(samples, pair):
+    """Global view index of the first view of `pair`: the views of the pairs before it."""
+    return sum(pair_views(samples, p) for p in range(pair))
+
+
+def view_count(samples, pairs=None):
+    """Views of a capture of these pairs (None: all 30)."""
+    return sum(pair_views(samples, p) for p in (range(NUM_PAIRS) if pairs is None else pairs))
+
+
+def global_view_index(samples, m, i, j, n):
+    """Global view index of view (m, i, j, n): base(pair) + j Nu_m + i, pair N^2 + j N + i on
+    a uniform N x N grid (docs/conventions.md, Sample grids)."""
+    nu, nv = face_grid(samples, m)
+    if not (0 <= i < nu and 0 <= j < nv):
+        raise ValueError("sample (%r, %r) is not in face %d's %d x %d grid" % (i, j, m, nu, nv))
+    return pair_view_base(samples, pair_index(m, n)) + j * nu + i
+
+
 def face_point_local(half, f, u, v):
     """Box-local point of face f at (u, v) in [0,1]^2."""
     _, k, s, U, V = FACES[f]
@@ -119,18 +145,72 @@ def face_uv_local(half, f, q):
     return 0.5 + dot(q, U) / (2.0 * hu), 0.5 + dot(q, V) / (2.0 * hv)
 
 
-def sample_uv(N, i, j):
-    return (i + 0.5) / N, (j + 0.5) / N
+FACE_SAMPLES_MODES = ("uniform", "proportional")
 
 
-def sample_point_local(half, m, N, i, j):
-    """Box-local sample point (i, j) of face m's N x N grid, exactly on the face plane."""
-    u, v = sample_uv(N, i, j)
+def default_face_samples_mode(box_mode):
+    """--face-samples' default: proportional for a tight box, uniform for a cube."""
+    return "proportional" if box_mode == "tight" else "uniform"
+
+
+def face_samples(half, N, mode="uniform"):
+    """The sample grid (Nu, Nv) of each face, in face order (docs/conventions.md, Sample grids).
+
+    'uniform': N x N on every face. 'proportional': Nu = max(1, floor(N * L_u / L_max + 0.5)),
+    Nv likewise, with L_u, L_v the face's side lengths along its u and v axes (2 h) and L_max
+    the box's longest side (2 max(h)): N is the count along the box's longest side.
+    """
+    N = int(N)
+    if N < 1:
+        raise ValueError("N must be >= 1")
+    if mode == "uniform":
+        return [(N, N) for _ in range(NUM_FACES)]
+    if mode != "proportional":
+        raise ValueError("face samples must be one of %s, not %r"
+                         % (", ".join(FACE_SAMPLES_MODES), mode))
+    side = tuple(2.0 * float(h) for h in half)
+    longest = max(side)
+
+    def count(axis):
+        return max(1, int(math.floor(float(N) * side[axis] / longest + 0.5)))
+    return [(count(axis_of(face_u(f))), count(axis_of(face_v(f)))) for f in range(NUM_FACES)]
+
+
+def face_grid(samples, f):
+    """(Nu, Nv) of face f. samples: an int N (N x N on every face), one (Nu, Nv) pair (the
+    grid of the face in question), or the six faces' pairs (a manifest's face_samples)."""
+    if isinstance(samples, numbers.Integral):
+        return int(samples), int(samples)
+    if len(samples) == NUM_FACES:
+        samples = samples[f]
+    if len(samples) != 2:
+        raise ValueError("bad sample grid %r" % (samples,))
+    return int(samples[0]), int(samples[1])
+
+
+def grids_text(samples):
+    """'+X 4x2, -X 4x2, ...' of the six faces' grids."""
+    return ", ".join("%s %dx%d" % ((face_name(f),) + face_grid(samples, f))
+                     for f in range(NUM_FACES))
+
+
+def sample_uv(grid, i, j):
+    """(u, v) of sample (i, j) of a face's grid (an int N or (Nu, Nv)): its cell centre."""
+    nu, nv = (int(grid), int(grid)) if isinstance(grid, numbers.Integral) else grid
+    if not (0 <= i < nu and 0 <= j < nv):
+        raise ValueError("sample (%r, %r) is not in a %d x %d grid" % (i, j, nu, nv))
+    return (i + 0.5) / nu, (j + 0.5) / nv
+
+
+def sample_point_local(half, m, samples, i, j):
+    """Box-local sample point (i, j) of face m's Nu x Nv grid, exactly on the face plane.
+    samples: as in face_grid."""
+    u, v = sample_uv(face_grid(samples, m), i, j)
     return face_point_local(half, m, u, v)
 
 
-def sample_point(box, m, N, i, j):
-    return add(box["center"], sample_point_local(box["half_extents"], m, N, i, j))
+def sample_point(box, m, samples, i, j):
+    return add(box["center"], sample_point_local(box["half_extents"], m, samples, i, j))
 
 
 def pixel_st(W, x, y):
@@ -144,8 +224,8 @@ def plane_distance_local(half, e, n):
     return half[k] - s * e[k]
 
 
-def view_camera(box, N, m, i, j, n):
-    """Off-axis perspective camera of view (m, i, j, n).
+def view_camera(box, samples, m, i, j, n):
+    """Off-axis perspective camera of view (m, i, j, n); samples as in face_grid.
 
     Returns a dict:
       location        world position of the sample point (the pinhole)
@@ -162,7 +242,7 @@ def view_camera(box, N, m, i, j, n):
     if m == n:
         raise ValueError("view needs two different faces")
     half = box["half_extents"]
-    e = sample_point_local(half, m, N, i, j)
+    e = sample_point_local(half, m, samples, i, j)
     U, V = face_u(n), face_v(n)
     Nn = face_normal(n)
     hu, hv = face_extent_uv(half, n)
@@ -203,15 +283,15 @@ def view_pixel_target(box, n, W, x, y):
     return add(box["center"], face_point_local(box["half_extents"], n, s, t))
 
 
-def project_to_view(box, N, m, i, j, n, W, p):
-    """Project world point p into view (m, i, j, n).
+def project_to_view(box, samples, m, i, j, n, W, p):
+    """Project world point p into view (m, i, j, n) (samples as in face_grid).
 
     Returns (x, y, dist): continuous pixel coordinates (pixel (x, y)'s centre is at x + 0.5,
     y + 0.5; the image spans [0, W]^2) and the distance from the pinhole, or None when p is
     not in front of the camera.
     """
     half = box["half_extents"]
-    e = sample_point_local(half, m, N, i, j)
+    e = sample_point_local(half, m, samples, i, j)
     q = sub(p, box["center"])
     dvec = sub(q, e)
     Nn = face_normal(n)
@@ -224,10 +304,10 @@ def project_to_view(box, N, m, i, j, n, W, p):
     return s * W, t * W, norm(dvec)
 
 
-def ray_distance_factor(box, N, m, i, j, n, W, x, y):
+def ray_distance_factor(box, samples, m, i, j, n, W, x, y):
     """Ratio (ray distance) / (planar depth along face n's normal) for pixel (x, y)."""
     half = box["half_extents"]
-    e = sample_point_local(half, m, N, i, j)
+    e = sample_point_local(half, m, samples, i, j)
     s, t = pixel_st(W, x, y)
     p = face_point_local(half, n, s, t)
     d = plane_distance_local(half, e, n)

@@ -31,27 +31,50 @@ def view_file(name):
     return "views/%s.exr" % name
 
 
-def view_index(N, m, i, j, n):
-    """Position of view (m, i, j, n) in the capture order: m, then i, then j, then n."""
-    return ((m * N + i) * N + j) * 5 + (n if n < m else n - 1)
+VIEW_ORDER = ("index = base(pair) + j*Nu_m + i, base(pair) = the sum of Nu_m' * Nv_m' over the "
+              "pairs (m', n') before pair, pair = 5*m + (n < m ? n : n - 1)")
 
 
-def all_views(N, pairs=None):
-    """Every view of an N x N capture, in view_index order (6 * N * N * 5 of them), or only
-    those of the face pairs listed in pairs (their index stays view_index)."""
+def view_index(samples, m, i, j, n):
+    """Global index of view (m, i, j, n): base(pair) + j Nu_m + i (geometry.global_view_index;
+    pair N^2 + j N + i on a uniform grid). samples: the face_samples (or an int N)."""
+    return geometry.global_view_index(samples, m, i, j, n)
+
+
+def all_views(samples, pairs=None):
+    """Every view of a capture with these sample grids (samples: the six faces' (Nu, Nv), or
+    an int N for N x N on every face), in view_index order: pair, then j, then i; or only those
+    of the face pairs listed in pairs (their index stays view_index)."""
     out = []
-    for m in range(6):
-        for i in range(N):
-            for j in range(N):
-                for n in range(6):
-                    if n == m or (pairs is not None and geometry.pair_index(m, n) not in pairs):
-                        continue
-                    name = view_name(m, i, j, n)
-                    out.append({
-                        "index": view_index(N, m, i, j, n), "name": name, "m": m, "i": i,
-                        "j": j, "n": n, "pair": geometry.pair_index(m, n), "file": view_file(name),
-                    })
+    for p in range(geometry.NUM_PAIRS):
+        if pairs is not None and p not in pairs:
+            continue
+        m, n = geometry.pair_faces(p)
+        nu, nv = geometry.face_grid(samples, m)
+        for j in range(nv):
+            for i in range(nu):
+                name = view_name(m, i, j, n)
+                out.append({
+                    "index": view_index(samples, m, i, j, n), "name": name, "m": m, "i": i,
+                    "j": j, "n": n, "pair": p, "file": view_file(name),
+                })
     return out
+
+
+def face_samples_info(samples):
+    """The manifest's "face_samples": six [Nu, Nv] in face order."""
+    out = [list(geometry.face_grid(samples, f)) for f in range(geometry.NUM_FACES)]
+    if any(nu < 1 or nv < 1 for nu, nv in out):
+        raise ManifestError("every face's sample grid must be at least 1 x 1, not %r" % (out,))
+    return out
+
+
+def face_samples_of(man):
+    """A manifest's face_samples (N x N on every face in manifests older than the member)."""
+    fs = man.get("face_samples")
+    if fs is None:
+        return face_samples_info(int(man["angular_resolution"]))
+    return fs
 
 
 def _parse_face(text, whole):
@@ -164,12 +187,17 @@ def faces_table():
 
 
 def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=None,
-                 world_colour=None, environment=None):
+                 world_colour=None, environment=None, face_samples=None):
     """pairs: the ordered face pairs to capture (None: all 30); world_colour: linear RGB of
     the scene's world when it is uniform, else None; environment: the width of the
-    equirectangular environment map to render (None: none)."""
+    equirectangular environment map to render (None: none); face_samples: the six faces'
+    (Nu, Nv) (None: N x N on every face), N the largest count."""
     pairs = list(range(geometry.NUM_PAIRS)) if pairs is None else sorted(pairs)
-    views = all_views(N, pairs)
+    fs = face_samples_info(N if face_samples is None else face_samples)
+    if max(max(s) for s in fs) != N:
+        raise ManifestError("the largest face sample count must be N = %d, not %d"
+                            % (N, max(max(s) for s in fs)))
+    views = all_views(fs, pairs)
     total = len(views)
     if shard is not None:
         views = shard_views(views, shard["k"], shard["m"])
@@ -182,12 +210,13 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
         "box": {"center": list(box["center"]), "half_extents": list(box["half_extents"]),
                 "mode": box["mode"], "margin": box["margin"]},
         "angular_resolution": N,
+        "face_samples": fs,
         "spatial_resolution": W,
         "faces": faces_table(),
         "pair_numbering": "pair = 5*m + (n < m ? n : n - 1)",
         "pairs": [{"pair": p, "m": geometry.pair_faces(p)[0], "n": geometry.pair_faces(p)[1]}
                   for p in range(geometry.NUM_PAIRS)],
-        "view_order": "index = ((m*N + i)*N + j)*5 + (n < m ? n : n - 1)",
+        "view_order": VIEW_ORDER,
         "captured_pairs": pairs,
         "world_colour": None if world_colour is None else [float(c) for c in world_colour],
         "environment": environment_info(environment),
@@ -203,8 +232,8 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
 
 
 # Keys that must agree for two manifests to describe the same capture.
-_SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "spatial_resolution",
-                  "image", "render", "scene", "total_views", "captured_pairs", "environment")
+_SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "face_samples",
+                  "spatial_resolution", "image", "render", "scene", "total_views", "captured_pairs", "environment")
 
 
 def captured_pairs(man):
@@ -217,6 +246,8 @@ def settings_of(man):
     s = {k: man.get(k) for k in _SETTINGS_KEYS}
     s = copy.deepcopy(s)
     s["captured_pairs"] = captured_pairs(man)
+    if man.get("angular_resolution") is not None:
+        s["face_samples"] = face_samples_of(man)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
         s["scene"] = {"sha256": s["scene"].get("sha256")}
@@ -289,8 +320,7 @@ def merge(indirs, outdir, move=False, log=print):
         diff = settings_diff(ref, man)
         if diff:
             raise ManifestError("%s does not match %s: %s" % (p, parts[0][1], "; ".join(diff)))
-    N = ref["angular_resolution"]
-    planned = all_views(N, captured_pairs(ref))
+    planned = all_views(face_samples_of(ref), captured_pairs(ref))
     have = {}
     for d, p, man in parts:
         for v in man["views"]:
