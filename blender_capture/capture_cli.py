@@ -2,9 +2,9 @@
 
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
-      [--box cube|tight] [--margin F] [--depth half|float] [--denoise scene|on|off] \
-      [--seed S] [--max-views K] [--pairs M:N,...] [--environment auto|always|never] \
-      [--environment-size W] [--verbose]
+      [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
+      [--depth half|float] [--denoise scene|on|off] [--seed S] [--max-views K] \
+      [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       truth --views VIEWS.json -o DIR [--samples S]
   python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
@@ -36,11 +36,17 @@ def parse(argv):
     sub = p.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("capture")
     c.add_argument("-o", "--output", required=True)
-    c.add_argument("--angular", type=int, default=8, help="N: N x N samples per face")
+    c.add_argument("--angular", type=int, default=8,
+                   help="N: N x N samples per face (uniform), N along the box's longest side "
+                        "(proportional)")
     c.add_argument("--spatial", type=int, default=64, help="W: W x W pixels per view")
     c.add_argument("--samples", type=int, default=None, help="Cycles samples (default: scene)")
     c.add_argument("--shard", default=None, help="K/M: render views with index %% M == K-1")
     c.add_argument("--box", choices=("cube", "tight"), default="cube")
+    c.add_argument("--face-samples", choices=("uniform", "proportional"), default=None,
+                   help="each face's sample grid: uniform (N x N) or proportional to the "
+                        "face's sides (N along the box's longest side, at least 1); default: "
+                        "proportional with --box tight, uniform with --box cube")
     c.add_argument("--margin", type=float, default=0.01,
                    help="margin on every side, fraction of the largest extent (default 0.01)")
     c.add_argument("--depth", choices=("half", "float"), default="float")
@@ -99,7 +105,7 @@ def main(argv):
     cap = render.Capture(scene, a.output, a.angular, a.spatial, a.samples, a.box, a.margin,
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
                          pairs=pairs, environment=a.environment,
-                         environment_size=a.environment_size)
+                         environment_size=a.environment_size, face_samples=a.face_samples)
     cap.prepare()
     cap.run()
     return 0

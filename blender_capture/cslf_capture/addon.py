@@ -11,7 +11,7 @@ import time
 import bpy
 from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
-from . import blender_scene, render
+from . import blender_scene, geometry, render
 
 UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operator
 
@@ -20,7 +20,8 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     output_dir: StringProperty(name="Output", subtype="DIR_PATH", default="//cslf_capture/",
                                description="Capture directory (manifest.json and views/)")
     angular: IntProperty(name="Angular N", default=8, min=1, max=256,
-                         description="N x N sample points per face")
+                         description="N x N sample points per face (uniform); N along the "
+                                     "box's longest side (proportional)")
     spatial: IntProperty(name="Spatial W", default=64, min=1, max=4096,
                          description="W x W pixels per view")
     samples: IntProperty(name="Samples", default=0, min=0,
@@ -28,6 +29,14 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     box_mode: EnumProperty(name="Box", items=(("cube", "Cube", "Cube around the bounds"),
                                               ("tight", "Tight", "Tight rectangular box")),
                            default="cube")
+    face_samples: EnumProperty(
+        name="Face Samples",
+        items=(("auto", "Auto", "Proportional with a tight box, uniform with a cube"),
+               ("uniform", "Uniform", "N x N sample points on every face"),
+               ("proportional", "Proportional", "Sample counts proportional to each face's "
+                                                "sides: N along the box's longest side, at "
+                                                "least 1")),
+        default="auto", description="Each face's grid of sample points")
     margin: FloatProperty(name="Margin", default=0.01, min=0.0, max=1.0,
                           description="Margin on every side, fraction of the largest extent")
     depth_type: EnumProperty(name="Depth", items=(("float", "Float", "32-bit float Z"),
@@ -67,7 +76,8 @@ def _make_capture(context):
     cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
                          st.box_mode, st.margin, st.depth_type, shard, denoise,
                          quiet=False, environment=st.environment,
-                         environment_size=st.environment_size)
+                         environment_size=st.environment_size,
+                         face_samples=None if st.face_samples == "auto" else st.face_samples)
     cap.prepare()
     return cap
 
@@ -183,6 +193,7 @@ class CSLF_PT_capture(bpy.types.Panel):
         col.prop(st, "spatial")
         col.prop(st, "samples")
         lay.prop(st, "box_mode")
+        lay.prop(st, "face_samples")
         lay.prop(st, "margin")
         lay.prop(st, "depth_type")
         lay.prop(st, "denoise")
@@ -195,7 +206,13 @@ class CSLF_PT_capture(bpy.types.Panel):
         row.prop(st, "shard_k")
         row.prop(st, "shard_m")
         n = 30 * st.angular * st.angular
-        lay.label(text="%d views of %d x %d pixels" % (n, st.spatial, st.spatial))
+        mode = st.face_samples if st.face_samples != "auto" else \
+            geometry.default_face_samples_mode(st.box_mode)
+        if mode == "uniform" or st.box_mode == "cube":
+            lay.label(text="%d views of %d x %d pixels" % (n, st.spatial, st.spatial))
+        else:  # the box is fitted when the capture starts
+            lay.label(text="at most %d views of %d x %d pixels (fewer on the short faces)"
+                      % (n, st.spatial, st.spatial))
         if st.environment != "never":
             uniform = blender_scene.world_colour(context.scene) is not None
             if st.environment == "always" or not uniform:

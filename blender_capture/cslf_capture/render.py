@@ -178,10 +178,11 @@ def exr_size(path):
     return spec.width, spec.height
 
 
-def ray_factor_grid(box, N, m, i, j, n, W):
-    """Per pixel (rows top to bottom) ratio ray distance / planar depth for view (m,i,j,n)."""
+def ray_factor_grid(box, samples, m, i, j, n, W):
+    """Per pixel (rows top to bottom) ratio ray distance / planar depth for view (m,i,j,n);
+    samples: the face sample grids (geometry.face_grid)."""
     half = box["half_extents"]
-    e = np.array(geometry.sample_point_local(half, m, N, i, j))
+    e = np.array(geometry.sample_point_local(half, m, samples, i, j))
     U = np.array(geometry.face_u(n))
     V = np.array(geometry.face_v(n))
     hu, hv = geometry.face_extent_uv(half, n)
@@ -256,7 +257,7 @@ class Capture:
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
                  margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
-                 environment_size=1024):
+                 environment_size=1024, face_samples=None):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -272,6 +273,14 @@ class Capture:
         self.seed = seed
         self.max_views = max_views
         self.pairs = pairs  # ordered face pairs to render (None: all 30)
+        # the faces' sample grids: uniform (N x N) or proportional to the box's sides; None:
+        # proportional with a tight box, uniform with a cube
+        if face_samples is None:
+            face_samples = geometry.default_face_samples_mode(box_mode)
+        if face_samples not in geometry.FACE_SAMPLES_MODES:
+            raise CaptureError("--face-samples must be one of %s, not %r"
+                               % (", ".join(geometry.FACE_SAMPLES_MODES), face_samples))
+        self.face_samples_mode = face_samples
         if environment not in manifest.ENVIRONMENT_MODES:
             raise CaptureError("--environment must be one of %s, not %r"
                                % (", ".join(manifest.ENVIRONMENT_MODES), environment))
@@ -296,6 +305,8 @@ class Capture:
                  "half-extents %s (margin %.4g)"
                  % (len(names), _v(bmin), _v(bmax), self.box_mode, _v(self.box["center"]),
                     _v(self.box["half_extents"]), self.box["margin"]))
+        self.grids = geometry.face_samples(self.box["half_extents"], self.N,
+                                           self.face_samples_mode)
         blender_scene.apply_render_settings(sc, self.W, self.W, self.samples, self.denoise,
                                             self.seed)
         self.cam = blender_scene.make_camera(sc)
@@ -328,7 +339,16 @@ class Capture:
         env_w = (self.environment_size if manifest.wants_environment(self.environment, world)
                  else None)
         self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
-                                         scene_info, self.shard, self.pairs, world, env_w)
+                                         scene_info, self.shard, self.pairs, world, env_w,
+                                         self.grids)
+        self.log("cslf capture: sample grids: %s (%s); %d views%s"
+                 % (geometry.grids_text(self.grids),
+                    "proportional to the box's sides, N = %d along the longest" % self.N
+                    if self.face_samples_mode == "proportional"
+                    else "uniform, N = %d" % self.N,
+                    self.man["total_views"],
+                    "" if self.shard is None else ", %d in shard %d of %d"
+                    % (len(self.man["views"]), self.shard["k"], self.shard["m"])))
         if self.pairs is not None:
             self.log("cslf capture: %d of %d face pairs (%s); the others will be missing"
                      % (len(self.pairs), geometry.NUM_PAIRS,
@@ -339,6 +359,12 @@ class Capture:
         if os.path.exists(self.man_path):
             old = manifest.read(self.man_path)
             diff = manifest.settings_diff(old, self.man)
+            if (not diff and self.shard is not None
+                    and old.get("view_order") != self.man["view_order"]):
+                # the shard's views are chosen by their index: another numbering, other views
+                diff = ["view_order: %r != %r (a shard of a capture started with an older "
+                        "cslf: finish it with that version, or start afresh)"
+                        % (old.get("view_order"), self.man["view_order"])]
             if diff:
                 raise CaptureError(
                     "%s holds a capture with other settings (%s); use another -o directory or "
@@ -419,7 +445,7 @@ class Capture:
     # -- one view --------------------------------------------------------------------------
     def render_view(self, v):
         sc = self.scene
-        p = geometry.view_camera(self.box, self.N, v["m"], v["i"], v["j"], v["n"])
+        p = geometry.view_camera(self.box, self.grids, v["m"], v["i"], v["j"], v["n"])
         blender_scene.set_view_camera(sc, self.cam, p, self.clip_start, self.clip_end)
         t0 = time.time()
         with quiet_stdout(self.quiet):
@@ -427,7 +453,7 @@ class Capture:
             bpy.data.images["Render Result"].save_render(self.tmp_blender, scene=sc)
         t1 = time.time()
         rgba, planar, meta = read_blender_exr(self.tmp_blender)
-        f = ray_factor_grid(self.box, self.N, v["m"], v["i"], v["j"], v["n"], self.W)
+        f = ray_factor_grid(self.box, self.grids, v["m"], v["i"], v["j"], v["n"], self.W)
         depth = to_ray_depth(planar, f)
         attrs = dict(meta)
         attrs.update({"cslf.view": v["name"], "cslf.m": v["m"], "cslf.i": v["i"],

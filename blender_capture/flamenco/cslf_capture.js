@@ -13,10 +13,13 @@ const JOB_TYPE = {
       description: "cslf checkout on shared storage (holds blender_capture/capture_cli.py)" },
     { key: "output_dir", type: "string", required: true, subtype: "dir_path",
       description: "Capture directory (shards render into OUTPUT/shards/, merged into OUTPUT)" },
-    { key: "angular", type: "int32", default: 8, description: "N: N x N samples per face" },
+    { key: "angular", type: "int32", default: 8,
+      description: "N: N x N samples per face (uniform), N along the box's longest side (proportional)" },
     { key: "spatial", type: "int32", default: 64, description: "W: W x W pixels per view" },
     { key: "samples", type: "int32", default: 0, description: "Cycles samples (0: the scene's)" },
     { key: "box", type: "string", default: "cube", choices: ["cube", "tight"] },
+    { key: "face_samples", type: "string", default: "auto", choices: ["auto", "uniform", "proportional"],
+      description: "Each face's sample grid (auto: proportional with a tight box, uniform with a cube)" },
     { key: "depth", type: "string", default: "float", choices: ["float", "half"] },
     { key: "environment", type: "string", default: "auto", choices: ["auto", "always", "never"],
       description: "Environment map of the world (auto: when it is not one uniform colour); shard 1 renders it" },
@@ -35,6 +38,7 @@ function compileJob(job) {
                   "--box", s.box, "--depth", s.depth,
                   "--environment", s.environment, "--environment-size", String(s.environment_size)];
   if (s.samples > 0) common.push("--samples", String(s.samples));
+  if (s.face_samples && s.face_samples !== "auto") common.push("--face-samples", s.face_samples);
 
   const renderTasks = [];
   for (let k = 1; k <= s.shards; k++) {
