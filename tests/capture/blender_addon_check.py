@@ -51,6 +51,18 @@ def main():
                 "always": "environment map 1024 x 512", "never": None}[env]
         assert want is None or want in lay.labels, lay.labels
         assert env != "never" or not any("environment" in t for t in lay.labels), lay.labels
+    # the face samples: auto follows the box (proportional grids are known once it is fitted)
+    assert st.face_samples == "auto", st.face_samples
+    for box, fs, want in (("cube", "auto", "1920 views of 64 x 64 pixels"),
+                          ("tight", "uniform", "1920 views of 64 x 64 pixels"),
+                          ("tight", "auto", "at most 1920 views of 64 x 64 pixels (fewer on "
+                                            "the short faces)")):
+        st.box_mode, st.face_samples = box, fs
+        lay = StubLayout()
+        bpy.types.CSLF_PT_capture.draw(type("P", (), {"layout": lay})(), bpy.context)
+        assert "face_samples" in lay.props, lay.props
+        assert want in lay.labels, (box, fs, lay.labels)
+    st.box_mode, st.face_samples = "tight", "proportional"  # the marker scene's box is a cube
     st.environment = "auto"
     st.angular = 1
     st.spatial = 8
@@ -63,6 +75,8 @@ def main():
     with open(os.path.join(out, "manifest.json")) as f:
         man = json.load(f)
     assert man["complete"] and len(man["views"]) == 30, man["complete"]
+    assert man["box"]["mode"] == "tight" and man["face_samples"] == [[1, 1]] * 6, \
+        (man["box"], man["face_samples"])
     assert man["environment"] == {"file": "environment.exr", "width": 8, "height": 4}, \
         man["environment"]
     assert os.path.exists(os.path.join(out, "environment.exr"))

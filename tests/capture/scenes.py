@@ -3,6 +3,8 @@
 KIND:
   marker        corners (-1,-1,-1), (1,1,1) (tiny black cubes) + emissive sphere at MARKER
   marker_tight  corners (-1,-.5,-.25), (1,.5,.25) + emissive sphere at MARKER_TIGHT
+  marker_long   corners (-1,-.25,-.5), (1,.25,.5) + emissive sphere at MARKER_LONG (its tight
+                box's proportional grids at N = 4: +X/-X 1 x 2, +Y/-Y 4 x 2, +Z/-Z 4 x 1)
   marker_edge   corners (-1,-1,-1), (1,1,1) + emissive square at MARKER_EDGE facing -Z
   marker_dirworld  marker, lit by a world whose colour is its ray direction d: 0.5 d + 0.5
                 (direction_world; not one uniform colour, so capture renders environment.exr)
@@ -20,9 +22,11 @@ except ImportError:  # imported by the tests for the constants only
 MARKER = (0.3, -0.2, 0.1)
 MARKER_TIGHT = (0.4, 0.15, -0.05)
 MARKER_EDGE = (0.3, -0.2, 0.995)
+MARKER_LONG = (-0.85, -0.1, -0.15)  # crosses no sample point's axis planes (N = 4)
 HDRI_W, HDRI_H = 64, 32  # the marker_hdri scene's world image
 RADIUS = 0.08        # marker: big enough for 4 samples to find it from the opposite face
 RADIUS_TIGHT = 0.04
+RADIUS_LONG = 0.05
 QUAD_EDGE = 0.2      # side of a square marker parallel to the +Z face, 0.025 below it: seen
                      # without perspective distortion by the near-edge views toward +Z
 
@@ -139,6 +143,8 @@ def main():
         marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
     elif kind == "marker_tight":
         marker_scene((-1, -0.5, -0.25), (1, 0.5, 0.25), MARKER_TIGHT, RADIUS_TIGHT)
+    elif kind == "marker_long":
+        marker_scene((-1, -0.25, -0.5), (1, 0.25, 0.5), MARKER_LONG, RADIUS_LONG)
     elif kind == "marker_dirworld":
         marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
         direction_world()

@@ -27,8 +27,8 @@ sys.path.insert(0, HERE)
 from cslf_capture import geometry as g  # noqa: E402
 from cslf_capture import manifest as mf  # noqa: E402
 
-from scenes import (HDRI_H, HDRI_W, MARKER, MARKER_EDGE, MARKER_TIGHT, QUAD_EDGE,  # noqa: E402
-                    RADIUS, RADIUS_TIGHT, hdri_pixels)
+from scenes import (HDRI_H, HDRI_W, MARKER, MARKER_EDGE, MARKER_LONG, MARKER_TIGHT,  # noqa: E402
+                    QUAD_EDGE, RADIUS, RADIUS_LONG, RADIUS_TIGHT, hdri_pixels)
 
 
 def run(args, env=None, check=True):
@@ -74,13 +74,27 @@ def sphere_points(P, r):
     return out
 
 
+def sphere_surface_points(P, r, rings=24, segments=48):
+    """Points all over the sphere: their projections fill its image, an ellipse (at oblique
+    views its centre lies outward of the centre's projection)."""
+    out = []
+    for a in range(rings + 1):
+        th = math.pi * a / rings
+        for b in range(segments):
+            ph = 2 * math.pi * b / segments
+            out.append((P[0] + r * math.sin(th) * math.cos(ph),
+                        P[1] + r * math.sin(th) * math.sin(ph), P[2] + r * math.cos(th)))
+    return out
+
+
 def quad_points(P, side):
     a = side / 2
     return [(P[0] + x, P[1] + y, P[2]) for x in (-a, a) for y in (-a, a)]
 
 
 def marker_extent(box, N, v, W, points):
-    """Pixel bounding box of the marker's projection (from its boundary points), or None."""
+    """Pixel bounding box of the marker's projection (from its boundary points), or None.
+    N: the sample grids (an int N or the manifest's face_samples)."""
     pts = []
     for q in points:
         pr = g.project_to_view(box, N, v["m"], v["i"], v["j"], v["n"], W, q)
@@ -91,23 +105,34 @@ def marker_extent(box, N, v, W, points):
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def check_marker(tc, outdir, P, radius, views_filter=None, samples=None, points=None):
-    """The marker's bright pixels are where geometry.py says, within 1 px; its depth is the
-    ray distance. Returns the number of views in which the marker was checked."""
+def check_marker(tc, outdir, P, radius, views_filter=None, samples=None, points=None,
+                 checked_views=None, silhouette=False):
+    """The marker's bright pixels are where geometry.py says (from the manifest's face sample
+    grids), within 1 px; its depth is the ray distance. Returns the number of views in which
+    the marker was checked (their names are appended to checked_views). silhouette: expect
+    them around the centre of the sphere's image (its projected surface) instead of around
+    the centre's projection, which differ by up to a pixel in the oblique views of a tight
+    box's short sides."""
     man = mf.read(os.path.join(outdir, "manifest.json"))
     box = load_box(man)
-    N, W = man["angular_resolution"], man["spatial_resolution"]
+    W = man["spatial_resolution"]
+    S = mf.face_samples_of(man)
     checked = 0
     for v in man["views"]:
-        if views_filter and not views_filter(v, N):
+        if views_filter and not views_filter(v, man["angular_resolution"]):
             continue
         px, spec = read_exr(os.path.join(outdir, v["file"]))
         if samples is not None:
             tc.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), str(samples),
                            v["name"])
         lum = px[:, :, 0]
-        pr = g.project_to_view(box, N, v["m"], v["i"], v["j"], v["n"], W, P)
-        ext = marker_extent(box, N, v, W, points or sphere_points(P, radius))
+        pr = g.project_to_view(box, S, v["m"], v["i"], v["j"], v["n"], W, P)
+        if silhouette:
+            ext = marker_extent(box, S, v, W, sphere_surface_points(P, radius))
+            want = None if ext is None else (0.5 * (ext[0] + ext[1]), 0.5 * (ext[2] + ext[3]))
+        else:
+            ext = marker_extent(box, S, v, W, points or sphere_points(P, radius))
+            want = None if pr is None else pr[:2]
         if pr is not None and ext is not None and ext[0] > 0.5 and ext[1] < W - 0.5 \
                 and ext[2] > 0.5 and ext[3] < W - 0.5 \
                 and ext[1] - ext[0] < W / 2 and ext[3] - ext[2] < W / 2:
@@ -117,8 +142,10 @@ def check_marker(tc, outdir, P, radius, views_filter=None, samples=None, points=
             ys, xs = np.mgrid[0:W, 0:W]
             cx = float((wgt * (xs + 0.5)).sum() / wgt.sum())
             cy = float((wgt * (ys + 0.5)).sum() / wgt.sum())
-            tc.assertLess(abs(cx - pr[0]), 1.0, "%s: x %.2f expected %.2f" % (v["name"], cx, pr[0]))
-            tc.assertLess(abs(cy - pr[1]), 1.0, "%s: y %.2f expected %.2f" % (v["name"], cy, pr[1]))
+            tc.assertLess(abs(cx - want[0]), 1.0, "%s: x %.2f expected %.2f"
+                          % (v["name"], cx, want[0]))
+            tc.assertLess(abs(cy - want[1]), 1.0, "%s: y %.2f expected %.2f"
+                          % (v["name"], cy, want[1]))
             y, x = np.unravel_index(np.argmax(lum), lum.shape)
             z = float(px[y, x, 4])
             tc.assertTrue(math.isfinite(z), v["name"])
@@ -126,6 +153,8 @@ def check_marker(tc, outdir, P, radius, views_filter=None, samples=None, points=
             tc.assertLess(abs(z - pr[2]), 1.2 * radius, "%s: depth %.4f, distance %.4f"
                           % (v["name"], z, pr[2]))
             checked += 1
+            if checked_views is not None:
+                checked_views.append(v["name"])
         elif ext is None or ext[1] < -2 or ext[0] > W + 2 or ext[3] < -2 or ext[2] > W + 2:
             tc.assertLess(lum.max(), 0.05, "%s: unexpected bright pixel" % v["name"])
     return checked
@@ -152,6 +181,10 @@ class Marker(unittest.TestCase):
         self.assertTrue(man["complete"])
         self.assertEqual(man["angular_resolution"], 2)
         self.assertEqual(man["spatial_resolution"], 16)
+        self.assertEqual(man["face_samples"], [[2, 2]] * 6)  # a cube: uniform
+        self.assertEqual(man["total_views"], 120)
+        self.assertIn("sample grids: +X 2x2, -X 2x2, +Y 2x2, -Y 2x2, +Z 2x2, -Z 2x2 (uniform, "
+                      "N = 2); 120 views", self.proc.stdout)
         names = sorted(v["name"] for v in man["views"])
         self.assertEqual(names, sorted(v["name"] for v in mf.all_views(2)))
         self.assertEqual(len(names), 120)
@@ -221,17 +254,127 @@ class NearEdge(unittest.TestCase):
 
 class TightBox(unittest.TestCase):
     def test_tight_box_marker(self):
+        # a tight box with N x N samples on every face (--face-samples uniform)
         tmp = tempfile.mkdtemp(prefix="cslf_cap_")
         try:
             blend = os.path.join(tmp, "mt.blend")
             build_scene("marker_tight", blend)
             out = os.path.join(tmp, "cap")
             capture(blend, out, "--angular", "2", "--spatial", "16", "--samples", "4",
-                    "--box", "tight")
+                    "--box", "tight", "--face-samples", "uniform")
             man = mf.read(os.path.join(out, "manifest.json"))
             for h, want in zip(man["box"]["half_extents"], (1.02, 0.52, 0.27)):
                 self.assertAlmostEqual(h, want, places=5)
+            self.assertEqual(man["face_samples"], [[2, 2]] * 6)
+            self.assertEqual(len(man["views"]), 120)
             self.assertGreater(check_marker(self, out, MARKER_TIGHT, RADIUS_TIGHT), 10)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def test_proportional_face_samples(self):
+        """--box tight's default: each face's grid proportional to its sides (N = 4 along the
+        longest); views, names, indices, cameras, depth, resume, settings, shards, merge."""
+        tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        try:
+            blend = os.path.join(tmp, "long.blend")
+            build_scene("marker_long", blend)
+            out = os.path.join(tmp, "cap")
+            args = ["--box", "tight", "--angular", "4", "--spatial", "16", "--samples", "4",
+                    "--seed", "5"]
+            p = capture(blend, out, *args)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertTrue(man["complete"])
+            half = man["box"]["half_extents"]
+            for h, want in zip(half, (1.02, 0.27, 0.52)):
+                self.assertAlmostEqual(h, want, places=5)
+            # the rule, from the fitted box: Nu = max(1, floor(N L_u / L_max + 0.5)), ...
+            want = []
+            for f in range(6):
+                want.append([max(1, math.floor(4 * (2 * half[g.axis_of(a)]) / (2 * max(half))
+                                               + 0.5)) for a in (g.face_u(f), g.face_v(f))])
+            self.assertEqual(want, [[1, 2], [1, 2], [4, 2], [4, 2], [4, 1], [4, 1]])
+            self.assertEqual(man["face_samples"], want)
+            self.assertEqual(man["angular_resolution"], 4)
+            total = 5 * sum(nu * nv for nu, nv in want)
+            self.assertEqual(total, 140)
+            self.assertEqual(man["total_views"], total)
+            self.assertEqual(len(man["views"]), total)
+            self.assertEqual([v["index"] for v in man["views"]], list(range(total)))
+            self.assertEqual(sorted(v["name"] for v in man["views"]),
+                             sorted(v["name"] for v in mf.all_views(want)))
+            self.assertEqual(sorted(os.listdir(os.path.join(out, "views"))),
+                             sorted(v["name"] + ".exr" for v in man["views"]))
+            for v in man["views"]:
+                nu, nv = want[v["m"]]
+                self.assertTrue(v["i"] < nu and v["j"] < nv, v["name"])
+            names = {v["name"] for v in man["views"]}
+            # +X has one sample along u: m0_i0_j*_n*, no m0_i1_*
+            self.assertIn("m0_i0_j0_n2", names)
+            self.assertIn("m0_i0_j1_n4", names)
+            self.assertNotIn("m0_i1_j0_n2", names)
+            self.assertNotIn("m4_i0_j1_n5", names)  # +Z: one sample along v
+            self.assertIn("sample grids: +X 1x2, -X 1x2, +Y 4x2, -Y 4x2, +Z 4x1, -Z 4x1 "
+                          "(proportional to the box's sides, N = 4 along the longest); "
+                          "140 views", p.stdout)
+            # the marker is where the non-uniform faces' sample points see it, at its depth
+            seen = []
+            self.assertGreater(check_marker(self, out, MARKER_LONG, RADIUS_LONG, samples=4,
+                                            checked_views=seen, silhouette=True), 15)
+            print("\nmarker checked in %d of %d views" % (len(seen), total))
+            # views from every pair of opposite faces; both samples of +X's 1 x 2 grid
+            for faces in ((0, 1), (2, 3), (4, 5)):
+                self.assertTrue(any(int(x[1]) in faces for x in seen), (faces, seen))
+            self.assertIn("m0_i0_j0_n1", seen)
+            self.assertIn("m0_i0_j1_n1", seen)
+            box = load_box(man)
+            e = g.sample_point(box, 0, want, 0, 1)  # +X's sample (0, 1): u = 0.5, v = 0.75
+            self.assertTrue(all(abs(a - b) < 1e-9 for a, b in zip(
+                e, (half[0], 0.0, -half[2] + 2 * half[2] * 0.75))), e)
+            # resume: nothing to do; other face samples are other settings
+            p = capture(blend, out, *args)
+            self.assertNotIn("rendered", p.stdout)
+            p = capture(blend, out, *args, "--face-samples", "uniform", check=False)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("other settings", p.stderr)
+            self.assertIn("face_samples: [[1, 2]", p.stderr)
+            # uniform on the same box: N x N
+            uni = os.path.join(tmp, "uniform")
+            p = capture(blend, uni, *args, "--face-samples", "uniform", "--max-views", "1")
+            mu = mf.read(os.path.join(uni, "manifest.json"))
+            self.assertEqual(mu["face_samples"], [[4, 4]] * 6)
+            self.assertEqual(mu["total_views"], 480)
+            self.assertIn("sample grids: +X 4x4, -X 4x4, +Y 4x4, -Y 4x4, +Z 4x4, -Z 4x4 "
+                          "(uniform, N = 4); 480 views", p.stdout)
+            # shards of some pairs, merged: the same views and pixels as the whole capture
+            sh = os.path.join(tmp, "shards")
+            pairs = "--pairs=+X:-X,+Z:-Z,-Y:+Z"
+            for k in (1, 2):
+                p = capture(blend, sh, *args, pairs, "--shard", "%d/2" % k)
+                self.assertIn("; 14 views, 7 in shard %d of 2" % k, p.stdout)
+                ms = mf.read(os.path.join(sh, "manifest_shard%dof2.json" % k))
+                self.assertTrue(ms["complete"])
+                self.assertTrue(all(x["index"] % 2 == k - 1 for x in ms["views"]))
+            merged = os.path.join(tmp, "merged")
+            run([sys.executable, CLI, "merge", sh, "-o", merged])
+            mm = mf.read(os.path.join(merged, "manifest.json"))
+            self.assertTrue(mm["complete"])
+            self.assertEqual(mm["face_samples"], want)
+            self.assertEqual(mm["captured_pairs"], [0, 18, 24])
+            sub = [x for x in man["views"] if x["pair"] in (0, 18, 24)]
+            self.assertEqual([x["name"] for x in mm["views"]], [x["name"] for x in sub])
+            self.assertEqual([x["index"] for x in mm["views"]], [x["index"] for x in sub])
+            for x in sub:
+                a, _ = read_exr(os.path.join(out, x["file"]))
+                b, _ = read_exr(os.path.join(merged, x["file"]))
+                self.assertTrue(np.array_equal(a, b), x["name"])
+            # a shard numbered by an older view order picks other views: not resumed
+            path = os.path.join(sh, "manifest_shard2of2.json")
+            ms = mf.read(path)
+            ms["view_order"] = "index = ((m*N + i)*N + j)*5 + (n < m ? n : n - 1)"
+            mf.write_atomic(path, ms)
+            p = capture(blend, sh, *args, pairs, "--shard", "2/2", check=False)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("view_order: ", p.stderr)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
