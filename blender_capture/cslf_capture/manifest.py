@@ -233,7 +233,8 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
 
 # Keys that must agree for two manifests to describe the same capture.
 _SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "face_samples",
-                  "spatial_resolution", "image", "render", "scene", "total_views", "captured_pairs", "environment")
+                  "spatial_resolution", "image", "render", "scene", "total_views",
+                  "captured_pairs", "environment")
 
 
 def captured_pairs(man):
