@@ -91,15 +91,16 @@ def machine():
     return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
 
 
-def capture(scene_file, cache, n, w, samples, pairs=None, box="cube"):
-    kind = ("2pp_" if pairs else "") + ("tight_" if box == "tight" else "")
+def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform"):
+    kind = ("2pp_" if pairs else "") + ("tight_" if box == "tight" else "") + \
+        ("prop_" if face_samples == "proportional" else "")
     out = os.path.join(cache, "capture_%sN%d_W%d_s%d" % (kind, n, w, samples))
     manifest = os.path.join(out, "manifest.json")
     if os.path.exists(manifest) and json.load(open(manifest)).get("complete"):
         log("reusing capture %s" % out)
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
-             "--spatial", str(w), "--samples", str(samples), "--box", box] +
+             "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples", face_samples] +
             (["--pairs=" + pairs] if pairs else []))
     m = json.load(open(manifest))
     t = m.get("timing", {})
@@ -173,20 +174,43 @@ def two_plane(scene_file, cache, plan, views, ref_dir, outdir, cube_dir):
 TIGHT_MODES = ["BLI", "CBSI", "DBLI"]
 
 
+def proportional_views(half, n):
+    """Views of proportional per-face grids with N along the longest side (docs/conventions.md)."""
+    sys.path.insert(0, os.path.join(ROOT, "blender_capture"))
+    from cslf_capture import geometry
+    return 5 * sum(nu * nv for nu, nv in geometry.face_samples(half, n, "proportional"))
+
+
 def tight_box(scene_file, cache, plan, views, ref_dir, outdir, cube):
     """The largest configuration again in a box fitted to the scene on each axis (--box tight)
-    instead of the cube around it: same N, W and codec, the samples closer together."""
+    instead of the cube around it, same W and codec: N x N on every face (the samples closer
+    together), the grids proportional to the box's sides at the same N (fewer views on the
+    short faces), and proportional at the largest N within the uniform grid's view count."""
     n, w = plan["grid"][-1]
+    variants = []
     cap_dir, cap = capture(scene_file, cache, n, w, plan["capture_samples"], box="tight")
-    packed, info = pack(cap_dir, "bc1")
-    out = os.path.join(outdir, "renders", "tight_N%d_W%d_bc1_atlas" % (n, w))
-    rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TIGHT_MODES)
+    variants.append(("uniform", n, cap_dir, cap))
+    half = cap["box"]["half_extents"]
+    same_n_dir, same_n = capture(scene_file, cache, n, w, plan["capture_samples"], box="tight",
+                                 face_samples="proportional")
+    variants.append(("proportional", n, same_n_dir, same_n))
+    n_equal = max(k for k in range(n, 4 * n) if proportional_views(half, k) <= cap["views"])
+    if n_equal > n:
+        eq_dir, eq = capture(scene_file, cache, n_equal, w, plan["capture_samples"], box="tight",
+                             face_samples="proportional")
+        variants.append(("proportional", n_equal, eq_dir, eq))
     rows = []
-    for m in TIGHT_MODES:
-        rs = [x for x in rj["results"] if x["mode"] == m]
-        c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1" and p["mode"] == m)
-        rows.append({"mode": m, "tight_psnr_db": mean([x["psnr_db"] for x in rs]), "cube_psnr_db": c["psnr_db"],
-                     "tight_gpu_bytes": gpu_bytes_for(rj, m), "cube_gpu_bytes": c["gpu_bytes"]})
+    for grids, vn, vdir, vcap in variants:
+        packed, info = pack(vdir, "bc1")
+        out = os.path.join(outdir, "renders", "tight_%s_N%d_W%d_bc1_atlas" % (grids, vn, w))
+        rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TIGHT_MODES)
+        for m in TIGHT_MODES:
+            rs = [x for x in rj["results"] if x["mode"] == m]
+            c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1" and p["mode"] == m)
+            rows.append({"grids": grids, "N": vn, "views": vcap["views"], "mode": m,
+                         "tight_psnr_db": mean([x["psnr_db"] for x in rs]), "cube_psnr_db": c["psnr_db"],
+                         "tight_gpu_bytes": gpu_bytes_for(rj, m), "cube_gpu_bytes": c["gpu_bytes"],
+                         "render_wall_s": vcap["render_wall_s"]})
     return {"N": n, "W": w, "box": cap["box"], "render_wall_s": cap["render_wall_s"], "rows": rows}
 
 
@@ -198,11 +222,15 @@ def tight_box_section(t):
              "N=%d, W=%d, bc1, the same views: the box fitted per axis (half extents %.2f x %.2f x %.2f m, "
              "captured in %.0f s) against the cube around the scene." % (t["N"], t["W"], h[0], h[1], h[2],
                                                                         t["render_wall_s"]), "",
-             "| mode | cube dB | tight dB | gain | GPU MiB (both) |", "|---|---|---|---|---|"]
+             "Sample grids: N x N on every face (uniform), or proportional to the box's sides with N "
+             "along the longest (docs/conventions.md).", "",
+             "| grids | N | views | captured s | mode | cube dB | tight dB | gain | GPU MiB tight / cube |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for x in t["rows"]:
-        lines.append("| %s | %.2f | %.2f | %+.2f | %.1f |" % (x["mode"], x["cube_psnr_db"], x["tight_psnr_db"],
-                                                             x["tight_psnr_db"] - x["cube_psnr_db"],
-                                                             x["tight_gpu_bytes"] / 2 ** 20))
+        lines.append("| %s | %d | %d | %.0f | %s | %.2f | %.2f | %+.2f | %.1f / %.1f |" % (
+            x.get("grids", "uniform"), x.get("N", t["N"]), x.get("views", 0), x.get("render_wall_s", 0.0),
+            x["mode"], x["cube_psnr_db"], x["tight_psnr_db"], x["tight_psnr_db"] - x["cube_psnr_db"],
+            x["tight_gpu_bytes"] / 2 ** 20, x["cube_gpu_bytes"] / 2 ** 20))
     return lines
 
 

@@ -1,5 +1,6 @@
 // Writes small valid .cslf files (every codec, with and without depth and an environment map,
-// every view table entry: stored, empty and missing views) as fuzzer seeds.
+// uniform and per-face sample grids, every view table entry: stored, empty and missing views)
+// as fuzzer seeds.
 #include <cstdio>
 #include <string>
 
@@ -15,7 +16,10 @@ int main(int argc, char** argv) {
             o.depthDivisor = div;
             o.threads = 1;
             o.captured = [](int g) { return g % 7 != 3; };
-            auto f = cslf::encodeViews(cslf::Box{}, {1, 4}, o,
+            // Depth at W/4 goes with per-face grids of 1 to 2 samples a side.
+            const cslf::Resolution res = div == 4 ? cslf::withFaceSamples({{{1, 2}, {2, 1}, {1, 1}, {2, 2}, {1, 2}, {2, 1}}}, 4)
+                                                  : cslf::Resolution{1, 4};
+            auto f = cslf::encodeViews(cslf::Box{}, res, o,
                 [](int g, std::span<glm::vec4> p, std::span<float> d) {
                     if (g % 5 == 1) return;  // empty
                     for (std::size_t i = 0; i < p.size(); ++i) {
