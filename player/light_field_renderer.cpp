@@ -30,7 +30,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true, false);  // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false, false);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -41,13 +41,14 @@ LightFieldRenderer::~LightFieldRenderer() {
 }
 
 const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
-                                            bool environment) {
+                                            bool environment, bool uniformGrid) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
-    std::unique_ptr<GlProgram>& p = programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0];
+    std::unique_ptr<GlProgram>& p =
+        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0];
     if (!p) {
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment));
+                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid));
     }
     return *p;
 }
@@ -108,7 +109,8 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr);
+    const GlProgram& prog =
+        program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform());
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
@@ -119,12 +121,14 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform1i(prog.uniform("uAngular"), res.angular);
     std::array<glm::ivec2, kFaceCount> faceSamples{};
     for (int f = 0; f < kFaceCount; ++f) faceSamples[std::size_t(f)] = res.samples(f);
-    std::array<GLint, kFacePairCount> viewBase{}, rowBase{};
+    std::array<GLint, kFacePairCount> samplesU{}, viewBase{}, rowBase{};
     for (int p = 0; p < kFacePairCount; ++p) {
+        samplesU[std::size_t(p)] = res.samples(facePairOf(p).m).x;
         viewBase[std::size_t(p)] = pairViewBase(res, p);
         rowBase[std::size_t(p)] = volumeRowBase(res, p);
     }
     glUniform2iv(prog.uniform("uFaceSamples"), kFaceCount, &faceSamples[0][0]);
+    glUniform1iv(prog.uniform("uPairSamplesU"), kFacePairCount, samplesU.data());
     glUniform1iv(prog.uniform("uPairViewBase"), kFacePairCount, viewBase.data());
     glUniform1iv(prog.uniform("uPairRowBase"), kFacePairCount, rowBase.data());
     glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
@@ -156,7 +160,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
                                         Interp mode, const GpuBackground& world, bool* eyeInside) {
     // Compiled on first use: not part of a frame.
-    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr);
+    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform());
     if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();

@@ -26,7 +26,7 @@ vec4 sampleView(int pair, int i, int j, vec2 st) {
 }
 
 vec3 samplePoint(int m, int i, int j, vec3 halfExtents) {
-    return facePoint(m, (vec2(i, j) + 0.5) / vec2(uFaceSamples[m]), halfExtents);
+    return facePoint(m, (vec2(i, j) + 0.5) / vec2(faceSamples(m)), halfExtents);
 }
 
 bool isFiniteDepth(float d) { return d < kBig; }
@@ -51,7 +51,7 @@ vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents) {
     vec3 b = facePoint(c.n, c.st, halfExtents);
     float len = length(b - a);
     vec3 dir = (b - a) / len;
-    ivec2 samples = uFaceSamples[c.m];  // taps on other exit faces share face m's grid
+    ivec2 samples = faceSamples(c.m);  // taps on other exit faces share face m's grid
     int i0 = clamp(int(floor(c.uv.x * float(samples.x))), 0, samples.x - 1);
     int j0 = clamp(int(floor(c.uv.y * float(samples.y))), 0, samples.y - 1);
     vec3 p0 = samplePoint(c.m, i0, j0, halfExtents);

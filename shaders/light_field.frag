@@ -13,9 +13,9 @@
 // The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
 // the surface point (shaders/depth_correction.glsl, appended after this source).
 //
-// The mode, the layout, sparseness and the environment are compile-time constants
-// (CSLF_MODE, CSLF_VOLUME, CSLF_SPARSE, CSLF_ENVIRONMENT, defined by the renderer before this
-// source): one program per combination, so
+// The mode, the layout, sparseness, the environment and uniform sample grids are compile-time
+// constants (CSLF_MODE, CSLF_VOLUME, CSLF_SPARSE, CSLF_ENVIRONMENT, CSLF_UNIFORM_GRID, defined
+// by the renderer before this source): one program per combination, so
 // each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
 const int kMode = CSLF_MODE;  // Interp's order: the paper's five, then the same depth-corrected
@@ -30,9 +30,18 @@ uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
 uniform vec3 uUp;               // uForward + x uRight + y uUp (docs/conventions.md)
 uniform vec2 uViewportSize;
 uniform int uAngular;           // N: the largest per-face count (the volume's slices)
-uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid (docs/conventions.md)
+// Per-face grids (docs/conventions.md, "Sample grids"), read only when CSLF_UNIFORM_GRID is 0:
+// with N x N on every face the same numbers are arithmetic, which llvmpipe runs far faster
+// than per-pixel reads of uniform arrays (CBSI at 1024^2: 228 against 107 ms).
+uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid
+uniform int uPairSamplesU[30];  // Nu of each pair's entry face (no division by 5 per tap)
 uniform int uPairViewBase[30];  // global view index of each pair's first view
 uniform int uPairRowBase[30];   // volume: the tile of each pair's row j = 0
+const bool kUniformGrid = CSLF_UNIFORM_GRID != 0;
+ivec2 faceSamples(int m) { return kUniformGrid ? ivec2(uAngular) : uFaceSamples[m]; }
+int pairSamplesU(int pair) { return kUniformGrid ? uAngular : uPairSamplesU[pair]; }
+int pairViewBase(int pair) { return kUniformGrid ? pair * uAngular * uAngular : uPairViewBase[pair]; }
+int pairRowBase(int pair) { return kUniformGrid ? pair * uAngular : uPairRowBase[pair]; }
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
 uniform usampler2D uViewTable;  // view g at texel (g % 4096, g / 4096): slot, empty or missing
@@ -63,7 +72,7 @@ const uint kMissingView = 0xFFFFFFFEu;  // not captured: the ray is uncovered
 // and one fetch per tap is saved (60 % of CBSI's time in the atlas on llvmpipe).
 const bool kSparse = CSLF_SPARSE != 0;
 uint viewSlot(int pair, int i, int j) {
-    int g = uPairViewBase[pair] + j * uFaceSamples[pair / 5].x + i;
+    int g = pairViewBase(pair) + j * pairSamplesU(pair) + i;
     return kSparse ? texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r : uint(g);
 }
 
@@ -86,14 +95,14 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
 // clamped to the face's grid so the filter's clamp-to-edge matches the clamped taps of
 // taps1D (slices past a face's Nu are zeros, never read).
 vec4 fetchVolume(int pair, int j, float a, vec2 st, bool nearest) {
-    vec2 rowAndColumn = divMod(float(uPairRowBase[pair] + j), float(uTiles.x));
+    vec2 rowAndColumn = divMod(float(pairRowBase(pair) + j), float(uTiles.x));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
     if (nearest) {
         ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
         return texelFetch(uVolume, ivec3(tile * uSpatial + xy, int(a)), 0);
     }
     vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);
-    float z = (clamp(a, 0.0, float(uFaceSamples[pair / 5].x - 1)) + 0.5) / float(uAngular);
+    float z = (clamp(a, 0.0, float(pairSamplesU(pair) - 1)) + 0.5) / float(uAngular);
     return texture(uVolume, vec3(tc, z));
 }
 
@@ -129,7 +138,7 @@ void main() {
     }
     int pair = facePairIndex(c.m, c.n);
     // Uncovered (docs/conventions.md): the nearest angular sample's view was not captured.
-    ivec2 samples = uFaceSamples[c.m];
+    ivec2 samples = faceSamples(c.m);
     Taps1D nearestU = taps1D(kNearest, c.uv.x * float(samples.x) - 0.5, samples.x);
     Taps1D nearestV = taps1D(kNearest, c.uv.y * float(samples.y) - 0.5, samples.y);
     if (kSparse && viewSlot(pair, nearestU.index[0], nearestV.index[0]) == kMissingView) {
