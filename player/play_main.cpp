@@ -238,8 +238,9 @@ int run(const Options& o) {
             const double meanMs = std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
             ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
             ImGui::Text("render %d x %d", fbWidth, fbHeight);
-            ImGui::Text("light field N=%d W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
-                        lf.resolution().spatial, source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+            ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
+                        lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
+                        source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
             int modeIndex = static_cast<int>(paperMode(mode));
             for (int k = 0; k < 5; ++k) {
                 if (k) ImGui::SameLine();

@@ -182,6 +182,28 @@ TEST(Cli, EnvironmentMapIsPackedShownAndUnpacked) {
     EXPECT_EQ(readLightFieldFile(dir / "again.cslf").environment, f.environment);
 }
 
+TEST(Cli, PerFaceSampleGridsArePackedAndShown) {
+    const fs::path dir = scratchDir();
+    const auto scene = makeAnalyticScene("glossy-wide");
+    const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 4), 8);
+    writeCapture(dir / "capture", captureAnalytic(*scene, scene->box(), res));
+    Result r = runPack(q(dir / "capture") + " -o " + q(dir / "wide.cslf") + " --codec rgba8");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("packed 200 views of 8x8 (N=4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("sample grids: +X 2x2, -X 2x2, +Y 4x2, -Y 4x2, +Z 4x2, -Z 4x2\n"),
+              std::string::npos) << r.output;
+    r = runPack("info " + q(dir / "wide.cslf"));
+    EXPECT_EQ(infoField(r.output, "sample grids"), "+X 2x2, -X 2x2, +Y 4x2, -Y 4x2, +Z 4x2, -Z 4x2");
+    EXPECT_EQ(infoField(r.output, "views"), "200");  // 5 x (2 x 4 + 4 x 8)
+    ASSERT_EQ(runPack("unpack " + q(dir / "wide.cslf") + " -o " + q(dir / "un")).status, 0);
+    EXPECT_EQ(openCapture(dir / "un").res.samples(2), glm::ivec2(4, 2));
+    ASSERT_EQ(runPack(q(dir / "un") + " -o " + q(dir / "again.cslf") + " --codec rgba8").status, 0);
+    EXPECT_EQ(readLightFieldFile(dir / "again.cslf").payload, readLightFieldFile(dir / "wide.cslf").payload);
+    // A uniform file says so.
+    ASSERT_EQ(runPack(q(makeCapture(dir / "uniform")) + " -o " + q(dir / "u.cslf")).status, 0);
+    EXPECT_EQ(infoField(runPack("info " + q(dir / "u.cslf")).output, "sample grids"), "2x2 on every face");
+}
+
 TEST(Cli, BadCapturesFailCleanly) {
     const fs::path dir = scratchDir();
     const fs::path out = dir / "out";
