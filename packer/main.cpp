@@ -111,6 +111,8 @@ int runPack(const PackArgs& a) {
     std::atomic<std::int64_t> readNs{0};
     const auto encodeStart = Clock::now();
     opt.captured = [&](int g) { return cap.captured(g); };
+    // The environment map first: a bad one fails before the views are encoded.
+    const EnvironmentMap environment = readCaptureEnvironment(cap, ropt, stats);
     LightFieldFile f =
         encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
             const auto t0 = Clock::now();
@@ -118,7 +120,7 @@ int runPack(const PackArgs& a) {
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
         });
     f.background = cap.background;
-    if (!cap.environmentFile.empty()) setEnvironment(f, readCaptureEnvironment(cap, ropt, stats));
+    if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
     writeLightFieldFile(a.output, f);

@@ -11,14 +11,8 @@ void GpuEnvironment::allocate(int width, int height) {
     glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(texture_, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTextureParameteri(texture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);  // rows of W RGB floats or halfs, W even: 4-byte multiples
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);  // rows of W RGB halfs, W even: 4-byte multiples
     bytes_ = std::size_t(width) * std::size_t(height) * 6;
-}
-
-GpuEnvironment::GpuEnvironment(const EnvironmentMap& map) {
-    if (map.empty()) throw Error("no environment map to upload");
-    allocate(map.width, map.height);
-    glTextureSubImage2D(texture_, 0, 0, 0, map.width, map.height, GL_RGB, GL_FLOAT, map.texels.data());
 }
 
 GpuEnvironment::GpuEnvironment(const LightFieldFile& file) {

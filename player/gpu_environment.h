@@ -1,6 +1,6 @@
-// An environment map on the GPU (lib/include/cslf/environment_map.h): a GL_RGB16F texture,
-// bilinear, repeating in u and clamped in v, without mipmaps, as EnvironmentMap::radiance
-// samples it. Bound to texture unit 4.
+// A file's environment map on the GPU (lib/include/cslf/environment_map.h): a GL_RGB16F
+// texture, bilinear, repeating in u and clamped in v, without mipmaps, as
+// EnvironmentMap::radiance samples decodeEnvironment's floats. Bound to texture unit 4.
 #pragma once
 
 #include <cstddef>
@@ -8,14 +8,12 @@
 #include <epoxy/gl.h>
 #include <glm/glm.hpp>
 
-#include "cslf/environment_map.h"
 #include "cslf/light_field_file.h"
 
 namespace cslf {
 
 class GpuEnvironment {
 public:
-    explicit GpuEnvironment(const EnvironmentMap& map);
     // The file's map as stored (binary16), unconverted. Throws Error if it has none.
     explicit GpuEnvironment(const LightFieldFile& file);
     ~GpuEnvironment();

@@ -81,11 +81,13 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
     // One slice at a time: slice i holds view (pair, i, j) in tile rowBase(pair) + j; slices
     // past a face's Nu are zeros.
     std::vector<std::byte> slice(std::size_t(size.x) * size.y * texelBytes);
+    std::vector<glm::ivec2> rows;  // tile k holds row rows[k].y of pair rows[k].x
+    for (int pair = 0; pair < kFacePairCount; ++pair) {
+        for (int j = 0; j < res_.samples(facePairOf(pair).m).y; ++j) rows.push_back({pair, j});
+    }
     for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < volumeRowBase(res_, kFacePairCount); ++k) {
-            int pair = 0;
-            while (volumeRowBase(res_, pair + 1) <= k) ++pair;
-            const int j = k - volumeRowBase(res_, pair);
+        for (int k = 0; k < int(rows.size()); ++k) {
+            const int pair = rows[std::size_t(k)].x, j = rows[std::size_t(k)].y;
             const bool exists = i < res_.samples(facePairOf(pair).m).x;
             const int g = exists ? globalViewIndex(res_, pair, i, j) : -1;
             const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;

@@ -32,7 +32,7 @@ uniform vec2 uViewportSize;
 uniform int uAngular;           // N: the largest per-face count (the volume's slices)
 // Per-face grids (docs/conventions.md, "Sample grids"), read only when CSLF_UNIFORM_GRID is 0:
 // with N x N on every face the same numbers are arithmetic, which llvmpipe runs far faster
-// than per-pixel reads of uniform arrays (CBSI at 1024^2: 228 against 107 ms).
+// than per-pixel reads of uniform arrays (Cornell CBSI at 1024^2: 104 against 228 ms).
 uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid
 uniform int uPairSamplesU[30];  // Nu of each pair's entry face (no division by 5 per tap)
 uniform int uPairViewBase[30];  // global view index of each pair's first view

@@ -54,7 +54,7 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
         default="auto",
         description="Also render the world alone as an equirectangular environment map "
                     "(environment.exr) for the player to show behind the light field")
-    environment_size: IntProperty(name="Environment Width", default=1024, min=4, max=16384,
+    environment_size: IntProperty(name="Environment Width", default=1024, min=4, max=8192,
                                   step=2, description="Width of the environment map in pixels "
                                   "(even; the height is half of it)")
     shard_k: IntProperty(name="Shard", default=1, min=1, description="This shard (1-based)")

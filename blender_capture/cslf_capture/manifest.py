@@ -155,14 +155,18 @@ def image_info(W, depth_type):
     }
 
 
+MAX_ENVIRONMENT_WIDTH = 8192  # the .cslf format's (kMaxEnvironmentWidth, GL_MAX_TEXTURE_SIZE)
+
+
 def environment_info(width):
     """The manifest's "environment" member for an environment map of width W (height W/2),
     or None (not captured) for width None."""
     if width is None:
         return None
     width = int(width)
-    if width < 4 or width % 2:
-        raise ManifestError("the environment map's width must be even and >= 4, not %d" % width)
+    if width < 4 or width > MAX_ENVIRONMENT_WIDTH or width % 2:
+        raise ManifestError("the environment map's width must be even, 4..%d (the packer's limit), "
+                            "not %d" % (MAX_ENVIRONMENT_WIDTH, width))
     return {"file": ENVIRONMENT, "width": width, "height": width // 2}
 
 
@@ -335,6 +339,7 @@ def merge(indirs, outdir, move=False, log=print):
         shards = sorted({(m["shard"] or {}).get("k", 0) for _, _, m in parts})
         raise ManifestError("%d of %d views missing (e.g. %s); shards seen: %s"
                             % (len(missing), len(planned), ", ".join(missing[:5]), shards))
+    env_src = _environment_source(ref, parts)  # before anything is moved: a failure loses nothing
     os.makedirs(os.path.join(outdir, "views"), exist_ok=True)
     out = copy.deepcopy(ref)
     out["shard"] = None
@@ -365,7 +370,7 @@ def merge(indirs, outdir, move=False, log=print):
                 nv[k] = sv[k]
         views.append(nv)
     out["views"] = views
-    env = _merge_environment(ref, parts, outdir, move)
+    env = _merge_environment(env_src, outdir, move)
     out["complete"] = True
     write_atomic(os.path.join(outdir, MANIFEST), out)
     log("cslf capture: merged %d views%s from %d manifest(s) into %s"
@@ -373,21 +378,27 @@ def merge(indirs, outdir, move=False, log=print):
     return out
 
 
-def _merge_environment(ref, parts, outdir, move):
-    """Copy (move) environment.exr into outdir when the capture has one: from the directory of
-    the part that rendered it (shard 1, or a whole capture), else from any part's directory.
-    Returns whether there is one."""
+def _environment_source(ref, parts):
+    """The environment.exr to merge when the capture has one: from the directory of the part
+    that rendered it (shard 1, or a whole capture), else from any part's directory; None when
+    the capture has none. Raises when it should have one and none is there."""
     if ref.get("environment") is None:
-        return False
+        return None
     dirs = [d for d, _, m in parts if renders_environment(m)] + [d for d, _, _ in parts]
     srcs = [os.path.join(d, ENVIRONMENT) for d in dirs
             if os.path.exists(os.path.join(d, ENVIRONMENT))]
-    dst = os.path.join(outdir, ENVIRONMENT)
     if not srcs:
         raise ManifestError("the capture has an environment map but no %s is in %s (shard 1 "
                             "of M renders it: run or resume that shard)"
                             % (ENVIRONMENT, ", ".join(sorted({d for d, _, _ in parts}))))
-    src = srcs[0]
+    return srcs[0]
+
+
+def _merge_environment(src, outdir, move):
+    """Copy (move) the environment map src into outdir; returns whether there is one."""
+    if src is None:
+        return False
+    dst = os.path.join(outdir, ENVIRONMENT)
     if os.path.abspath(src) != os.path.abspath(dst):
         tmp = os.path.join(outdir, ".%s.tmp" % ENVIRONMENT)
         if move:

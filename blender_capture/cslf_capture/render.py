@@ -286,9 +286,12 @@ class Capture:
                                % (", ".join(manifest.ENVIRONMENT_MODES), environment))
         self.environment = environment
         self.environment_size = int(environment_size)
-        if self.environment_size < 4 or self.environment_size % 2:
-            raise CaptureError("--environment-size must be even and >= 4 (the height is half "
-                               "the width), not %d" % self.environment_size)
+        if (self.environment_size < 4 or self.environment_size % 2 or
+                self.environment_size > manifest.MAX_ENVIRONMENT_WIDTH):
+            raise CaptureError("--environment-size must be even, 4..%d (the height is half the "
+                               "width; %d is the packer's limit), not %d"
+                               % (manifest.MAX_ENVIRONMENT_WIDTH, manifest.MAX_ENVIRONMENT_WIDTH,
+                                  self.environment_size))
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
         self.cancelled = False

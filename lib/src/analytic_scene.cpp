@@ -24,8 +24,8 @@ glm::vec3 floorTexture(const glm::dvec3& q) {
     return {0.5 + 0.4 * c, 0.5 + 0.3 * c, 0.35 - 0.25 * c};
 }
 
-// Spheres of radius 0.5 over a textured floor square; the cube scenes have one sphere, the
-// wide one (an elongated scene, for tight boxes) three in a row along X.
+// Spheres of radius 0.5 over a textured floor rectangle; the cube scenes have one sphere over
+// a square, the wide one (an elongated scene, for per-face grids) three in a row along X.
 class SphereAndFloor final : public AnalyticScene {
 public:
     SphereAndFloor(glm::dvec3 offset, bool glossy, bool wide)

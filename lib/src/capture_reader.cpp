@@ -102,6 +102,14 @@ std::string channelList(const OIIO::ImageSpec& spec) {
     return s.empty() ? "none" : s;
 }
 
+// A cropped or offset EXR would be read shifted: its data window must be the whole image.
+void requireFullWindow(const fs::path& file, const OIIO::ImageSpec& spec) {
+    if (spec.x != spec.full_x || spec.y != spec.full_y || spec.width != spec.full_width ||
+        spec.height != spec.full_height) {
+        fail(file, "data window differs from the display window");
+    }
+}
+
 std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrChannels& ch) {
     auto in = OIIO::ImageInput::open(file.string());
     if (!in) {
@@ -115,10 +123,7 @@ std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrCh
                        ", the manifest says " + std::to_string(width) + "x" +
                        std::to_string(width));
     }
-    if (spec.x != spec.full_x || spec.y != spec.full_y || spec.width != spec.full_width ||
-        spec.height != spec.full_height) {
-        fail(file, "data window differs from the display window");
-    }
+    requireFullWindow(file, spec);
     ch = channelsOf(spec);
     if (ch.r < 0 || ch.g < 0 || ch.b < 0 || ch.a < 0) {
         fail(file, "wrong channel set (" + channelList(spec) + "): a view needs R, G, B and A");
@@ -249,7 +254,7 @@ Capture openCapture(const fs::path& dirIn) {
             fail(mf, "\"environment.file\" must be a non-empty string");
         }
         const long long w = integerIn(mf, member(mf, *it, "width", "environment."), "environment.width",
-                                      2, kMaxEnvironmentWidth);
+                                      kMinEnvironmentWidth, kMaxEnvironmentWidth);
         const long long h = integerIn(mf, member(mf, *it, "height", "environment."), "environment.height",
                                       1, kMaxEnvironmentWidth / 2);
         if (w % 2 != 0 || 2 * h != w) {
@@ -348,6 +353,7 @@ EnvironmentMap readCaptureEnvironment(const Capture& cap, const CaptureReadOptio
         fail(file, "environment map is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                        ", the manifest says " + std::to_string(w) + "x" + std::to_string(h));
     }
+    requireFullWindow(file, spec);
     const ExrChannels ch = channelsOf(spec);
     if (ch.r < 0 || ch.g < 0 || ch.b < 0) {
         fail(file, "wrong channel set (" + channelList(spec) + "): an environment map needs R, G and B");

@@ -13,10 +13,20 @@ LightField::LightField(const Box& box, Resolution res) : box_(box), res_(res) {
     if (res.angular < 1 || res.spatial < 1) {
         throw Error("light field resolution must be at least 1x1 samples and 1x1 pixels");
     }
+    // Every face count in 1..N, the largest N: what the file format can say (withFaceSamples).
+    int largest = 0;
     for (int f = 0; f < kFaceCount; ++f) {
-        if (res.samples(f).x < 1 || res.samples(f).y < 1) {
-            throw Error("light field resolution must be at least 1x1 samples on every face");
+        const glm::ivec2 s = res.samples(f);
+        if (s.x < 1 || s.y < 1 || s.x > res.angular || s.y > res.angular) {
+            throw Error("face " + std::string(kFaceNames[std::size_t(f)]) + "'s sample grid " +
+                        std::to_string(s.x) + "x" + std::to_string(s.y) + " is not within 1.." +
+                        std::to_string(res.angular) + " (N)");
         }
+        largest = std::max(largest, std::max(s.x, s.y));
+    }
+    if (largest != res.angular) {
+        throw Error("the largest face sample count is " + std::to_string(largest) + ", N is " +
+                    std::to_string(res.angular));
     }
     for (int p = 0; p < kFacePairCount; ++p) pairBase_[std::size_t(p)] = pairViewBase(res, p);
     const std::size_t views = static_cast<std::size_t>(viewCount(res));

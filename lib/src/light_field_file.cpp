@@ -281,10 +281,12 @@ void checkEnvironmentSection(const Header& h, std::uint64_t sectionsEnd, std::ui
     if (h.environmentEncoding != kEnvironmentRgbHalf) {
         fail(name, "unknown environment encoding " + str(h.environmentEncoding));
     }
-    if (h.environmentWidth % 2 != 0 || h.environmentWidth > std::uint32_t(kMaxEnvironmentWidth) ||
-        h.environmentHeight * 2 != h.environmentWidth) {
+    if (h.environmentWidth % 2 != 0 || h.environmentWidth < std::uint32_t(kMinEnvironmentWidth) ||
+        h.environmentWidth > std::uint32_t(kMaxEnvironmentWidth) ||
+        h.environmentHeight != h.environmentWidth / 2) {
         fail(name, "environment map " + str(h.environmentWidth) + "x" + str(h.environmentHeight) +
-                       " is not W x W/2 with W even, 2.." + str(kMaxEnvironmentWidth));
+                       " is not W x W/2 with W even, " + str(kMinEnvironmentWidth) + ".." +
+                       str(kMaxEnvironmentWidth));
     }
     if (h.environmentSize != std::uint64_t(h.environmentWidth) * h.environmentHeight * 6) {
         fail(name, "environment size " + str(h.environmentSize) + " is not width x height x 6");
@@ -580,6 +582,7 @@ void checkConsistent(const LightFieldFile& lf) {
     }
     const std::size_t ew = std::size_t(lf.environmentWidth);
     if (lf.environmentWidth < 0 || lf.environmentWidth % 2 != 0 ||
+        (lf.environmentWidth > 0 && lf.environmentWidth < kMinEnvironmentWidth) ||
         lf.environmentWidth > kMaxEnvironmentWidth || lf.environment.size() != ew * (ew / 2) * 3) {
         throw Error("light field file: environment size does not match its width");
     }
@@ -638,7 +641,7 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
 
 }  // namespace
 
-// The layout of makeHeader with S = 30 N^2.
+// The layout of makeHeader with every view stored (S = V).
 std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth) {
     const std::uint64_t views = std::uint64_t(viewCount(res));
     const AtlasLayout a = chooseAtlasLayout(res, (long long)views);
@@ -1081,11 +1084,12 @@ EnvironmentMap decodeEnvironment(const LightFieldFile& f) {
 }
 
 void setEnvironment(LightFieldFile& f, const EnvironmentMap& map) {
-    if (map.width < 2 || map.width % 2 != 0 || map.width > kMaxEnvironmentWidth ||
+    if (map.width < kMinEnvironmentWidth || map.width % 2 != 0 || map.width > kMaxEnvironmentWidth ||
         map.height * 2 != map.width ||
         map.texels.size() != std::size_t(map.width) * std::size_t(map.height)) {
         throw Error("environment map " + std::to_string(map.width) + "x" + std::to_string(map.height) +
-                    " is not W x W/2 with W even, 2.." + std::to_string(kMaxEnvironmentWidth));
+                    " is not W x W/2 with W even, " + std::to_string(kMinEnvironmentWidth) + ".." +
+                    std::to_string(kMaxEnvironmentWidth));
     }
     f.environmentWidth = map.width;
     f.environment.resize(map.texels.size() * 3);

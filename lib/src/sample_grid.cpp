@@ -35,9 +35,14 @@ std::array<glm::ivec2, kFaceCount> proportionalFaceSamples(const Box& box, int a
     return out;
 }
 
+int pairOfGlobalIndex(int g, const Resolution& res) {
+    int pair = 0, next = viewsOfPair(res, 0);  // next: the first view of pair + 1
+    while (pair + 1 < kFacePairCount && next <= g) next += viewsOfPair(res, ++pair);
+    return pair;
+}
+
 ViewId viewOfGlobalIndex(int g, const Resolution& res) {
-    int pair = 0;
-    while (pair + 1 < kFacePairCount && pairViewBase(res, pair + 1) <= g) ++pair;
+    const int pair = pairOfGlobalIndex(g, res);
     const FacePair fp = facePairOf(pair);
     const int r = g - pairViewBase(res, pair), nu = res.samples(fp.m).x;
     return {fp.m, r % nu, r / nu, fp.n};

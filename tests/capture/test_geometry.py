@@ -273,9 +273,10 @@ class Manifest(unittest.TestCase):
         self.assertEqual(mf.environment_info(64), {"file": "environment.exr", "width": 64,
                                                    "height": 32})
         self.assertIsNone(mf.environment_info(None))
-        for bad in (2, 63, 0, -4):
+        for bad in (2, 63, 0, -4, 8194):
             with self.assertRaises(mf.ManifestError):
                 mf.environment_info(bad)
+        self.assertEqual(mf.environment_info(8192)["height"], 4096)
         uniform, hdri = (0.1, 0.2, 0.3), None
         self.assertFalse(mf.wants_environment("auto", uniform))
         self.assertTrue(mf.wants_environment("auto", hdri))
@@ -318,11 +319,16 @@ class Manifest(unittest.TestCase):
                         f.write(v["name"])
                 mf.write_atomic(os.path.join(d, mf.manifest_name(man["shard"])), man)
                 dirs.append(d)
-            # shard 1 has not rendered it (yet): the merge says so
-            with self.assertRaises(mf.ManifestError) as cm:
-                mf.merge(dirs, os.path.join(t, "bad"), log=lambda s: None)
-            self.assertIn("environment.exr", str(cm.exception))
-            self.assertIn("shard 1", str(cm.exception))
+            # shard 1 has not rendered it (yet): the merge says so, and a moving merge has
+            # moved nothing yet
+            before = [sorted(os.listdir(os.path.join(d, "views"))) for d in dirs]
+            self.assertEqual(sum(len(b) for b in before), 1)  # pair 3 at N = 1: one view
+            for move in (False, True):
+                with self.assertRaises(mf.ManifestError) as cm:
+                    mf.merge(dirs, os.path.join(t, "bad"), move=move, log=lambda s: None)
+                self.assertIn("environment.exr", str(cm.exception))
+                self.assertIn("shard 1", str(cm.exception))
+                self.assertEqual([sorted(os.listdir(os.path.join(d, "views"))) for d in dirs], before)
             with open(os.path.join(dirs[0], "environment.exr"), "w") as f:
                 f.write("env")
             for move in (False, True):

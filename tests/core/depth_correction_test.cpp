@@ -19,7 +19,7 @@ LightField randomLightFieldSeeingNothing(Resolution res) {
     LightField lf(Box{{0.5, -0.25, 2.0}, {1.0, 0.8, 1.2}}, res);
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> c(0.0f, 1.0f);
-    for (int g = 0; g < kFacePairCount * res.angular * res.angular; ++g) {
+    for (int g = 0; g < viewCount(res); ++g) {
         for (glm::vec4& t : lf.view(viewOfGlobalIndex(g, res))) t = {c(rng), c(rng), c(rng), c(rng)};
     }
     lf.allocateDepth(res.spatial);

@@ -31,6 +31,13 @@ TEST(SampleGrids, ProportionalToTheBoxsSides) {
     EXPECT_FALSE(res.uniform());
     EXPECT_TRUE((Resolution{8, 16}).uniform());
     EXPECT_THROW(withFaceSamples({glm::ivec2(0, 1)}, 16), Error);
+    // A light field takes only grids a file can hold: counts within 1..N, the largest N.
+    Resolution over = res;
+    over.faceSamples[0] = {9, 2};
+    EXPECT_THROW(LightField(Box{}, over), Error);
+    Resolution under = res;
+    under.angular = 9;
+    EXPECT_THROW(LightField(Box{}, under), Error);
 }
 
 TEST(SampleGrids, GlobalIndicesNumberEveryViewOnce) {

@@ -8,7 +8,8 @@ add_executable(cslf_pack_tests
   cli_test.cpp
   view_table_test.cpp
 )
-target_link_libraries(cslf_pack_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
+# OpenImageIO: to write the odd EXRs (a cropped data window) that the capture reader refuses.
+target_link_libraries(cslf_pack_tests PRIVATE cslf::cslf PkgConfig::OpenImageIO GTest::gtest_main cslf_warnings)
 target_compile_definitions(cslf_pack_tests PRIVATE CSLF_PACK_EXE="$<TARGET_FILE:cslf-pack>"
                                                    CSLF_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 add_dependencies(cslf_pack_tests cslf-pack)

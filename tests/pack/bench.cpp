@@ -21,11 +21,8 @@ Image asImage(const LightField& lf) {
     const int w = lf.spatial();
     const int views = viewCount(lf.resolution());
     Image img(w, w * views);
-    const int n = lf.angular();
     for (int g = 0; g < views; ++g) {
-        const int pair = g / (n * n), r = g % (n * n);
-        const FacePair fp = facePairOf(pair);
-        const auto v = lf.view(ViewId{fp.m, r % n, r / n, fp.n});
+        const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
         std::copy(v.begin(), v.end(), img.pixels.begin() + std::ptrdiff_t(g) * w * w);
     }
     return img;
@@ -59,9 +56,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
             [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
-                const int pair = g / (n * n), rr = g % (n * n);
-                const FacePair fp = facePairOf(pair);
-                const auto v = lf.view(ViewId{fp.m, rr % n, rr / n, fp.n});
+                const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
                 std::copy(v.begin(), v.end(), rgba.begin());
             });
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

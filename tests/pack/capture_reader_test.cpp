@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <OpenImageIO/imageio.h>
 
 #include "cslf/error.h"
 #include "test_util.h"
@@ -165,6 +166,21 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
         ADD_FAILURE() << "wrong size accepted";
     } catch (const Error& e) {
         EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "environment map is 16x8, the manifest says 8x4");
+    }
+    {  // a cropped EXR: 8 x 4 of data inside a 16 x 4 display window
+        OIIO::ImageSpec spec(8, 4, 3, OIIO::TypeDesc::FLOAT);
+        spec.full_width = 16;
+        spec.x = 4;
+        const std::vector<float> ones(8 * 4 * 3, 1.0f);
+        auto out = OIIO::ImageOutput::create("openexr");
+        ASSERT_TRUE(out && out->open((dir / "environment.exr").string(), spec) &&
+                    out->write_image(OIIO::TypeDesc::FLOAT, ones.data()) && out->close());
+    }
+    try {
+        readCaptureEnvironment(openCapture(dir), {}, stats);
+        ADD_FAILURE() << "cropped map accepted";
+    } catch (const Error& e) {
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "data window differs from the display window");
     }
     fs::remove(dir / "environment.exr");
     EXPECT_ERROR(openError(dir), dir / "environment.exr", "environment map is missing");

@@ -498,6 +498,16 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("environment map 16x16 is not W x W/2"), std::string::npos) << parseError(b);
     b = good;
+    put32(b, kEnvHeight, 0x80000008u);  // twice it wraps to 16 in 32 bits: still refused
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("is not W x W/2"), std::string::npos) << parseError(b);
+    b = good;
+    put32(b, kEnvWidth, 2);
+    put32(b, kEnvHeight, 1);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("environment map 2x1 is not W x W/2 with W even, 4..8192"), std::string::npos)
+        << parseError(b);
+    b = good;
     put32(b, kEnvEncoding, 7);
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("unknown environment encoding 7"), std::string::npos);

@@ -44,7 +44,7 @@ std::vector<std::string> analyticSceneNames();
 // (multithreaded).
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res);
 
-// A sky for tests and the analytic demo: a ground-to-zenith gradient tinted by longitude,
+// A sky for tests: a ground-to-zenith gradient tinted by longitude,
 // with an HDR sun (peak 8) at azimuth 30 degrees, elevation 40; smooth everywhere, including
 // across the -X seam and at the poles.
 glm::vec3 analyticSkyRadiance(const glm::dvec3& direction);

@@ -43,13 +43,11 @@ struct Capture {
     // "environment": the world as an equirectangular map (environment_map.h), or none.
     std::filesystem::path environmentFile;  // empty: none
     int environmentWidth = 0;
-    std::vector<CaptureView> views;  // by global view index g = pair N^2 + j N + i; a view of
+    std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
                                      // a pair not captured has an empty file name
 
     bool captured(int g) const {
-        int pair = 0;
-        while (pair + 1 < kFacePairCount && pairViewBase(res, pair + 1) <= g) ++pair;
-        return pairCaptured[std::size_t(pair)];
+        return pairCaptured[std::size_t(pairOfGlobalIndex(g, res))];
     }
 };
 
@@ -96,7 +94,7 @@ void writeCaptureView(const std::filesystem::path& file, int width,
 
 // Writes a complete capture directory: views/NAME.exr for every view that is not Missing and
 // manifest.json (with "complete": true, and "captured_pairs" when some pairs are Missing; a
-// pair only partly Missing is an Error). depth: empty, or 30 N^2 W^2 distances in view order
+// pair only partly Missing is an Error). depth: empty, or V W^2 distances (V views) in view order
 // g. `extra` entries are merged into the manifest's top level.
 void writeCapture(const std::filesystem::path& dir, const LightField& lf,
                   std::span<const float> depth = {}, bool half = true,

@@ -1,6 +1,6 @@
 // The .cslf file: a packed light field in the GPU's layout (docs/format.md is the byte-level
 // description). The S stored views sit in one 2D texture array of square atlas layers of
-// T x T tiles; a view table maps every view g = pair N^2 + j N + i to its slot k (stored
+// T x T tiles; a view table maps every view g (sample_grid.h) to its slot k (stored
 // views in increasing g), or marks it empty or missing. Slot k is tile k % T^2 of layer
 // k / T^2, at tile column k % T and tile row k / T. Layer rows are stored from row 0
 // (t smallest) upward, as glTexImage3D / glCompressedTexSubImage3D take them.
@@ -151,8 +151,9 @@ std::vector<float> decodeDepth(const LightFieldFile& file);
 // (empty when it has none).
 EnvironmentMap decodeEnvironment(const LightFieldFile& file);
 // Stores an environment map in the file (binary16; negative and NaN as 0, above 65504 as
-// 65504). Throws Error unless its width is even, 2..8192, and its height half the width.
+// 65504). Throws Error unless its width is even, 4..8192, and its height half the width.
 void setEnvironment(LightFieldFile& file, const EnvironmentMap& map);
+inline constexpr int kMinEnvironmentWidth = 4;
 inline constexpr int kMaxEnvironmentWidth = 8192;
 
 // Decodes one view (W*W pixels) into out; zeros for an empty or missing view.

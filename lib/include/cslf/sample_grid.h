@@ -73,7 +73,8 @@ constexpr int viewCount(const Resolution& res) { return pairViewBase(res, kFaceP
 constexpr int globalViewIndex(const Resolution& res, int pair, int i, int j) {
     return pairViewBase(res, pair) + j * res.samples(facePairOf(pair).m).x + i;
 }
-// The view with global index g.
+// The pair that view g belongs to, and the view itself.
+int pairOfGlobalIndex(int g, const Resolution& res);
 ViewId viewOfGlobalIndex(int g, const Resolution& res);
 
 }  // namespace cslf
