@@ -187,11 +187,12 @@ def faces_table():
 
 
 def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=None,
-                 world_colour=None, environment=None, face_samples=None):
+                 world_colour=None, environment=None, face_samples=None, budget=None):
     """pairs: the ordered face pairs to capture (None: all 30); world_colour: linear RGB of
     the scene's world when it is uniform, else None; environment: the width of the
     equirectangular environment map to render (None: none); face_samples: the six faces'
-    (Nu, Nv) (None: N x N on every face), N the largest count."""
+    (Nu, Nv) (None: N x N on every face), N the largest count; budget: the plan of
+    capture --budget (budget.budget_record) that chose face_samples and W, or None."""
     pairs = list(range(geometry.NUM_PAIRS)) if pairs is None else sorted(pairs)
     fs = face_samples_info(N if face_samples is None else face_samples)
     if max(max(s) for s in fs) != N:
@@ -220,6 +221,7 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
         "captured_pairs": pairs,
         "world_colour": None if world_colour is None else [float(c) for c in world_colour],
         "environment": environment_info(environment),
+        "budget": None if budget is None else copy.deepcopy(budget),
         "image": image_info(W, depth_type),
         "render": render_info,
         "scene": scene_info,
@@ -234,7 +236,7 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
 # Keys that must agree for two manifests to describe the same capture.
 _SETTINGS_KEYS = ("format", "version", "box", "angular_resolution", "face_samples",
                   "spatial_resolution", "image", "render", "scene", "total_views",
-                  "captured_pairs", "environment")
+                  "captured_pairs", "environment", "budget")
 
 
 def captured_pairs(man):
@@ -249,6 +251,10 @@ def settings_of(man):
     s["captured_pairs"] = captured_pairs(man)
     if man.get("angular_resolution") is not None:
         s["face_samples"] = face_samples_of(man)
+    # --budget: the budget is the setting (the plan follows from it and the pilot; its
+    # grids and W are compared as face_samples and spatial_resolution)
+    if isinstance(s.get("budget"), dict):
+        s["budget"] = {"bytes": s["budget"].get("bytes")}
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
         s["scene"] = {"sha256": s["scene"].get("sha256")}

@@ -15,6 +15,9 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.geometry_manifest
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_geometry
            WORKING_DIRECTORY ${_dir})
+  add_test(NAME capture.unit.budget
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
+           WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.compile
            COMMAND ${CSLF_CAPTURE_PYTHON} -c
                    "import sys; [compile(open(f).read(), f, 'exec') for f in sys.argv[1:]]"
@@ -22,12 +25,14 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/__init__.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/geometry.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/manifest.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/budget.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
                    ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
-  set_tests_properties(capture.unit.geometry_manifest capture.unit.compile PROPERTIES
+  set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.compile
+                       PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
 endif()
 
