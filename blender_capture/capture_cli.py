@@ -5,6 +5,8 @@
       [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
       [--depth half|float] [--denoise scene|on|off] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
+      [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
+                                                           --face-samples)
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       truth --views VIEWS.json -o DIR [--samples S]
   python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
@@ -36,10 +38,11 @@ def parse(argv):
     sub = p.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("capture")
     c.add_argument("-o", "--output", required=True)
-    c.add_argument("--angular", type=int, default=8,
+    c.add_argument("--angular", type=int, default=None,
                    help="N: N x N samples per face (uniform), N along the box's longest side "
-                        "(proportional)")
-    c.add_argument("--spatial", type=int, default=64, help="W: W x W pixels per view")
+                        "(proportional); default 8")
+    c.add_argument("--spatial", type=int, default=None,
+                   help="W: W x W pixels per view; default 64")
     c.add_argument("--samples", type=int, default=None, help="Cycles samples (default: scene)")
     c.add_argument("--shard", default=None, help="K/M: render views with index %% M == K-1")
     c.add_argument("--box", choices=("cube", "tight"), default="cube")
@@ -64,6 +67,17 @@ def parse(argv):
     c.add_argument("--environment-size", type=int, default=1024, metavar="W",
                    help="the environment map's width in pixels (even, >= 4; height W/2; "
                         "default 1024)")
+    c.add_argument("--budget", default=None, metavar="SIZE",
+                   help="choose the faces' sample grids and W from a quick pilot capture "
+                        "(DIR/pilot/) so that the packed light field (bc1, half-resolution "
+                        "depth) fits SIZE: 400MB, 1.5GiB, 800KiB, or bytes (MB, GB = 10^6, "
+                        "10^9; MiB, GiB = 2^20, 2^30); excludes --angular, --spatial and "
+                        "--face-samples")
+    c.add_argument("--pilot-samples", type=int, default=None, metavar="S",
+                   help="--budget: Cycles samples of the pilot's views (default 4)")
+    c.add_argument("--pilot-only", action="store_true",
+                   help="--budget: render (or reuse) the pilot, make the plan and stop (a "
+                        "farm runs this once before the shards)")
     c.add_argument("--verbose", action="store_true", help="show Blender's render output")
     t = sub.add_parser("truth")
     t.add_argument("--views", required=True)
@@ -79,12 +93,32 @@ def parse(argv):
     return p.parse_args(argv)
 
 
+def check_budget_options(a):
+    """--budget's exclusions; returns the budget in bytes (None without --budget)."""
+    from cslf_capture import budget
+    if a.budget is None:
+        for given, name in ((a.pilot_samples is not None, "--pilot-samples"),
+                            (a.pilot_only, "--pilot-only")):
+            if given:
+                raise ValueError("%s needs --budget" % name)
+        return None
+    clash = [name for given, name in ((a.angular is not None, "--angular"),
+                                      (a.spatial is not None, "--spatial"),
+                                      (a.face_samples is not None, "--face-samples"),
+                                      (a.pairs is not None, "--pairs")) if given]
+    if clash:
+        raise ValueError("--budget chooses the sample grids and W itself: it cannot be given "
+                         "with %s" % " or ".join(clash))
+    return budget.check_budget(budget.parse_size(a.budget))
+
+
 def main(argv):
     a = parse(argv)
     if a.cmd == "merge":
         from cslf_capture import manifest
         manifest.merge(a.dirs, a.output, move=a.move)
         return 0
+    budget_bytes = check_budget_options(a) if a.cmd == "capture" else None
     try:
         import bpy
     except ImportError:
@@ -102,7 +136,18 @@ def main(argv):
         k, m = manifest.parse_shard(a.shard)
         shard = {"k": k, "m": m}
     pairs = manifest.parse_pairs(a.pairs) if a.pairs else None
-    cap = render.Capture(scene, a.output, a.angular, a.spatial, a.samples, a.box, a.margin,
+    if budget_bytes is not None:
+        cap = render.BudgetCapture(
+            scene, a.output, budget_bytes,
+            a.pilot_samples if a.pilot_samples is not None else render.budget.PILOT_SAMPLES,
+            a.pilot_only, a.samples, a.box, a.margin, a.depth, shard, denoise, a.seed,
+            a.max_views, quiet=not a.verbose, environment=a.environment,
+            environment_size=a.environment_size)
+        cap.prepare()
+        cap.run()
+        return 0
+    cap = render.Capture(scene, a.output, 8 if a.angular is None else a.angular,
+                         64 if a.spatial is None else a.spatial, a.samples, a.box, a.margin,
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
                          pairs=pairs, environment=a.environment,
                          environment_size=a.environment_size, face_samples=a.face_samples)

@@ -19,7 +19,7 @@ import time
 import bpy
 import numpy as np
 
-from . import blender_scene, geometry, manifest
+from . import blender_scene, budget, geometry, manifest
 
 try:
     import OpenImageIO as oiio
@@ -257,7 +257,7 @@ class Capture:
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
                  margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
-                 environment_size=1024, face_samples=None):
+                 environment_size=1024, face_samples=None, grids=None, budget=None):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -281,6 +281,15 @@ class Capture:
             raise CaptureError("--face-samples must be one of %s, not %r"
                                % (", ".join(geometry.FACE_SAMPLES_MODES), face_samples))
         self.face_samples_mode = face_samples
+        # explicit grids (capture --budget's choice: the six faces' (Nu, Nv), N the largest)
+        # replace the rule; budget: the plan that chose them, for the manifest
+        self.fixed_grids = None if grids is None else [list(map(int, x)) for x in grids]
+        if self.fixed_grids is not None and (
+                len(self.fixed_grids) != geometry.NUM_FACES
+                or max(max(x) for x in self.fixed_grids) != self.N):
+            raise CaptureError("the sample grids %r do not have N = %d as their largest count"
+                               % (self.fixed_grids, self.N))
+        self.budget = budget
         if environment not in manifest.ENVIRONMENT_MODES:
             raise CaptureError("--environment must be one of %s, not %r"
                                % (", ".join(manifest.ENVIRONMENT_MODES), environment))
@@ -305,8 +314,11 @@ class Capture:
                  "half-extents %s (margin %.4g)"
                  % (len(names), _v(bmin), _v(bmax), self.box_mode, _v(self.box["center"]),
                     _v(self.box["half_extents"]), self.box["margin"]))
-        self.grids = geometry.face_samples(self.box["half_extents"], self.N,
-                                           self.face_samples_mode)
+        if self.fixed_grids is not None:
+            self.grids = [tuple(x) for x in self.fixed_grids]
+        else:
+            self.grids = geometry.face_samples(self.box["half_extents"], self.N,
+                                               self.face_samples_mode)
         blender_scene.apply_render_settings(sc, self.W, self.W, self.samples, self.denoise,
                                             self.seed)
         self.cam = blender_scene.make_camera(sc)
@@ -340,9 +352,11 @@ class Capture:
                  else None)
         self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
                                          scene_info, self.shard, self.pairs, world, env_w,
-                                         self.grids)
+                                         self.grids, self.budget)
         self.log("cslf capture: sample grids: %s (%s); %d views%s"
                  % (geometry.grids_text(self.grids),
+                    "chosen by --budget, N = %d, W = %d" % (self.N, self.W)
+                    if self.fixed_grids is not None else
                     "proportional to the box's sides, N = %d along the longest" % self.N
                     if self.face_samples_mode == "proportional"
                     else "uniform, N = %d" % self.N,
@@ -559,6 +573,245 @@ class Capture:
                     ", %s %s" % (manifest.ENVIRONMENT, "missing" if self.env_todo else "done"),
                     " (complete)" if self.man["complete"] else ""))
         return self.man
+
+
+def read_view_rgb(path):
+    """Linear premultiplied RGB of a view EXR (rows top to bottom), its channels by name."""
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        raise CaptureError("cannot read %s: %s" % (path, oiio.geterror()))
+    spec = inp.spec()
+    px = inp.read_image(oiio.FLOAT)
+    inp.close()
+    names = list(spec.channelnames)
+    if not all(c in names for c in "RGB"):
+        raise CaptureError("%s lacks R, G and B channels (it has %s)" % (path, names))
+    return px[:, :, [names.index(c) for c in "RGB"]]
+
+
+def _write_first(path, obj):
+    """Write JSON obj to path unless path exists (atomically: the first writer wins, also
+    between processes on shared storage). Returns whether this call wrote it."""
+    tmp = "%s.tmp.%d" % (path, os.getpid())
+    with open(tmp, "w") as f:
+        json.dump(obj, f, indent=1)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    try:
+        os.link(tmp, path)
+        return True
+    except FileExistsError:
+        return False
+    except OSError:  # a file system without hard links
+        if os.path.exists(path):
+            return False
+        os.replace(tmp, path)
+        return True
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+class BudgetCapture:
+    """capture --budget SIZE (docs/capture.md, "Budget"): a quick pilot capture into
+    OUT/pilot/, its measurements, the plan (budget.plan: the faces' sample grids and W with
+    the lowest predicted error that fit SIZE), then the capture itself into OUT with the
+    plan's grids and W, the plan in its manifest ("budget").
+
+    The interface of Capture: prepare(), steps(), finish(), run(); total and todo are the
+    pilot's until the plan is made, then the capture's. pilot_only: stop after the plan.
+    A rerun reuses the pilot (a capture directory, resumed like any other) and the plan: the
+    one in OUT's manifest, else the one in OUT/pilot/plan.json when it is for this budget,
+    else a new one from the measurements stored there (they do not depend on the budget),
+    else from measuring the pilot. plan.json is written by the first process only, so shards
+    that share OUT all take the same plan."""
+
+    def __init__(self, scene, outdir, budget_bytes, pilot_samples=budget.PILOT_SAMPLES,
+                 pilot_only=False, samples=None, box_mode="cube", margin=0.01,
+                 depth_type="float", shard=None, denoise=None, seed=None, max_views=None,
+                 quiet=True, log=None, environment="auto", environment_size=1024):
+        self.scene = scene
+        self.outdir = os.path.abspath(outdir)
+        self.budget_bytes = int(budget_bytes)
+        self.pilot_samples = int(pilot_samples)
+        if self.pilot_samples < 1:
+            raise CaptureError("--pilot-samples must be >= 1, not %d" % self.pilot_samples)
+        self.pilot_only = bool(pilot_only)
+        self.samples = samples
+        self.box_mode = box_mode
+        self.margin = margin
+        self.depth_type = depth_type
+        self.shard = shard
+        self.denoise = denoise
+        self.seed = seed
+        self.max_views = max_views
+        self.quiet = quiet
+        self.log = log or (lambda s: (print(s), sys.stdout.flush()))
+        self.environment = environment
+        self.environment_size = environment_size
+        self.pilot_dir = os.path.join(self.outdir, budget.PILOT_DIR)
+        self.plan_path = os.path.join(self.pilot_dir, budget.PLAN_FILE)
+        self.man_path = os.path.join(self.outdir, manifest.manifest_name(shard))
+        self.pilot = None
+        self.main = None
+        self.record = None  # the plan (budget.budget_record), once made
+        self._pilot_man = None
+        self._samples_before = None
+        self._cancelled = False
+        self.total = 0
+        self.todo = []
+
+    @property
+    def cancelled(self):
+        return self._cancelled
+
+    @cancelled.setter
+    def cancelled(self, value):
+        self._cancelled = bool(value)
+        for c in (self.pilot, self.main):
+            if c is not None:
+                c.cancelled = self._cancelled
+
+    def _pilot_log(self, text):
+        self.log(text.replace("cslf capture: ", "cslf capture: pilot: ", 1))
+
+    def prepare(self):
+        budget.check_budget(self.budget_bytes)
+        # a capture already in OUT: it must be of this budget (checked before the pilot runs)
+        self.stored = None
+        if os.path.exists(self.man_path):
+            old = manifest.read(self.man_path)
+            ob = old.get("budget")
+            if not isinstance(ob, dict) or ob.get("bytes") != self.budget_bytes:
+                diff = ("budget.bytes: %r != %r" % (ob.get("bytes"), self.budget_bytes)
+                        if isinstance(ob, dict) else
+                        "budget: %r != %r" % (ob, {"bytes": self.budget_bytes}))
+                raise CaptureError(
+                    "%s holds a capture with other settings (%s); use another -o directory or "
+                    "the same settings to resume" % (self.man_path, diff))
+            self.stored = ob
+        self.log("cslf capture: --budget %s: first a pilot capture into %s (proportional "
+                 "grids, N = %d along the box's longest side, W = %d, %d samples)"
+                 % (budget.format_size(self.budget_bytes), self.pilot_dir, budget.PILOT_N,
+                    budget.PILOT_W, self.pilot_samples))
+        self._samples_before = self.scene.cycles.samples
+        self.pilot = Capture(self.scene, self.pilot_dir, budget.PILOT_N, budget.PILOT_W,
+                             self.pilot_samples, self.box_mode, self.margin, self.depth_type,
+                             None, self.denoise, self.seed, None, self.quiet, self._pilot_log,
+                             None, "never", 1024, "proportional")
+        self.pilot.cancelled = self._cancelled
+        self.pilot.prepare()
+        if not self.pilot.todo:
+            self.log("cslf capture: pilot: complete, reused (%s)" % self.pilot_dir)
+        self.total = self.pilot.total
+        self.todo = self.pilot.todo
+        return self
+
+    def _finish_pilot(self):
+        if self._pilot_man is None:
+            self._pilot_man = self.pilot.finish()
+            # the capture renders with its own samples (or the scene's), not the pilot's
+            self.scene.cycles.samples = self._samples_before
+        return self._pilot_man
+
+    def steps(self):
+        for done, total, v, text in self.pilot.steps():
+            yield done, total, v, text.replace("cslf capture: ", "cslf capture: pilot: ", 1)
+        pman = self._finish_pilot()
+        if not pman["complete"]:
+            if self.cancelled:
+                return
+            raise CaptureError("the pilot capture %s is not complete" % self.pilot_dir)
+        self.record = self._plan(pman)
+        for line in budget.table(self.record):
+            self.log("cslf capture: " + line)
+        if self.pilot_only:
+            self.log("cslf capture: --pilot-only: stopping after the plan (%s); the same "
+                     "command without --pilot-only (or its shards) captures it"
+                     % self.plan_path)
+            return
+        if self.cancelled:
+            return
+        ch = self.record["choice"]
+        # a fresh Cycles session for the capture: the pilot's had other samples and size
+        self.scene.render.use_persistent_data = False
+        self.main = Capture(self.scene, self.outdir, ch["angular_resolution"], ch["W"],
+                            self.samples, self.box_mode, self.margin, self.depth_type,
+                            self.shard, self.denoise, self.seed, self.max_views, self.quiet,
+                            self.log, None, self.environment, self.environment_size,
+                            grids=ch["face_samples"], budget=self.record)
+        self.main.prepare()
+        self.total = self.main.total
+        self.todo = self.main.todo
+        for step in self.main.steps():
+            yield step
+
+    def _read_plan(self, pman, settings):
+        """plan.json's record when it belongs to this pilot, else None."""
+        try:
+            with open(self.plan_path) as f:
+                data = json.load(f)
+            rec = data["budget"]
+            ok = (data.get("format") == budget.PLAN_FORMAT
+                  and rec["pilot_settings"] == settings)
+        except (OSError, ValueError, KeyError, TypeError):
+            ok = False
+        if not ok:
+            if os.path.exists(self.plan_path):
+                self.log("cslf capture: budget: %s is not this pilot's plan: measuring the "
+                         "pilot again" % self.plan_path)
+            return None
+        return rec
+
+    def _plan(self, pman):
+        half = tuple(pman["box"]["half_extents"])
+        settings = {"angular": budget.PILOT_N, "spatial": budget.PILOT_W,
+                    "samples": self.pilot_samples, "face_samples": pman["face_samples"],
+                    "box_half_extents": list(half)}
+        if self.stored is not None:
+            self.log("cslf capture: budget: reusing the plan in %s" % self.man_path)
+            return self.stored
+        for attempt in (0, 1):
+            old = self._read_plan(pman, settings)
+            if old is not None and old["bytes"] == self.budget_bytes:
+                self.log("cslf capture: budget: reusing the plan in %s" % self.plan_path)
+                return old
+            t0 = time.time()
+            if old is not None:
+                meas = {k: old["measurements"][k] for k in old["measurements"] if k != "faces"}
+                self.log("cslf capture: budget: planning for this budget from the "
+                         "measurements in %s (its plan was for %s)"
+                         % (self.plan_path, budget.format_size(old["bytes"])))
+            else:
+                def load(m, i, j, n):
+                    return read_view_rgb(os.path.join(
+                        self.pilot_dir, manifest.view_file(manifest.view_name(m, i, j, n))))
+                meas = budget.measure(half, pman["face_samples"], budget.PILOT_W, load)
+            p = budget.plan(half, meas, self.budget_bytes)
+            rec = budget.budget_record(p, meas, settings)
+            data = {"format": budget.PLAN_FORMAT, "version": 1, "budget": rec}
+            if old is not None:
+                manifest.write_atomic(self.plan_path, data)
+            elif not _write_first(self.plan_path, data):
+                continue  # another process (a shard) wrote its plan first: take that one
+            self.log("cslf capture: budget: %s in %.2f s: %s"
+                     % ("planned" if old is not None else "measured the pilot and planned",
+                        time.time() - t0, self.plan_path))
+            return rec
+        raise CaptureError("cannot read the plan %s" % self.plan_path)
+
+    def run(self):
+        for _ in self.steps():
+            pass
+        return self.finish()
+
+    def finish(self):
+        if self.main is not None:
+            return self.main.finish()
+        if self.pilot is None:
+            return None
+        return self._finish_pilot()
 
 
 def _v(x):
