@@ -11,7 +11,7 @@ import time
 import bpy
 from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
-from . import blender_scene, geometry, render
+from . import blender_scene, budget, geometry, render
 
 UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operator
 
@@ -57,6 +57,12 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     environment_size: IntProperty(name="Environment Width", default=1024, min=4, max=16384,
                                   step=2, description="Width of the environment map in pixels "
                                   "(even; the height is half of it)")
+    budget: StringProperty(
+        name="Budget", default="",
+        description="Memory budget of the packed light field (bc1, half-resolution depth), "
+                    "e.g. 400MB, 1.5GiB, 800KiB: a quick pilot capture (OUTPUT/pilot/) "
+                    "chooses each face's sample grid and W to fit it. Empty: off (N, W and "
+                    "the face samples as set)")
     shard_k: IntProperty(name="Shard", default=1, min=1, description="This shard (1-based)")
     shard_m: IntProperty(name="of", default=1, min=1, description="Number of shards (1: all)")
     status: StringProperty(name="Status", default="")
@@ -73,6 +79,14 @@ def _make_capture(context):
             raise blender_scene.CaptureError("shard %d of %d does not exist" % (st.shard_k, st.shard_m))
         shard = {"k": st.shard_k, "m": st.shard_m}
     denoise = {"scene": None, "on": True, "off": False}[st.denoise]
+    if st.budget.strip():
+        cap = render.BudgetCapture(
+            context.scene, out, budget.check_budget(budget.parse_size(st.budget)),
+            samples=st.samples or None, box_mode=st.box_mode, margin=st.margin,
+            depth_type=st.depth_type, shard=shard, denoise=denoise, quiet=False,
+            environment=st.environment, environment_size=st.environment_size)
+        cap.prepare()
+        return cap
     cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
                          st.box_mode, st.margin, st.depth_type, shard, denoise,
                          quiet=False, environment=st.environment,
@@ -95,8 +109,13 @@ class CSLF_OT_capture(bpy.types.Operator):
             cap = _make_capture(context)
             wm = context.window_manager
             wm.progress_begin(0, max(1, cap.total))
+            shown = cap.total
             try:
                 for done, total, v, text in cap.steps():
+                    if total != shown:  # --budget: the pilot, then the capture
+                        wm.progress_end()
+                        wm.progress_begin(0, max(1, total))
+                        shown = total
                     wm.progress_update(done)
                     context.scene.cslf_capture.status = text
             finally:
@@ -120,6 +139,7 @@ class CSLF_OT_capture(bpy.types.Operator):
         self._steps = self._cap.steps()
         wm = context.window_manager
         wm.progress_begin(0, max(1, self._cap.total))
+        self._shown_total = self._cap.total
         self._timer = wm.event_timer_add(0.001, window=context.window)
         wm.modal_handler_add(self)
         self._set_status(context, "cslf capture: starting (%d views to render, Esc cancels)"
@@ -168,6 +188,10 @@ class CSLF_OT_capture(bpy.types.Operator):
                     self.report({"ERROR"}, "cslf capture: %s" % e)
                     self._end(context, True)
                     return {"CANCELLED"}
+                if total != self._shown_total:  # --budget: the pilot, then the capture
+                    context.window_manager.progress_end()
+                    context.window_manager.progress_begin(0, max(1, total))
+                    self._shown_total = total
                 context.window_manager.progress_update(done)
                 if time.time() - t0 > UI_BUDGET_S:
                     break
@@ -188,12 +212,18 @@ class CSLF_PT_capture(bpy.types.Panel):
         lay = self.layout
         lay.use_property_split = True
         lay.prop(st, "output_dir")
+        lay.prop(st, "budget")
+        use_budget = bool(st.budget.strip())
         col = lay.column(align=True)
-        col.prop(st, "angular")
-        col.prop(st, "spatial")
+        sub = col.column(align=True)
+        sub.enabled = not use_budget  # the budget chooses N, W and the grids
+        sub.prop(st, "angular")
+        sub.prop(st, "spatial")
         col.prop(st, "samples")
         lay.prop(st, "box_mode")
-        lay.prop(st, "face_samples")
+        sub = lay.column()
+        sub.enabled = not use_budget
+        sub.prop(st, "face_samples")
         lay.prop(st, "margin")
         lay.prop(st, "depth_type")
         lay.prop(st, "denoise")
@@ -206,9 +236,19 @@ class CSLF_PT_capture(bpy.types.Panel):
         row.prop(st, "shard_k")
         row.prop(st, "shard_m")
         n = 30 * st.angular * st.angular
+        budget_text = None
+        if use_budget:
+            try:
+                b = budget.check_budget(budget.parse_size(st.budget))
+                budget_text = ("budget %s: a pilot capture chooses W and the grids"
+                               % budget.format_size(b))
+            except budget.BudgetError as e:
+                budget_text = str(e)
         mode = st.face_samples if st.face_samples != "auto" else \
             geometry.default_face_samples_mode(st.box_mode)
-        if mode == "uniform" or st.box_mode == "cube":
+        if budget_text is not None:
+            lay.label(text=budget_text)
+        elif mode == "uniform" or st.box_mode == "cube":
             lay.label(text="%d views of %d x %d pixels" % (n, st.spatial, st.spatial))
         else:  # the box is fitted when the capture starts
             lay.label(text="at most %d views of %d x %d pixels (fewer on the short faces)"

@@ -25,6 +25,8 @@ const JOB_TYPE = {
       description: "Environment map of the world (auto: when it is not one uniform colour); shard 1 renders it" },
     { key: "environment_size", type: "int32", default: 1024,
       description: "Environment map width in pixels (even; height = width / 2)" },
+    { key: "budget", type: "string", default: "",
+      description: "Memory budget of the packed light field, e.g. 400MB, 1.5GiB (empty: off). A pilot task measures the scene first and chooses each face's sample grid and W; angular, spatial and face_samples are then not used" },
     { key: "shards", type: "int32", default: 8, description: "Number of shard tasks" },
     { key: "python", type: "string", default: "python3", description: "Python 3 for the merge task" },
   ],
@@ -34,11 +36,33 @@ function compileJob(job) {
   const s = job.settings;
   const cli = path.join(s.cslf_root, "blender_capture", "capture_cli.py");
   const shardDir = path.join(s.output_dir, "shards");
-  const common = ["--angular", String(s.angular), "--spatial", String(s.spatial),
-                  "--box", s.box, "--depth", s.depth,
+  const budget = (s.budget || "").trim();
+  const common = ["--box", s.box, "--depth", s.depth,
                   "--environment", s.environment, "--environment-size", String(s.environment_size)];
+  if (budget) {
+    // the budget chooses N, W and the grids: --budget excludes --angular, --spatial, --face-samples
+    common.push("--budget", budget);
+  } else {
+    common.push("--angular", String(s.angular), "--spatial", String(s.spatial));
+    if (s.face_samples && s.face_samples !== "auto") common.push("--face-samples", s.face_samples);
+  }
   if (s.samples > 0) common.push("--samples", String(s.samples));
-  if (s.face_samples && s.face_samples !== "auto") common.push("--face-samples", s.face_samples);
+
+  // --budget: the pilot (not sharded) runs once, before the shards, which reuse it and its
+  // plan (shardDir/pilot/plan.json)
+  let pilot = null;
+  if (budget) {
+    pilot = author.Task("budget-pilot", "blender");
+    pilot.addCommand(author.Command("blender-render", {
+      exe: "{blender}",
+      exeArgs: "{blenderArgs}",
+      argsBefore: ["--factory-startup"],
+      blendfile: s.blendfile,
+      args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir,
+             "--pilot-only"].concat(common),
+    }));
+    job.addTask(pilot);
+  }
 
   const renderTasks = [];
   for (let k = 1; k <= s.shards; k++) {
@@ -51,6 +75,7 @@ function compileJob(job) {
       args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir,
              "--shard", `${k}/${s.shards}`].concat(common),
     }));
+    if (pilot) task.addDependency(pilot);
     job.addTask(task);
     renderTasks.push(task);
   }
