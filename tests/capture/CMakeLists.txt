@@ -37,7 +37,8 @@ if(CSLF_CAPTURE_PYTHON)
 endif()
 
 if(CSLF_CAPTURE_PYTHON AND CSLF_BLENDER)
-  foreach(group Marker NearEdge TightBox Reliability Pairs Environment Truth Examples Driver Addon AddonGui)
+  foreach(group Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Driver
+                Addon AddonGui)
     string(TOLOWER ${group} _name)
     add_test(NAME capture.blender.${_name}
              COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_blender.${group}

@@ -81,6 +81,32 @@ def main():
         man["environment"]
     assert os.path.exists(os.path.join(out, "environment.exr"))
     assert st.status.startswith("cslf capture: 30/30"), st.status
+    # the Budget field: empty is off; set, the panel says so and a pilot chooses N and W
+    assert st.budget == "", st.budget
+    for text, want in (("8KiB", "budget 8,192 bytes (8.0 KiB): a pilot capture chooses W and "
+                                "the grids"),
+                       ("8 parsecs", "bad --budget '8 parsecs': expected a size such as "),
+                       ("1KB", "--budget 1,000 bytes is too small")):
+        st.budget = text
+        lay = StubLayout()
+        bpy.types.CSLF_PT_capture.draw(type("P", (), {"layout": lay})(), bpy.context)
+        assert "budget" in lay.props, lay.props
+        assert any(t.startswith(want) for t in lay.labels), (text, lay.labels)
+    st.budget = "8KiB"
+    st.environment = "never"
+    st.output_dir = out + "_budget"
+    r = bpy.ops.cslf.capture()
+    assert r == {"FINISHED"}, r
+    with open(os.path.join(out + "_budget", "manifest.json")) as f:
+        man = json.load(f)
+    assert man["complete"] and man["budget"]["bytes"] == 8192, man.get("budget")
+    assert man["face_samples"] == man["budget"]["choice"]["face_samples"]
+    assert man["spatial_resolution"] == man["budget"]["choice"]["W"]
+    assert man["total_views"] * man["spatial_resolution"] ** 2 <= 8192
+    with open(os.path.join(out + "_budget", "pilot", "manifest.json")) as f:
+        assert json.load(f)["complete"]
+    assert st.status.startswith("cslf capture: %d/%d" % ((man["total_views"],) * 2)), st.status
+    st.budget = ""
     addon_utils.disable("cslf_capture", default_set=True)
     assert not hasattr(bpy.types.Scene, "cslf_capture")
     print("ADDON CHECK OK")

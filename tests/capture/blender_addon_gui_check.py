@@ -1,6 +1,8 @@
 """With a window (run under xvfb-run): the add-on's modal operator renders view after view
 from timer events (the environment map first), with the progress bar and status text, and
-finishes.
+finishes; then once more with a Budget: the pilot's views, then the capture's (on the
+elongated marker_long scene with a tight box the pilot has 140 views; with a window a view
+takes about 0.09 s, most of it redrawing and Cycles' sync).
 
   xvfb-run -a blender --factory-startup SCENE.blend --python blender_addon_gui_check.py -- OUTDIR
 Prints 'ADDON GUI CHECK OK' and exits 0, or exits 1.
@@ -18,7 +20,7 @@ import cslf_capture  # noqa: E402
 
 OUT = sys.argv[sys.argv.index("--") + 1]
 T0 = time.time()
-STATE = {"started": False, "seen_running": False}
+STATE = {"started": False, "seen_running": False, "budget": False, "seen_pilot": False}
 
 
 def quit(code, msg):
@@ -42,6 +44,19 @@ def poll():
     st = bpy.context.scene.cslf_capture
     if "views/s" in st.status:
         STATE["seen_running"] = True
+    if st.status.startswith("cslf capture: pilot: ") and "views/s" in st.status:
+        STATE["seen_pilot"] = True
+    if STATE["budget"]:
+        if st.status.startswith("cslf capture: finished"):
+            with open(os.path.join(OUT + "_budget", "manifest.json")) as f:
+                man = json.load(f)
+            if not (man["complete"] and man["budget"]["bytes"] == 8192 and STATE["seen_pilot"]):
+                quit(1, "ADDON GUI CHECK FAILED: budget capture: complete=%s budget=%r "
+                     "seen_pilot=%s" % (man["complete"], man.get("budget"), STATE["seen_pilot"]))
+            quit(0, "ADDON GUI CHECK OK: %s" % st.status)
+        if time.time() - T0 > 150:
+            quit(1, "ADDON GUI CHECK FAILED: timeout (budget), status %r" % st.status)
+        return 0.05
     man_path = os.path.join(OUT, "manifest.json")
     if st.status.startswith("cslf capture: finished"):
         with open(man_path) as f:
@@ -51,7 +66,16 @@ def poll():
                  % (man["complete"], STATE["seen_running"]))
         if not (man["environment"] and os.path.exists(os.path.join(OUT, "environment.exr"))):
             quit(1, "ADDON GUI CHECK FAILED: no environment map (%r)" % man["environment"])
-        quit(0, "ADDON GUI CHECK OK: %s" % st.status)
+        print("first capture: %s" % st.status)
+        # again with a budget: a pilot, then the capture it plans
+        STATE["budget"] = True
+        st.status = ""
+        st.output_dir = OUT + "_budget"
+        st.environment = "never"
+        st.budget = "8KiB"
+        st.box_mode = "tight"  # the elongated scene's tight box: a pilot of 140 views
+        bpy.app.timers.register(start, first_interval=0.2)
+        return 0.05
     if time.time() - T0 > 90:
         quit(1, "ADDON GUI CHECK FAILED: timeout, status %r" % st.status)
     return 0.05
