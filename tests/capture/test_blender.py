@@ -1019,6 +1019,12 @@ class Budget(unittest.TestCase):
             p = run([pack, merged, "-o", f])
             print("\n" + p.stdout.strip())
             self.assertIn("sample grids: %s" % g.grids_text(mm["face_samples"]), p.stdout)
+            info = run([pack, "info", f]).stdout
+            payload = int(re.search(r"payload bytes: (\d+)", info).group(1))
+            depth = int(re.search(r"depth: .*half float, (\d+) bytes", info).group(1))
+            print("packed: payload %d + depth %d bytes, budget %d" % (payload, depth,
+                                                                      mm["budget"]["bytes"]))
+            self.assertLessEqual(payload + depth, mm["budget"]["bytes"])
 
 
 class Driver(unittest.TestCase):
