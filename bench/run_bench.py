@@ -91,18 +91,27 @@ def machine():
     return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
 
 
-def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform"):
+def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform", budget=None):
+    """A cached capture; with `budget` (bytes) the capture chooses its grids and W itself
+    (capture --budget, docs/capture.md) and n, w are ignored."""
     kind = ("2pp_" if pairs else "") + ("tight_" if box == "tight" else "") + \
         ("prop_" if face_samples == "proportional" else "")
-    out = os.path.join(cache, "capture_%sN%d_W%d_s%d" % (kind, n, w, samples))
+    name = "capture_%sbudget_%d_s%d" % (kind, budget, samples) if budget else \
+        "capture_%sN%d_W%d_s%d" % (kind, n, w, samples)
+    out = os.path.join(cache, name)
     manifest = os.path.join(out, "manifest.json")
     if os.path.exists(manifest) and json.load(open(manifest)).get("complete"):
         log("reusing capture %s" % out)
+    elif budget:
+        run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--budget", str(budget),
+             "--samples", str(samples), "--box", box])
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
              "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples", face_samples] +
             (["--pairs=" + pairs] if pairs else []))
     m = json.load(open(manifest))
+    if budget:
+        n, w = m["angular_resolution"], m["spatial_resolution"]
     t = m.get("timing", {})
     views = len(m.get("views", [])) or 30 * n * n
     wall = t.get("render_wall_s") or 0.0
@@ -174,6 +183,10 @@ def two_plane(scene_file, cache, plan, views, ref_dir, outdir, cube_dir):
 TIGHT_MODES = ["BLI", "CBSI", "DBLI"]
 
 
+def mib_text(b):
+    return "%.2f MiB" % (b / 2 ** 20)
+
+
 def proportional_views(half, n):
     """Views of proportional per-face grids with N along the longest side (docs/conventions.md)."""
     sys.path.insert(0, os.path.join(ROOT, "blender_capture"))
@@ -199,15 +212,22 @@ def tight_box(scene_file, cache, plan, views, ref_dir, outdir, cube):
         eq_dir, eq = capture(scene_file, cache, n_equal, w, plan["capture_samples"], box="tight",
                              face_samples="proportional")
         variants.append(("proportional", n_equal, eq_dir, eq))
+    # The capture's own choice of grids and W within what the cube's light field with depth
+    # takes on the GPU (its DBLI row).
+    cube_bytes = next(p["gpu_bytes"] for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1"
+                      and p["mode"] == "DBLI")
+    budget_dir, budget = capture(scene_file, cache, 0, 0, plan["capture_samples"], box="tight", budget=cube_bytes)
+    variants.append(("budget %s" % mib_text(cube_bytes), budget["N"], budget_dir, budget))
     rows = []
     for grids, vn, vdir, vcap in variants:
         packed, info = pack(vdir, "bc1")
-        out = os.path.join(outdir, "renders", "tight_%s_N%d_W%d_bc1_atlas" % (grids, vn, w))
+        vw = vcap["W"]
+        out = os.path.join(outdir, "renders", "tight_%s_N%d_W%d_bc1_atlas" % (grids.split()[0], vn, vw))
         rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TIGHT_MODES)
         for m in TIGHT_MODES:
             rs = [x for x in rj["results"] if x["mode"] == m]
             c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1" and p["mode"] == m)
-            rows.append({"grids": grids, "N": vn, "views": vcap["views"], "mode": m,
+            rows.append({"grids": grids, "N": vn, "W": vw, "views": vcap["views"], "mode": m,
                          "tight_psnr_db": mean([x["psnr_db"] for x in rs]), "cube_psnr_db": c["psnr_db"],
                          "tight_gpu_bytes": gpu_bytes_for(rj, m), "cube_gpu_bytes": c["gpu_bytes"],
                          "render_wall_s": vcap["render_wall_s"]})
@@ -222,13 +242,16 @@ def tight_box_section(t):
              "N=%d, W=%d, bc1, the same views: the box fitted per axis (half extents %.2f x %.2f x %.2f m, "
              "captured in %.0f s) against the cube around the scene." % (t["N"], t["W"], h[0], h[1], h[2],
                                                                         t["render_wall_s"]), "",
-             "Sample grids: N x N on every face (uniform), or proportional to the box's sides with N "
-             "along the longest (docs/conventions.md).", "",
-             "| grids | N | views | captured s | mode | cube dB | tight dB | gain | GPU MiB tight / cube |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "Sample grids: N x N on every face (uniform), proportional to the box's sides with N "
+             "along the longest (docs/conventions.md), or chosen with W by `capture --budget` from a "
+             "pilot capture within the GPU bytes of the cube's DBLI row (docs/capture.md, \"Budget\"; "
+             "N is then its largest count). GPU MiB is what each mode reads (depth only for DBLI).", "",
+             "| grids | N | W | views | captured s | mode | cube dB | tight dB | gain | GPU MiB tight / cube |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for x in t["rows"]:
-        lines.append("| %s | %d | %d | %.0f | %s | %.2f | %.2f | %+.2f | %.1f / %.1f |" % (
-            x.get("grids", "uniform"), x.get("N", t["N"]), x.get("views", 0), x.get("render_wall_s", 0.0),
+        lines.append("| %s | %d | %d | %d | %.0f | %s | %.2f | %.2f | %+.2f | %.2f / %.2f |" % (
+            x.get("grids", "uniform"), x.get("N", t["N"]), x.get("W", t["W"]), x.get("views", 0),
+            x.get("render_wall_s", 0.0),
             x["mode"], x["cube_psnr_db"], x["tight_psnr_db"], x["tight_psnr_db"] - x["cube_psnr_db"],
             x["tight_gpu_bytes"] / 2 ** 20, x["cube_gpu_bytes"] / 2 ** 20))
     return lines
