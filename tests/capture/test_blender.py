@@ -750,7 +750,7 @@ class Environment(unittest.TestCase):
         # a bad size is refused (test_geometry tries more)
         p = capture(blend, os.path.join(self.tmp, "bad"), *self.ENV[:-1], "63", check=False)
         self.assertEqual(p.returncode, 1)
-        self.assertIn("--environment-size must be even and >= 4", p.stderr)
+        self.assertIn("--environment-size must be even, 4..8192", p.stderr)
 
     def test_resume_and_other_settings(self):
         out = os.path.join(self.tmp, "resume")
