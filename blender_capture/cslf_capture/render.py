@@ -127,6 +127,11 @@ def write_view_exr(path, rgba, depth, depth_type, attrs):
     data[:, :, :4] = np.clip(np.nan_to_num(rgba, nan=0.0, posinf=HALF_MAX, neginf=-HALF_MAX),
                              -HALF_MAX, HALF_MAX)
     data[:, :, 4] = depth
+    _write_exr_atomically(path, spec, data)
+
+
+def _write_exr_atomically(path, spec, data):
+    """Write data under spec to a temporary name beside path, then rename it to path."""
     d, b = os.path.split(path)
     tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
     out = oiio.ImageOutput.create(tmp)
@@ -154,15 +159,7 @@ def write_environment_exr(path, rgb, attrs):
     data = np.ascontiguousarray(
         np.nan_to_num(rgb[:, :, :3].astype(np.float32), nan=0.0, posinf=FLOAT_MAX,
                       neginf=-FLOAT_MAX))
-    d, b = os.path.split(path)
-    tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
-    out = oiio.ImageOutput.create(tmp)
-    if out is None or not out.open(tmp, spec):
-        raise CaptureError("cannot write %s: %s" % (tmp, oiio.geterror()))
-    if not out.write_image(data):
-        raise CaptureError("cannot write %s: %s" % (tmp, out.geterror()))
-    out.close()
-    os.replace(tmp, path)
+    _write_exr_atomically(path, spec, data)
 
 
 def exr_size(path):

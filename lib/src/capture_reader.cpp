@@ -110,13 +110,19 @@ void requireFullWindow(const fs::path& file, const OIIO::ImageSpec& spec) {
     }
 }
 
-std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrChannels& ch) {
+// Opens an image, or fails naming `what` it should have been and OIIO's reason on one line.
+std::unique_ptr<OIIO::ImageInput> openImage(const fs::path& file, const std::string& what) {
     auto in = OIIO::ImageInput::open(file.string());
     if (!in) {
         std::string e = OIIO::geterror();
         std::replace(e.begin(), e.end(), '\n', ' ');
-        fail(file, "cannot read the view image (truncated, corrupt or not an image): " + e);
+        fail(file, "cannot read the " + what + " (truncated, corrupt or not an image): " + e);
     }
+    return in;
+}
+
+std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrChannels& ch) {
+    auto in = openImage(file, "view image");
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width != width || spec.height != width || spec.depth != 1) {
         fail(file, "view is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
@@ -341,12 +347,7 @@ EnvironmentMap readCaptureEnvironment(const Capture& cap, const CaptureReadOptio
     EnvironmentMap map;
     if (cap.environmentFile.empty()) return map;
     const fs::path& file = cap.environmentFile;
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) {
-        std::string e = OIIO::geterror();
-        std::replace(e.begin(), e.end(), '\n', ' ');
-        fail(file, "cannot read the environment map (truncated, corrupt or not an image): " + e);
-    }
+    auto in = openImage(file, "environment map");
     const OIIO::ImageSpec& spec = in->spec();
     const int w = cap.environmentWidth, h = w / 2;
     if (spec.width != w || spec.height != h || spec.depth != 1) {

@@ -268,6 +268,21 @@ Resolution headerResolution(const Header& h, const std::string& name) {
     return withFaceSamples(samples, int(h.spatial));
 }
 
+// A section at `offset` of `size` bytes: aligned to 4096 at or after `sectionsEnd` (the end of
+// the one before it, named `after`), and inside the file. Overflow-free: offset <= actualSize
+// is checked before actualSize - offset.
+void checkSectionPlace(const std::string& name, const std::string& offsetName,
+                       const std::string& section, const std::string& after, std::uint64_t offset,
+                       std::uint64_t size, std::uint64_t sectionsEnd, std::uint64_t actualSize) {
+    if (offset % kPayloadAlignment != 0 || offset < sectionsEnd) {
+        fail(name, offsetName + " " + str(offset) + " is not aligned to 4096 after " + after);
+    }
+    if (offset > actualSize || size > actualSize - offset) {
+        fail(name, "truncated: " + section + " (" + str(size) + " bytes at " + str(offset) +
+                       ") runs past the end of the file");
+    }
+}
+
 // The environment section (version 3) follows the last of the others.
 void checkEnvironmentSection(const Header& h, std::uint64_t sectionsEnd, std::uint64_t actualSize,
                              const std::string& name) {
@@ -291,14 +306,8 @@ void checkEnvironmentSection(const Header& h, std::uint64_t sectionsEnd, std::ui
     if (h.environmentSize != std::uint64_t(h.environmentWidth) * h.environmentHeight * 6) {
         fail(name, "environment size " + str(h.environmentSize) + " is not width x height x 6");
     }
-    if (h.environmentOffset % kPayloadAlignment != 0 || h.environmentOffset < sectionsEnd) {
-        fail(name, "environment offset " + str(h.environmentOffset) +
-                       " is not aligned to 4096 after the other sections");
-    }
-    if (h.environmentOffset > actualSize || h.environmentSize > actualSize - h.environmentOffset) {
-        fail(name, "truncated: the environment map (" + str(h.environmentSize) + " bytes at " +
-                       str(h.environmentOffset) + ") runs past the end of the file");
-    }
+    checkSectionPlace(name, "environment offset", "the environment map", "the other sections",
+                      h.environmentOffset, h.environmentSize, sectionsEnd, actualSize);
 }
 
 // Validates everything in the header against the real file size; after this, every section
@@ -441,14 +450,8 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
             fail(name, "view table size " + str(h.tableSize) + " is not 4 bytes x " + str(views) +
                            " views");
         }
-        if (h.tableOffset % kPayloadAlignment != 0 || h.tableOffset < sectionsEnd) {
-            fail(name, "view table offset " + str(h.tableOffset) +
-                           " is not aligned to 4096 after the payload");
-        }
-        if (h.tableOffset > actualSize || h.tableSize > actualSize - h.tableOffset) {
-            fail(name, "truncated: the view table (" + str(h.tableSize) + " bytes at " +
-                           str(h.tableOffset) + ") runs past the end of the file");
-        }
+        checkSectionPlace(name, "view table offset", "the view table", "the payload", h.tableOffset,
+                          h.tableSize, sectionsEnd, actualSize);
         sectionsEnd = h.tableOffset + h.tableSize;
     }
     if (h.depthResolution == 0) {
@@ -468,14 +471,9 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
             fail(name, "depth size " + str(h.depthSize) +
                            " is not stored views x resolution^2 x 2");
         }
-        if (h.depthOffset % kPayloadAlignment != 0 || h.depthOffset < sectionsEnd) {
-            fail(name, "depth offset " + str(h.depthOffset) + " is not aligned to 4096 after the " +
-                           (h.version >= 2 ? "view table" : "payload"));
-        }
-        if (h.depthOffset > actualSize || h.depthSize > actualSize - h.depthOffset) {
-            fail(name, "truncated: the depth section (" + str(h.depthSize) + " bytes at " +
-                           str(h.depthOffset) + ") runs past the end of the file");
-        }
+        checkSectionPlace(name, "depth offset", "the depth section",
+                          h.version >= 2 ? "the view table" : "the payload", h.depthOffset, h.depthSize,
+                          sectionsEnd, actualSize);
         sectionsEnd = h.depthOffset + h.depthSize;
     }
     checkEnvironmentSection(h, sectionsEnd, actualSize, name);
