@@ -50,31 +50,26 @@ function compileJob(job) {
 
   // --budget: the pilot (not sharded) runs once, before the shards, which reuse it and its
   // plan (shardDir/pilot/plan.json)
+  // One headless Blender running the capture script with these capture arguments.
+  const captureCommand = (args) => author.Command("blender-render", {
+    exe: "{blender}",
+    exeArgs: "{blenderArgs}",
+    argsBefore: ["--factory-startup"],
+    blendfile: s.blendfile,
+    args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir]
+      .concat(args, common),
+  });
   let pilot = null;
   if (budget) {
     pilot = author.Task("budget-pilot", "blender");
-    pilot.addCommand(author.Command("blender-render", {
-      exe: "{blender}",
-      exeArgs: "{blenderArgs}",
-      argsBefore: ["--factory-startup"],
-      blendfile: s.blendfile,
-      args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir,
-             "--pilot-only"].concat(common),
-    }));
+    pilot.addCommand(captureCommand(["--pilot-only"]));
     job.addTask(pilot);
   }
 
   const renderTasks = [];
   for (let k = 1; k <= s.shards; k++) {
     const task = author.Task(`capture-shard-${k}-of-${s.shards}`, "blender");
-    task.addCommand(author.Command("blender-render", {
-      exe: "{blender}",
-      exeArgs: "{blenderArgs}",
-      argsBefore: ["--factory-startup"],
-      blendfile: s.blendfile,
-      args: ["--python-exit-code", "1", "--python", cli, "--", "capture", "-o", shardDir,
-             "--shard", `${k}/${s.shards}`].concat(common),
-    }));
+    task.addCommand(captureCommand(["--shard", `${k}/${s.shards}`]));
     if (pilot) task.addDependency(pilot);
     job.addTask(task);
     renderTasks.push(task);
