@@ -3,7 +3,7 @@
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
       [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
-      [--depth half|float] [--denoise scene|on|off] [--seed S] [--max-views K] \
+      [--depth half|float] [--denoise off|oidn|scene] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
       [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
                                                            --face-samples)
@@ -21,6 +21,12 @@ import sys
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from cslf_capture.manifest import DENOISE_MODES  # noqa: E402 - bpy-free, so --help works anywhere
+
+DENOISE_HELP = ("off (default): no denoising, whatever the scene says; oidn: OpenImageDenoise "
+                "with albedo and normal passes (official builds; an error where the Blender "
+                "has none); scene: the scene's own setting (recorded in the manifest)")
 
 
 def parse(argv):
@@ -53,7 +59,7 @@ def parse(argv):
     c.add_argument("--margin", type=float, default=0.01,
                    help="margin on every side, fraction of the largest extent (default 0.01)")
     c.add_argument("--depth", choices=("half", "float"), default="float")
-    c.add_argument("--denoise", choices=("scene", "on", "off"), default="scene")
+    c.add_argument("--denoise", choices=DENOISE_MODES, default="off", help=DENOISE_HELP)
     c.add_argument("--seed", type=int, default=None)
     c.add_argument("--max-views", type=int, default=None,
                    help="stop after rendering this many views (resume later)")
@@ -83,7 +89,7 @@ def parse(argv):
     t.add_argument("--views", required=True)
     t.add_argument("-o", "--output", required=True)
     t.add_argument("--samples", type=int, default=None)
-    t.add_argument("--denoise", choices=("scene", "on", "off"), default="scene")
+    t.add_argument("--denoise", choices=DENOISE_MODES, default="off", help=DENOISE_HELP)
     t.add_argument("--seed", type=int, default=None)
     t.add_argument("--verbose", action="store_true")
     m = sub.add_parser("merge")
@@ -125,7 +131,7 @@ def main(argv):
         raise RuntimeError("'%s' must run inside Blender: blender -b SCENE.blend --python "
                            "capture_cli.py -- %s ..." % (a.cmd, a.cmd))
     from cslf_capture import render, manifest
-    denoise = {"scene": None, "on": True, "off": False}[a.denoise]
+    denoise = a.denoise
     scene = bpy.context.scene
     if a.cmd == "truth":
         render.render_truth(scene, a.views, a.output, a.samples, denoise, a.seed,

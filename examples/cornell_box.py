@@ -10,20 +10,23 @@ two white boxes, a tall one and a short one. Cycles, 64 samples, no denoising.
 Walls are single planes (both sides render the same colour).
 """
 import math
+import os
 import sys
 
 import bpy
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
+from blender_compat import new_node_tree, node_input  # noqa: E402
+
 
 def material(name, color, emission=0.0):
     m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    p = m.node_tree.nodes["Principled BSDF"]
+    p = new_node_tree(m).nodes["Principled BSDF"]
     p.inputs["Base Color"].default_value = (*color, 1.0)
     p.inputs["Roughness"].default_value = 1.0
-    p.inputs["Specular"].default_value = 0.0
+    node_input(p, "Specular IOR Level", "Specular").default_value = 0.0
     if emission:
-        p.inputs["Emission"].default_value = (1.0, 1.0, 1.0, 1.0)
+        node_input(p, "Emission Color", "Emission").default_value = (1.0, 1.0, 1.0, 1.0)
         p.inputs["Emission Strength"].default_value = emission
     return m
 
@@ -76,8 +79,7 @@ def build():
               "visible_volume_scatter", "visible_shadow"):
         setattr(panel, k, False)
     world = bpy.data.worlds.new("World")
-    world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs[1].default_value = 0.0
+    new_node_tree(world).nodes["Background"].inputs[1].default_value = 0.0
     sc.world = world
     cd = bpy.data.cameras.new("Camera")
     cam = bpy.data.objects.new("Camera", cd)

@@ -8,29 +8,31 @@ a two-tone backdrop quad. Lit by a sun, an area light and a grey world (the worl
 reflections; camera rays that miss everything give alpha 0). Cycles, 64 samples, no denoising.
 """
 import math
+import os
 import sys
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
+from blender_compat import new_node_tree, node_input  # noqa: E402
 
 
 def principled(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.45,
                specular=0.5):
     m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    p = m.node_tree.nodes["Principled BSDF"]
+    p = new_node_tree(m).nodes["Principled BSDF"]
     p.inputs["Base Color"].default_value = (*color, 1.0)
     p.inputs["Metallic"].default_value = metallic
     p.inputs["Roughness"].default_value = roughness
-    p.inputs["Transmission"].default_value = transmission
+    node_input(p, "Transmission Weight", "Transmission").default_value = transmission
     p.inputs["IOR"].default_value = ior
-    p.inputs["Specular"].default_value = specular
+    node_input(p, "Specular IOR Level", "Specular").default_value = specular
     return m
 
 
 def checker_material():
     m = bpy.data.materials.new("checker")
-    m.use_nodes = True
-    nt = m.node_tree
+    nt = new_node_tree(m)
     p = nt.nodes["Principled BSDF"]
     p.inputs["Roughness"].default_value = 0.35
     ch = nt.nodes.new("ShaderNodeTexChecker")
@@ -102,8 +104,7 @@ def build():
     sc.collection.objects.link(area)
 
     world = bpy.data.worlds.new("World")
-    world.use_nodes = True
-    bg = world.node_tree.nodes["Background"]
+    bg = new_node_tree(world).nodes["Background"]
     bg.inputs[0].default_value = (0.5, 0.55, 0.6, 1.0)
     bg.inputs[1].default_value = 0.6
     sc.world = world

@@ -42,9 +42,11 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     depth_type: EnumProperty(name="Depth", items=(("float", "Float", "32-bit float Z"),
                                                   ("half", "Half", "16-bit half Z")),
                              default="float")
-    denoise: EnumProperty(name="Denoise", items=(("scene", "Scene", "The scene's setting"),
-                                                 ("on", "On", ""), ("off", "Off", "")),
-                          default="scene")
+    denoise: EnumProperty(name="Denoise", items=(
+        ("off", "Off", "No denoising, whatever the scene says"),
+        ("oidn", "OpenImageDenoise", "OpenImageDenoise with albedo and normal passes "
+                                     "(official builds)"),
+        ("scene", "Scene", "The scene's own denoising setting")), default="off")
     environment: EnumProperty(
         name="Environment",
         items=(("auto", "Auto", "Render the world as an environment map when it is not one "
@@ -78,17 +80,16 @@ def _make_capture(context):
         if st.shard_k > st.shard_m:
             raise blender_scene.CaptureError("shard %d of %d does not exist" % (st.shard_k, st.shard_m))
         shard = {"k": st.shard_k, "m": st.shard_m}
-    denoise = {"scene": None, "on": True, "off": False}[st.denoise]
     if st.budget.strip():
         cap = render.BudgetCapture(
             context.scene, out, budget.check_budget(budget.parse_size(st.budget)),
             samples=st.samples or None, box_mode=st.box_mode, margin=st.margin,
-            depth_type=st.depth_type, shard=shard, denoise=denoise, quiet=False,
+            depth_type=st.depth_type, shard=shard, denoise=st.denoise, quiet=False,
             environment=st.environment, environment_size=st.environment_size)
         cap.prepare()
         return cap
     cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
-                         st.box_mode, st.margin, st.depth_type, shard, denoise,
+                         st.box_mode, st.margin, st.depth_type, shard, st.denoise,
                          quiet=False, environment=st.environment,
                          environment_size=st.environment_size,
                          face_samples=None if st.face_samples == "auto" else st.face_samples)

@@ -9,6 +9,7 @@ import mathutils
 import numpy as np
 
 from . import geometry
+from .manifest import DENOISE_MODES
 
 GEOMETRY_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME"}
 
@@ -129,7 +130,7 @@ def world_colour(scene):
     w = scene.world
     if w is None:
         return (0.0, 0.0, 0.0)
-    if not w.use_nodes or w.node_tree is None:
+    if not uses_nodes(w) or w.node_tree is None:
         return tuple(float(c) for c in w.color[:3])
     outputs = [n for n in w.node_tree.nodes if n.type == "OUTPUT_WORLD"]
     active = [n for n in outputs if getattr(n, "is_active_output", False)] or outputs
@@ -149,10 +150,18 @@ def colour_settings(scene):
     return {"display_device": ds.display_device, "view_transform": vs.view_transform,
             "look": vs.look, "exposure": vs.exposure, "gamma": vs.gamma,
             "sequencer": scene.sequencer_colorspace_settings.name,
+            "working_space": working_space(),
             "note": "EXR views are scene-linear; the view transform is not applied"}
 
 
+def uses_nodes(idblock):
+    """Whether a material or world is shaded by its node tree: always since Blender 5.0, where
+    use_nodes is deprecated (always True, setting it only warns)."""
+    return bpy.app.version >= (5, 0, 0) or bool(idblock.use_nodes)
+
+
 def denoiser_available():
+    """Whether this Cycles has OpenImageDenoise (Debian's Blender 3.4 has not)."""
     try:
         import _cycles
         return bool(getattr(_cycles, "with_openimagedenoise", True))
@@ -160,26 +169,78 @@ def denoiser_available():
         return True
 
 
-def apply_render_settings(scene, width, height, samples=None, denoise=None, seed=None):
-    """Set every render setting the capture needs, before the first render of the session.
+# What --denoise oidn sets: OpenImageDenoise on the CPU (the same result on every machine,
+# with or without a GPU), guided by albedo and normal passes, prefiltered.
+OIDN_SETTINGS = (("denoiser", "OPENIMAGEDENOISE"), ("denoising_input_passes", "RGB_ALBEDO_NORMAL"),
+                 ("denoising_prefilter", "ACCURATE"), ("denoising_use_gpu", False))
+
+
+def apply_denoising(scene, mode):
+    """Sets the scene's denoising for --denoise mode (off, oidn, scene) and returns what the
+    views get, for the manifest: {"mode", "denoised", and with denoising the denoiser, its
+    input passes, prefilter and whether it runs on a GPU}."""
+    if mode not in DENOISE_MODES:
+        raise CaptureError("--denoise must be one of %s, not %r" % (", ".join(DENOISE_MODES), mode))
+    c = scene.cycles
+    if mode == "oidn":
+        if not denoiser_available():
+            raise CaptureError("--denoise oidn: this Blender (%s) was built without "
+                               "OpenImageDenoise; use an official build (--blender 4.5) or "
+                               "--denoise off" % bpy.app.version_string)
+        c.use_denoising = True
+        for k, v in OIDN_SETTINGS:
+            if hasattr(c, k):
+                setattr(c, k, v)
+    elif mode == "off":
+        c.use_denoising = False
+    elif c.use_denoising and not denoiser_available():
+        print("cslf capture: warning: the scene asks for denoising but this Blender (%s) has no "
+              "denoiser (built without OpenImageDenoise): rendering without denoising"
+              % bpy.app.version_string)
+        c.use_denoising = False
+    record = {"mode": mode, "denoised": bool(c.use_denoising)}
+    if c.use_denoising:
+        for k, _ in OIDN_SETTINGS:
+            if hasattr(c, k):
+                record[k] = getattr(c, k)
+    return record
+
+
+def working_space():
+    """The blend file's scene-linear working space: Blender 5.0 lets a file choose it
+    (bpy.data.colorspace.working_space); before 5.0 it is always Linear Rec.709."""
+    cs = getattr(bpy.data, "colorspace", None)
+    return getattr(cs, "working_space", None) or "Linear Rec.709"
+
+
+# The working spaces whose values are scene-linear Rec.709 (3.x calls it "Linear")
+REC709_SPACES = ("Linear Rec.709", "Linear")
+
+
+def check_working_space():
+    space = working_space()
+    if space not in REC709_SPACES:
+        raise CaptureError("the blend file's colour working space is %s: cslf stores and shows "
+                           "scene-linear Rec.709, so its views would come out in the wrong "
+                           "colours; set File > Color Management > Working Space to Linear "
+                           "Rec.709 (or convert the file) and capture again" % space)
+    return space
+
+
+def apply_render_settings(scene, width, height, samples=None, denoise="off", seed=None):
+    """Set every render setting the capture needs, before the first render of the session;
+    returns the denoising record (apply_denoising).
 
     (Blender 3.4 with persistent data ignores some changes between renders, e.g. of
     cycles.samples, so nothing that matters is changed after the first render except the
     camera and the pixel aspect.)"""
+    check_working_space()
     r = scene.render
     r.engine = "CYCLES"
     scene.cycles.device = "CPU"
     if samples is not None:
         scene.cycles.samples = int(samples)
-    if denoise is not None:
-        scene.cycles.use_denoising = bool(denoise)
-    if scene.cycles.use_denoising and not denoiser_available():
-        if denoise:
-            raise CaptureError("denoising was asked for but this Blender has no denoiser "
-                               "(built without OpenImageDenoise)")
-        print("cslf capture: warning: the scene asks for denoising but this Blender has no "
-              "denoiser (built without OpenImageDenoise): rendering without denoising")
-        scene.cycles.use_denoising = False
+    denoising = apply_denoising(scene, denoise)
     if seed is not None:
         scene.cycles.seed = int(seed)
         scene.cycles.use_animated_seed = False
@@ -202,10 +263,14 @@ def apply_render_settings(scene, width, height, samples=None, denoise=None, seed
     vl.use_pass_combined = True
     vl.use_pass_z = True
     im = r.image_settings
+    if hasattr(im, "media_type"):  # 5.0: file_format offers only the media type's formats
+        im.media_type = "MULTI_LAYER_IMAGE"
     im.file_format = "OPEN_EXR_MULTILAYER"
     im.color_depth = "32"
     im.exr_codec = "ZIP"
-    return vl
+    if hasattr(im, "color_management"):  # scene-linear EXRs, whatever the output overrides
+        im.color_management = "FOLLOW_SCENE"
+    return denoising
 
 
 def make_camera(scene, name="cslf_capture_camera"):

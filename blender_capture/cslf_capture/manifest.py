@@ -17,6 +17,8 @@ VERSION = 1
 MANIFEST = "manifest.json"
 ENVIRONMENT = "environment.exr"
 ENVIRONMENT_MODES = ("auto", "always", "never")
+# --denoise: none, OpenImageDenoise with albedo and normal passes, or the scene's own setting
+DENOISE_MODES = ("off", "oidn", "scene")
 
 
 class ManifestError(Exception):
@@ -265,10 +267,28 @@ def settings_of(man):
     return s
 
 
+def blender_build(version, build_hash):
+    """The Blender build a capture is made with, as the manifest records it."""
+    return "%s (build %s)" % (version, build_hash)
+
+
+def _build_of(man):
+    r = man.get("render") or {}
+    return r.get("blender_build") or r.get("cycles_version") or r.get("blender_version")
+
+
 def settings_diff(a, b):
-    """Human-readable list of the settings in which manifests a and b differ."""
+    """Human-readable list of the settings in which manifests a and b differ; another Blender
+    build comes first, said as such (builds render differently: a farm pins one)."""
     sa, sb = settings_of(a), settings_of(b)
     out = []
+    if _build_of(a) != _build_of(b):
+        out.append("it was made with Blender %s, this is Blender %s: resuming or merging across "
+                   "Blender builds is refused, since they render differently (a render farm "
+                   "must run one build on every node)" % (_build_of(a), _build_of(b)))
+        for s in (sa, sb):
+            for k in ("blender_version", "blender_build", "cycles_version"):
+                (s.get("render") or {}).pop(k, None)
 
     def walk(x, y, path):
         if isinstance(x, dict) and isinstance(y, dict):

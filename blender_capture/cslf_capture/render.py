@@ -89,16 +89,32 @@ def _find_channel(names, layer_part, chan):
     raise CaptureError("Blender's EXR lacks a %s.%s channel (has %s)" % (layer_part, chan, names))
 
 
-def read_blender_exr(path, depth=True):
-    """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR
-    (depth None with depth=False)."""
+def _read_all_parts(path):
+    """(channel names, HxWxC float32 pixels, the first part's spec) of every part of an EXR:
+    Blender 5.0 writes a multilayer EXR with one part per pass, earlier builds one part."""
     inp = oiio.ImageInput.open(path)
     if inp is None:
         raise CaptureError("cannot read %s: %s" % (path, oiio.geterror()))
-    spec = inp.spec()
-    px = inp.read_image(oiio.FLOAT)
+    first = inp.spec()
+    names, planes, part = [], [], 0
+    while inp.seek_subimage(part, 0):
+        spec = inp.spec()
+        if (spec.width, spec.height) != (first.width, first.height):
+            break  # not a pass of this image
+        px = inp.read_image(oiio.FLOAT)
+        if px is None:
+            raise CaptureError("cannot read %s: %s" % (path, inp.geterror()))
+        names += list(spec.channelnames)
+        planes.append(px.reshape(spec.height, spec.width, spec.nchannels))
+        part += 1
     inp.close()
-    names = list(spec.channelnames)
+    return names, np.concatenate(planes, axis=2), first
+
+
+def read_blender_exr(path, depth=True):
+    """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR
+    (depth None with depth=False)."""
+    names, px, spec = _read_all_parts(path)
     idx = [_find_channel(names, "Combined", c) for c in "RGBA"]
     zi = _find_channel(names, "Depth", "Z") if depth else None
     meta = {}
@@ -252,7 +268,7 @@ class Capture:
     """
 
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
-                 margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
+                 margin=0.01, depth_type="float", shard=None, denoise="off", seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
                  environment_size=1024, face_samples=None, grids=None, budget=None):
         self.scene = scene
@@ -319,8 +335,8 @@ class Capture:
         else:
             self.grids = geometry.face_samples(self.box["half_extents"], self.N,
                                                self.face_samples_mode)
-        blender_scene.apply_render_settings(sc, self.W, self.W, self.samples, self.denoise,
-                                            self.seed)
+        denoising = blender_scene.apply_render_settings(sc, self.W, self.W, self.samples,
+                                                        self.denoise, self.seed)
         self.cam = blender_scene.make_camera(sc)
         size = 2.0 * max(self.box["half_extents"])
         self.clip_start = max(1e-6, 1e-4 * self.box["margin"])
@@ -329,11 +345,9 @@ class Capture:
             "engine": "CYCLES",
             "device": "CPU",
             "blender_version": bpy.app.version_string,
-            "cycles_version": "bundled with Blender %s (build %s)"
-                              % (bpy.app.version_string,
-                                 bpy.app.build_hash.decode() if isinstance(bpy.app.build_hash, bytes)
-                                 else bpy.app.build_hash),
+            "blender_build": manifest.blender_build(bpy.app.version_string, _build_hash()),
             "cycles": blender_scene.cycles_settings(sc),
+            "denoising": denoising,
             "colour_management": blender_scene.colour_settings(sc),
             "film_transparent": True,
             "persistent_data": True,
@@ -629,7 +643,7 @@ class BudgetCapture:
 
     def __init__(self, scene, outdir, budget_bytes, pilot_samples=budget.PILOT_SAMPLES,
                  pilot_only=False, samples=None, box_mode="cube", margin=0.01,
-                 depth_type="float", shard=None, denoise=None, seed=None, max_views=None,
+                 depth_type="float", shard=None, denoise="off", seed=None, max_views=None,
                  quiet=True, log=None, environment="auto", environment_size=1024):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
@@ -818,7 +832,12 @@ def _v(x):
     return "(%s)" % ", ".join("%.4g" % c for c in x)
 
 
-def render_truth(scene, views_path, outdir, samples=None, denoise=None, seed=None, quiet=True,
+def _build_hash():
+    h = bpy.app.build_hash
+    return h.decode() if isinstance(h, bytes) else str(h)
+
+
+def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=None, quiet=True,
                  log=None):
     """Ordinary Cycles renders of the camera views in views_path (docs/conventions.md)."""
     need_oiio()
@@ -829,7 +848,7 @@ def render_truth(scene, views_path, outdir, samples=None, denoise=None, seed=Non
         raise CaptureError("%s has no views" % views_path)
     os.makedirs(outdir, exist_ok=True)
     w0, h0 = int(views[0]["width"]), int(views[0]["height"])
-    blender_scene.apply_render_settings(scene, w0, h0, samples, denoise, seed)
+    denoising = blender_scene.apply_render_settings(scene, w0, h0, samples, denoise, seed)
     cam = blender_scene.make_camera(scene, "cslf_truth_camera")
     tmp = os.path.join(outdir, ".blender_%d.exr" % os.getpid())
     out = []
@@ -865,7 +884,9 @@ def render_truth(scene, views_path, outdir, samples=None, denoise=None, seed=Non
             "scene": {"file": os.path.basename(path) if path else None,
                       "sha256": manifest.sha256_file(path) if path else "unsaved"},
             "blender_version": bpy.app.version_string,
+            "blender_build": manifest.blender_build(bpy.app.version_string, _build_hash()),
             "cycles": blender_scene.cycles_settings(scene),
+            "denoising": denoising,
             "channels": ["R", "G", "B", "A", "Z"],
             "png": "sRGB-encoded premultiplied RGB over black, 8 bit",
             "total_s": round(time.time() - t_all, 3), "views": out}

@@ -21,6 +21,8 @@ const JOB_TYPE = {
     { key: "face_samples", type: "string", default: "auto", choices: ["auto", "uniform", "proportional"],
       description: "Each face's sample grid (auto: proportional with a tight box, uniform with a cube)" },
     { key: "depth", type: "string", default: "float", choices: ["float", "half"] },
+    { key: "denoise", type: "string", default: "off", choices: ["off", "oidn", "scene"],
+      description: "off; oidn: OpenImageDenoise with albedo and normal passes (official Blender builds); scene: the scene's setting" },
     { key: "environment", type: "string", default: "auto", choices: ["auto", "always", "never"],
       description: "Environment map of the world (auto: when it is not one uniform colour); shard 1 renders it" },
     { key: "environment_size", type: "int32", default: 1024,
@@ -37,7 +39,7 @@ function compileJob(job) {
   const cli = path.join(s.cslf_root, "blender_capture", "capture_cli.py");
   const shardDir = path.join(s.output_dir, "shards");
   const budget = (s.budget || "").trim();
-  const common = ["--box", s.box, "--depth", s.depth,
+  const common = ["--box", s.box, "--depth", s.depth, "--denoise", s.denoise || "off",
                   "--environment", s.environment, "--environment-size", String(s.environment_size)];
   if (budget) {
     // the budget chooses N, W and the grids: --budget excludes --angular, --spatial, --face-samples

@@ -12,12 +12,17 @@ KIND:
                 hdri_pixels() (packed, Closest), pixel filter width 0.01 px
   empty         only a camera, a light and an object hidden from camera rays
 """
+import os
 import sys
 
 try:
     import bpy
 except ImportError:  # imported by the tests for the constants only
     bpy = None
+else:
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                    "examples"))
+    from blender_compat import linear_colorspace_name, new_node_tree  # noqa: E402
 
 MARKER = (0.3, -0.2, 0.1)
 MARKER_TIGHT = (0.4, 0.15, -0.05)
@@ -36,8 +41,7 @@ def clear():
         bpy.data.objects.remove(o)
     w = bpy.data.worlds.get("World") or bpy.data.worlds.new("World")
     bpy.context.scene.world = w
-    w.use_nodes = True
-    bg = w.node_tree.nodes.get("Background")
+    bg = new_node_tree(w).nodes.get("Background")
     bg.inputs[0].default_value = (0, 0, 0, 1)
     bg.inputs[1].default_value = 0.0
 
@@ -78,7 +82,7 @@ def hdri_world(path):
     out.write_image(img)
     out.close()
     ima = bpy.data.images.load(path)
-    ima.colorspace_settings.name = "Linear"
+    ima.colorspace_settings.name = linear_colorspace_name(ima.colorspace_settings)
     ima.pack()
     nt = bpy.context.scene.world.node_tree
     tex = nt.nodes.new("ShaderNodeTexEnvironment")
@@ -90,8 +94,7 @@ def hdri_world(path):
 
 def material(name, emission=None, color=(0, 0, 0, 1)):
     m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    nt = m.node_tree
+    nt = new_node_tree(m)
     for n in list(nt.nodes):
         nt.nodes.remove(n)
     out = nt.nodes.new("ShaderNodeOutputMaterial")

@@ -194,7 +194,7 @@ class Marker(unittest.TestCase):
         files = sorted(os.path.basename(p) for p in glob.glob(os.path.join(self.out, "views", "*")))
         self.assertEqual(files, sorted(n + ".exr" for n in names))  # no temporaries left
         self.assertEqual(man["render"]["cycles"]["samples"], 4)
-        self.assertTrue(man["render"]["blender_version"].startswith("3."))
+        self.assertGreaterEqual(tuple(int(x) for x in man["render"]["blender_version"].split()[0].split(".")[:2]), (3, 4))
         self.assertEqual(len(man["scene"]["sha256"]), 64)
         # the box: cube around the corners (-1,-1,-1)..(1,1,1) with a 1% margin
         self.assertTrue(all(abs(c) < 1e-6 for c in man["box"]["center"]))
