@@ -268,6 +268,10 @@ def apply_render_settings(scene, width, height, samples=None, denoise="off", see
     im.file_format = "OPEN_EXR_MULTILAYER"
     im.color_depth = "32"
     im.exr_codec = "ZIP"
+    if hasattr(im, "use_exr_interleave"):
+        # 5.0 writes one EXR part per pass by default, and then fails on non-square pixels
+        # ("Conflicting attributes ... pixelAspectRatio"): one interleaved part, as before 5.0
+        im.use_exr_interleave = True
     if hasattr(im, "color_management"):  # scene-linear EXRs, whatever the output overrides
         im.color_management = "FOLLOW_SCENE"
     return denoising

@@ -6,7 +6,7 @@ find_program(CSLF_CAPTURE_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT CSLF_CAPTURE_PYTHON)
   find_program(CSLF_CAPTURE_PYTHON python3)
 endif()
-find_program(CSLF_BLENDER blender)
+find_program(CSLF_BLENDER blender PATHS /usr/bin NO_DEFAULT_PATH)
 
 set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(_env "PYTHONDONTWRITEBYTECODE=1")
@@ -36,17 +36,38 @@ if(CSLF_CAPTURE_PYTHON)
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
 endif()
 
-if(CSLF_CAPTURE_PYTHON AND CSLF_BLENDER)
-  foreach(group Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Driver
-                Addon AddonGui)
-    string(TOLOWER ${group} _name)
-    add_test(NAME capture.blender.${_name}
-             COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_blender.${group}
-             WORKING_DIRECTORY ${_dir})
-    set_tests_properties(capture.blender.${_name} PROPERTIES
-                         LABELS blender TIMEOUT 180
-                         ENVIRONMENT "${_env};BLENDER=${CSLF_BLENDER};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
+# The Blender tests run once per Blender: Debian's (the blender package) and the official
+# builds of the bpy module in the project's virtual environments (blender_capture/
+# blender_engines.sh; `./cslf setup --blender 4.5 --blender 5.0` installs them). A Blender that
+# is not installed when the tests run skips its tests, saying how to install it.
+set(_bpy_home "${CMAKE_SOURCE_DIR}/.venv")
+if(DEFINED ENV{CSLF_BPY_HOME})
+  set(_bpy_home "$ENV{CSLF_BPY_HOME}")
+endif()
+set(_engines debian)
+set(_engine_debian "${CSLF_BLENDER}")
+foreach(version 4.5 5.0)
+  list(APPEND _engines bpy-${version})
+  set(_engine_bpy-${version} "${_bpy_home}/bpy-${version}/bin/blender")
+endforeach()
+set(_groups Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Builds
+            Driver Addon AddonGui)
+if(CSLF_CAPTURE_PYTHON)
+  foreach(engine ${_engines})
+    set(_exe "${_engine_${engine}}")
+    foreach(group ${_groups})
+      # the add-on's panel needs Blender's user interface, which the bpy module has not
+      if(group STREQUAL "AddonGui" AND NOT engine STREQUAL "debian")
+        continue()
+      endif()
+      string(TOLOWER ${group} _name)
+      add_test(NAME capture.${engine}.${_name}
+               COMMAND sh ${_dir}/run_blender_group.sh "${_exe}" ${CSLF_CAPTURE_PYTHON}
+                       test_blender.${group}
+               WORKING_DIRECTORY ${_dir})
+      set_tests_properties(capture.${engine}.${_name} PROPERTIES
+                           LABELS "blender;blender-${engine}" TIMEOUT 240 SKIP_RETURN_CODE 77
+                           ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
+    endforeach()
   endforeach()
-else()
-  message(STATUS "cslf capture: Blender or python3 not found, the `blender` capture tests are off")
 endif()

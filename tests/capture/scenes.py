@@ -10,6 +10,9 @@ KIND:
                 (direction_world; not one uniform colour, so capture renders environment.exr)
   marker_hdri   marker, the world an Environment Texture of the HDRI_W x HDRI_H image
                 hdri_pixels() (packed, Closest), pixel filter width 0.01 px
+  lit           corners (-1,-1,-1), (1,1,1) + a grey floor at z = -0.9 lit only through a grey
+                ceiling at z = 0.95 (invisible to camera rays) by an area light facing it:
+                noise that a denoiser removes
   empty         only a camera, a light and an object hidden from camera rays
 """
 import os
@@ -139,6 +142,24 @@ def quad_marker_scene(lo, hi, pos, side):
     q.data.materials.append(material("emit", emission=20.0))
 
 
+def lit_scene():
+    """Lit only by what a white ceiling reflects of an area light facing it: all indirect,
+    so a few samples leave the floor noisy."""
+    clear()
+    black = material("black")
+    corner((-1, -1, -1), black)
+    corner((1, 1, 1), black)
+    grey = material("grey", color=(0.5, 0.5, 0.5, 1))
+    for z in (-0.9, 0.95):
+        bpy.ops.mesh.primitive_plane_add(size=1.8, location=(0, 0, z))
+        bpy.context.active_object.data.materials.append(grey)
+    bpy.context.active_object.visible_camera = False  # the views from +Z see the floor
+    bpy.ops.object.light_add(type="AREA", location=(0.3, 0.2, 0.0), rotation=(3.141592653589793, 0, 0))
+    light = bpy.context.active_object.data
+    light.size = 0.2
+    light.energy = 200.0
+
+
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:]
     kind, out = argv[0], argv[1]
@@ -157,6 +178,8 @@ def main():
         bpy.context.scene.cycles.filter_width = 0.01
     elif kind == "marker_edge":
         quad_marker_scene((-1, -1, -1), (1, 1, 1), MARKER_EDGE, QUAD_EDGE)
+    elif kind == "lit":
+        lit_scene()
     elif kind == "empty":
         clear()
         bpy.ops.object.light_add(type="AREA", location=(0, 0, 2))

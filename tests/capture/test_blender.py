@@ -1027,6 +1027,104 @@ class Budget(unittest.TestCase):
             self.assertLessEqual(payload + depth, mm["budget"]["bytes"])
 
 
+def blender_features():
+    """{"version": (major, minor), "oidn": bool, "working_space": bool} of $BLENDER."""
+    p = run([BLENDER, "-b", "--factory-startup", "--python-expr",
+             "import bpy, _cycles, json; print('FEATURES=' + json.dumps({"
+             "'version': bpy.app.version[:2], "
+             "'oidn': bool(getattr(_cycles, 'with_openimagedenoise', False)), "
+             "'working_space': hasattr(bpy.data, 'colorspace')}))"])
+    line = [x for x in p.stdout.splitlines() if x.startswith("FEATURES=")][0]
+    return json.loads(line[len("FEATURES="):])
+
+
+class Builds(unittest.TestCase):
+    """What differs between Blender builds: denoising where the build has OpenImageDenoise and
+    a clear error where it has not, the working colour space (5.0), the build recorded and
+    resuming across builds refused."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="cslf_builds_")
+        cls.features = blender_features()
+        cls.blend = os.path.join(cls.tmp, "lit.blend")
+        build_scene("lit", cls.blend)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def _capture(self, name, *args, check=True):
+        out = os.path.join(self.tmp, name)
+        p = capture(self.blend, out, "--angular", "1", "--spatial", "32", "--samples", "1",
+                    "--seed", "3", "--pairs", "+Z:-Z", *args, check=check)
+        return out, p
+
+    def _floor_view(self, out):
+        """The view from the top face's sample point down to the floor, and the manifest."""
+        man = mf.read(os.path.join(out, "manifest.json"))
+        v = [v for v in man["views"] if (v["m"], v["n"]) == (4, 5)][0]
+        px, _ = read_exr(os.path.join(out, v["file"]))
+        return px, man
+
+    def test_the_build_is_recorded_and_resuming_on_another_is_refused(self):
+        out, _ = self._capture("build")
+        man = mf.read(os.path.join(out, "manifest.json"))
+        version = "%d.%d" % tuple(self.features["version"])
+        self.assertTrue(man["render"]["blender_version"].startswith(version))
+        self.assertRegex(man["render"]["blender_build"], r"^%s.* \(build \S+\)$"
+                         % re.escape(version))
+        # as if another build had started it: the rerun refuses, naming both builds
+        man["render"]["blender_build"] = "2.93.0 (build 0123456789ab)"
+        mf.write_atomic(os.path.join(out, "manifest.json"), man)
+        p = self._capture("build", check=False)[1]
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("it was made with Blender 2.93.0 (build 0123456789ab), this is Blender %s"
+                      % version, p.stderr)
+        self.assertIn("resuming or merging across Blender builds is refused", p.stderr)
+
+    def test_denoising_off_by_default_and_oidn_where_the_build_has_it(self):
+        out, _ = self._capture("noisy")
+        noisy, man = self._floor_view(out)
+        self.assertEqual(man["render"]["denoising"], {"mode": "off", "denoised": False})
+        if not self.features["oidn"]:
+            p = self._capture("oidn", "--denoise", "oidn", check=False)[1]
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("--denoise oidn: this Blender (%d.%d" % tuple(self.features["version"]),
+                          p.stderr)
+            self.assertIn("was built without OpenImageDenoise", p.stderr)
+            return
+        out, _ = self._capture("oidn", "--denoise", "oidn")
+        clean, man = self._floor_view(out)
+        d = man["render"]["denoising"]
+        self.assertEqual((d["mode"], d["denoised"], d["denoiser"], d["denoising_input_passes"]),
+                         ("oidn", True, "OPENIMAGEDENOISE", "RGB_ALBEDO_NORMAL"))
+        # the floor's pixel-to-pixel noise: the denoised view's is at most a third of the
+        # noisy one's (1 sample: the noisy floor's neighbours differ by tens of per cent)
+        def roughness(px):
+            lum = px[4:-4, 4:-4, :3].mean(axis=2)
+            return float(np.abs(np.diff(lum, axis=1)).mean() / max(lum.mean(), 1e-6))
+        self.assertGreater(roughness(noisy), 0.1)
+        self.assertLess(roughness(clean), roughness(noisy) / 3.0)
+        # and it keeps the picture: mean brightness within 10 %
+        self.assertAlmostEqual(float(clean[..., :3].mean()) / float(noisy[..., :3].mean()), 1.0,
+                               delta=0.1)
+
+    def test_a_working_space_other_than_rec709_is_refused(self):
+        if not self.features["working_space"]:
+            self.skipTest("this Blender has no per-file working space (5.0 adds it)")
+        blend = os.path.join(self.tmp, "acescg.blend")
+        run([BLENDER, "-b", "--factory-startup", self.blend, "--python-exit-code", "1",
+             "--python-expr", "import bpy; bpy.ops.wm.set_working_color_space("
+             "working_space='ACEScg', convert_colors=False); "
+             "bpy.ops.wm.save_as_mainfile(filepath=%r)" % blend])
+        p = capture(blend, os.path.join(self.tmp, "acescg"), "--angular", "1", "--spatial",
+                    "8", "--samples", "1", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("the blend file's colour working space is ACEScg", p.stderr)
+        self.assertIn("Working Space to Linear Rec.709", p.stderr)
+
+
 class Driver(unittest.TestCase):
     """./cslf capture / truth / capture --merge with an example builder script as the scene."""
 
