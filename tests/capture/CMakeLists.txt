@@ -51,7 +51,7 @@ foreach(version 4.5 5.0)
   set(_engine_bpy-${version} "${_bpy_home}/bpy-${version}/bin/blender")
 endforeach()
 set(_groups Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Builds
-            Driver Addon AddonGui)
+            Driver Addon Extension AddonGui)
 if(CSLF_CAPTURE_PYTHON)
   foreach(engine ${_engines})
     set(_exe "${_engine_${engine}}")

@@ -1,7 +1,9 @@
-"""Inside Blender: enable the add-on the way Blender does (addon_utils, from a user scripts
-folder that holds cslf_capture), run its operator headless, check the capture, disable it.
+"""Inside Blender: enable the add-on the way Blender does (addon_utils: from a user scripts
+folder that holds cslf_capture, or as the installed extension), run its operator headless,
+check the capture, disable it.
 
   BLENDER_USER_SCRIPTS=DIR blender -b --factory-startup SCENE.blend --python blender_addon_check.py -- OUTDIR
+  BLENDER_USER_EXTENSIONS=DIR blender ... -- OUTDIR bl_ext.user_default.cslf_capture
 """
 import json
 import os
@@ -33,10 +35,13 @@ class StubLayout:
 
 
 def main():
-    out = sys.argv[sys.argv.index("--") + 1]
-    mod = addon_utils.enable("cslf_capture", default_set=True, handle_error=None)
-    assert mod is not None, "add-on did not enable"
-    assert mod.bl_info["blender"] <= bpy.app.version
+    args = sys.argv[sys.argv.index("--") + 1:]
+    out = args[0]
+    name = args[1] if len(args) > 1 else "cslf_capture"  # the legacy add-on's module
+    mod = addon_utils.enable(name, default_set=True, handle_error=None)
+    assert mod is not None, "add-on %s did not enable" % name
+    if name == "cslf_capture":  # Blender drops bl_info from an extension's module
+        assert mod.bl_info["blender"] <= bpy.app.version
     assert hasattr(bpy.types, "CSLF_PT_capture"), "panel missing"
     assert bpy.types.CSLF_PT_capture.bl_context == "render"
     st = bpy.context.scene.cslf_capture
@@ -107,7 +112,7 @@ def main():
         assert json.load(f)["complete"]
     assert st.status.startswith("cslf capture: %d/%d" % ((man["total_views"],) * 2)), st.status
     st.budget = ""
-    addon_utils.disable("cslf_capture", default_set=True)
+    addon_utils.disable(name, default_set=True)
     assert not hasattr(bpy.types.Scene, "cslf_capture")
     print("ADDON CHECK OK")
 

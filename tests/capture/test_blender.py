@@ -1180,6 +1180,45 @@ class Addon(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+class Extension(unittest.TestCase):
+    """The Blender 4.2+ Extension package: validated and built by Blender's own extension
+    command, installed into a repository, enabled as bl_ext.user_default.cslf_capture, its
+    operator run headless like the legacy add-on's."""
+
+    def test_extension_builds_installs_and_runs(self):
+        if blender_features()["version"] < [4, 2]:
+            self.skipTest("extensions are Blender 4.2+ (this Blender installs the legacy add-on)")
+        tmp = tempfile.mkdtemp(prefix="cslf_extension_")
+        try:
+            src = os.path.join(ROOT, "blender_capture", "cslf_capture")
+            p = run([BLENDER, "-b", "--command", "extension", "validate", src])
+            self.assertIn("Success parsing TOML", p.stdout)
+            run([BLENDER, "-b", "--command", "extension", "build", "--source-dir", src,
+                 "--output-dir", tmp])
+            with open(os.path.join(src, "blender_manifest.toml")) as f:
+                version = re.search(r'^version = "([0-9.]+)"', f.read(), re.M).group(1)
+            with open(os.path.join(src, "__init__.py")) as f:  # the legacy version agrees
+                legacy = re.search(r'"version": \(([0-9, ]+)\)', f.read()).group(1)
+            self.assertEqual(version, ".".join(x.strip() for x in legacy.split(",")))
+            package = os.path.join(tmp, "cslf_capture-%s.zip" % version)
+            self.assertTrue(os.path.isfile(package))
+            env = {"BLENDER_USER_EXTENSIONS": os.path.join(tmp, "extensions"),
+                   "BLENDER_USER_CONFIG": os.path.join(tmp, "config")}
+            p = run([BLENDER, "-b", "--command", "extension", "install-file", "--repo",
+                     "user_default", package], env=env)
+            self.assertIn('Installed "cslf_capture"', p.stdout)
+            self.assertTrue(os.path.isfile(os.path.join(
+                tmp, "extensions", "user_default", "cslf_capture", "render.py")))
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            p = run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                     "--python", os.path.join(HERE, "blender_addon_check.py"), "--",
+                     os.path.join(tmp, "cap"), "bl_ext.user_default.cslf_capture"], env=env)
+            self.assertIn("ADDON CHECK OK", p.stdout)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class AddonGui(unittest.TestCase):
     """The modal operator with a window (Xvfb + Mesa): timer-driven views, progress, status."""
 
