@@ -54,7 +54,7 @@ def quiet_stdout(enabled=True):
     if _libc is None:
         try:
             _libc = ctypes.CDLL(None)
-        except OSError:
+        except (OSError, TypeError):  # TypeError: Windows has no process-wide C library
             _libc = False
     saved = os.dup(1)
     devnull = os.open(os.devnull, os.O_WRONLY)
