@@ -25,6 +25,7 @@
 #include "cslf/analytic_scene.h"
 #include "cslf/error.h"
 #include "cslf/image.h"
+#include "key_presses.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
 #include "navigation.h"
@@ -79,22 +80,6 @@ Image readWindow(int width, int height) {
     for (glm::vec4& p : image.pixels) p = {srgbDecode(p.r), srgbDecode(p.g), srgbDecode(p.b), 1.0f};
     return image;
 }
-
-// Key presses as edges (ImGui 1.86 has no named keys for these): true once per press.
-class KeyPresses {
-public:
-    explicit KeyPresses(GLFWwindow* w) : window_(w) {}
-    bool pressed(int key) {
-        const bool down = glfwGetKey(window_, key) == GLFW_PRESS;
-        const bool edge = down && !down_[key];
-        down_[key] = down;
-        return edge;
-    }
-
-private:
-    GLFWwindow* window_;
-    bool down_[GLFW_KEY_LAST + 1] = {};
-};
 
 struct PathPlayer {
     std::vector<Camera> views;
@@ -161,13 +146,18 @@ int run(const Options& o) {
                                           : source.file ? GpuBackground(source.file->background)
                                                         : GpuBackground(glm::vec3(0.02f, 0.02f, 0.03f));
 
+        // Installed before ImGui's callbacks, which call it after their own.
+        KeyPresses keys;
+        glfwSetWindowUserPointer(window, &keys);
+        glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
+            static_cast<KeyPresses*>(glfwGetWindowUserPointer(w))->onKey(key, action == GLFW_PRESS);
+        });
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
         ImGui::GetIO().IniFilename = nullptr;
         ImGui_ImplGlfw_InitForOpenGL(window, true);
         ImGui_ImplOpenGL3_Init("#version 450 core");
 
-        auto keys = std::make_unique<KeyPresses>(window);
         glm::dvec2 lastMouse(0.0);
         glfwGetCursorPos(window, &lastMouse.x, &lastMouse.y);
         auto lastTime = std::chrono::steady_clock::now();
@@ -203,18 +193,21 @@ int run(const Options& o) {
                 }
                 if (io.MouseWheel != 0.0f) nav.zoom(io.MouseWheel);
             }
+            // every press since the last frame, each applied once (a toggle pressed twice
+            // between two frames toggles twice); typed into the overlay, they are its own
+            const auto pressed = keys.takeFrame();
             if (!io.WantCaptureKeyboard) {
                 for (int k = 0; k < 5; ++k) {
-                    if (keys->pressed(GLFW_KEY_1 + k)) {
+                    for (int p = 0; p < pressed[GLFW_KEY_1 + k]; ++p) {
                         mode = isDepthCorrected(mode) ? depthCorrected(kAllInterps[k]) : kAllInterps[k];
                     }
                 }
-                if (keys->pressed(GLFW_KEY_C) && lf.hasDepth()) {
+                for (int p = 0; p < pressed[GLFW_KEY_C] && lf.hasDepth(); ++p) {
                     mode = isDepthCorrected(mode) ? paperMode(mode) : depthCorrected(mode);
                 }
-                if (keys->pressed(GLFW_KEY_F)) fly = !fly;
-                if (keys->pressed(GLFW_KEY_P)) path.playing = !path.playing;
-                if (keys->pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, 1);
+                if (pressed[GLFW_KEY_F] % 2) fly = !fly;
+                if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
+                if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
                 if (fly) {
                     const double speed = 0.8 * glm::length(box.halfExtents) * dt;
                     const auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS ? 1.0 : 0.0; };
@@ -265,7 +258,7 @@ int run(const Options& o) {
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
             const bool last = o.frames > 0 && frame + 1 >= o.frames;
-            if (keys->pressed(GLFW_KEY_F12) || (last && !o.screenshot.empty())) {
+            if (pressed[GLFW_KEY_F12] || (last && !o.screenshot.empty())) {
                 const std::filesystem::path file =
                     o.screenshot.empty()
                         ? std::filesystem::path("cslf-screenshot-" + std::to_string(screenshots++) + ".png")

@@ -3,7 +3,7 @@ target_link_libraries(cslf_gpu_tests PRIVATE cslf_gl GTest::gtest_main cslf_warn
 # GPU tests share the one GL device: run them one at a time.
 gtest_discover_tests(cslf_gpu_tests PROPERTIES LABELS gpu RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
 
-add_executable(cslf_navigation_tests navigation_test.cpp)
+add_executable(cslf_navigation_tests navigation_test.cpp key_presses_test.cpp)
 target_link_libraries(cslf_navigation_tests PRIVATE cslf_gl GTest::gtest_main cslf_warnings)
 gtest_discover_tests(cslf_navigation_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
