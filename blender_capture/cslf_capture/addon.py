@@ -1,17 +1,23 @@
-"""The Blender add-on: settings, an operator and a panel in Render properties.
+"""The Blender add-on: settings, operators and a panel in Render properties.
 
-The operator runs modally: a timer renders one view per event, Blender's progress bar and
+Capture runs modally: a timer renders one view per event, Blender's progress bar and
 the status bar show how far it is, Esc cancels (the views done so far stay; running it again
-with the same settings resumes). In background mode (no window) it runs to the end at once.
+with the same settings resumes). Pack runs cslf-pack in the background with the panel's codec
+and depth into the capture folder; Play opens cslf-play on it from the scene camera's view;
+Capture and Play does the three in a row. In background mode (no window) each runs to the end
+at once. Where the cslf programs are: the add-on's preference, found by itself when the add-on
+runs from a cslf checkout (programs.py).
 """
 
+import json
 import os
 import time
 
 import bpy
-from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
+                       StringProperty)
 
-from . import blender_scene, budget, geometry, render
+from . import blender_scene, budget, geometry, programs, render
 
 UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operator
 
@@ -67,7 +73,47 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
                     "the face samples as set)")
     shard_k: IntProperty(name="Shard", default=1, min=1, description="This shard (1-based)")
     shard_m: IntProperty(name="of", default=1, min=1, description="Number of shards (1: all)")
+    codec: EnumProperty(name="Codec", items=(
+        ("bc1", "BC1", "Block-compressed, 0.5 byte per texel (the paper's)"),
+        ("rgba8", "RGBA8", "8 bits per channel"),
+        ("rgba16f", "RGBA16F", "Half floats: values above 1.0 kept")), default="bc1",
+        description="How Pack stores the views")
+    pack_depth: EnumProperty(name="Packed Depth", items=[
+        (d, d.capitalize(), "") for d in programs.DEPTHS], default="auto",
+        description="Depth stored by Pack for the depth-corrected modes (auto: half "
+                    "resolution)")
     status: StringProperty(name="Status", default="")
+
+
+class CSLFPreferences(bpy.types.AddonPreferences):
+    bl_idname = __package__  # cslf_capture, or bl_ext.REPO.cslf_capture as an extension
+
+    programs_dir: StringProperty(
+        name="cslf programs", subtype="DIR_PATH", default="",
+        description="Folder holding cslf-pack and cslf-play (a cslf checkout's build/bin). "
+                    "Empty: found by itself when the add-on runs from a cslf checkout, else PATH")
+
+    def draw(self, context):
+        self.layout.prop(self, "programs_dir")
+
+
+def _program(context, name):
+    prefs = context.preferences.addons.get(__package__)
+    return programs.find(name, prefs.preferences.programs_dir if prefs else "")
+
+
+def _start_player(op, context, packed):
+    """Opens the player on packed, from the scene camera's view when there is one."""
+    view = blender_scene.scene_camera_view(context.scene)
+    views_json = None
+    if view is not None:
+        views_json = os.path.join(os.path.dirname(packed), "scene_camera.json")
+        with open(views_json, "w") as f:
+            json.dump({"views": [view]}, f, indent=1)
+    proc = programs.play(_program(context, programs.PLAY), packed, views_json)
+    context.scene.cslf_capture.status = "cslf: playing %s" % packed
+    op.report({"INFO"}, "cslf: opened the player on %s" % packed)
+    return proc
 
 
 def _make_capture(context):
@@ -103,7 +149,16 @@ class CSLF_OT_capture(bpy.types.Operator):
     bl_label = "Capture Light Field"
     bl_options = {"REGISTER"}
 
+    then_play: BoolProperty(name="Then Pack and Play", default=False,
+                            description="When the capture is complete, pack it and play it")
+
     _timer = None
+
+    def _continue(self, context, man):
+        """After a complete capture with then_play: Pack (which then plays)."""
+        if self.then_play and man["complete"]:
+            bpy.ops.cslf.pack("EXEC_DEFAULT" if bpy.app.background or context.window is None
+                              else "INVOKE_DEFAULT", then_play=True)
 
     def execute(self, context):  # blocking (background mode, scripts)
         try:
@@ -127,6 +182,7 @@ class CSLF_OT_capture(bpy.types.Operator):
             return {"CANCELLED"}
         self.report({"INFO"}, "cslf capture: %d views done%s" % (
             sum(v["done"] for v in man["views"]), " (complete)" if man["complete"] else ""))
+        self._continue(context, man)
         return {"FINISHED"}
 
     def invoke(self, context, event):
@@ -170,6 +226,8 @@ class CSLF_OT_capture(bpy.types.Operator):
         self._set_status(context, None)
         context.scene.cslf_capture.status = text
         self.report({"WARNING"} if cancelled else {"INFO"}, text)
+        if not cancelled:
+            self._continue(context, man)
         return {"CANCELLED"} if cancelled else {"FINISHED"}
 
     def modal(self, context, event):
@@ -198,6 +256,108 @@ class CSLF_OT_capture(bpy.types.Operator):
                     break
             self._set_status(context, text + "   (Esc cancels)")
         return {"RUNNING_MODAL"}
+
+
+class CSLF_OT_pack(bpy.types.Operator):
+    """Pack the capture into one light-field file (OUTPUT/light_field.cslf) with the codec and
+    depth set here (Esc cancels)"""
+    bl_idname = "cslf.pack"
+    bl_label = "Pack"
+    bl_options = {"REGISTER"}
+
+    then_play: BoolProperty(name="Then Play", default=False)
+
+    _timer = None
+
+    def _start(self, context):
+        st = context.scene.cslf_capture
+        capture_dir = bpy.path.abspath(st.output_dir).rstrip(os.sep)
+        if not os.path.isfile(os.path.join(capture_dir, "manifest.json")):
+            raise programs.ProgramError("no capture in %s: capture first" % capture_dir)
+        cmd, out = programs.pack_command(_program(context, programs.PACK), capture_dir,
+                                         st.codec, st.pack_depth)
+        st.status = "cslf: packing %s (%s)" % (out, st.codec)
+        return programs.Packing(cmd, out)
+
+    def _done(self, context, packed, seconds):
+        text = "cslf: packed %s (%.1f MiB) in %.1f s" % (
+            packed, os.path.getsize(packed) / 2 ** 20, seconds)
+        context.scene.cslf_capture.status = text
+        self.report({"INFO"}, text)
+        if self.then_play:
+            _start_player(self, context, packed)
+        return {"FINISHED"}
+
+    def execute(self, context):  # blocking
+        t0 = time.time()
+        try:
+            packed = self._start(context).wait()
+            return self._done(context, packed, time.time() - t0)
+        except programs.ProgramError as e:
+            self.report({"ERROR"}, "cslf pack: %s" % e)
+            context.scene.cslf_capture.status = "cslf pack: %s" % e
+            return {"CANCELLED"}
+
+    def invoke(self, context, event):
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        try:
+            self._packing = self._start(context)
+        except programs.ProgramError as e:
+            self.report({"ERROR"}, "cslf pack: %s" % e)
+            return {"CANCELLED"}
+        self._t0 = time.time()
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def _stop_timer(self, context):
+        if self._timer is not None:
+            context.window_manager.event_timer_remove(self._timer)
+            self._timer = None
+
+    def modal(self, context, event):
+        if event.type == "ESC":
+            self._packing.cancel()
+            self._stop_timer(context)
+            context.scene.cslf_capture.status = "cslf pack: cancelled"
+            return {"CANCELLED"}
+        if event.type == "TIMER":
+            try:
+                packed = self._packing.poll()
+            except programs.ProgramError as e:
+                self._stop_timer(context)
+                self.report({"ERROR"}, "cslf pack: %s" % e)
+                context.scene.cslf_capture.status = "cslf pack: %s" % e
+                return {"CANCELLED"}
+            if packed is not None:
+                self._stop_timer(context)
+                try:
+                    return self._done(context, packed, time.time() - self._t0)
+                except programs.ProgramError as e:
+                    self.report({"ERROR"}, "cslf play: %s" % e)
+                    return {"CANCELLED"}
+            context.workspace.status_text_set("cslf: packing, %.0f s (Esc cancels)"
+                                              % (time.time() - self._t0))
+        return {"RUNNING_MODAL"}
+
+
+class CSLF_OT_play(bpy.types.Operator):
+    """Open the player on the packed light field, from the scene camera's view"""
+    bl_idname = "cslf.play"
+    bl_label = "Play"
+    bl_options = {"REGISTER"}
+
+    def execute(self, context):
+        packed = os.path.join(bpy.path.abspath(context.scene.cslf_capture.output_dir),
+                              programs.PACKED_NAME)
+        try:
+            _start_player(self, context, packed)
+        except programs.ProgramError as e:
+            self.report({"ERROR"}, "cslf play: %s" % e)
+            return {"CANCELLED"}
+        return {"FINISHED"}
 
 
 class CSLF_PT_capture(bpy.types.Panel):
@@ -262,11 +422,20 @@ class CSLF_PT_capture(bpy.types.Panel):
             else:
                 lay.label(text="uniform world colour: no environment map")
         lay.operator(CSLF_OT_capture.bl_idname, icon="RENDER_STILL")
+        col = lay.column(align=True)
+        col.prop(st, "codec")
+        col.prop(st, "pack_depth")
+        row = lay.row(align=True)
+        row.operator(CSLF_OT_pack.bl_idname, icon="PACKAGE")
+        row.operator(CSLF_OT_play.bl_idname, icon="PLAY")
+        lay.operator(CSLF_OT_capture.bl_idname, text="Capture and Play",
+                     icon="RENDER_ANIMATION").then_play = True
         if st.status:
             lay.label(text=st.status)
 
 
-CLASSES = (CSLFCaptureSettings, CSLF_OT_capture, CSLF_PT_capture)
+CLASSES = (CSLFCaptureSettings, CSLFPreferences, CSLF_OT_capture, CSLF_OT_pack, CSLF_OT_play,
+           CSLF_PT_capture)
 
 
 def register():

@@ -336,6 +336,28 @@ def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5):
     return w, h
 
 
+def scene_camera_view(scene):
+    """The scene's active camera as a cslf view (docs/conventions.md, Cameras: eye, target,
+    up, vertical fov, size), for the player to start from; None without a perspective camera.
+    The lens shift is left out (a cslf view is centred)."""
+    obj = scene.camera
+    if obj is None or obj.type != "CAMERA" or obj.data.type != "PERSP":
+        return None
+    mw = obj.matrix_world
+    eye = mw.translation
+    forward = -(mw.to_3x3() @ mathutils.Vector((0.0, 0.0, 1.0))).normalized()
+    up = (mw.to_3x3() @ mathutils.Vector((0.0, 1.0, 0.0))).normalized()
+    # Blender's own frame (sensor fit and aspect applied), in camera space at z = -d
+    frame = obj.data.view_frame(scene=scene)
+    d = -frame[0].z
+    half_h = max(abs(c.y) for c in frame)
+    r = scene.render
+    w = max(1, int(r.resolution_x * r.resolution_percentage / 100))
+    h = max(1, int(r.resolution_y * r.resolution_percentage / 100))
+    return {"eye": list(eye), "target": list(eye + forward), "up": list(up),
+            "fov_deg": math.degrees(2.0 * math.atan2(half_h, d)), "width": w, "height": h}
+
+
 def camera_frame_world(scene, cam_obj):
     """Blender's own view frame (4 corners at the lens' frame distance) in world space."""
     dg = bpy.context.evaluated_depsgraph_get()

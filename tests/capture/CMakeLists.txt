@@ -29,6 +29,9 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/programs.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py
+                   ${CMAKE_SOURCE_DIR}/examples/blender_compat.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
                    ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.compile

@@ -8,6 +8,7 @@ check the capture, disable it.
 import json
 import os
 import sys
+import time
 
 import addon_utils
 import bpy
@@ -31,7 +32,53 @@ class StubLayout:
     row = column
 
     def operator(self, *a, **kw):
-        return None
+        return type("OperatorProperties", (), {})()  # the panel may set its properties
+
+
+def check_pack_and_play(st, out):
+    """Pack with the panel's codec and depth, then Play from the scene camera (the player
+    writes $CSLF_PLAY_ARGS' screenshot when the test gives a display), then Capture and Play."""
+    st.output_dir = out
+    st.codec, st.pack_depth = "rgba8", "full"
+    r = bpy.ops.cslf.pack()
+    assert r == {"FINISHED"}, r
+    packed = os.path.join(out, "light_field.cslf")
+    assert os.path.getsize(packed) > 0 and st.status.startswith("cslf: packed " + packed), st.status
+    cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.location = (0.3, -3.0, 0.1)  # looking along +Y at the marker
+    cam.rotation_euler = (1.5707963, 0.0, 0.0)
+    bpy.context.scene.camera = cam
+    shot = os.environ.get("CSLF_TEST_SCREENSHOT")
+    if shot and os.environ.get("DISPLAY"):
+        r = bpy.ops.cslf.play()
+        assert r == {"FINISHED"}, r
+        with open(os.path.join(out, "scene_camera.json")) as f:
+            view = json.load(f)["views"][0]
+        assert max(abs(a - b) for a, b in zip(view["eye"], cam.location)) < 1e-5, view
+        assert abs(view["target"][1] - view["eye"][1] - 1.0) < 1e-5, view  # looks along +Y
+        t0 = time.time()
+        while not os.path.exists(shot) and time.time() - t0 < 120:
+            time.sleep(0.2)
+        assert os.path.exists(shot), "the player wrote no screenshot"
+        os.remove(shot)
+        # Capture and Play: complete already (the first capture's settings), so it packs
+        # and plays at once
+        st.environment, st.environment_size = "always", 8
+        r = bpy.ops.cslf.capture(then_play=True)
+        assert r == {"FINISHED"}, r
+        t0 = time.time()
+        while not os.path.exists(shot) and time.time() - t0 < 120:
+            time.sleep(0.2)
+        assert os.path.exists(shot), "Capture and Play opened no player"
+        print("PLAY CHECK OK")
+    # a missing capture is refused with the folder named
+    st.output_dir = out + "_none"
+    try:
+        bpy.ops.cslf.pack()
+        raise AssertionError("packing a missing capture did not fail")
+    except RuntimeError as e:  # an operator that reports an error raises it in scripts
+        assert "no capture in " + out + "_none" in str(e), e
 
 
 def main():
@@ -112,6 +159,7 @@ def main():
         assert json.load(f)["complete"]
     assert st.status.startswith("cslf capture: %d/%d" % ((man["total_views"],) * 2)), st.status
     st.budget = ""
+    check_pack_and_play(st, out)
     addon_utils.disable(name, default_set=True)
     assert not hasattr(bpy.types.Scene, "cslf_capture")
     print("ADDON CHECK OK")

@@ -1162,6 +1162,18 @@ class Driver(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+def with_display(cmd):
+    """cmd under a virtual display when xvfb-run is installed (the add-on's Play opens a
+    window)."""
+    return ["xvfb-run", "-a", "-s", "-screen 0 640x480x24"] + cmd if shutil.which("xvfb-run") else cmd
+
+
+def play_env(screenshot):
+    """The player started by the add-on renders two frames, writes screenshot and exits."""
+    return {"CSLF_PLAY_ARGS": "--frames 2 --width 160 --height 120 --screenshot " + screenshot,
+            "CSLF_TEST_SCREENSHOT": screenshot}
+
+
 class Addon(unittest.TestCase):
     def test_addon_enable_and_run(self):
         tmp = tempfile.mkdtemp(prefix="cslf_addon_")
@@ -1172,10 +1184,14 @@ class Addon(unittest.TestCase):
                        os.path.join(scripts, "addons", "cslf_capture"))
             blend = os.path.join(tmp, "marker.blend")
             build_scene("marker", blend)
-            p = run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
-                     "--python", os.path.join(HERE, "blender_addon_check.py"), "--",
-                     os.path.join(tmp, "cap")], env={"BLENDER_USER_SCRIPTS": scripts})
+            shot = os.path.join(tmp, "play.png")
+            p = run(with_display([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code",
+                                  "1", "--python", os.path.join(HERE, "blender_addon_check.py"),
+                                  "--", os.path.join(tmp, "cap")]),
+                    env=dict(play_env(shot), BLENDER_USER_SCRIPTS=scripts))
             self.assertIn("ADDON CHECK OK", p.stdout)
+            if shutil.which("xvfb-run"):
+                self.assertIn("PLAY CHECK OK", p.stdout)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
@@ -1213,7 +1229,8 @@ class Extension(unittest.TestCase):
             build_scene("marker", blend)
             p = run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
                      "--python", os.path.join(HERE, "blender_addon_check.py"), "--",
-                     os.path.join(tmp, "cap"), "bl_ext.user_default.cslf_capture"], env=env)
+                     os.path.join(tmp, "cap"), "bl_ext.user_default.cslf_capture"],
+                    env=dict(env, CSLF_BUILD=os.path.join(ROOT, "build")))
             self.assertIn("ADDON CHECK OK", p.stdout)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
