@@ -5,6 +5,7 @@
       [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
       [--depth half|float] [--denoise scene|on|off] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
+      [--camera-path auto|tiled|per-view]
       [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
                                                            --face-samples)
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
@@ -78,6 +79,10 @@ def parse(argv):
     c.add_argument("--pilot-only", action="store_true",
                    help="--budget: render (or reuse) the pilot, make the plan and stop (a "
                         "farm runs this once before the shards)")
+    c.add_argument("--camera-path", choices=("auto", "tiled", "per-view"), default="auto",
+                   help="tiled: many views per render through an OSL custom camera (Blender "
+                        "4.5+, views not denoised); per-view: one render per view; auto "
+                        "(default): tiled where this Blender can")
     c.add_argument("--verbose", action="store_true", help="show Blender's render output")
     t = sub.add_parser("truth")
     t.add_argument("--views", required=True)
@@ -142,7 +147,7 @@ def main(argv):
             a.pilot_samples if a.pilot_samples is not None else render.budget.PILOT_SAMPLES,
             a.pilot_only, a.samples, a.box, a.margin, a.depth, shard, denoise, a.seed,
             a.max_views, quiet=not a.verbose, environment=a.environment,
-            environment_size=a.environment_size)
+            environment_size=a.environment_size, camera_path=a.camera_path)
         cap.prepare()
         cap.run()
         return 0
@@ -150,7 +155,8 @@ def main(argv):
                          64 if a.spatial is None else a.spatial, a.samples, a.box, a.margin,
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
                          pairs=pairs, environment=a.environment,
-                         environment_size=a.environment_size, face_samples=a.face_samples)
+                         environment_size=a.environment_size, face_samples=a.face_samples,
+                         camera_path=a.camera_path)
     cap.prepare()
     cap.run()
     return 0

@@ -259,6 +259,10 @@ def settings_of(man):
     # grids and W are compared as face_samples and spatial_resolution)
     if isinstance(s.get("budget"), dict):
         s["budget"] = {"bytes": s["budget"].get("bytes")}
+    # which camera rendered the views (render.camera_path: the tiled custom camera or one
+    # perspective render per view) is not a setting: both give the same rays
+    if isinstance(s.get("render"), dict):
+        s["render"].pop("camera_path", None)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
         s["scene"] = {"sha256": s["scene"].get("sha256")}

@@ -19,7 +19,7 @@ import time
 import bpy
 import numpy as np
 
-from . import blender_scene, budget, geometry, manifest
+from . import blender_scene, budget, geometry, manifest, tiled_camera
 
 try:
     import OpenImageIO as oiio
@@ -32,6 +32,9 @@ NO_HIT = 1e9  # Cycles writes 1e10 as depth where no sample of a pixel hit anyth
 
 class CaptureError(blender_scene.CaptureError):
     pass
+
+
+CAMERA_PATHS = ("auto", "tiled", "per-view")  # --camera-path (tiled_camera.py)
 
 
 def need_oiio():
@@ -254,7 +257,8 @@ class Capture:
     def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
                  margin=0.01, depth_type="float", shard=None, denoise=None, seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
-                 environment_size=1024, face_samples=None, grids=None, budget=None):
+                 environment_size=1024, face_samples=None, grids=None, budget=None,
+                 camera_path="auto"):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -298,6 +302,10 @@ class Capture:
                                "width; %d is the packer's limit), not %d"
                                % (manifest.MAX_ENVIRONMENT_WIDTH, manifest.MAX_ENVIRONMENT_WIDTH,
                                   self.environment_size))
+        if camera_path not in CAMERA_PATHS:
+            raise CaptureError("--camera-path must be one of %s, not %r"
+                               % (", ".join(CAMERA_PATHS), camera_path))
+        self.camera_path = camera_path
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
         self.cancelled = False
@@ -342,6 +350,8 @@ class Capture:
             "camera": "off-axis perspective, lens 50 mm, sensor scaled, shift in units of the "
                       "fitted dimension",
         }
+        self.tiled = self._tiled_camera()
+        render_info["camera_path"] = "per-view" if self.tiled is None else "tiled"
         path = bpy.data.filepath
         scene_info = {"file": os.path.basename(path) if path else None,
                       "sha256": manifest.sha256_file(path) if path else "unsaved",
@@ -488,6 +498,92 @@ class Capture:
         self.stats["cycles_sync_s"] += cs or 0.0
         self.stats["cycles_total_s"] += ct or 0.0
 
+    def _stop(self):
+        if self.cancelled:
+            return True
+        if self.max_views is not None and self.rendered >= self.max_views:
+            self.log("cslf capture: stopping after %d views (--max-views)" % self.rendered)
+            return True
+        return False
+
+    def _render_todo(self):
+        """Render the missing views; yields each once its file is written (per-view: one
+        render each; tiled: one render per batch, then its views one by one)."""
+        if self.tiled is None:
+            for v in self.todo:
+                if self._stop():
+                    return
+                self.render_view(v)
+                yield v
+            return
+        for batch in tiled_camera.views_in_batches(self.todo, self.grids, self.W,
+                                                   self.tiled.gap):
+            if self._stop():
+                return
+            if self.max_views is not None:
+                batch = batch[:self.max_views - self.rendered]
+            for v in self.render_batch(batch):
+                yield v
+
+    # -- the tiled path (tiled_camera.py) --------------------------------------------------
+    def _tiled_camera(self):
+        """The tiled path's camera (--camera-path tiled, or auto where this Blender has
+        custom cameras and the views are not denoised), else None (the per-view loop)."""
+        if self.camera_path == "per-view":
+            return None
+        ok, why = tiled_camera.available()
+        if ok and self.scene.cycles.use_denoising:
+            ok, why = False, ("denoising is on, and the denoiser would mix neighbouring "
+                              "views of one render")
+        if not ok:
+            if self.camera_path == "tiled":
+                raise CaptureError("--camera-path tiled: %s; use --camera-path per-view" % why)
+            self.log("cslf capture: camera path: per-view (one render per view: %s)" % why)
+            return None
+        t = tiled_camera.TiledCamera(self.scene, self.box, self.grids, self.W,
+                                     self.clip_start, self.clip_end)
+        self.log("cslf capture: camera path: tiled (an OSL custom camera renders up to %d "
+                 "views of a face pair side by side, %d px apart, in one render)"
+                 % (max(1, (tiled_camera.MAX_IMAGE_WIDTH + t.gap) // (self.W + t.gap)), t.gap))
+        return t
+
+    def render_batch(self, views):
+        """One render of views (tiled_camera.views_in_batches), then each view's EXR; yields
+        each view once its file is written."""
+        sc = self.scene
+        self.tiled.set_batch(views)
+        t0 = time.time()
+        with quiet_stdout(self.quiet):
+            bpy.ops.render.render(write_still=False)
+            bpy.data.images["Render Result"].save_render(self.tmp_blender, scene=sc)
+        t1 = time.time()
+        rgba, hit, position, meta = tiled_camera.read_blender_exr(self.tmp_blender)
+        tiles = self.tiled.split(rgba, hit, position, views)
+        k = len(views)
+        cr = _parse_time(meta.get("cycles.ViewLayer.render_time"))
+        cs = _parse_time(meta.get("cycles.ViewLayer.synchronization_time"))
+        ct = _parse_time(meta.get("cycles.ViewLayer.total_time"))
+        self.stats["render_call_s"] += t1 - t0
+        self.stats["cycles_render_s"] += cr or 0.0
+        self.stats["cycles_sync_s"] += cs or 0.0
+        self.stats["cycles_total_s"] += ct or 0.0
+        share = (time.time() - t0) / k  # the render, reading and splitting, per view
+        self.stats["post_s"] += time.time() - t1
+        for v, (px, depth) in zip(views, tiles):
+            t2 = time.time()
+            attrs = dict(meta)  # Cycles' times are those of the whole render
+            attrs.update({"cslf.view": v["name"], "cslf.m": v["m"], "cslf.i": v["i"],
+                          "cslf.j": v["j"], "cslf.n": v["n"],
+                          "cslf.depth": "ray distance from the sample point"})
+            write_view_exr(os.path.join(self.outdir, v["file"]), px, depth, self.depth_type,
+                           attrs)
+            v["done"] = True
+            v["render_s"] = round(share + time.time() - t2, 4)
+            if cr is not None:
+                v["cycles_render_s"] = round(cr / k, 4)
+            self.stats["post_s"] += time.time() - t2
+            yield v
+
     def steps(self):
         """Render the environment map (when planned and missing), then the missing views one by
         one; yields (done, total, view, text) after each (view None after the environment)."""
@@ -497,13 +593,7 @@ class Capture:
             self.t_views = time.time()
             yield (self.done_start, self.total, None,
                    "cslf capture: environment map done in %.2f s" % self.env_s)
-        for v in self.todo:
-            if self.cancelled:
-                break
-            if self.max_views is not None and self.rendered >= self.max_views:
-                self.log("cslf capture: stopping after %d views (--max-views)" % self.rendered)
-                break
-            self.render_view(v)
+        for v in self._render_todo():
             self.rendered += 1
             done = self.done_start + self.rendered
             el = time.time() - self.t_views
@@ -630,9 +720,11 @@ class BudgetCapture:
     def __init__(self, scene, outdir, budget_bytes, pilot_samples=budget.PILOT_SAMPLES,
                  pilot_only=False, samples=None, box_mode="cube", margin=0.01,
                  depth_type="float", shard=None, denoise=None, seed=None, max_views=None,
-                 quiet=True, log=None, environment="auto", environment_size=1024):
+                 quiet=True, log=None, environment="auto", environment_size=1024,
+                 camera_path="auto"):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
+        self.camera_path = camera_path
         self.budget_bytes = int(budget_bytes)
         self.pilot_samples = int(pilot_samples)
         if self.pilot_samples < 1:
@@ -699,7 +791,8 @@ class BudgetCapture:
         self.pilot = Capture(self.scene, self.pilot_dir, budget.PILOT_N, budget.PILOT_W,
                              self.pilot_samples, self.box_mode, self.margin, self.depth_type,
                              None, self.denoise, self.seed, None, self.quiet, self._pilot_log,
-                             None, "never", 1024, "proportional")
+                             None, "never", 1024, "proportional",
+                             camera_path=self.camera_path)
         self.pilot.cancelled = self._cancelled
         self.pilot.prepare()
         if not self.pilot.todo:
@@ -740,7 +833,8 @@ class BudgetCapture:
                             self.samples, self.box_mode, self.margin, self.depth_type,
                             self.shard, self.denoise, self.seed, self.max_views, self.quiet,
                             self.log, None, self.environment, self.environment_size,
-                            grids=ch["face_samples"], budget=self.record)
+                            grids=ch["face_samples"], budget=self.record,
+                            camera_path=self.camera_path)
         self.main.prepare()
         self.total = self.main.total
         self.todo = self.main.todo
