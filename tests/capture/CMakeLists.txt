@@ -18,6 +18,9 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.budget
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
            WORKING_DIRECTORY ${_dir})
+  add_test(NAME capture.unit.tiled
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
+           WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.compile
            COMMAND ${CSLF_CAPTURE_PYTHON} -c
                    "import sys; [compile(open(f).read(), f, 'exec') for f in sys.argv[1:]]"
@@ -28,17 +31,21 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/budget.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/tiled_camera.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
                    ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
-  set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.compile
+  set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
+                       capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
 endif()
 
 if(CSLF_CAPTURE_PYTHON AND CSLF_BLENDER)
+  # TiledCamera skips itself (saying why) on a Blender without custom cameras (3.4); run it
+  # with BLENDER set to a Blender 4.5+ (or a launcher that behaves like one)
   foreach(group Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Driver
-                Addon AddonGui)
+                Addon AddonGui TiledCamera CameraPath)
     string(TOLOWER ${group} _name)
     add_test(NAME capture.blender.${_name}
              COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_blender.${group}

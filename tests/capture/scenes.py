@@ -10,6 +10,10 @@ KIND:
                 (direction_world; not one uniform colour, so capture renders environment.exr)
   marker_hdri   marker, the world an Environment Texture of the HDRI_W x HDRI_H image
                 hdri_pixels() (packed, Closest), pixel filter width 0.01 px
+  gradient      corners (-1,-1,-1), (1,1,1) + a sphere of radius GRADIENT_RADIUS at GRADIENT
+                whose emission is its Generated texture coordinate (colour = position in its
+                bounds): every pixel's colour says where its ray hit (no lights, no noise
+                but the pixel filter's)
   empty         only a camera, a light and an object hidden from camera rays
 """
 import sys
@@ -27,6 +31,8 @@ HDRI_W, HDRI_H = 64, 32  # the marker_hdri scene's world image
 RADIUS = 0.08        # marker: big enough for 4 samples to find it from the opposite face
 RADIUS_TIGHT = 0.04
 RADIUS_LONG = 0.05
+GRADIENT = (0.1, -0.05, 0.05)
+GRADIENT_RADIUS = 0.75
 QUAD_EDGE = 0.2      # side of a square marker parallel to the +Z face, 0.025 below it: seen
                      # without perspective distortion by the near-edge views toward +Z
 
@@ -106,6 +112,30 @@ def material(name, emission=None, color=(0, 0, 0, 1)):
     return m
 
 
+def gradient_scene():
+    """Corners at +-1 and a sphere lit by nothing, emitting its own position as colour."""
+    clear()
+    black = material("black")
+    corner((-1, -1, -1), black)
+    corner((1, 1, 1), black)
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=GRADIENT_RADIUS, location=GRADIENT,
+                                         segments=48, ring_count=24)
+    s = bpy.context.active_object
+    s.name = "gradient"
+    m = bpy.data.materials.new("gradient")
+    m.use_nodes = True
+    nt = m.node_tree
+    for n in list(nt.nodes):
+        nt.nodes.remove(n)
+    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    tc = nt.nodes.new("ShaderNodeTexCoord")
+    em = nt.nodes.new("ShaderNodeEmission")
+    em.inputs[1].default_value = 1.0
+    nt.links.new(tc.outputs["Generated"], em.inputs[0])
+    nt.links.new(em.outputs[0], out.inputs[0])
+    s.data.materials.append(m)
+
+
 def corner(p, mat):
     bpy.ops.mesh.primitive_cube_add(size=0.02, location=p)
     o = bpy.context.active_object
@@ -154,6 +184,8 @@ def main():
         bpy.context.scene.cycles.filter_width = 0.01
     elif kind == "marker_edge":
         quad_marker_scene((-1, -1, -1), (1, 1, 1), MARKER_EDGE, QUAD_EDGE)
+    elif kind == "gradient":
+        gradient_scene()
     elif kind == "empty":
         clear()
         bpy.ops.object.light_add(type="AREA", location=(0, 0, 2))
