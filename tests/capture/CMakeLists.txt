@@ -18,6 +18,9 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.budget
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
            WORKING_DIRECTORY ${_dir})
+  add_test(NAME capture.unit.tiled
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
+           WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.compile
            COMMAND ${CSLF_CAPTURE_PYTHON} -c
                    "import sys; [compile(open(f).read(), f, 'exec') for f in sys.argv[1:]]"
@@ -28,13 +31,15 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/budget.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/tiled_camera.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/programs.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py
                    ${CMAKE_SOURCE_DIR}/examples/blender_compat.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
                    ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
-  set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.compile
+  set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
+                       capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
 endif()
@@ -54,7 +59,7 @@ foreach(version 4.5 5.0)
   set(_engine_bpy-${version} "${_bpy_home}/bpy-${version}/bin/blender")
 endforeach()
 set(_groups Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Builds
-            Driver Addon Extension AddonGui)
+            Driver Addon Extension AddonGui TiledCamera CameraPath)
 if(CSLF_CAPTURE_PYTHON)
   foreach(engine ${_engines})
     set(_exe "${_engine_${engine}}")
