@@ -5,8 +5,8 @@
                       [--truth-samples 256] [--out bench/results/builds]
 
 For each build, the Cornell box is captured at N x N samples per face and W x W pixels per view
-with 16 samples, 16 samples denoised with OpenImageDenoise (where the build has it) and 64
-samples; each capture is packed (bc1, quarter depth) and rendered headless with CBSI and DBLI
+with 16 samples (per view, and tiled where the build has custom cameras), 16 samples denoised
+with OpenImageDenoise (where the build has it) and 64 samples; each capture is packed (bc1, quarter depth) and rendered headless with CBSI and DBLI
 at novel views, against Cycles truth rendered by the same build. Writes report.md and
 results.json. Every capture is cached in --cache, keyed by build and settings.
 """
@@ -23,8 +23,10 @@ CSLF = os.path.join(ROOT, "cslf")
 SCENE = os.path.join(ROOT, "examples", "cornell_box.py")
 VIEWS = os.path.join(ROOT, "examples", "cornell_box_views.json")
 MODES = ["CBSI", "DBLI"]
-# (samples, --denoise): the noise term of the error and what the denoiser buys back
-CAPTURES = [(16, "off"), (16, "oidn"), (64, "off")]
+# (samples, --denoise, --camera-path): the noise term of the error and what the denoiser buys
+# back; the per-view loop against the tiled custom-camera path (where the build has one)
+CAPTURES = [(16, "off", "per-view"), (16, "off", "tiled"), (16, "oidn", "per-view"),
+            (64, "off", "per-view")]
 
 
 def log(msg):
@@ -40,14 +42,17 @@ def run(cmd):
     return p.stdout
 
 
-def has_oidn(blender):
-    """Whether the build has OpenImageDenoise (asked of the build itself)."""
+def features(blender):
+    """{"oidn": bool, "tiled": bool}: OpenImageDenoise and custom cameras, asked of the build."""
     exe = subprocess.run(["bash", "-c", ". '%s/blender_capture/blender_engines.sh'; resolve_blender '%s'"
                           % (ROOT, blender)], stdout=subprocess.PIPE, text=True, check=True).stdout.strip()
     p = subprocess.run([exe, "-b", "--factory-startup", "--python-expr",
-                        "import _cycles; print('OIDN=%d' % bool(getattr(_cycles, "
-                        "'with_openimagedenoise', False)))"], stdout=subprocess.PIPE, text=True)
-    return "OIDN=1" in p.stdout
+                        "import sys, _cycles; sys.path.insert(0, %r); "
+                        "from cslf_capture import tiled_camera; "
+                        "print('OIDN=%%d TILED=%%d' %% (bool(getattr(_cycles, "
+                        "'with_openimagedenoise', False)), tiled_camera.available()[0]))"
+                        % os.path.join(ROOT, "blender_capture")], stdout=subprocess.PIPE, text=True)
+    return {"oidn": "OIDN=1" in p.stdout, "tiled": "TILED=1" in p.stdout}
 
 
 def main():
@@ -78,17 +83,21 @@ def main():
             run([CSLF, "truth", SCENE, "--blender", blender, "--views", views_path, "-o", truth,
                  "--samples", str(a.truth_samples)])
         tj = json.load(open(os.path.join(truth, "truth.json")))
-        oidn = has_oidn(blender)
-        for samples, denoise in CAPTURES:
-            if denoise == "oidn" and not oidn:
+        has = features(blender)
+        for samples, denoise, path in CAPTURES:
+            missing = ("this build has no OpenImageDenoise" if denoise == "oidn" and not has["oidn"] else
+                       "this build has no custom cameras" if path == "tiled" and not has["tiled"] else None)
+            if missing:
                 rows.append({"blender": tj["blender_version"], "samples": samples, "denoise": denoise,
-                             "skipped": "this build has no OpenImageDenoise"})
+                             "camera_path": path, "skipped": missing})
                 continue
-            cap = os.path.join(a.cache, tag, "cap_N%d_W%d_s%d_%s" % (a.angular, a.spatial, samples, denoise))
+            cap = os.path.join(a.cache, tag, "cap_N%d_W%d_s%d_%s%s" % (
+                a.angular, a.spatial, samples, denoise, "_tiled" if path == "tiled" else ""))
             man_path = os.path.join(cap, "manifest.json")
             if not (os.path.exists(man_path) and json.load(open(man_path)).get("complete")):
                 run([CSLF, "capture", SCENE, "--blender", blender, "-o", cap, "--angular", str(a.angular),
-                     "--spatial", str(a.spatial), "--samples", str(samples), "--denoise", denoise])
+                     "--spatial", str(a.spatial), "--samples", str(samples), "--denoise", denoise,
+                     "--camera-path", path])
             man = json.load(open(man_path))
             packed = cap + ".cslf"
             run([os.path.join(BIN, "cslf-pack"), "pack", cap, "-o", packed, "--codec", "bc1",
@@ -101,6 +110,7 @@ def main():
             rj = json.load(open(os.path.join(out, "render.json")))
             ls = man["timing"].get("last_session") or {}
             row = {"blender": man["render"]["blender_version"], "samples": samples, "denoise": denoise,
+                   "camera_path": man["render"].get("camera_path", "per-view"),
                    "views": man["total_views"], "capture_wall_s": man["timing"]["render_wall_s"],
                    "views_per_s": ls.get("views_per_s"),
                    "cycles_render_per_view_s": ls.get("cycles_render_per_view_s"),
@@ -121,15 +131,16 @@ def main():
              "(PSNR on sRGB values, mean over the views)." % (
                  result["machine"], a.angular, a.spatial, a.views, a.view_size, a.view_size,
                  a.truth_samples), "",
-             "| Blender | samples | denoise | views/s | capture s | Cycles s/view | wall s/view | "
-             "CBSI dB | DBLI dB |", "|---|---|---|---|---|---|---|---|---|"]
+             "| Blender | samples | denoise | camera path | views/s | capture s | Cycles s/view | "
+             "wall s/view | CBSI dB | DBLI dB |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "skipped" in r:
-            lines.append("| %s | %d | %s | %s | | | | | |" % (r["blender"], r["samples"], r["denoise"],
-                                                           r["skipped"]))
+            lines.append("| %s | %d | %s | %s | %s | | | | | |" % (
+                r["blender"], r["samples"], r["denoise"], r["camera_path"], r["skipped"]))
             continue
-        lines.append("| %s | %d | %s | %.1f | %.1f | %.4f | %.4f | %.2f | %.2f |" % (
-            r["blender"], r["samples"], r["denoise"], r["views_per_s"] or 0, r["capture_wall_s"],
+        lines.append("| %s | %d | %s | %s | %.1f | %.1f | %.4f | %.4f | %.2f | %.2f |" % (
+            r["blender"], r["samples"], r["denoise"], r["camera_path"], r["views_per_s"] or 0,
+            r["capture_wall_s"],
             r["cycles_render_per_view_s"] or 0, r["wall_per_view_s"] or 0, r["psnr_CBSI"], r["psnr_DBLI"]))
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
