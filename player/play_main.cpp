@@ -4,7 +4,8 @@
 //   middle mouse: orbit     Shift + middle mouse: pan     wheel: zoom
 //   F: fly mode on/off (WASD, Q/E down/up, right mouse: look)
 //   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off (files with depth)
-//   P: play the camera path     F12: screenshot     Esc: quit
+//   P: play the camera path     Home: back to the start view     F12: screenshot     Esc: quit
+//   drop a .cslf file on the window to open it
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -102,6 +103,39 @@ struct PathPlayer {
     }
 };
 
+// One light field on the GPU and what its empty rays show: the file's environment map, else
+// its world colour; an analytic scene: dark blue. A file dropped on the window replaces it.
+struct Loaded {
+    LightFieldSource source;
+    std::unique_ptr<GpuLightField> gpu;
+    std::unique_ptr<GpuEnvironment> environment;
+    GpuBackground background{glm::vec3(0.02f, 0.02f, 0.03f)};
+};
+
+std::unique_ptr<Loaded> load(const Options& o, const std::filesystem::path& file) {
+    auto l = std::make_unique<Loaded>();
+    l->source = file.empty() ? analyticSource(o.analytic, {o.angular, o.spatial}, std::nullopt)
+                             : fileSource(file);
+    l->gpu = upload(l->source, resolveLayout(*parseLayoutChoice(o.layout), l->source));
+    if (l->source.file) {
+        if (l->source.file->environmentWidth > 0) {
+            l->environment = std::make_unique<GpuEnvironment>(*l->source.file);
+            l->background = GpuBackground(*l->environment);
+        } else {
+            l->background = GpuBackground(l->source.file->background);
+        }
+    }
+    return l;
+}
+
+std::string windowTitle(const Loaded& l) { return "cslf: " + l.source.description; }
+
+// What the window's callbacks collect between two frames.
+struct WindowEvents {
+    KeyPresses keys;
+    std::optional<std::filesystem::path> dropped;
+};
+
 int run(const Options& o) {
     if (!glfwInit()) throw Error("cannot initialise GLFW (is there a display? use cslf-render headless)");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
@@ -118,39 +152,35 @@ int run(const Options& o) {
 
     int exitCode = 0;
     {
-        const LightFieldSource source = o.scene.empty()
-                                            ? analyticSource(o.analytic, {o.angular, o.spatial}, std::nullopt)
-                                            : fileSource(o.scene);
-        const auto gpu = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
-        const GpuLightField& lf = *gpu;
+        std::unique_ptr<Loaded> loaded = load(o, o.scene);
+        glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
         LightFieldRenderer renderer;
         GpuTimer timer;
-        const Box box = lf.box();
-        Navigation nav(box.center, 3.5 * glm::length(box.halfExtents));
         PathPlayer path;
-        if (!o.path.empty()) {
-            path.views = loadCameras(o.path);
-            nav.setView(path.views.front());
-        }
-        Interp mode = o.mode == "auto" ? (lf.hasDepth() ? Interp::DBLI : Interp::BLI) : *parseInterp(o.mode);
+        if (!o.path.empty()) path.views = loadCameras(o.path);
+        // Where the player starts, and Home returns: the path's first view, else a view of
+        // the whole box
+        const auto startView = [&path](const Box& box) {
+            Navigation start(box.center, 3.5 * glm::length(box.halfExtents));
+            if (!path.views.empty()) start.setView(path.views.front());
+            return start;
+        };
+        Navigation nav = startView(loaded->gpu->box());
+        Interp mode = o.mode == "auto" ? (loaded->gpu->hasDepth() ? Interp::DBLI : Interp::BLI)
+                                       : *parseInterp(o.mode);
         double fovDeg = path.views.empty() ? 40.0 : path.views.front().fovDeg;
         bool fly = false;
         int screenshots = 0;
-        // What rays that miss see: the file's environment map, else its world colour;
-        // analytic: dark blue.
-        std::unique_ptr<GpuEnvironment> environment;
-        if (source.file && source.file->environmentWidth > 0) {
-            environment = std::make_unique<GpuEnvironment>(*source.file);
-        }
-        const GpuBackground background = environment ? GpuBackground(*environment)
-                                          : source.file ? GpuBackground(source.file->background)
-                                                        : GpuBackground(glm::vec3(0.02f, 0.02f, 0.03f));
+        std::string loadError;  // the last dropped file that could not be opened, and why
 
-        // Installed before ImGui's callbacks, which call it after their own.
-        KeyPresses keys;
-        glfwSetWindowUserPointer(window, &keys);
+        // Installed before ImGui's callbacks, which call them after their own.
+        WindowEvents events;
+        glfwSetWindowUserPointer(window, &events);
         glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
-            static_cast<KeyPresses*>(glfwGetWindowUserPointer(w))->onKey(key, action == GLFW_PRESS);
+            static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))->keys.onKey(key, action == GLFW_PRESS);
+        });
+        glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
+            if (count > 0) static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))->dropped = paths[0];
         });
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
@@ -164,6 +194,21 @@ int run(const Options& o) {
         std::deque<double> frameMs;
         for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
             glfwPollEvents();
+            if (events.dropped) {  // a .cslf dropped on the window replaces the light field
+                try {
+                    loaded = load(o, *events.dropped);
+                    glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
+                    path = PathPlayer{};
+                    nav = startView(loaded->gpu->box());
+                    if (isDepthCorrected(mode) && !loaded->gpu->hasDepth()) mode = paperMode(mode);
+                    loadError.clear();
+                } catch (const std::exception& e) {
+                    loadError = e.what();
+                }
+                events.dropped.reset();
+            }
+            const GpuLightField& lf = *loaded->gpu;
+            const Box box = lf.box();
             const auto now = std::chrono::steady_clock::now();
             const double dt = std::chrono::duration<double>(now - lastTime).count();
             lastTime = now;
@@ -195,7 +240,7 @@ int run(const Options& o) {
             }
             // every press since the last frame, each applied once (a toggle pressed twice
             // between two frames toggles twice); typed into the overlay, they are its own
-            const auto pressed = keys.takeFrame();
+            const auto pressed = events.keys.takeFrame();
             if (!io.WantCaptureKeyboard) {
                 for (int k = 0; k < 5; ++k) {
                     for (int p = 0; p < pressed[GLFW_KEY_1 + k]; ++p) {
@@ -208,6 +253,11 @@ int run(const Options& o) {
                 if (pressed[GLFW_KEY_F] % 2) fly = !fly;
                 if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
                 if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
+                if (pressed[GLFW_KEY_HOME]) {
+                    nav = startView(box);
+                    path.playing = false;
+                    fly = false;
+                }
                 if (fly) {
                     const double speed = 0.8 * glm::length(box.halfExtents) * dt;
                     const auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS ? 1.0 : 0.0; };
@@ -222,7 +272,7 @@ int run(const Options& o) {
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
             glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
-            const bool drawn = renderer.draw(lf, camera, mode, background);
+            const bool drawn = renderer.draw(lf, camera, mode, loaded->background);
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 
@@ -233,7 +283,7 @@ int run(const Options& o) {
             ImGui::Text("render %d x %d", fbWidth, fbHeight);
             ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
                         lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
-                        source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+                        loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
             int modeIndex = static_cast<int>(paperMode(mode));
             for (int k = 0; k < 5; ++k) {
                 if (k) ImGui::SameLine();
@@ -249,6 +299,8 @@ int run(const Options& o) {
             ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                         fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
             if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
+            ImGui::TextDisabled("Home: back to the start view; drop a .cslf on the window to open it");
+            if (!loadError.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", loadError.c_str());
             if (!drawn) {
                 ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "The eye is inside the light-field box:");
                 ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "the light field only answers from outside. Zoom out.");
