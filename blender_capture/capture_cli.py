@@ -104,6 +104,33 @@ def parse(argv):
     return p.parse_args(argv)
 
 
+class Output:
+    """The capture's lines on stdout. In a terminal (without --verbose) the per-view progress
+    lines overwrite each other on one line, with the rate and ETA; any other line, and the
+    end, move on to a new line. Elsewhere (a pipe, a log file, a farm) one line per view."""
+
+    def __init__(self, verbose):
+        self.inline = sys.stdout.isatty() and not verbose
+        self.open = False  # a progress line is on screen, not yet ended
+
+    def log(self, text):
+        if self.open:
+            sys.stdout.write("\n")
+            self.open = False
+        print(text)
+        sys.stdout.flush()
+
+    def progress(self, text):
+        if not self.inline:
+            return self.log(text)
+        sys.stdout.write("\r" + text + "\x1b[K")  # erase what a longer line left
+        sys.stdout.flush()
+        self.open = True
+
+
+OUTPUT = [None]  # the capture's Output, so that an error starts on a line of its own
+
+
 def check_budget_options(a):
     """--budget's exclusions; returns the budget in bytes (None without --budget)."""
     from cslf_capture import budget
@@ -147,13 +174,15 @@ def main(argv):
         k, m = manifest.parse_shard(a.shard)
         shard = {"k": k, "m": m}
     pairs = manifest.parse_pairs(a.pairs) if a.pairs else None
+    out = OUTPUT[0] = Output(a.verbose)
     if budget_bytes is not None:
         cap = render.BudgetCapture(
             scene, a.output, budget_bytes,
             a.pilot_samples if a.pilot_samples is not None else render.budget.PILOT_SAMPLES,
             a.pilot_only, a.samples, a.box, a.margin, a.depth, shard, denoise, a.seed,
             a.max_views, quiet=not a.verbose, environment=a.environment,
-            environment_size=a.environment_size, camera_path=a.camera_path)
+            environment_size=a.environment_size, camera_path=a.camera_path, log=out.log,
+            progress=out.progress)
         cap.prepare()
         cap.run()
         return 0
@@ -162,7 +191,7 @@ def main(argv):
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
                          pairs=pairs, environment=a.environment,
                          environment_size=a.environment_size, face_samples=a.face_samples,
-                         camera_path=a.camera_path)
+                         camera_path=a.camera_path, log=out.log, progress=out.progress)
     cap.prepare()
     cap.run()
     return 0
@@ -174,6 +203,8 @@ if __name__ == "__main__":
     except SystemExit:
         raise
     except BaseException as e:  # noqa: BLE001 - any failure must give a non-zero exit
+        if OUTPUT[0] is not None and OUTPUT[0].open:
+            OUTPUT[0].log("")
         if os.environ.get("CSLF_DEBUG"):
             traceback.print_exc()
         sys.stdout.flush()

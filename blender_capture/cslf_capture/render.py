@@ -274,7 +274,7 @@ class Capture:
                  margin=0.01, depth_type="float", shard=None, denoise="off", seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
                  environment_size=1024, face_samples=None, grids=None, budget=None,
-                 camera_path="auto"):
+                 camera_path="auto", progress=None):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.N = int(angular)
@@ -324,6 +324,8 @@ class Capture:
         self.camera_path = camera_path
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
+        # the per-view progress lines (in a terminal the CLI keeps them on one line)
+        self.progress = progress or self.log
         self.cancelled = False
         self.kill_after = int(os.environ.get("CSLF_CAPTURE_KILL_AFTER", "0") or 0)
 
@@ -615,7 +617,7 @@ class Capture:
             eta = (self.total - done) / rate if rate > 0 else None
             text = ("cslf capture: %d/%d views  %s  %.2f views/s  ETA %s"
                     % (done, self.total, v["name"], rate, fmt_eta(eta)))
-            self.log(text)
+            self.progress(text)
             if self.kill_after and self.rendered >= self.kill_after:
                 self.log("cslf capture: CSLF_CAPTURE_KILL_AFTER=%d reached: killing myself"
                          % self.kill_after)
@@ -735,7 +737,7 @@ class BudgetCapture:
                  pilot_only=False, samples=None, box_mode="cube", margin=0.01,
                  depth_type="float", shard=None, denoise="off", seed=None, max_views=None,
                  quiet=True, log=None, environment="auto", environment_size=1024,
-                 camera_path="auto"):
+                 camera_path="auto", progress=None):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
         self.camera_path = camera_path
@@ -754,6 +756,7 @@ class BudgetCapture:
         self.max_views = max_views
         self.quiet = quiet
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
+        self.progress = progress or self.log
         self.environment = environment
         self.environment_size = environment_size
         self.pilot_dir = os.path.join(self.outdir, budget.PILOT_DIR)
@@ -782,6 +785,9 @@ class BudgetCapture:
     def _pilot_log(self, text):
         self.log(text.replace("cslf capture: ", "cslf capture: pilot: ", 1))
 
+    def _pilot_progress(self, text):
+        self.progress(text.replace("cslf capture: ", "cslf capture: pilot: ", 1))
+
     def prepare(self):
         budget.check_budget(self.budget_bytes)
         # a capture already in OUT: it must be of this budget (checked before the pilot runs)
@@ -806,7 +812,7 @@ class BudgetCapture:
                              self.pilot_samples, self.box_mode, self.margin, self.depth_type,
                              None, self.denoise, self.seed, None, self.quiet, self._pilot_log,
                              None, "never", 1024, "proportional",
-                             camera_path=self.camera_path)
+                             camera_path=self.camera_path, progress=self._pilot_progress)
         self.pilot.cancelled = self._cancelled
         self.pilot.prepare()
         if not self.pilot.todo:
@@ -848,7 +854,7 @@ class BudgetCapture:
                             self.shard, self.denoise, self.seed, self.max_views, self.quiet,
                             self.log, None, self.environment, self.environment_size,
                             grids=ch["face_samples"], budget=self.record,
-                            camera_path=self.camera_path)
+                            camera_path=self.camera_path, progress=self.progress)
         self.main.prepare()
         self.total = self.main.total
         self.todo = self.main.todo

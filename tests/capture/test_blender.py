@@ -1110,6 +1110,37 @@ class Builds(unittest.TestCase):
         self.assertAlmostEqual(float(clean[..., :3].mean()) / float(noisy[..., :3].mean()), 1.0,
                                delta=0.1)
 
+    def test_in_a_terminal_the_progress_is_one_updating_line(self):
+        """Under a pseudo-terminal the per-view lines overwrite each other ("\\r"); through a
+        pipe (every other test) each view has its own line."""
+        import pty
+        out = os.path.join(self.tmp, "tty")
+        master, slave = pty.openpty()
+        p = subprocess.Popen([BLENDER, "-b", "--factory-startup", self.blend,
+                              "--python-exit-code", "1", "--python", CLI, "--", "capture", "-o",
+                              out, "--angular", "1", "--spatial", "8", "--samples", "1"],
+                             stdout=slave, stderr=slave)
+        os.close(slave)
+        data = b""
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except OSError:  # the terminal closed: the capture ended
+                break
+            if not chunk:
+                break
+            data += chunk
+        os.close(master)
+        self.assertEqual(p.wait(), 0)
+        text = data.decode(errors="replace")
+        progress = [line for line in re.split(r"[\r\n]+", text)
+                    if re.match(r"cslf capture: \d+/30 views ", line)]
+        self.assertEqual(len(progress), 30)  # each view reported ...
+        self.assertEqual(text.count("\r" + "cslf capture: "), 30)  # ... over the same line
+        self.assertLess(text.count("\n"), 12)
+        self.assertIn("30/30 views", text)
+        self.assertIn("(complete)", text.splitlines()[-1])
+
     def test_a_working_space_other_than_rec709_is_refused(self):
         if not self.features["working_space"]:
             self.skipTest("this Blender has no per-file working space (5.0 adds it)")
