@@ -345,6 +345,9 @@ class Capture:
         else:
             self.grids = geometry.face_samples(self.box["half_extents"], self.N,
                                                self.face_samples_mode)
+        # the artist's camera and frame, for the player to start from (before the capture's
+        # own camera and resolution replace them)
+        scene_camera = blender_scene.scene_camera_view(sc)
         denoising = blender_scene.apply_render_settings(sc, self.W, self.W, self.samples,
                                                         self.denoise, self.seed)
         self.cam = blender_scene.make_camera(sc)
@@ -371,7 +374,7 @@ class Capture:
         path = bpy.data.filepath
         scene_info = {"file": os.path.basename(path) if path else None,
                       "sha256": manifest.sha256_file(path) if path else "unsaved",
-                      "scene": sc.name, "visible_objects": names,
+                      "scene": sc.name, "visible_objects": names, "camera": scene_camera,
                       "bounds": {"min": list(bmin), "max": list(bmax)}}
         world = blender_scene.world_colour(sc)
         env_w = (self.environment_size if manifest.wants_environment(self.environment, world)

@@ -1110,6 +1110,34 @@ class Builds(unittest.TestCase):
         self.assertAlmostEqual(float(clean[..., :3].mean()) / float(noisy[..., :3].mean()), 1.0,
                                delta=0.1)
 
+    def test_the_scene_camera_is_recorded(self):
+        blend = os.path.join(self.tmp, "camera.blend")
+        run([BLENDER, "-b", "--factory-startup", self.blend, "--python-exit-code", "1",
+             "--python-expr", "import bpy, math; d = bpy.data.cameras.new('c'); "
+             "d.sensor_fit = 'VERTICAL'; d.angle_y = math.radians(30.0); "
+             "o = bpy.data.objects.new('c', d); bpy.context.scene.collection.objects.link(o); "
+             "o.location = (0.5, -4.0, 0.25); o.rotation_euler = (math.pi / 2, 0, 0); "
+             "bpy.context.scene.camera = o; bpy.context.scene.render.resolution_x = 320; "
+             "bpy.context.scene.render.resolution_y = 200; "
+             "bpy.context.scene.render.resolution_percentage = 50; "
+             "bpy.ops.wm.save_as_mainfile(filepath=%r)" % blend])
+        out = os.path.join(self.tmp, "camera")
+        capture(blend, out, "--angular", "1", "--spatial", "8", "--samples", "1", "--pairs",
+                "+Z:-Z")
+        cam = mf.read(os.path.join(out, "manifest.json"))["scene"]["camera"]
+        for got, want in zip(cam["eye"], (0.5, -4.0, 0.25)):
+            self.assertAlmostEqual(got, want, places=5)
+        d = [t - e for t, e in zip(cam["target"], cam["eye"])]  # looking along +Y
+        self.assertAlmostEqual(d[1] / math.sqrt(sum(x * x for x in d)), 1.0, places=5)
+        self.assertAlmostEqual(cam["up"][2], 1.0, places=5)
+        self.assertAlmostEqual(cam["fov_deg"], 30.0, places=3)
+        self.assertEqual((cam["width"], cam["height"]), (160, 100))
+        # no camera: null
+        out = os.path.join(self.tmp, "no_camera")
+        capture(self.blend, out, "--angular", "1", "--spatial", "8", "--samples", "1",
+                "--pairs", "+Z:-Z")
+        self.assertIsNone(mf.read(os.path.join(out, "manifest.json"))["scene"]["camera"])
+
     def test_in_a_terminal_the_progress_is_one_updating_line(self):
         """Under a pseudo-terminal the per-view lines overwrite each other ("\\r"); through a
         pipe (every other test) each view has its own line."""
