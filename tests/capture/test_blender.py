@@ -1454,6 +1454,36 @@ class Driver(unittest.TestCase):
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
+    def test_blender_spec(self):
+        """--blender takes this test's Blender by its path (an artist's own build), and says
+        what it takes when the spec is none of a version, 'debian' or an executable."""
+        tmp = tempfile.mkdtemp(prefix="cslf_spec_")
+        try:
+            cslf = os.path.join(ROOT, "cslf")
+            scene = os.path.join(ROOT, "examples", "cornell_box.py")
+            env = {"CSLF_SCENE_CACHE": os.path.join(tmp, "cache"), "BLENDER": ""}
+            out = os.path.join(tmp, "cap")
+            run([cslf, "capture", scene, "--blender", os.path.abspath(BLENDER), "-o", out,
+                 "--angular", "1", "--spatial", "8", "--samples", "1", "--pairs", "+Z:-Z"],
+                env=env)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertTrue(man["complete"])
+            self.assertEqual(man["render"]["blender_version"], blender_version_string())
+            for spec in ("4.x", os.path.join(tmp, "no-such-blender")):
+                p = run([cslf, "capture", scene, "--blender", spec, "-o", out], env=env,
+                        check=False)
+                self.assertEqual(p.returncode, 1)
+                self.assertIn("--blender '%s' is neither a version (4.5, 5.0), 'debian', nor a "
+                              "Blender executable" % spec, p.stderr)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def blender_version_string():
+    p = run([BLENDER, "-b", "--factory-startup", "--python-expr",
+             "import bpy; print('VERSION=' + bpy.app.version_string)"])
+    return [x for x in p.stdout.splitlines() if x.startswith("VERSION=")][0][len("VERSION="):]
+
 
 def with_display(cmd):
     """cmd under a virtual display when xvfb-run is installed (the add-on's Play opens a
