@@ -52,7 +52,10 @@ def parse(argv):
                    help="W: W x W pixels per view; default 64")
     c.add_argument("--samples", type=int, default=None, help="Cycles samples (default: scene)")
     c.add_argument("--shard", default=None, help="K/M: render views with index %% M == K-1")
-    c.add_argument("--box", choices=("cube", "tight"), default="cube")
+    c.add_argument("--box", choices=("cube", "tight"), default="tight",
+                   help="tight (default): the scene's bounds on each axis, so a wide, flat or "
+                        "tall scene does not pay for empty space; cube: the paper's cube around "
+                        "them")
     c.add_argument("--face-samples", choices=("uniform", "proportional"), default=None,
                    help="each face's sample grid: uniform (N x N) or proportional to the "
                         "face's sides (N along the box's longest side, at least 1); default: "

@@ -34,7 +34,7 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
                          description="Cycles samples per pixel (0: the scene's setting)")
     box_mode: EnumProperty(name="Box", items=(("cube", "Cube", "Cube around the bounds"),
                                               ("tight", "Tight", "Tight rectangular box")),
-                           default="cube")
+                           default="tight")
     face_samples: EnumProperty(
         name="Face Samples",
         items=(("auto", "Auto", "Proportional with a tight box, uniform with a cube"),

@@ -270,7 +270,7 @@ class Capture:
     The CLI loops over steps(); the add-on's modal operator calls next() once per timer event.
     """
 
-    def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="cube",
+    def __init__(self, scene, outdir, angular=8, spatial=64, samples=None, box_mode="tight",
                  margin=0.01, depth_type="float", shard=None, denoise="off", seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
                  environment_size=1024, face_samples=None, grids=None, budget=None,
@@ -737,7 +737,7 @@ class BudgetCapture:
     that share OUT all take the same plan."""
 
     def __init__(self, scene, outdir, budget_bytes, pilot_samples=budget.PILOT_SAMPLES,
-                 pilot_only=False, samples=None, box_mode="cube", margin=0.01,
+                 pilot_only=False, samples=None, box_mode="tight", margin=0.01,
                  depth_type="float", shard=None, denoise="off", seed=None, max_views=None,
                  quiet=True, log=None, environment="auto", environment_size=1024,
                  camera_path="auto", progress=None):

@@ -17,7 +17,7 @@ const JOB_TYPE = {
       description: "N: N x N samples per face (uniform), N along the box's longest side (proportional)" },
     { key: "spatial", type: "int32", default: 64, description: "W: W x W pixels per view" },
     { key: "samples", type: "int32", default: 0, description: "Cycles samples (0: the scene's)" },
-    { key: "box", type: "string", default: "cube", choices: ["cube", "tight"] },
+    { key: "box", type: "string", default: "tight", choices: ["tight", "cube"] },
     { key: "face_samples", type: "string", default: "auto", choices: ["auto", "uniform", "proportional"],
       description: "Each face's sample grid (auto: proportional with a tight box, uniform with a cube)" },
     { key: "depth", type: "string", default: "float", choices: ["float", "half"] },

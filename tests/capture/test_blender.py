@@ -183,10 +183,12 @@ class Marker(unittest.TestCase):
         self.assertTrue(man["complete"])
         self.assertEqual(man["angular_resolution"], 2)
         self.assertEqual(man["spatial_resolution"], 16)
-        self.assertEqual(man["face_samples"], [[2, 2]] * 6)  # a cube: uniform
+        # the default box is tight; this scene's bounds are a cube, so its grids are N x N
+        self.assertEqual(man["box"]["mode"], "tight")
+        self.assertEqual(man["face_samples"], [[2, 2]] * 6)
         self.assertEqual(man["total_views"], 120)
-        self.assertIn("sample grids: +X 2x2, -X 2x2, +Y 2x2, -Y 2x2, +Z 2x2, -Z 2x2 (uniform, "
-                      "N = 2); 120 views", self.proc.stdout)
+        self.assertIn("sample grids: +X 2x2, -X 2x2, +Y 2x2, -Y 2x2, +Z 2x2, -Z 2x2 (proportional "
+                      "to the box's sides, N = 2 along the longest); 120 views", self.proc.stdout)
         names = sorted(v["name"] for v in man["views"])
         self.assertEqual(names, sorted(v["name"] for v in mf.all_views(2)))
         self.assertEqual(len(names), 120)
