@@ -588,8 +588,9 @@ class Examples(unittest.TestCase):
     def test_examples(self):
         tmp = tempfile.mkdtemp(prefix="cslf_ex_")
         try:
-            for name, want_c, want_h in (("cornell_box", (0, 0, 0), 1.02),
-                                         ("glossy_scene", (0, 0, 0.8), 1.53)):
+            # the default tight box: the room is a cube, the glossy scene a flat 3 m floor
+            for name, want_c, want_h in (("cornell_box", (0, 0, 0), (1.02, 1.02, 1.02)),
+                                         ("glossy_scene", (0, 0, 0.8), (1.53, 1.53, 0.83))):
                 blend = os.path.join(tmp, name + ".blend")
                 run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                      os.path.join(ROOT, "examples", name + ".py"), "--", blend])
@@ -600,7 +601,7 @@ class Examples(unittest.TestCase):
                 c, h = man["box"]["center"], man["box"]["half_extents"]
                 for k in range(3):
                     self.assertAlmostEqual(c[k], want_c[k], places=4, msg=name)
-                    self.assertAlmostEqual(h[k], want_h, places=4, msg=name)
+                    self.assertAlmostEqual(h[k], want_h[k], places=4, msg=name)
                 self.assertNotIn("ceiling_light", man["scene"]["visible_objects"])
                 with open(os.path.join(ROOT, "examples", name + "_views.json")) as f:
                     views = json.load(f)["views"]
