@@ -6,6 +6,7 @@ add_library(cslf
   src/block_codec.cpp
   src/capture_reader.cpp
   src/depth_correction.cpp
+  src/edge_aware.cpp
   src/environment_map.cpp
   src/camera.cpp
   src/image.cpp

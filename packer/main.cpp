@@ -97,7 +97,10 @@ int runPack(const PackArgs& a) {
     if (a.depth == "auto") opt.depthDivisor = !cap.hasDepth ? 0 : cap.res.spatial % 2 == 0 ? 2 : 1;
     else if (a.depth == "none") opt.depthDivisor = 0;
     else {
-        opt.depthDivisor = a.depth == "full" ? 1 : a.depth == "half" ? 2 : 4;
+        // bc4: BC4 blocks of the distance as a fraction of each texel's ray (docs/format.md), at
+        // W (bc4) or W/2 (bc4-half); the others binary16 metres.
+        opt.depthDivisor = a.depth == "full" || a.depth == "bc4" ? 1 : a.depth == "half" || a.depth == "bc4-half" ? 2 : 4;
+        if (a.depth == "bc4" || a.depth == "bc4-half") opt.depthCodec = DepthCodec::Bc4;
         if (!cap.hasDepth) {
             const auto first = std::find_if(cap.views.begin(), cap.views.end(),
                                             [](const CaptureView& v) { return !v.file.empty(); });
@@ -153,7 +156,8 @@ int runPack(const PackArgs& a) {
                 f.codec == Codec::Bc1 ? (" (" + std::string(bc1EncoderName(opt.bc1)) + ")").c_str() : "",
                 f.layers, f.tilesPerSide, f.tilesPerSide, f.layerSize(), f.layerSize(),
                 f.depthResolution ? (std::to_string(f.depthResolution) + "x" +
-                                     std::to_string(f.depthResolution) + " per view").c_str()
+                                     std::to_string(f.depthResolution) + " per view " +
+                                     std::string(depthCodecName(f.depthCodec))).c_str()
                                   : "none",
                 bytesText(size).c_str());
     if (f.environmentWidth > 0) {
@@ -161,7 +165,7 @@ int runPack(const PackArgs& a) {
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
     const ViewCounts n = countViews(f);
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth);
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
                 n.empty, n.missing);
     std::printf("saved %s against storing every view (%s, %.1f%%)\n",
@@ -198,7 +202,11 @@ int runInfo(const std::string& file) {
     std::printf("layers (L): %d of %dx%d texels\n", f.layers, f.layerSize(), f.layerSize());
     std::printf("layer bytes: %zu\n", f.layerBytes);
     std::printf("payload bytes: %zu\n", f.payload.size());
-    if (f.depthResolution > 0) {
+    if (f.depthResolution > 0 && f.depthCodec == DepthCodec::Bc4) {
+        std::printf("depth: %dx%d per view, bc4 fraction of the ray in [%.9g, %.9g], %zu bytes\n",
+                    f.depthResolution, f.depthResolution, f.depthRange[0], f.depthRange[1],
+                    f.depthBlocks.size());
+    } else if (f.depthResolution > 0) {
         std::printf("depth: %dx%d per view, half float, %zu bytes\n", f.depthResolution,
                     f.depthResolution, f.depth.size() * 2);
     } else {
@@ -210,7 +218,7 @@ int runInfo(const std::string& file) {
     } else {
         std::printf("environment: none (the background colour)\n");
     }
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth);
+    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("bytes saved against storing every view: %" PRIu64 " of %" PRIu64 "\n",
                 dense - std::min(dense, size), dense);
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
@@ -292,8 +300,9 @@ int main(int argc, char** argv) {
                         "squish (default), squish-iter or stb")
         ->check(CLI::IsMember({"squish", "squish-iter", "stb"}));
     packCmd->add_option("--depth", pack.depth,
-                        "depth section: auto (half if the views have Z), full, half, quarter, none")
-        ->check(CLI::IsMember({"auto", "full", "half", "quarter", "none"}));
+                        "depth section: auto (half if the views have Z), full, half, quarter (binary16), "
+                        "bc4, bc4-half (BC4 at W, W/2), none")
+        ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
 

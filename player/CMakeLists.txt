@@ -12,7 +12,8 @@ set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/background.frag
   ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
   ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
-  ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl)
+  ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl)
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_custom_command(
   OUTPUT ${shader_cpp}

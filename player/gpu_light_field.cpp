@@ -123,7 +123,7 @@ void GpuLightField::uploadViewTable(const std::vector<std::uint32_t>& viewSlots)
 
 void GpuLightField::uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat,
                                 GLenum type, std::size_t texelBytes,
-                                const std::function<const void*(int slot)>& slotDepth) {
+                                const std::function<const void*(int slot)>& slotDepth, GLenum format) {
     depthResolution_ = resolution;
     depthTiles_ = atlas.tilesPerSide;
     const int side = atlas.tilesPerSide * resolution;
@@ -142,7 +142,11 @@ void GpuLightField::uploadDepth(AtlasLayout atlas, int slots, int resolution, GL
         const int k = s % perLayer;
         glTextureSubImage3D(depthTexture_, 0, (k % atlas.tilesPerSide) * resolution,
                             (k / atlas.tilesPerSide) * resolution, s / perLayer, resolution,
-                            resolution, 1, GL_RED, type, slotDepth(s));
+                            resolution, 1, format, type, slotDepth(s));
+    }
+    if (format == GL_RG_INTEGER) {  // an integer texture is complete only with nearest filters
+        glTextureParameteri(depthTexture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(depthTexture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
 }
@@ -194,7 +198,16 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
         case Codec::Rgba16f: internalFormat = GL_RGBA16F; type = GL_HALF_FLOAT; texelBytes = 8; break;
         case Codec::Bc1: internalFormat = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT; break;
     }
-    if (file.depthResolution > 0) {  // the file's depth is already in slot order
+    if (file.depthResolution > 0 && file.depthCodec == DepthCodec::Bc4) {  // blocks, in slot order
+        const int blocks = file.depthResolution / 4;
+        const std::size_t bytes = std::size_t(blocks) * std::size_t(blocks) * 8;
+        uploadDepth({file.tilesPerSide, file.layers}, int(file.storedViews()), blocks, GL_RG32UI,
+                    GL_UNSIGNED_INT, 8, [&](int slot) { return file.depthBlocks.data() + std::size_t(slot) * bytes; },
+                    GL_RG_INTEGER);
+        depthResolution_ = file.depthResolution;
+        bc4Depth_ = true;
+        depthRange_ = file.depthRange;
+    } else if (file.depthResolution > 0) {  // the file's depth is already in slot order
         const std::size_t d2 = std::size_t(file.depthResolution) * std::size_t(file.depthResolution);
         uploadDepth({file.tilesPerSide, file.layers}, int(file.storedViews()), file.depthResolution,
                     GL_R16F, GL_HALF_FLOAT, sizeof(std::uint16_t),

@@ -61,6 +61,10 @@ public:
     bool hasDepth() const { return depthResolution_ > 0; }
     int depthResolution() const { return depthResolution_; }  // D
     int depthTiles() const { return depthTiles_; }            // T of the depth atlas
+    // BC4 depth (docs/format.md): a GL_RG32UI texture, one texel per 4 x 4 block (its 8
+    // bytes), decoded in the shader; depthRange() the fractions' range.
+    bool bc4Depth() const { return bc4Depth_; }
+    glm::vec2 depthRange() const { return depthRange_; }
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);
@@ -70,8 +74,10 @@ private:
     void uploadViewTable(const std::vector<std::uint32_t>& viewSlots);
     // Depth tiles of `slots` stored views, T per layer side; slotDepth(s) gives D x D values
     // of `type` in the view's row order.
+    // `resolution` texels per tile side of `format` (GL_RED, or GL_RG_INTEGER for BC4 blocks).
     void uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat, GLenum type,
-                     std::size_t texelBytes, const std::function<const void*(int slot)>& slotDepth);
+                     std::size_t texelBytes, const std::function<const void*(int slot)>& slotDepth,
+                     GLenum format = GL_RED);
 
     Box box_;
     Resolution res_;
@@ -87,6 +93,8 @@ private:
     int depthTiles_ = 0;
     std::size_t depthBytes_ = 0;
     GLuint depthTexture_ = 0;
+    bool bc4Depth_ = false;
+    glm::vec2 depthRange_{0.0f, 1.0f};
 };
 
 }  // namespace cslf

@@ -30,7 +30,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true, false, false);  // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -41,14 +41,15 @@ LightFieldRenderer::~LightFieldRenderer() {
 }
 
 const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
-                                            bool environment, bool uniformGrid) {
+                                            bool environment, bool uniformGrid, bool bc4Depth) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
+    bc4Depth = bc4Depth && needsDepth(mode);  // the other modes do not read depth: one program
     std::unique_ptr<GlProgram>& p =
-        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0];
+        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0][bc4Depth ? 1 : 0];
     if (!p) {
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid));
+                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid, bc4Depth));
     }
     return *p;
 }
@@ -100,7 +101,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     const glm::dvec3 eye = camera.eye - lf.box().center;
     if (insideClosedBox(eye, lf.box().halfExtents)) return false;
 
-    if (isDepthCorrected(mode) && !lf.hasDepth()) {
+    if (needsDepth(mode) && !lf.hasDepth()) {
         throw Error(std::string(interpName(mode)) + " needs the light field's depth, and it has none "
                     "(pack with --depth full, half or quarter)");
     }
@@ -109,8 +110,8 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog =
-        program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform());
+    const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr,
+                                    lf.resolution().uniform(), lf.bc4Depth());
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
@@ -142,7 +143,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform1i(prog.uniform("uAtlas"), 0);
     glUniform1i(prog.uniform("uVolume"), 1);
     glUniform1i(prog.uniform("uViewTable"), 2);
-    if (isDepthCorrected(mode)) {
+    if (needsDepth(mode)) {
         const glm::dvec3 h = lf.box().halfExtents;
         const double faceSize = 2.0 * std::max(h.x, std::max(h.y, h.z));
         glUniform1i(prog.uniform("uDepth"), 3);
@@ -150,6 +151,10 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
         glUniform1i(prog.uniform("uDepthTiles"), lf.depthTiles());
         glUniform1f(prog.uniform("uDepthTolerance"),
                     float(kDepthTolerance * faceSize / lf.depthResolution()));
+        if (lf.bc4Depth()) {
+            const glm::vec2 range = lf.depthRange();  // q = low + (code - 1) step
+            glUniform2f(prog.uniform("uDepthRange"), range.x, float((double(range.y) - range.x) / 254.0));
+        }
     }
     lf.bind();
     glBindVertexArray(vertexArray_);
@@ -160,7 +165,8 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
                                         Interp mode, const GpuBackground& world, bool* eyeInside) {
     // Compiled on first use: not part of a frame.
-    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform());
+    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
+            lf.bc4Depth());
     if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();

@@ -38,11 +38,13 @@ public:
                         const GpuBackground& world, bool* eyeInside = nullptr);
 
 private:
-    // One program per (mode, layout, sparse, environment, uniform grid), compiled on first use.
-    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid);
+    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth), compiled on
+    // first use.
+    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
+                             bool bc4Depth);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
     void drawEnvironment(const Camera& camera, const GpuEnvironment& environment);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2];
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2];
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;

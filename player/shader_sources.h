@@ -7,11 +7,12 @@
 namespace cslf {
 
 std::string lightFieldVertexSource();
-// The fragment shader specialised for an interpolation mode (0..9, Interp's order), a layout,
+// The fragment shader specialised for an interpolation mode (0..10, Interp's order), a layout,
 // whether views go through the view table (sparse) or slot g is view g (dense), whether the
 // world is an environment map or one colour, and whether every face has N x N samples.
+// bc4Depth: the depth texture holds BC4 blocks (docs/format.md, decoded in the shader).
 std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment,
-                                     bool uniformGrid);
+                                     bool uniformGrid, bool bc4Depth);
 // The background pass: the environment map behind the box (shaders/background.frag).
 std::string backgroundVertexSource();
 std::string backgroundFragmentSource();

@@ -11,16 +11,18 @@
 // Both evaluate the same taps1D weights as the CPU reference.
 //
 // The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
-// the surface point (shaders/depth_correction.glsl, appended after this source).
+// the surface point (shaders/depth_correction.glsl, appended after this source); EBLI
+// (CSLF_MODE 10) is the edge-aware BLI of shaders/edge_aware.glsl, appended after that.
 //
 // The mode, the layout, sparseness, the environment and uniform sample grids are compile-time
 // constants (CSLF_MODE, CSLF_VOLUME, CSLF_SPARSE, CSLF_ENVIRONMENT, CSLF_UNIFORM_GRID, defined
 // by the renderer before this source): one program per combination, so
 // each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
-const int kMode = CSLF_MODE;  // Interp's order: the paper's five, then the same depth-corrected
-const bool kDepthCorrected = kMode >= 5;
-const int kKernels = kDepthCorrected ? kMode - 5 : kMode;  // the paper's mode it filters like
+const int kMode = CSLF_MODE;  // Interp's order: the paper's five, the same depth-corrected, EBLI
+const bool kEdgeAware = kMode == 10;
+const bool kDepthCorrected = kMode >= 5 && kMode <= 9;
+const int kKernels = kEdgeAware ? 2 : (kDepthCorrected ? kMode - 5 : kMode);  // the paper's mode it filters like
 const bool kVolumeLayout = CSLF_VOLUME != 0;
 uniform sampler2DArray uAtlas;
 uniform sampler3D uVolume;
@@ -124,6 +126,7 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
 }
 
 vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents);
+vec4 edgeAwareSample(RayCoords c, vec3 halfExtents);
 
 void main() {
     // The ray's direction comes from the camera basis: vBoxPoint - eye would cancel
@@ -148,6 +151,11 @@ void main() {
     int kernel = angularKernel(kKernels);
     Taps1D tu = taps1D(kernel, c.uv.x * float(samples.x) - 0.5, samples.x);
     Taps1D tv = taps1D(kernel, c.uv.y * float(samples.y) - 0.5, samples.y);
+    if (kEdgeAware) {
+        vec4 e = edgeAwareSample(c, uHalfExtents);
+        fragColour = vec4(e.rgb + (1.0 - e.a) * backgroundRadiance(d), e.a);
+        return;
+    }
     if (kDepthCorrected) {
         vec4 corrected = depthCorrectedSample(c, tu, tv, uHalfExtents);
         fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * backgroundRadiance(d), corrected.a);

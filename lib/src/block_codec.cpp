@@ -195,4 +195,68 @@ void decodeBc1Block(const std::uint8_t* block8, std::uint8_t* rgba64) {
     }
 }
 
+namespace {
+
+// The palette of a BC4 block in code units (decodeBc4Block's values).
+std::array<float, 8> bc4Palette(unsigned r0, unsigned r1) {
+    std::array<float, 8> p{};
+    p[0] = float(r0);
+    p[1] = float(r1);
+    if (r0 > r1) {
+        for (unsigned k = 2; k < 8; ++k) p[k] = float((8 - k) * r0 + (k - 1) * r1) * (1.0f / 7.0f);
+    } else {
+        for (unsigned k = 2; k < 6; ++k) p[k] = float((6 - k) * r0 + (k - 1) * r1) * (1.0f / 5.0f);
+        p[6] = 0.0f;
+        p[7] = 255.0f;
+    }
+    return p;
+}
+
+}  // namespace
+
+void encodeBc4Block(const std::uint8_t* codes16, std::uint8_t* block8) {
+    bool hasZero = false;
+    unsigned lo = 255, hi = 1;
+    for (int p = 0; p < 16; ++p) {
+        hasZero = hasZero || codes16[p] == 0;
+        if (codes16[p] != 0 && codes16[p] != 255) {
+            lo = std::min<unsigned>(lo, codes16[p]);
+            hi = std::max<unsigned>(hi, codes16[p]);
+        }
+    }
+    if (!hasZero) {
+        stb_compress_bc4_block(block8, codes16);
+        return;
+    }
+    // 6-value mode: r0 <= r1, both >= 1 so that only index 6 decodes to 0.
+    if (lo > hi) lo = hi = 255;  // only 0 and 255 in the block
+    const std::array<float, 8> palette = bc4Palette(lo, hi);
+    std::uint64_t indices = 0;
+    for (int p = 0; p < 16; ++p) {
+        unsigned best = 6;
+        if (codes16[p] != 0) {
+            float bestError = std::abs(palette[7] - float(codes16[p]));
+            best = 7;
+            for (unsigned k = 0; k < 6; ++k) {
+                const float e = std::abs(palette[k] - float(codes16[p]));
+                if (e < bestError) {
+                    bestError = e;
+                    best = k;
+                }
+            }
+        }
+        indices |= std::uint64_t(best) << (3 * p);
+    }
+    block8[0] = std::uint8_t(lo);
+    block8[1] = std::uint8_t(hi);
+    for (int b = 0; b < 6; ++b) block8[2 + b] = std::uint8_t(indices >> (8 * b));
+}
+
+void decodeBc4Block(const std::uint8_t* block8, float* codes16) {
+    const std::array<float, 8> palette = bc4Palette(block8[0], block8[1]);
+    std::uint64_t indices = 0;
+    for (int b = 0; b < 6; ++b) indices |= std::uint64_t(block8[2 + b]) << (8 * b);
+    for (int p = 0; p < 16; ++p) codes16[p] = palette[(indices >> (3 * p)) & 7u];
+}
+
 }  // namespace cslf

@@ -18,6 +18,7 @@ std::string_view interpName(Interp mode) {
         case Interp::DBLI: return "DBLI";
         case Interp::DBCI: return "DBCI";
         case Interp::DCBSI: return "DCBSI";
+        case Interp::EBLI: return "EBLI";
     }
     return "?";
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cslf/depth_correction.h"
+#include "cslf/edge_aware.h"
 #include "cslf/error.h"
 
 namespace cslf {
@@ -111,6 +112,7 @@ glm::dvec4 LightField::sampleView(int pair, int i, int j, const glm::dvec2& st,
 
 glm::vec4 LightField::sample(const RayCoords<double>& c, Interp mode) const {
     if (isDepthCorrected(mode)) return sampleDepthCorrected(*this, c, mode);
+    if (isEdgeAware(mode)) return sampleEdgeAware(*this, c);
     const int pair = facePairIndex(c.m, c.n);
     const glm::ivec2 n = res_.samples(c.m);
     const auto tu = taps1D(angularKernel(mode), gridCoordinate(c.uv.x, n.x), n.x);

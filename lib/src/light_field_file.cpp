@@ -99,9 +99,30 @@ TileLocation LightFieldFile::tile(int g) const {
 }
 
 std::span<const std::uint16_t> LightFieldFile::viewDepth(int g) const {
-    if (depthResolution == 0 || viewState(g) != ViewState::Stored) return {};
+    if (depthResolution == 0 || depthCodec != DepthCodec::Half || viewState(g) != ViewState::Stored) return {};
     const std::size_t n = std::size_t(depthResolution) * std::size_t(depthResolution);
     return std::span<const std::uint16_t>(depth).subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
+}
+
+std::span<const std::uint8_t> LightFieldFile::viewDepthBlocks(int g) const {
+    if (depthResolution == 0 || depthCodec != DepthCodec::Bc4 || viewState(g) != ViewState::Stored) return {};
+    const std::size_t n = std::size_t(depthResolution / 4) * std::size_t(depthResolution / 4) * 8;
+    return std::span<const std::uint8_t>(depthBlocks).subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
+}
+
+std::string_view depthCodecName(DepthCodec c) {
+    switch (c) {
+        case DepthCodec::Half: return "half";
+        case DepthCodec::Bc4: return "bc4";
+    }
+    return "?";
+}
+
+double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d) {
+    const glm::ivec2 n = res.samples(v.m);
+    const glm::dvec3 p = facePoint<double>(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
+    const glm::dvec3 b = facePoint<double>(v.n, {(x + 0.5) / d, (y + 0.5) / d}, box.halfExtents);
+    return glm::length(b - p);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -115,6 +136,7 @@ constexpr std::size_t kHeaderCrcOffset = 252;
 constexpr std::uint32_t kLayoutAtlas = 1;
 constexpr std::uint32_t kDepthNone = 0;
 constexpr std::uint32_t kDepthHalf = 1;
+constexpr std::uint32_t kDepthBc4 = 2;
 constexpr std::uint32_t kEnvironmentNone = 0;
 constexpr std::uint32_t kEnvironmentRgbHalf = 1;
 
@@ -149,6 +171,8 @@ struct Header {
     std::uint32_t environmentEncoding = kEnvironmentNone, environmentCrc = 0;
     // Version 3: the per-face sample grids (Nu, Nv); all 0: N x N on every face.
     std::uint16_t faceSamples[kFaceCount][2]{};
+    // Version 4: the range of BC4 depth fractions (0, 0 for other depth encodings).
+    float depthRange[2]{};
 };
 
 class Writer {
@@ -232,6 +256,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     for (int f = 0; f < kFaceCount; ++f) {
         for (int k = 0; k < 2; ++k) w.u16(220 + 4 * std::size_t(f) + 2 * std::size_t(k), h.faceSamples[f][k]);
     }
+    w.f32(244, h.depthRange[0]);
+    w.f32(248, h.depthRange[1]);
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     return b;
 }
@@ -332,7 +358,7 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     }
     h.headerSize = r.u32(12);
     if (h.headerSize != kHeaderSize) {
-        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 to 3 have " +
+        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 to 4 have " +
                        str(kHeaderSize) + ")");
     }
     const std::uint32_t headerCrc = r.u32(kHeaderCrcOffset);
@@ -374,6 +400,10 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         for (int f = 0; f < kFaceCount; ++f) {
             for (int k = 0; k < 2; ++k) h.faceSamples[f][k] = r.u16(220 + 4 * std::size_t(f) + 2 * std::size_t(k));
         }
+    }
+    if (h.version >= 4) {
+        h.depthRange[0] = r.f32(244);
+        h.depthRange[1] = r.f32(248);
     }
 
     if (actualSize < h.fileSize) {
@@ -459,7 +489,7 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
             fail(name, "depth section given without a depth resolution");
         }
     } else {
-        if (h.depthEncoding != kDepthHalf) {
+        if (h.depthEncoding != kDepthHalf && !(h.depthEncoding == kDepthBc4 && h.version >= 4)) {
             fail(name, "unknown depth encoding " + str(h.depthEncoding));
         }
         if (h.depthResolution > h.spatial || h.spatial % h.depthResolution != 0 ||
@@ -467,10 +497,29 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
              h.spatial / h.depthResolution != 4)) {
             fail(name, "depth resolution " + str(h.depthResolution) + " is not W, W/2 or W/4");
         }
-        if (h.depthSize != std::uint64_t(h.storedViews) * h.depthResolution * h.depthResolution * 2) {
+        if (h.depthEncoding == kDepthHalf &&
+            h.depthSize != std::uint64_t(h.storedViews) * h.depthResolution * h.depthResolution * 2) {
             fail(name, "depth size " + str(h.depthSize) +
                            " is not stored views x resolution^2 x 2");
         }
+        if (h.depthEncoding == kDepthBc4) {
+            if (h.depthResolution % 4 != 0) {
+                fail(name, "depth resolution " + str(h.depthResolution) + " is not a multiple of 4 (bc4)");
+            }
+            if (h.depthSize != std::uint64_t(h.storedViews) * (h.depthResolution / 4) * (h.depthResolution / 4) * 8) {
+                fail(name, "depth size " + str(h.depthSize) +
+                               " is not stored views x (resolution / 4)^2 x 8 (bc4)");
+            }
+            const float lo = h.depthRange[0], hi = h.depthRange[1];
+            if (!(lo >= 0.0f && lo <= hi && hi <= 1.0f)) {
+                fail(name, "bad depth range (bc4 needs 0 <= low <= high <= 1)");
+            }
+        }
+    }
+    if (h.depthEncoding != kDepthBc4 && (h.depthRange[0] != 0.0f || h.depthRange[1] != 0.0f)) {
+        fail(name, "depth range given without bc4 depth");
+    }
+    if (h.depthResolution > 0) {
         checkSectionPlace(name, "depth offset", "the depth section",
                           h.version >= 2 ? "the view table" : "the payload", h.depthOffset, h.depthSize,
                           sectionsEnd, actualSize);
@@ -491,6 +540,8 @@ LightFieldFile fromHeader(const Header& h, const std::string& name) {
     f.layers = int(h.layers);
     f.layerBytes = static_cast<std::size_t>(h.layerBytes);
     f.depthResolution = int(h.depthResolution);
+    f.depthCodec = h.depthEncoding == kDepthBc4 ? DepthCodec::Bc4 : DepthCodec::Half;
+    if (f.depthCodec == DepthCodec::Bc4) f.depthRange = {h.depthRange[0], h.depthRange[1]};
     f.background = {h.background[0], h.background[1], h.background[2]};
     f.environmentWidth = int(h.environmentWidth);
     return f;
@@ -530,7 +581,16 @@ void decodeViewTable(std::span<const std::byte> bytes, const Header& h, LightFie
     if (const std::string p = viewTableProblem(f.viewSlots, h.storedViews); !p.empty()) fail(name, p);
 }
 
-// Depth and the environment map: little-endian binary16 values.
+// Depth and the environment map: little-endian binary16 values (BC4 depth: its bytes).
+void decodeHalfBytes(std::span<const std::byte> bytes, std::vector<std::uint16_t>& out);
+void decodeDepthBytes(std::span<const std::byte> bytes, LightFieldFile& f) {
+    if (f.depthCodec == DepthCodec::Bc4) {
+        f.depthBlocks.resize(bytes.size());
+        std::memcpy(f.depthBlocks.data(), bytes.data(), bytes.size());
+    } else {
+        decodeHalfBytes(bytes, f.depth);
+    }
+}
 void decodeHalfBytes(std::span<const std::byte> bytes, std::vector<std::uint16_t>& out) {
     out.resize(bytes.size() / 2);
     for (std::size_t k = 0; k < out.size(); ++k) {
@@ -545,6 +605,13 @@ std::vector<std::byte> halfBytes(const std::vector<std::uint16_t>& values) {
         out[2 * k] = std::byte(values[k] & 0xffu);
         out[2 * k + 1] = std::byte(values[k] >> 8);
     }
+    return out;
+}
+
+std::vector<std::byte> depthBytes(const LightFieldFile& lf) {
+    if (lf.depthCodec != DepthCodec::Bc4) return halfBytes(lf.depth);
+    std::vector<std::byte> out(lf.depthBlocks.size());
+    std::memcpy(out.data(), lf.depthBlocks.data(), out.size());
     return out;
 }
 
@@ -575,7 +642,10 @@ void checkConsistent(const LightFieldFile& lf) {
         throw Error("light field file: inconsistent layout or payload size");
     }
     const std::size_t d = std::size_t(lf.depthResolution);
-    if (lf.depth.size() != std::size_t(stored) * d * d) {
+    const bool bc4 = lf.depthCodec == DepthCodec::Bc4 && d > 0;
+    if ((bc4 && (d % 4 != 0 || !lf.depth.empty() || lf.depthBlocks.size() != std::size_t(stored) * (d / 4) * (d / 4) * 8 ||
+                 !(lf.depthRange[0] >= 0.0f && lf.depthRange[0] <= lf.depthRange[1] && lf.depthRange[1] <= 1.0f))) ||
+        (!bc4 && (!lf.depthBlocks.empty() || lf.depth.size() != std::size_t(stored) * d * d))) {
         throw Error("light field file: depth size does not match its resolution");
     }
     const std::size_t ew = std::size_t(lf.environmentWidth);
@@ -618,7 +688,11 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
     std::uint64_t end = h.tableOffset + h.tableSize;
     if (lf.depthResolution > 0) {
         h.depthResolution = std::uint32_t(lf.depthResolution);
-        h.depthEncoding = kDepthHalf;
+        h.depthEncoding = lf.depthCodec == DepthCodec::Bc4 ? kDepthBc4 : kDepthHalf;
+        if (lf.depthCodec == DepthCodec::Bc4) {
+            h.depthRange[0] = lf.depthRange[0];
+            h.depthRange[1] = lf.depthRange[1];
+        }
         h.depthOffset = alignUp(end);
         h.depthSize = depth.size();
         h.depthCrc = crc32(depth);
@@ -640,14 +714,17 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
 }  // namespace
 
 // The layout of makeHeader with every view stored (S = V).
-std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth) {
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth,
+                            DepthCodec depthCodec) {
     const std::uint64_t views = std::uint64_t(viewCount(res));
     const AtlasLayout a = chooseAtlasLayout(res, (long long)views);
     const std::uint64_t payload =
         layerByteSize(codec, std::uint64_t(a.tilesPerSide) * std::uint64_t(res.spatial)) * std::uint64_t(a.layers);
     std::uint64_t end = alignUp(kPayloadAlignment + payload) + views * 4;
     if (depthResolution > 0) {
-        end = alignUp(end) + views * std::uint64_t(depthResolution) * std::uint64_t(depthResolution) * 2;
+        end = alignUp(end) + views * (depthCodec == DepthCodec::Bc4
+                                          ? std::uint64_t(depthResolution / 4) * std::uint64_t(depthResolution / 4) * 8
+                                          : std::uint64_t(depthResolution) * std::uint64_t(depthResolution) * 2);
     }
     if (environmentWidth > 0) {
         const std::uint64_t w = std::uint64_t(environmentWidth);
@@ -666,7 +743,7 @@ LightFieldFile parseLightFieldFile(std::span<const std::byte> bytes, const std::
     if (h.depthResolution > 0) {
         const auto depth = bytes.subspan(h.depthOffset, h.depthSize);
         if (kVerifyChecksums && crc32(depth) != h.depthCrc) fail(name, "depth checksum mismatch (corrupt file)");
-        decodeHalfBytes(depth, f.depth);
+        decodeDepthBytes(depth, f);
     }
     if (h.environmentWidth > 0) {
         const auto env = bytes.subspan(h.environmentOffset, h.environmentSize);
@@ -706,7 +783,7 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
         std::vector<std::byte> depth;
         readSection(h.depthOffset, h.depthSize, depth, "depth section");
         if (kVerifyChecksums && crc32(depth) != h.depthCrc) fail(name, "depth checksum mismatch (corrupt file)");
-        decodeHalfBytes(depth, f.depth);
+        decodeDepthBytes(depth, f);
     }
     if (h.environmentWidth > 0) {
         std::vector<std::byte> env;
@@ -719,7 +796,7 @@ LightFieldFile readLightFieldFile(const std::filesystem::path& file) {
 
 std::vector<std::byte> serializeLightFieldFile(const LightFieldFile& lf) {
     const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
-    const std::vector<std::byte> depth = halfBytes(lf.depth);
+    const std::vector<std::byte> depth = depthBytes(lf);
     const std::vector<std::byte> environment = halfBytes(lf.environment);
     const Header h = makeHeader(lf, table, depth, environment);
     std::vector<std::byte> out(static_cast<std::size_t>(h.fileSize));
@@ -734,7 +811,7 @@ std::vector<std::byte> serializeLightFieldFile(const LightFieldFile& lf) {
 
 void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile& lf) {
     const std::vector<std::byte> table = viewTableBytes(lf.viewSlots);
-    const std::vector<std::byte> depth = halfBytes(lf.depth);
+    const std::vector<std::byte> depth = depthBytes(lf);
     const std::vector<std::byte> environment = halfBytes(lf.environment);
     const Header h = makeHeader(lf, table, depth, environment);
     const auto head = encodeHeader(h);
@@ -893,6 +970,47 @@ void encodeDepth(int w, int dr, std::span<const float> d, std::uint16_t* out) {
     }
 }
 
+// BC4 depth: the nearest distance of each depth texel's pixels (encodeDepth's minimum) as a
+// fraction of the texel's ray length, clamped to [0, 1] (a surface beyond the exit face reads
+// as on it); -1 where nothing is hit.
+void depthFractions(const Box& box, Resolution res, const ViewId& v, int w, int dr,
+                    std::span<const float> d, float* out) {
+    const int div = w / dr;
+    for (int y = 0; y < dr; ++y) {
+        for (int x = 0; x < dr; ++x) {
+            float m = std::numeric_limits<float>::infinity();
+            for (int yy = 0; yy < div; ++yy) {
+                for (int xx = 0; xx < div; ++xx) {
+                    const float value = d[std::size_t(y * div + yy) * std::size_t(w) +
+                                          std::size_t(x * div + xx)];
+                    if (value >= 0.0f && value < m) m = value;
+                }
+            }
+            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] =
+                std::isfinite(m) ? float(std::clamp(double(m) / depthTexelRayLength(box, res, v, x, y, dr), 0.0, 1.0))
+                                 : -1.0f;
+        }
+    }
+}
+
+// BC4 codes of fractions (depthFractions) in the range [lo, hi], then the view's blocks.
+void encodeDepthBc4(int dr, const float* q, float lo, float hi, std::uint8_t* blocks) {
+    const double scale = hi > lo ? 254.0 / (double(hi) - double(lo)) : 0.0;
+    std::uint8_t codes[16];
+    for (int by = 0; by < dr / 4; ++by) {
+        for (int bx = 0; bx < dr / 4; ++bx) {
+            for (int r = 0; r < 4; ++r) {
+                for (int c = 0; c < 4; ++c) {
+                    const float v = q[std::size_t(4 * by + r) * std::size_t(dr) + std::size_t(4 * bx + c)];
+                    codes[4 * r + c] = v < 0.0f ? 0
+                                                : std::uint8_t(1 + std::clamp(std::lround((double(v) - lo) * scale), 0L, 254L));
+                }
+            }
+            encodeBc4Block(codes, blocks + (std::size_t(by) * std::size_t(dr / 4) + std::size_t(bx)) * 8);
+        }
+    }
+}
+
 // Empty: every value is 0 after any codec's clamp (!(v > 0) is what each of them stores as
 // 0) and no depth is finite (encodeDepth's test), so the view reads back exactly as nothing.
 bool isEmptyView(std::span<const glm::vec4> rgba, std::span<const float> depth) {
@@ -923,6 +1041,11 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         throw Error("spatial resolution " + std::to_string(res.spatial) +
                     " is not divisible by the depth divisor " + std::to_string(div));
     }
+    const bool bc4 = div > 0 && options.depthCodec == DepthCodec::Bc4;
+    if (bc4 && (res.spatial / div) % 4 != 0) {
+        throw Error("bc4 depth of " + std::to_string(res.spatial / div) +
+                    " texels per view side is not a multiple of 4 (4x4 blocks)");
+    }
     // The worst case, every view stored, must fit: the views are encoded before it is known
     // how many are empty.
     const std::uint64_t payloadBytes =
@@ -946,6 +1069,7 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         std::uint32_t state = kEmptyView;  // kEmptyView, kMissingView, or 0 for stored
         std::vector<std::byte> tile;
         std::vector<std::uint16_t> depth;
+        std::vector<float> fraction;  // bc4: depthFractions
     };
     std::vector<EncodedView> encoded(static_cast<std::size_t>(views));
     parallelFor(views, [&](int g) {
@@ -963,17 +1087,32 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         e.state = 0;
         e.tile.resize(tileBytes(options.codec, w));
         encodeTile(options.codec, w, rgba, options.bc1, e.tile.data());
-        if (div > 0) {
+        if (bc4) {
+            e.fraction.resize(d2);
+            depthFractions(box, res, viewOfGlobalIndex(g, res), w, dr, depth, e.fraction.data());
+        } else if (div > 0) {
             e.depth.resize(d2);
             encodeDepth(w, dr, depth, e.depth.data());
         }
     }, options.threads);
+    // BC4: the range of the fractions over every view.
+    float lo = 1.0f, hi = 0.0f;
+    for (const EncodedView& e : encoded) {
+        for (float q : e.fraction) {
+            if (q < 0.0f) continue;
+            lo = std::min(lo, q);
+            hi = std::max(hi, q);
+        }
+    }
+    if (lo > hi) lo = 0.0f, hi = 1.0f;  // nothing hit anywhere
 
     LightFieldFile f;
     f.box = box;
     f.res = res;
     f.codec = options.codec;
     f.depthResolution = dr;
+    f.depthCodec = bc4 ? DepthCodec::Bc4 : DepthCodec::Half;
+    if (bc4) f.depthRange = {lo, hi};
     f.viewSlots.resize(std::size_t(views));
     std::uint32_t stored = 0;
     for (int g = 0; g < views; ++g) {
@@ -985,7 +1124,12 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     f.layers = layout.layers;
     f.layerBytes = static_cast<std::size_t>(layerByteSize(options.codec, std::uint64_t(f.layerSize())));
     f.payload.assign(f.layerBytes * std::size_t(f.layers), std::byte{0});
-    f.depth.resize(std::size_t(stored) * d2);
+    const std::size_t blockBytes = bc4 ? d2 / 2 : 0;  // (dr / 4)^2 blocks of 8 bytes
+    if (bc4) {
+        f.depthBlocks.resize(std::size_t(stored) * blockBytes);
+    } else {
+        f.depth.resize(std::size_t(stored) * d2);
+    }
     // Pass 2: each stored tile into its slot's place in the atlas, its depth at its slot.
     parallelFor(views, [&](int g) {
         EncodedView& e = encoded[std::size_t(g)];
@@ -996,16 +1140,22 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         for (std::size_t row = 0; row < r.rows; ++row) {
             std::copy_n(e.tile.data() + row * r.rowBytes, r.rowBytes, layer + row * r.layerRowBytes);
         }
-        std::copy(e.depth.begin(), e.depth.end(),
-                  f.depth.begin() + std::ptrdiff_t(f.viewSlots[std::size_t(g)] * d2));
+        if (bc4) {
+            encodeDepthBc4(dr, e.fraction.data(), lo, hi,
+                           f.depthBlocks.data() + std::size_t(f.viewSlots[std::size_t(g)]) * blockBytes);
+        } else {
+            std::copy(e.depth.begin(), e.depth.end(),
+                      f.depth.begin() + std::ptrdiff_t(f.viewSlots[std::size_t(g)] * d2));
+        }
         e = EncodedView{};
     }, options.threads);
     return f;
 }
 
-LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads) {
+LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, DepthCodec depthCodec) {
     EncodeOptions options;
     options.codec = codec;
+    options.depthCodec = depthCodec;
     options.threads = threads;
     options.depthDivisor = lf.hasDepth() ? lf.spatial() / lf.depthResolution() : 0;
     const Resolution res = lf.resolution();
@@ -1053,19 +1203,45 @@ LightField decodeLightField(const LightFieldFile& f, int threads) {
         const ViewId v = viewOfGlobalIndex(g, f.res);
         decodeView(f, g, lf.view(v));
         if (f.depthResolution == 0) return;
-        const auto in = f.viewDepth(g);  // empty for empty and missing views
-        const auto out = lf.viewDepth(v);
-        for (std::size_t k = 0; k < in.size(); ++k) out[k] = halfToFloat(in[k]);
+        decodeViewDepth(f, g, lf.viewDepth(v));
     }, threads);
     return lf;
+}
+
+void decodeViewDepth(const LightFieldFile& f, int g, std::span<float> out) {
+    std::fill(out.begin(), out.end(), std::numeric_limits<float>::infinity());
+    if (f.depthCodec == DepthCodec::Half) {
+        const auto in = f.viewDepth(g);  // empty for empty and missing views
+        for (std::size_t k = 0; k < in.size(); ++k) out[k] = halfToFloat(in[k]);
+        return;
+    }
+    const auto blocks = f.viewDepthBlocks(g);
+    if (blocks.empty()) return;
+    const int d = f.depthResolution;
+    const ViewId v = viewOfGlobalIndex(g, f.res);
+    const double lo = f.depthRange[0], step = (double(f.depthRange[1]) - lo) / 254.0;
+    float codes[16];
+    for (int by = 0; by < d / 4; ++by) {
+        for (int bx = 0; bx < d / 4; ++bx) {
+            decodeBc4Block(blocks.data() + (std::size_t(by) * std::size_t(d / 4) + std::size_t(bx)) * 8, codes);
+            for (int r = 0; r < 4; ++r) {
+                for (int c = 0; c < 4; ++c) {
+                    const float code = codes[4 * r + c];
+                    if (code == 0.0f) continue;  // nothing hit
+                    const int x = 4 * bx + c, y = 4 * by + r;
+                    out[std::size_t(y) * std::size_t(d) + std::size_t(x)] =
+                        float((lo + (double(code) - 1.0) * step) * depthTexelRayLength(f.box, f.res, v, x, y, d));
+                }
+            }
+        }
+    }
 }
 
 std::vector<float> decodeDepth(const LightFieldFile& f) {
     const std::size_t d2 = std::size_t(f.depthResolution) * std::size_t(f.depthResolution);
     std::vector<float> out(std::size_t(f.views()) * d2, std::numeric_limits<float>::infinity());
     for (int g = 0; g < f.views(); ++g) {
-        const auto d = f.viewDepth(g);
-        for (std::size_t k = 0; k < d.size(); ++k) out[std::size_t(g) * d2 + k] = halfToFloat(d[k]);
+        decodeViewDepth(f, g, std::span<float>(out).subspan(std::size_t(g) * d2, d2));
     }
     return out;
 }

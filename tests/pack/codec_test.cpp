@@ -1,7 +1,9 @@
 // The pixel and block codecs: half floats, 8-bit sRGB, CRC-32, BC1.
 #include "cslf/block_codec.h"
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -142,6 +144,73 @@ TEST(Bc1, EveryEncoderKeepsTransparencyAndColours) {
         }
         EXPECT_LT(sumError / 16, 20) << bc1EncoderName(e);
     }
+}
+
+// BC4 (RGTC1): both modes decode as the GL spec's palette, in float as the shader does it.
+TEST(Bc4, DecodesEightAndSixValueBlocks) {
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(1.0f / 7.0f), 0x3E124925u);  // the shader's constants
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(1.0f / 5.0f), 0x3E4CCCCDu);
+    // 8-value mode (r0 > r1): indices 0..7 on texels 0..7, then 0 again.
+    std::uint8_t block[8] = {200, 60, 0, 0, 0, 0, 0, 0};
+    std::uint64_t bits = 0;
+    for (int p = 0; p < 16; ++p) bits |= std::uint64_t(p % 8) << (3 * p);
+    for (int b = 0; b < 6; ++b) block[2 + b] = std::uint8_t(bits >> (8 * b));
+    float v[16];
+    decodeBc4Block(block, v);
+    EXPECT_EQ(v[0], 200.0f);
+    EXPECT_EQ(v[1], 60.0f);
+    for (int k = 2; k < 8; ++k) {
+        EXPECT_EQ(v[k], float((8 - k) * 200 + (k - 1) * 60) * (1.0f / 7.0f)) << k;
+        EXPECT_NEAR(v[k], ((8 - k) * 200.0 + (k - 1) * 60.0) / 7.0, 1e-4) << k;
+        EXPECT_EQ(v[k + 8], v[k]);
+    }
+    // 6-value mode (r0 <= r1): 4 interpolated values, then 0 and 255.
+    block[0] = 60;
+    block[1] = 200;
+    decodeBc4Block(block, v);
+    for (int k = 2; k < 6; ++k) EXPECT_NEAR(v[k], ((6 - k) * 60.0 + (k - 1) * 200.0) / 5.0, 1e-4) << k;
+    EXPECT_EQ(v[6], 0.0f);
+    EXPECT_EQ(v[7], 255.0f);
+}
+
+TEST(Bc4, EncoderKeepsZeroExactAndNothingElseDecodesToIt) {
+    std::uint32_t seed = 1;
+    const auto next = [&]() { return seed = seed * 1664525u + 1013904223u; };
+    double worstEdge = 0.0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        std::uint8_t codes[16];
+        const int kind = trial % 4;  // smooth, smooth with holes, two clusters, random
+        const int base = 1 + int(next() % 200), slope = int(next() % 7);
+        for (int p = 0; p < 16; ++p) {
+            int c = base + slope * (p % 4) + (slope / 2) * (p / 4);
+            if (kind == 1 && next() % 3 == 0) c = 0;
+            if (kind == 2) c = p % 4 >= 2 ? std::min(255, base + 40) : base;
+            if (kind == 3) c = int(next() % 256);
+            codes[p] = std::uint8_t(std::clamp(c, 0, 255));
+        }
+        std::uint8_t block[8];
+        encodeBc4Block(codes, block);
+        float v[16];
+        decodeBc4Block(block, v);
+        std::uint8_t lo = 255, hi = 0;
+        for (int p = 0; p < 16; ++p) {
+            if (codes[p] == 0) continue;
+            lo = std::min(lo, codes[p]);
+            hi = std::max(hi, codes[p]);
+        }
+        for (int p = 0; p < 16; ++p) {
+            if (codes[p] == 0) {
+                ASSERT_EQ(v[p], 0.0f) << trial;
+                continue;
+            }
+            ASSERT_GT(v[p], 0.0f) << trial;
+            // Within half a palette step of the block's range (7 steps; 5 with a hole).
+            const double step = double(hi - lo) / (kind == 1 || kind == 3 ? 5.0 : 7.0);
+            ASSERT_LE(std::abs(v[p] - codes[p]), 0.5 * step + 0.5) << trial << " texel " << p;
+            if (kind == 2) worstEdge = std::max(worstEdge, double(std::abs(v[p] - codes[p])));
+        }
+    }
+    EXPECT_LE(worstEdge, 0.5);  // two flat clusters: both endpoints, exact
 }
 
 }  // namespace

@@ -232,6 +232,89 @@ TEST(RoundTrip, DepthSectionAtEachResolution) {
     }
 }
 
+// BC4 depth (version 4): the nearest distance of each texel's pixels as a fraction of the
+// texel's ray, 8 bits over the file's range plus BC4's palette steps; nothing hit stays
+// exactly nothing hit, and everything hit stays hit.
+TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
+    const LightField& lf = analyticLightField({2, 8});
+    const std::vector<float> depth = test::syntheticDepth(lf);
+    for (int div : {1, 2}) {
+        EncodeOptions o;
+        o.codec = Codec::Bc1;
+        o.depthDivisor = div;
+        o.depthCodec = DepthCodec::Bc4;
+        const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
+            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
+                std::copy(v.begin(), v.end(), rgba.begin());
+                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+            });
+        const std::vector<std::byte> bytes = serializeLightFieldFile(f);
+        const LightFieldFile back = parseLightFieldFile(bytes, "mem");
+        EXPECT_EQ(back.formatVersion, 4u);
+        ASSERT_EQ(back.depthCodec, DepthCodec::Bc4);
+        ASSERT_EQ(back.depthResolution, 8 / div);
+        EXPECT_EQ(back.depthBlocks, f.depthBlocks);
+        EXPECT_EQ(back.depthRange, f.depthRange);
+        EXPECT_TRUE(back.depth.empty());
+        const int dr = 8 / div;
+        EXPECT_EQ(back.depthBlocks.size(), std::size_t(back.storedViews()) * std::size_t(dr * dr / 2));
+        EXPECT_GE(back.depthRange[0], 0.0f);
+        EXPECT_LT(back.depthRange[0], back.depthRange[1]);
+        EXPECT_LE(back.depthRange[1], 1.0f);
+        const std::vector<float> d = decodeDepth(back);
+        const LightField decoded = decodeLightField(back);
+        const double code = (double(back.depthRange[1]) - back.depthRange[0]) / 254.0;
+        double worst = 0.0;  // in codes, beyond what the block's BC4 palette allows
+        int finite = 0;
+        for (int g = 0; g < back.views(); ++g) {
+            const ViewId v = viewOfGlobalIndex(g, test::uniformGrid(2));
+            for (int by = 0; by < dr / 4; ++by) {
+                for (int bx = 0; bx < dr / 4; ++bx) {
+                    // The block's fractions (nearest of each texel's pixels, clamped to the ray).
+                    double q[16], lo = 2.0, hi = -1.0;
+                    bool hole = false;
+                    for (int p = 0; p < 16; ++p) {
+                        const int x = 4 * bx + p % 4, y = 4 * by + p / 4;
+                        float m = std::numeric_limits<float>::infinity();
+                        for (int yy = 0; yy < div; ++yy)
+                            for (int xx = 0; xx < div; ++xx)
+                                m = std::min(m, depth[std::size_t(g) * 64 + std::size_t((y * div + yy) * 8 + x * div + xx)]);
+                        const float got = d[std::size_t(g * dr * dr + y * dr + x)];
+                        EXPECT_EQ(decoded.viewDepth(v)[std::size_t(y * dr + x)], got);
+                        if (std::isinf(m)) {
+                            EXPECT_TRUE(std::isinf(got)) << g;
+                            q[p] = -1.0;
+                            hole = true;
+                            continue;
+                        }
+                        EXPECT_TRUE(std::isfinite(got)) << g;
+                        const double length = depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
+                        q[p] = std::min(double(m) / length, 1.0);
+                        lo = std::min(lo, q[p]);
+                        hi = std::max(hi, q[p]);
+                        ++finite;
+                        worst = std::max(worst, std::abs(got / length - q[p]) / code);
+                    }
+                    // Within half a palette step of the block's range (7 steps, 5 with a hole)
+                    // and a code of rounding.
+                    for (int p = 0; p < 16; ++p) {
+                        if (q[p] < 0.0) continue;
+                        const int x = 4 * bx + p % 4, y = 4 * by + p / 4;
+                        const double length = depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
+                        const double error = std::abs(d[std::size_t(g * dr * dr + y * dr + x)] / length - q[p]) / code;
+                        const double allowed = 0.5 * (hi - lo) / code / (hole ? 5.0 : 7.0) + 1.0;
+                        EXPECT_LE(error, allowed) << g << " " << x << " " << y;
+                    }
+                }
+            }
+        }
+        EXPECT_GT(finite, 0);
+        std::printf("bc4 depth at W/%d: worst error %.2f codes of the ray (%.2e of its length)\n", div, worst,
+                    worst * code);
+    }
+}
+
 // A light field with depth keeps it through encodeLightField and decodeLightField, the path
 // the player and the depth-corrected modes read it by.
 TEST(RoundTrip, InMemoryDepthSurvivesEncodeAndDecode) {
@@ -309,6 +392,51 @@ protected:
     std::vector<std::byte> good;
 };
 
+// BC4 depth's header fields (version 4): range, size, resolution, and no BC4 before version 4.
+TEST(CorruptBc4, DepthFieldsAreChecked) {
+    const LightField& lf = analyticLightField({2, 8});
+    const std::vector<std::byte> good = serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2, DepthCodec::Bc4));
+    ASSERT_EQ(parseError(good), "");
+    constexpr std::size_t kDepthEncoding = 132, kRangeLow = 244, kRangeHigh = 248;
+    const auto withFloat = [&](std::size_t at, float v) {
+        auto b = good;
+        put32(b, at, std::bit_cast<std::uint32_t>(v));
+        fixHeaderCrc(b);
+        return b;
+    };
+    EXPECT_NE(parseError(withFloat(kRangeLow, -0.5f)).find("bad depth range"), std::string::npos);
+    EXPECT_NE(parseError(withFloat(kRangeHigh, 1.5f)).find("bad depth range"), std::string::npos);
+    EXPECT_NE(parseError(withFloat(kRangeHigh, std::nanf(""))).find("bad depth range"), std::string::npos);
+    EXPECT_NE(parseError(withFloat(kRangeLow, 0.99f)).find("bad depth range"), std::string::npos);  // low > high
+    auto b = good;
+    put64(b, kDepthSize, get64(good, kDepthSize) * 4);  // what binary16 would take
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("(bc4)"), std::string::npos) << parseError(b);
+    b = good;
+    put32(b, kVersion, 3);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("unknown depth encoding 2"), std::string::npos) << parseError(b);
+    b = good;
+    put32(b, kDepthEncoding, 1);  // binary16 with a range
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("depth"), std::string::npos) << parseError(b);
+    b = good;
+    b[get64(good, kDepthOffset) + 5] ^= std::byte{0x04};
+    EXPECT_NE(parseError(b).find("depth checksum"), std::string::npos);
+    // The encoder refuses BC4 depth that is not whole blocks.
+    EncodeOptions o;
+    o.depthDivisor = 4;  // 8 / 4 = 2 texels per side
+    o.depthCodec = DepthCodec::Bc4;
+    EXPECT_THROW(encodeViews(lf.box(), lf.resolution(), o, [](int, std::span<glm::vec4>, std::span<float>) {}), Error);
+    // Binary16 files keep zeros in the range's bytes.
+    const std::vector<std::byte> half = serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2));
+    EXPECT_EQ(test::get32(half, kRangeLow), 0u);
+    auto h = half;
+    put32(h, kRangeLow, std::bit_cast<std::uint32_t>(0.25f));
+    fixHeaderCrc(h);
+    EXPECT_NE(parseError(h).find("depth range given without bc4 depth"), std::string::npos) << parseError(h);
+}
+
 TEST_F(Corrupt, TruncatedAnywhere) {
     for (std::size_t n : {std::size_t(0), std::size_t(5), std::size_t(8), std::size_t(100),
                           std::size_t(255), std::size_t(256), std::size_t(4096),
@@ -329,8 +457,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 4);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 4 (this program reads 1 to 3)"),
+    put32(b, kVersion, 5);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 5 (this program reads 1 to 4)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
@@ -438,7 +566,7 @@ TEST(RoundTrip, EnvironmentMapKeptToHalfPrecision) {
     const LightFieldFile f = withSky(64);
     writeLightFieldFile(dir / "sky.cslf", f);
     const LightFieldFile back = readLightFieldFile(dir / "sky.cslf");
-    EXPECT_EQ(back.formatVersion, 3u);
+    EXPECT_EQ(back.formatVersion, 4u);
     EXPECT_EQ(back.environmentWidth, 64);
     EXPECT_EQ(back.environmentHeight(), 32);
     EXPECT_EQ(back.environment, f.environment);

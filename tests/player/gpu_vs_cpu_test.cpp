@@ -67,7 +67,7 @@ constexpr double kDepthChoiceShare = 0.001;
 void expectPasses(const Comparison& r, Interp mode, const std::string& what) {
     EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
     EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);
-    if (isDepthCorrected(mode)) {
+    if (needsDepth(mode)) {
         EXPECT_LE(r.overCrackError, kDepthChoiceShare * r.compared) << what << " " << interpName(mode);
     } else {
         EXPECT_LT(r.maxError, kCrackError) << what << " " << interpName(mode);
@@ -221,6 +221,28 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
                         std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
                         std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
             expectPasses(r, mode, std::string(codecName(codec)));
+        });
+    }
+}
+
+// BC4 depth (docs/format.md, version 4): the shader decodes the blocks itself, as the CPU
+// does, so every depth-reading mode agrees with the CPU reference on the file's own decode.
+TEST_F(GpuVsCpu, Bc4DepthAgreesWithItsCpuDecode) {
+    const auto scene = makeAnalyticScene("glossy");
+    const LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
+    const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
+    const Interp modes[] = {Interp::DNNI, Interp::DBLI, Interp::DCBSI, Interp::EBLI};
+    for (Codec codec : {Codec::Rgba8, Codec::Bc1}) {
+        const LightFieldFile file = encodeLightField(lf, codec, 0, DepthCodec::Bc4);
+        ASSERT_EQ(file.depthCodec, DepthCodec::Bc4);
+        forEachLayoutAndMode(file, camera, modes, [&](GpuLayout layout, Interp mode, const Image& gpu,
+                                                      const Rendering& cpu) {
+            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            std::printf("bc4 depth %-6s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, %d cracks\n",
+                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance,
+                        r.overCrackError);
+            expectPasses(r, mode, "bc4 depth " + std::string(codecName(codec)));
         });
     }
 }

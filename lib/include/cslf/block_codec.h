@@ -41,4 +41,18 @@ void encodeBc1Block(const std::uint8_t* rgba64, std::uint8_t* block8, Bc1Encoder
 // and transparent black (3-colour mode), each rounded to nearest. Writes 64 bytes.
 void decodeBc1Block(const std::uint8_t* block8, std::uint8_t* rgba64);
 
+// BC4 (GL_COMPRESSED_RED_RGTC1) blocks of 16 8-bit codes (row-major) in 8 bytes: endpoints
+// r0, r1, then 16 three-bit indices (texel p at bits 3p .. 3p + 2 of bytes 2..7, little-endian).
+// The depth section uses code 0 for "nothing hit" (docs/format.md), so the encoder keeps 0
+// exact: a block with a 0 uses the 6-value mode (r0 <= r1, index 6 = 0, index 7 = 255) with
+// its endpoints over the other codes, and a block without one stb_dxt's 8-value mode
+// (endpoints its minimum and maximum); in both no code other than 0 decodes to 0.
+void encodeBc4Block(const std::uint8_t* codes16, std::uint8_t* block8);
+// The decoded palette value of each texel in code units (0 .. 255), as float: the endpoints
+// exactly, and the interpolated entries as float(numerator) * (1/7 or 1/5 as float), e.g.
+// float(6 r0 + r1) * float(1/7). The shader (shaders/depth_bc4.glsl) computes the same float
+// operations from the same integers, so both decode every block bit for bit alike. (GL's own
+// RGTC1 decode is the same palette with implementation-defined rounding.)
+void decodeBc4Block(const std::uint8_t* block8, float* codes16);
+
 }  // namespace cslf

@@ -11,21 +11,31 @@ namespace cslf {
 
 // The paper's five modes, then each of them depth-corrected (lib/include/cslf/depth_correction.h):
 // the same kernels over the same taps, but every angular tap reads its view where the ray
-// from its sample point through the ray's surface point leaves the box.
-enum class Interp { NNI, LI, BLI, BCI, CBSI, DNNI, DLI, DBLI, DBCI, DCBSI };
+// from its sample point through the ray's surface point leaves the box; then EBLI, the
+// edge-aware BLI (lib/include/cslf/edge_aware.h): one surface's views per pixel at occlusion
+// edges, no alignment where the aligned views disagree.
+enum class Interp { NNI, LI, BLI, BCI, CBSI, DNNI, DLI, DBLI, DBCI, DCBSI, EBLI };
 inline constexpr std::array<Interp, 5> kAllInterps = {Interp::NNI, Interp::LI, Interp::BLI,
                                                       Interp::BCI, Interp::CBSI};
 inline constexpr std::array<Interp, 5> kDepthCorrectedInterps = {
     Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI};
-inline constexpr int kInterpCount = 10;
+inline constexpr int kInterpCount = 11;
 inline constexpr std::array<Interp, kInterpCount> kEveryInterp = {
     Interp::NNI,  Interp::LI,  Interp::BLI,  Interp::BCI,  Interp::CBSI,
-    Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI};
+    Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI, Interp::EBLI};
 
-constexpr bool isDepthCorrected(Interp mode) { return static_cast<int>(mode) >= 5; }
-// The paper's mode whose kernels a mode uses: itself, or the mode it depth-corrects.
+// DNNI .. DCBSI (not EBLI).
+constexpr bool isDepthCorrected(Interp mode) {
+    return static_cast<int>(mode) >= 5 && static_cast<int>(mode) <= 9;
+}
+constexpr bool isEdgeAware(Interp mode) { return mode == Interp::EBLI; }
+// Whether a mode reads the light field's depth.
+constexpr bool needsDepth(Interp mode) { return isDepthCorrected(mode) || isEdgeAware(mode); }
+// The paper's mode whose kernels a mode uses: itself, or the mode it depth-corrects (EBLI: BLI).
 constexpr Interp paperMode(Interp mode) {
-    return isDepthCorrected(mode) ? static_cast<Interp>(static_cast<int>(mode) - 5) : mode;
+    return isEdgeAware(mode)       ? Interp::BLI
+           : isDepthCorrected(mode) ? static_cast<Interp>(static_cast<int>(mode) - 5)
+                                    : mode;
 }
 constexpr Interp depthCorrected(Interp mode) {
     return static_cast<Interp>(static_cast<int>(paperMode(mode)) + 5);

@@ -36,7 +36,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 3;  // versions 1 and 2 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 4;  // versions 1 to 3 are still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -47,6 +47,15 @@ inline constexpr std::size_t kPayloadAlignment = 4096;
 // View table entries that are not slots (docs/format.md).
 inline constexpr std::uint32_t kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
 inline constexpr std::uint32_t kMissingView = 0xFFFFFFFEu;  // not captured: rays are uncovered
+
+// Encodings of the depth section; the numbers are the values stored in the file.
+enum class DepthCodec : std::uint32_t {
+    Half = 1,  // binary16 distances in metres (+inf: nothing hit), 2 B/texel
+    // BC4 (RGTC1) blocks of the distance as a fraction of the texel's ray to its exit face,
+    // code 0 = nothing hit (docs/format.md, version 4), 0.5 B/texel; D a multiple of 4.
+    Bc4 = 2,
+};
+std::string_view depthCodecName(DepthCodec c);  // "half", "bc4"
 
 struct AtlasLayout {
     int tilesPerSide = 0;  // T
@@ -62,7 +71,8 @@ std::uint64_t layerByteSize(Codec codec, std::uint64_t size);
 
 // Bytes of the file of a light field with every view stored (and the same environment map):
 // what empty and missing views save against.
-std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth = 0);
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth = 0,
+                            DepthCodec depthCodec = DepthCodec::Half);
 
 struct TileLocation {
     int layer = 0;
@@ -85,7 +95,14 @@ struct LightFieldFile {
     // depthResolution x depthResolution per view (W, W/2 or W/4; 0: no depth), in slot order,
     // each view row-major with row 0 at t smallest.
     int depthResolution = 0;
-    std::vector<std::uint16_t> depth;
+    DepthCodec depthCodec = DepthCodec::Half;
+    std::vector<std::uint16_t> depth;  // DepthCodec::Half
+    // DepthCodec::Bc4 (version 4): per stored view (D/4)^2 BC4 blocks of 8 bytes, row-major
+    // (block row 0 at t smallest), in slot order. Code c >= 1 of a texel is the fraction
+    // q = depthRange[0] + (c - 1) (depthRange[1] - depthRange[0]) / 254 of the distance from
+    // the view's sample point to the texel centre's point on the exit face; 0: nothing hit.
+    std::vector<std::uint8_t> depthBlocks;
+    glm::vec2 depthRange{0.0f, 1.0f};
     // Linear RGB of rays that hit nothing: the scene's world colour (0 when unknown).
     glm::vec3 background{0.0f};
     // The world as an equirectangular environment map (environment_map.h): RGB binary16 per
@@ -103,6 +120,7 @@ struct LightFieldFile {
     std::span<std::byte> layer(int l);
     TileLocation tile(int g) const;  // of a stored view g: the tile of its slot
     std::span<const std::uint16_t> viewDepth(int g) const;  // empty without depth or stored view
+    std::span<const std::uint8_t> viewDepthBlocks(int g) const;  // Bc4: the same
 };
 
 // Reads and validates a file: every size is checked against the file size before anything
@@ -121,6 +139,7 @@ struct EncodeOptions {
     int threads = 0;  // 0: all hardware threads
     Bc1Encoder bc1 = Bc1Encoder::Squish;
     int depthDivisor = 0;  // 0: no depth; 1, 2 or 4: depth at W / divisor (min over blocks)
+    DepthCodec depthCodec = DepthCodec::Half;  // Bc4: W / divisor must be a multiple of 4
     // Whether view g was captured; a view it says no to is stored as missing and its source
     // never asked. Unset: every view was captured.
     std::function<bool(int g)> captured;
@@ -139,14 +158,20 @@ using ViewSource = std::function<void(int g, std::span<glm::vec4> rgba, std::spa
 LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
                            const ViewSource& source);
 // Missing views of lf stay missing.
-LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads = 0);
+LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads = 0,
+                                DepthCodec depthCodec = DepthCodec::Half);
 
 // CPU decode: linear premultiplied RGBA (sRGB-decoded for rgba8 and bc1), what a GL sampler
 // returns for each texel; empty and missing views are zeros and carry their ViewState.
 LightField decodeLightField(const LightFieldFile& file, int threads = 0);
 // Depth as floats for every view, view g at g * depthResolution^2 (+inf for empty and missing
-// views); empty without depth.
+// views); empty without depth. BC4 depth decodes to q times the texel's ray length (metres).
 std::vector<float> decodeDepth(const LightFieldFile& file);
+// One view's depth, D x D floats (+inf: nothing hit; all +inf for empty and missing views).
+void decodeViewDepth(const LightFieldFile& file, int g, std::span<float> out);
+// Length of the ray from view (m, i, j, n)'s sample point to the centre of depth texel (x, y)
+// of a D x D map on face n: what BC4 depth fractions are fractions of.
+double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d);
 // The file's environment map as floats, what a GL sampler of its RGB16F texture returns
 // (empty when it has none).
 EnvironmentMap decodeEnvironment(const LightFieldFile& file);
