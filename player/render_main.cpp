@@ -77,7 +77,7 @@ int run(const Options& o) {
     std::vector<Interp> modes;
     for (const std::string& name : o.modes) {
         const auto mode = parseInterp(name);
-        if (!mode) throw Error("unknown interpolation mode '" + name + "' (NNI, LI, BLI, BCI, CBSI, or D and one of them)");
+        if (!mode) throw Error("unknown interpolation mode '" + name + "' (NNI, LI, BLI, BCI, CBSI, D and one of them, or EBLI)");
         modes.push_back(*mode);
     }
     std::optional<Codec> codec;
@@ -233,7 +233,7 @@ int main(int argc, char** argv) {
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
     app.add_option("--views", o.views, "camera views JSON (docs/conventions.md)")->required()->check(CLI::ExistingFile);
     app.add_option("-o,--out", o.outDir, "output folder")->required();
-    app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected)")->delimiter(',');
+    app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected), EBLI (edge-aware)")->delimiter(',');
     app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));
     app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")->check(CLI::Range(1, 4096));
     app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));

@@ -3,6 +3,7 @@
 // whose depth and view fetches it uses; main() in light_field.frag calls edgeAwareSample.
 const int kEdgeRefinements = 2;
 const float kFreeMargin = 2.0;
+const float kRelativeTolerance = 0.1;
 const float kSpreadFloor = 1e-4;
 const float kSpreadRatio = 0.5;
 
@@ -10,6 +11,20 @@ float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
     vec3 mean = (w.x * c0.rgb + w.y * c1.rgb + w.z * c2.rgb + w.w * c3.rgb) / total;
     vec3 d0 = c0.rgb - mean, d1 = c1.rgb - mean, d2 = c2.rgb - mean, d3 = c3.rgb - mean;
     return (w.x * dot(d0, d0) + w.y * dot(d1, d1) + w.z * dot(d2, d2) + w.w * dot(d3, d3)) / total;
+}
+
+// kEdgeRefinements times: the surface the tap at p sees in the direction of the ray's point
+// z, projected back onto the ray.
+float refineFrom(vec3 p, int i, int j, float z, int m, vec3 a, vec3 dir, float len, vec3 halfExtents) {
+    for (int r = 0; r < kEdgeRefinements; ++r) {
+        vec3 x = a + z * dir;
+        Reprojection q = reproject(m, p, x, halfExtents);
+        if (!q.ok) break;
+        float d = depthAt(facePairIndex(m, q.n), i, j, q.st);
+        if (!isFiniteDepth(d)) break;
+        z = clamp(dot(p + d * normalize(x - p) - a, dir), 1e-3 * len, len);
+    }
+    return z;
 }
 
 vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
@@ -29,40 +44,45 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     for (int k = 0; k < 4; ++k) tp[k] = samplePoint(c.m, ti[k], tj[k], halfExtents);
 
     // 1. One candidate per tap that sees something towards b, refined from that tap.
-    vec4 z = vec4(0.0);
-    bvec4 has = bvec4(false);
+    // The fifth: DBLI's surface point, the nearest of the four unrefined, refined from the
+    // nearest sample point (the tap of the largest weight, lower k on ties).
+    float z[5];
+    bool has[5];
+    int nearest = 0;
+    for (int k = 1; k < 4; ++k) nearest = tw[k] > tw[nearest] ? k : nearest;
+    has[4] = false;
+    z[4] = 0.0;
     for (int k = 0; k < 4; ++k) {
+        has[k] = false;
+        z[k] = 0.0;
         float d = depthAt(pairN, ti[k], tj[k], c.st);
         if (!isFiniteDepth(d)) continue;
         has[k] = true;
         vec3 seen = tp[k] + d * normalize(b - tp[k]);
         float zk = clamp(dot(seen - a, dir), 1e-3 * len, len);
-        for (int r = 0; r < kEdgeRefinements; ++r) {
-            vec3 x = a + zk * dir;
-            Reprojection q = reproject(c.m, tp[k], x, halfExtents);
-            if (!q.ok) break;
-            float dr = depthAt(facePairIndex(c.m, q.n), ti[k], tj[k], q.st);
-            if (!isFiniteDepth(dr)) break;
-            zk = clamp(dot(tp[k] + dr * normalize(x - tp[k]) - a, dir), 1e-3 * len, len);
-        }
-        z[k] = zk;
+        z[4] = has[4] ? min(z[4], zk) : zk;
+        has[4] = true;
+        z[k] = refineFrom(tp[k], ti[k], tj[k], zk, c.m, a, dir, len, halfExtents);
     }
-    // Nearest first (ties: lower k first), as a stable sort: rank = candidates before k.
-    ivec4 order = ivec4(0, 1, 2, 3);
-    for (int k = 0; k < 4; ++k) {
+    if (has[4]) z[4] = refineFrom(tp[nearest], ti[nearest], tj[nearest], z[4], c.m, a, dir, len, halfExtents);
+    // Nearest first (ties: lower index first), as a stable sort: rank = candidates before k.
+    int order[5];
+    for (int k = 0; k < 5; ++k) order[k] = 4;
+    for (int k = 0; k < 5; ++k) {
+        if (!has[k]) continue;
         int rank = 0;
-        for (int q = 0; q < 4; ++q) {
-            bool before = has[q] && (!has[k] || z[q] < z[k] || (z[q] == z[k] && q < k));
+        for (int q = 0; q < 5; ++q) {
+            bool before = has[q] && (z[q] < z[k] || (z[q] == z[k] && q < k));
             rank += before ? 1 : 0;
         }
         order[rank] = k;
     }
+    int candidates = 0;
+    for (int k = 0; k < 5; ++k) candidates += has[k] ? 1 : 0;
 
     // 2 and 3. The nearest candidate that more of the taps see than see past.
-    for (int o = 0; o < 4; ++o) {
-        int kc = order[o];
-        if (!has[kc]) break;
-        vec3 x = a + z[kc] * dir;
+    for (int o = 0; o < candidates; ++o) {
+        vec3 x = a + z[order[o]] * dir;
         float consistent = 0.0, free_ = 0.0;
         vec4 col[4];
         vec4 w = vec4(0.0);
@@ -73,11 +93,12 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
             float d = depthAt(pair, ti[k], tj[k], st);
             float e = length(x - tp[k]);
             col[k] = vec4(0.0);
-            if (abs(d - e) <= uDepthTolerance) {
+            float tol = uDepthTolerance + kRelativeTolerance * e;
+            if (abs(d - e) <= tol) {
                 consistent += tw[k];
                 w[k] = tw[k];
                 col[k] = sampleView(pair, ti[k], tj[k], st);
-            } else if (!(d <= e + kFreeMargin * uDepthTolerance)) {
+            } else if (!(d <= e + kFreeMargin * tol)) {
                 free_ += tw[k];
             }
         }

@@ -70,34 +70,44 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
         return glm::clamp(glm::dot(seen - a, dir), 1e-3 * length, length);
     };
 
-    // 1. One candidate per tap that sees something towards b, refined from that tap.
-    std::array<double, 4> z{};
-    std::array<bool, 4> has{};
-    for (int k = 0; k < 4; ++k) {
-        const Tap& t = taps[std::size_t(k)];
-        const double d = lf.depthAt(pairN, t.i, t.j, c.st);
-        if (!std::isfinite(d)) continue;
-        has[std::size_t(k)] = true;
-        z[std::size_t(k)] = onRay(t.p + d * glm::normalize(b - t.p));
+    // 1. One candidate per tap that sees something towards b, refined from that tap, and
+    // DBLI's: the nearest of the four, refined from the tap of the largest weight.
+    const auto refineFrom = [&](const Tap& t, double zk) {
         for (int r = 0; r < kEdgeRefinements; ++r) {
-            const glm::dvec3 x = a + z[std::size_t(k)] * dir;
+            const glm::dvec3 x = a + zk * dir;
             int exitFace = -1;
             glm::dvec2 st;
             if (!exitOf(c.m, t.p, x - t.p, half, exitFace, st)) break;
             const double dr = lf.depthAt(facePairIndex(c.m, exitFace), t.i, t.j, st);
             if (!std::isfinite(dr)) break;
-            z[std::size_t(k)] = onRay(t.p + dr * glm::normalize(x - t.p));
+            zk = onRay(t.p + dr * glm::normalize(x - t.p));
         }
+        return zk;
+    };
+    std::array<double, 5> z{};
+    std::array<bool, 5> has{};
+    int nearest = 0;
+    for (int k = 1; k < 4; ++k) nearest = taps[std::size_t(k)].w > taps[std::size_t(nearest)].w ? k : nearest;
+    for (int k = 0; k < 4; ++k) {
+        const Tap& t = taps[std::size_t(k)];
+        const double d = lf.depthAt(pairN, t.i, t.j, c.st);
+        if (!std::isfinite(d)) continue;
+        has[std::size_t(k)] = true;
+        const double zk = onRay(t.p + d * glm::normalize(b - t.p));
+        z[4] = has[4] ? std::min(z[4], zk) : zk;
+        has[4] = true;
+        z[std::size_t(k)] = refineFrom(t, zk);
     }
-    // Nearest first (ties: lower k first).
-    std::array<int, 4> order = {0, 1, 2, 3};
+    if (has[4]) z[4] = refineFrom(taps[std::size_t(nearest)], z[4]);
+    // Nearest first (ties: lower index first).
+    std::array<int, 5> order = {0, 1, 2, 3, 4};
     std::stable_sort(order.begin(), order.end(), [&](int p, int q) {
-        if (has[std::size_t(p)] != has[std::size_t(q)]) return has[std::size_t(p)];
+        if (has[std::size_t(p)] != has[std::size_t(q)]) return bool(has[std::size_t(p)]);
         return has[std::size_t(p)] && z[std::size_t(p)] < z[std::size_t(q)];
     });
 
     // 2 and 3. The nearest candidate that more of the taps see than see past.
-    for (int o = 0; o < 4; ++o) {
+    for (int o = 0; o < 5; ++o) {
         const int kc = order[std::size_t(o)];
         if (!has[std::size_t(kc)]) break;
         const glm::dvec3 x = a + z[std::size_t(kc)] * dir;
@@ -115,11 +125,12 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
             const int pair = facePairIndex(c.m, exitFace);
             const double d = lf.depthAt(pair, t.i, t.j, st);
             const double e = glm::length(x - t.p);
-            if (std::abs(d - e) <= tolerance) {
+            const double tol = tolerance + kRelativeTolerance * e;
+            if (std::abs(d - e) <= tol) {
                 consistent += t.w;
                 w[std::size_t(k)] = t.w;
                 colour[std::size_t(k)] = lf.sampleView(pair, t.i, t.j, st, Kernel1D::Linear);
-            } else if (!(d <= e + kFreeMargin * tolerance)) {  // also +inf
+            } else if (!(d <= e + kFreeMargin * tol)) {  // also +inf
                 free += t.w;
             }
         }
