@@ -5,7 +5,7 @@
       [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
       [--depth half|float] [--denoise off|oidn|scene] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
-      [--camera-path auto|tiled|per-view]
+      [--camera-path auto|tiled|per-view] [--verify]
       [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
                                                            --face-samples)
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
@@ -89,6 +89,10 @@ def parse(argv):
                    help="tiled: many views per render through an OSL custom camera (Blender "
                         "4.5+, views not denoised); per-view: one render per view; auto "
                         "(default): tiled where this Blender can")
+    c.add_argument("--verify", action="store_true",
+                   help="read every finished view back (its checksum, channels and finite "
+                        "values) and render again those that fail; without it a resume "
+                        "compares each view's size with the manifest's record")
     c.add_argument("--verbose", action="store_true", help="show Blender's render output")
     t = sub.add_parser("truth")
     t.add_argument("--views", required=True)
@@ -150,6 +154,32 @@ def check_budget_options(a):
     return budget.check_budget(budget.parse_size(a.budget))
 
 
+# Options that are not the capture's own (where, which part, how long, how loud): left out of
+# the command the manifest records for the packer's repair hint.
+_NOT_RECORDED = {"-o": 1, "--output": 1, "--shard": 1, "--max-views": 1, "--verify": 0,
+                 "--verbose": 0, "--pilot-only": 0}
+
+
+def recorded_command(argv):
+    """The manifest's "command": the scene (as given to ./cslf capture: $CSLF_SCENE, else the
+    .blend), the --blender spec ($CSLF_BLENDER_SPEC) and the capture options of argv."""
+    import bpy
+    if "--" in argv:
+        argv = argv[argv.index("--") + 1:]
+    if argv and argv[0] == "capture":
+        argv = argv[1:]
+    opts, k = [], 0
+    while k < len(argv):
+        name = argv[k].split("=", 1)[0]
+        if name in _NOT_RECORDED:
+            k += 1 + (_NOT_RECORDED[name] if "=" not in argv[k] else 0)
+            continue
+        opts.append(argv[k])
+        k += 1
+    return {"scene": os.environ.get("CSLF_SCENE") or bpy.data.filepath or None,
+            "blender": os.environ.get("CSLF_BLENDER_SPEC") or None, "options": opts}
+
+
 def main(argv):
     a = parse(argv)
     if a.cmd == "merge":
@@ -182,7 +212,8 @@ def main(argv):
             a.pilot_only, a.samples, a.box, a.margin, a.depth, shard, denoise, a.seed,
             a.max_views, quiet=not a.verbose, environment=a.environment,
             environment_size=a.environment_size, camera_path=a.camera_path, log=out.log,
-            progress=out.progress)
+            progress=out.progress, verify=a.verify)
+        cap.command = recorded_command(argv)
         cap.prepare()
         cap.run()
         return 0
@@ -191,7 +222,9 @@ def main(argv):
                          a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
                          pairs=pairs, environment=a.environment,
                          environment_size=a.environment_size, face_samples=a.face_samples,
-                         camera_path=a.camera_path, log=out.log, progress=out.progress)
+                         camera_path=a.camera_path, log=out.log, progress=out.progress,
+                         verify=a.verify)
+    cap.command = recorded_command(argv)
     cap.prepare()
     cap.run()
     return 0

@@ -98,6 +98,9 @@ case "${1:-}" in
   -*) die "$cmd: the scene comes first: cslf $cmd SCENE.blend ..." ;;
 esac
 BLENDER=$(blender_path)
+# the scene and Blender as given, for the repair command the manifest records ("command")
+CSLF_SCENE=$(realpath -- "$1" 2>/dev/null || echo "$1"); export CSLF_SCENE
+if [ "$spec" != default ]; then export CSLF_BLENDER_SPEC=$spec; else unset CSLF_BLENDER_SPEC; fi
 blend=$(scene_blend "$1"); shift
 need_oiio
 exec "$BLENDER" -b --factory-startup "$blend" --python-exit-code 1 --python "$CLI" -- "$cmd" "$@"

@@ -10,7 +10,7 @@ import json
 import os
 import shutil
 
-from . import geometry
+from . import geometry, integrity
 
 FORMAT = "cslf-capture"
 VERSION = 1
@@ -305,13 +305,22 @@ def settings_diff(a, b):
 
 
 def write_atomic(path, man):
+    """Write JSON man to path by a temporary name and a rename: a failure (a full disk) leaves
+    the previous file as it was and no temporary, and says which folder and its free space."""
     tmp = "%s.tmp.%d" % (path, os.getpid())
-    with open(tmp, "w") as f:
-        json.dump(man, f, indent=1, sort_keys=False)
-        f.write("\n")
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            json.dump(man, f, indent=1, sort_keys=False)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        integrity.remove_quietly(tmp)
+        if integrity.is_disk_full(e, path):
+            raise ManifestError(integrity.disk_full_message(
+                os.path.dirname(os.path.abspath(path)), os.path.basename(path))) from e
+        raise
 
 
 def read(path):
@@ -356,19 +365,40 @@ def merge(indirs, outdir, move=False, log=print):
         if diff:
             raise ManifestError("%s does not match %s: %s" % (p, parts[0][1], "; ".join(diff)))
     planned = all_views(face_samples_of(ref), captured_pairs(ref))
-    have = {}
+    # every view is read back (checksum against its record, size, channels, finite values;
+    # docs/capture.md, "Damaged views"); the first good copy of each is merged
+    cands = {}
     for d, p, man in parts:
         for v in man["views"]:
             src = os.path.join(d, v["file"])
-            if not (v.get("done") or os.path.exists(src)) or not os.path.exists(src):
-                continue
-            if v["name"] not in have:
-                have[v["name"]] = (d, v)
+            if os.path.exists(src):
+                cands.setdefault(v["name"], []).append((d, p, man, v))
+    width = int(ref["spatial_resolution"])
+    channels = integrity.expected_channels(ref)
+    have, damaged = {}, []
+    for v in planned:
+        for d, p, man, sv in cands.get(v["name"], []):
+            problem, rec = integrity.read_back(sv, os.path.join(d, sv["file"]), width, channels)
+            if problem is None:
+                have[v["name"]] = (d, sv, rec)
+                break
+            damaged.append((os.path.join(d, sv["file"]), problem, man.get("shard")))
     missing = [v["name"] for v in planned if v["name"] not in have]
     if missing:
         shards = sorted({(m["shard"] or {}).get("k", 0) for _, _, m in parts})
-        raise ManifestError("%d of %d views missing (e.g. %s); shards seen: %s"
-                            % (len(missing), len(planned), ", ".join(missing[:5]), shards))
+        bad = [x for x in damaged if os.path.basename(x[0])[:-4] in set(missing)]
+        msg = "%d of %d views missing (e.g. %s); shards seen: %s" % (
+            len(missing), len(planned), ", ".join(missing[:5]), shards)
+        if bad:
+            sh = sorted({"%d/%d" % (s["k"], s["m"]) for _, _, s in bad if s})
+            msg += ("; %d of them damaged (e.g. %s: %s): run the capture command of %s again "
+                    "with --verify (it re-renders only the damaged views), then merge again"
+                    % (len(bad), bad[0][0], bad[0][1],
+                       "shard(s) " + ", ".join(sh) if sh else "the capture"))
+        raise ManifestError(msg)
+    for path, problem, _ in damaged:
+        log("cslf capture: merge: %s: damaged (%s); another copy of the view is merged"
+            % (path, problem))
     env_src = _environment_source(ref, parts)  # before anything is moved: a failure loses nothing
     os.makedirs(os.path.join(outdir, "views"), exist_ok=True)
     out = copy.deepcopy(ref)
@@ -383,18 +413,33 @@ def merge(indirs, outdir, move=False, log=print):
     out["timing"] = timing
     views = []
     for v in planned:
-        d, sv = have[v["name"]]
+        d, sv, rec = have[v["name"]]
         src = os.path.join(d, v["file"])
         dst = os.path.join(outdir, v["file"])
         if os.path.abspath(src) != os.path.abspath(dst):
-            tmp = dst + ".tmp"
-            if move:
-                shutil.move(src, tmp)
-            else:
-                shutil.copyfile(src, tmp)
-            os.replace(tmp, dst)
+            tmp = os.path.join(os.path.dirname(dst), ".%s.tmp%d.exr"
+                               % (os.path.basename(dst)[:-4], os.getpid()))
+            try:
+                if move:
+                    shutil.move(src, tmp)
+                else:
+                    shutil.copyfile(src, tmp)
+                got = integrity.file_record(tmp)
+                if got != rec:
+                    raise ManifestError("%s: the copy of %s is %d bytes with CRC-32 %08x, the "
+                                        "view was %d bytes with %08x: the copy failed"
+                                        % (dst, src, got[0], got[1], rec[0], rec[1]))
+                os.replace(tmp, dst)
+            except (OSError, ManifestError) as e:
+                if move and os.path.exists(tmp) and not os.path.exists(src):
+                    os.replace(tmp, src)  # put it back: a failed merge loses nothing
+                integrity.remove_quietly(tmp)
+                if isinstance(e, OSError) and integrity.is_disk_full(e, dst):
+                    raise ManifestError(integrity.disk_full_message(outdir, dst)) from e
+                raise
         nv = dict(v)
         nv["done"] = True
+        integrity.set_record(nv, rec)
         for k in ("render_s", "cycles_render_s"):
             if k in sv:
                 nv[k] = sv[k]

@@ -19,7 +19,7 @@ import time
 import bpy
 import numpy as np
 
-from . import blender_scene, budget, geometry, manifest, tiled_camera
+from . import blender_scene, budget, geometry, integrity, manifest, tiled_camera
 
 try:
     import OpenImageIO as oiio
@@ -32,6 +32,10 @@ NO_HIT = 1e9  # Cycles writes 1e10 as depth where no sample of a pixel hit anyth
 
 class CaptureError(blender_scene.CaptureError):
     pass
+
+
+class DiskFullError(CaptureError):
+    """A write failed on a full file system (the message names the folder and its free space)."""
 
 
 CAMERA_PATHS = ("auto", "tiled", "per-view")  # --camera-path (tiled_camera.py)
@@ -128,7 +132,8 @@ def read_blender_exr(path, depth=True):
 
 
 def write_view_exr(path, rgba, depth, depth_type, attrs):
-    """Write R, G, B, A (half) and Z (half or float) with ZIP compression, atomically."""
+    """Write R, G, B, A (half) and Z (half or float) with ZIP compression, atomically.
+    Returns the file's (size in bytes, CRC-32), for the manifest."""
     h, w = depth.shape
     spec = oiio.ImageSpec(w, h, 5, oiio.HALF)
     spec.channelnames = ("R", "G", "B", "A", "Z")
@@ -146,20 +151,32 @@ def write_view_exr(path, rgba, depth, depth_type, attrs):
     data[:, :, :4] = np.clip(np.nan_to_num(rgba, nan=0.0, posinf=HALF_MAX, neginf=-HALF_MAX),
                              -HALF_MAX, HALF_MAX)
     data[:, :, 4] = depth
-    _write_exr_atomically(path, spec, data)
+    return _write_exr_atomically(path, spec, data)
 
 
 def _write_exr_atomically(path, spec, data):
-    """Write data under spec to a temporary name beside path, then rename it to path."""
+    """Write data under spec to a temporary name beside path, then rename it to path; returns
+    the file's (size, CRC-32), taken from the bytes renamed. A failure leaves no temporary
+    (and says so when the disk is full)."""
     d, b = os.path.split(path)
     tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
-    out = oiio.ImageOutput.create(tmp)
-    if out is None or not out.open(tmp, spec):
-        raise CaptureError("cannot write %s: %s" % (tmp, oiio.geterror()))
-    if not out.write_image(data):
-        raise CaptureError("cannot write %s: %s" % (tmp, out.geterror()))
-    out.close()
-    os.replace(tmp, path)
+    try:
+        out = oiio.ImageOutput.create(tmp)
+        if out is None or not out.open(tmp, spec):
+            raise CaptureError("cannot write %s: %s" % (tmp, oiio.geterror()))
+        ok = out.write_image(data)
+        err = out.geterror()
+        ok = out.close() is not False and ok
+        if not ok:
+            raise CaptureError("cannot write %s: %s" % (tmp, err or out.geterror()))
+        rec = integrity.file_record(tmp)
+        os.replace(tmp, path)
+        return rec
+    except BaseException as e:
+        integrity.remove_quietly(tmp)
+        if isinstance(e, Exception) and integrity.is_disk_full(e, d):
+            raise DiskFullError(integrity.disk_full_message(d, path)) from e
+        raise
 
 
 FLOAT_MAX = float(np.finfo(np.float32).max)
@@ -274,9 +291,15 @@ class Capture:
                  margin=0.01, depth_type="float", shard=None, denoise="off", seed=None,
                  max_views=None, quiet=True, log=None, pairs=None, environment="auto",
                  environment_size=1024, face_samples=None, grids=None, budget=None,
-                 camera_path="auto", progress=None):
+                 camera_path="auto", progress=None, verify=False):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
+        # --verify: read every finished view back (checksum, channels, finite values), not
+        # only compare its size with the manifest's record
+        self.verify = bool(verify)
+        # how the capture was started ({"scene", "options", "blender"}; capture_cli.py), for
+        # the repair command the packer prints on a damaged view
+        self.command = None
         self.N = int(angular)
         self.W = int(spatial)
         if self.N < 1 or self.W < 1:
@@ -382,6 +405,8 @@ class Capture:
         self.man = manifest.new_manifest(self.box, self.N, self.W, self.depth_type, render_info,
                                          scene_info, self.shard, self.pairs, world, env_w,
                                          self.grids, self.budget)
+        if self.command is not None:
+            self.man["command"] = self.command  # for the packer's repair hint (not a setting)
         self.log("cslf capture: sample grids: %s (%s); %d views%s"
                  % (geometry.grids_text(self.grids),
                     "chosen by --budget, N = %d, W = %d" % (self.N, self.W)
@@ -399,6 +424,7 @@ class Capture:
                                   for p in self.pairs)))
         os.makedirs(os.path.join(self.outdir, "views"), exist_ok=True)
         self.man_path = os.path.join(self.outdir, manifest.manifest_name(self.shard))
+        oldv = {}
         if os.path.exists(self.man_path):
             old = manifest.read(self.man_path)
             diff = manifest.settings_diff(old, self.man)
@@ -412,7 +438,7 @@ class Capture:
                 raise CaptureError(
                     "%s holds a capture with other settings (%s); use another -o directory or "
                     "the same settings to resume" % (self.man_path, "; ".join(diff[:6])))
-            oldv = {v["name"]: v for v in old.get("views", [])}
+            oldv.update({v["name"]: v for v in old.get("views", [])})
             for v in self.man["views"]:
                 for k in ("render_s", "cycles_render_s"):
                     if k in oldv.get(v["name"], {}):
@@ -420,12 +446,28 @@ class Capture:
             self.man["timing"] = old.get("timing", {})
         self.env_path = os.path.join(self.outdir, manifest.ENVIRONMENT)
         self.env_todo = manifest.renders_environment(self.man) and not self._environment_done()
-        ndone = manifest.mark_done_from_files(self.man, self.outdir)
+        # a finished view has a file of the size the manifest records (all read back with
+        # --verify, and those without a record); a damaged one is removed and rendered again
+        ndone, damaged, unrecorded = integrity.check_views(self.man, self.outdir, oldv,
+                                                           self.verify, self.log)
         self.man["complete"] = ndone == len(self.man["views"]) and not self.env_todo
         self.total = len(self.man["views"])
         self.todo = [v for v in self.man["views"] if not v["done"]]
-        if ndone:
-            self.log("cslf capture: resuming: %d of %d views already done" % (ndone, self.total))
+        if self.verify:
+            self.log("cslf capture: --verify: read back %d view file(s): %d good, %d damaged"
+                     % (ndone + len(damaged), ndone, len(damaged)))
+        elif unrecorded:
+            self.log("cslf capture: resuming: %d view(s) without a checksum in the manifest "
+                     "(finished after its last write) read back and recorded" % unrecorded)
+        if ndone or damaged:
+            self.log("cslf capture: resuming: %d of %d views already done%s"
+                     % (ndone, self.total, "; %d damaged view(s) to render again (%s)"
+                        % (len(damaged), ", ".join(n for n, _ in damaged[:5])
+                           + (", ..." if len(damaged) > 5 else "")) if damaged else ""))
+        # what each view file was when recorded: a file replaced since (another process
+        # writing the same views) is recorded again at the end
+        self.seen = {v["name"]: integrity.stat_key(os.path.join(self.outdir, v["file"]))
+                     for v in self.man["views"] if v["done"]}
         if manifest.renders_environment(self.man) and not self.env_todo:
             self.log("cslf capture: resuming: %s already done" % manifest.ENVIRONMENT)
         manifest.write_atomic(self.man_path, self.man)
@@ -502,7 +544,8 @@ class Capture:
         attrs.update({"cslf.view": v["name"], "cslf.m": v["m"], "cslf.i": v["i"],
                       "cslf.j": v["j"], "cslf.n": v["n"],
                       "cslf.depth": "ray distance from the sample point"})
-        write_view_exr(os.path.join(self.outdir, v["file"]), rgba, depth, self.depth_type, attrs)
+        self._wrote(v, write_view_exr(os.path.join(self.outdir, v["file"]), rgba, depth,
+                                      self.depth_type, attrs))
         t2 = time.time()
         cr = _parse_time(meta.get("cycles.ViewLayer.render_time"))
         cs = _parse_time(meta.get("cycles.ViewLayer.synchronization_time"))
@@ -516,6 +559,11 @@ class Capture:
         self.stats["cycles_render_s"] += cr or 0.0
         self.stats["cycles_sync_s"] += cs or 0.0
         self.stats["cycles_total_s"] += ct or 0.0
+
+    def _wrote(self, v, rec):
+        """View v's file is written: its size and checksum go to the manifest."""
+        integrity.set_record(v, rec)
+        self.seen[v["name"]] = integrity.stat_key(os.path.join(self.outdir, v["file"]))
 
     def _stop(self):
         if self.cancelled:
@@ -594,8 +642,8 @@ class Capture:
             attrs.update({"cslf.view": v["name"], "cslf.m": v["m"], "cslf.i": v["i"],
                           "cslf.j": v["j"], "cslf.n": v["n"],
                           "cslf.depth": "ray distance from the sample point"})
-            write_view_exr(os.path.join(self.outdir, v["file"]), px, depth, self.depth_type,
-                           attrs)
+            self._wrote(v, write_view_exr(os.path.join(self.outdir, v["file"]), px, depth,
+                                          self.depth_type, attrs))
             v["done"] = True
             v["render_s"] = round(share + time.time() - t2, 4)
             if cr is not None:
@@ -612,7 +660,7 @@ class Capture:
             self.t_views = time.time()
             yield (self.done_start, self.total, None,
                    "cslf capture: environment map done in %.2f s" % self.env_s)
-        for v in self._render_todo():
+        for v in self._guard_disk(self._render_todo()):
             self.rendered += 1
             done = self.done_start + self.rendered
             el = time.time() - self.t_views
@@ -630,6 +678,26 @@ class Capture:
                 self.last_manifest = time.time()
             yield done, self.total, v, text
 
+    def _guard_disk(self, views):
+        """The views of views (a generator); any failure first removes this process's
+        temporaries, and one on a full file system becomes a DiskFullError naming the folder
+        and its free space (what is done stays done: resume after freeing space)."""
+        while True:
+            try:
+                v = next(views)
+            except StopIteration:
+                return
+            except BaseException as e:
+                integrity.remove_quietly(self.tmp_blender)
+                if isinstance(e, DiskFullError) or not isinstance(e, Exception):
+                    raise
+                low = max(1 << 20, 64 * self.W * self.W * 16)
+                if integrity.is_disk_full(e, self.outdir, low):
+                    raise DiskFullError(integrity.disk_full_message(
+                        os.path.join(self.outdir, "views"), "the next view (%s)" % e)) from e
+                raise
+            yield v
+
     def run(self):
         for _ in self.steps():
             pass
@@ -638,10 +706,29 @@ class Capture:
     def finish(self):
         if os.path.exists(self.tmp_blender):
             os.remove(self.tmp_blender)
+        # a view file replaced since it was recorded (another process on the same folder
+        # rendered it too) is recorded again from the file there, read back whole
+        for v in self.man["views"]:
+            path = os.path.join(self.outdir, v["file"])
+            key = integrity.stat_key(path)
+            if key is not None and key != self.seen.get(v["name"]):
+                integrity.drop_record(v)
+                problem, rec = integrity.read_back(v, path, self.W,
+                                                   integrity.expected_channels(self.man))
+                if problem is None:
+                    integrity.set_record(v, rec)
+                    self.seen[v["name"]] = key
+                else:
+                    self.log("cslf capture: %s: damaged view: %s (run the same command "
+                             "again to render it)" % (v["file"], problem))
+                    integrity.remove_quietly(path)
         wall = time.time() - self.t_start
         vwall = wall - (self.env_s or 0.0)  # the views' share
         n = self.rendered
         ndone = manifest.mark_done_from_files(self.man, self.outdir)
+        for v in self.man["views"]:
+            if not v["done"]:
+                integrity.drop_record(v)
         self.man["complete"] = ndone == self.total and not self.env_todo
         t = dict(self.man.get("timing") or {})
         if self.env_s is not None:
@@ -740,9 +827,11 @@ class BudgetCapture:
                  pilot_only=False, samples=None, box_mode="cube", margin=0.01,
                  depth_type="float", shard=None, denoise="off", seed=None, max_views=None,
                  quiet=True, log=None, environment="auto", environment_size=1024,
-                 camera_path="auto", progress=None):
+                 camera_path="auto", progress=None, verify=False):
         self.scene = scene
         self.outdir = os.path.abspath(outdir)
+        self.verify = bool(verify)
+        self.command = None
         self.camera_path = camera_path
         self.budget_bytes = int(budget_bytes)
         self.pilot_samples = int(pilot_samples)
@@ -815,7 +904,8 @@ class BudgetCapture:
                              self.pilot_samples, self.box_mode, self.margin, self.depth_type,
                              None, self.denoise, self.seed, None, self.quiet, self._pilot_log,
                              None, "never", 1024, "proportional",
-                             camera_path=self.camera_path, progress=self._pilot_progress)
+                             camera_path=self.camera_path, progress=self._pilot_progress,
+                             verify=self.verify)
         self.pilot.cancelled = self._cancelled
         self.pilot.prepare()
         if not self.pilot.todo:
@@ -857,7 +947,9 @@ class BudgetCapture:
                             self.shard, self.denoise, self.seed, self.max_views, self.quiet,
                             self.log, None, self.environment, self.environment_size,
                             grids=ch["face_samples"], budget=self.record,
-                            camera_path=self.camera_path, progress=self.progress)
+                            camera_path=self.camera_path, progress=self.progress,
+                            verify=self.verify)
+        self.main.command = self.command
         self.main.prepare()
         self.total = self.main.total
         self.todo = self.main.todo
