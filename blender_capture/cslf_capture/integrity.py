@@ -138,9 +138,10 @@ def check_views(man, outdir, old, verify=False, log=print):
     for v in man["views"]:
         path = os.path.join(outdir, v["file"])
         ov = old.get(v["name"]) or {}
+        orec = (ov["bytes"], ov["crc32"]) if has_record(ov) and ov.get("done", True) else None
         drop_record(v)
-        if has_record(ov) and ov.get("done", True):
-            set_record(v, (ov["bytes"], ov["crc32"]))
+        if orec is not None:
+            set_record(v, orec)
         if not os.path.exists(path):
             v["done"] = False
             drop_record(v)
