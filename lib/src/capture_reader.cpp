@@ -1,6 +1,8 @@
 #include "cslf/capture_reader.h"
 
 #include <algorithm>
+#include <cctype>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cslf/atomic_file.h"
+#include "cslf/block_codec.h"
 #include "cslf/error.h"
 #include "cslf/parallel.h"
 
@@ -30,6 +33,39 @@ namespace {
 [[noreturn]] void fail(const fs::path& file, const std::string& problem) {
     throw Error(file.string() + ": " + problem);
 }
+
+// A word for a POSIX shell: as it is when it is safe, else single-quoted.
+std::string shellWord(const std::string& w) {
+    const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
+    });
+    if (plain) return w;
+    std::string q = "'";
+    for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+}  // namespace
+
+std::string captureRepairCommand(const fs::path& dir, const json& command) {
+    const std::string tail = " (it reads every view back and renders again only those that fail)";
+    if (command.is_object() && command.contains("scene") && command["scene"].is_string() &&
+        command.contains("options") && command["options"].is_array()) {
+        std::string cmd = "./cslf capture " + shellWord(command["scene"].get<std::string>()) + " -o " +
+                          shellWord(dir.string());
+        if (command.contains("blender") && command["blender"].is_string()) {
+            cmd += " --blender " + shellWord(command["blender"].get<std::string>());
+        }
+        for (const json& o : command["options"]) {
+            if (o.is_string()) cmd += " " + shellWord(o.get<std::string>());
+        }
+        return "to repair: " + cmd + " --verify" + tail;
+    }
+    return "to repair: run the capture again with --verify: ./cslf capture SCENE -o " +
+           shellWord(dir.string()) + " --verify with the options it was made with" + tail;
+}
+
+namespace {
 
 std::string typeName(const json& v) {
     if (v.is_number_integer()) return "integer " + v.dump();
@@ -307,8 +343,17 @@ Capture openCapture(const fs::path& dirIn) {
         }
         if (seen[std::size_t(g)]) fail(mf, "view " + name + " is listed twice");
         seen[std::size_t(g)] = true;
-        cap.views[std::size_t(g)] = {id, dirIn / fs::path(file.get<std::string>())};
+        CaptureView cv{id, dirIn / fs::path(file.get<std::string>())};
+        // the file's record (size and CRC-32), when the capture wrote one
+        if (v.contains("bytes") || v.contains("crc32")) {
+            cv.bytes = integerIn(mf, member(mf, v, "bytes", where), where + "bytes", 0,
+                                 std::numeric_limits<std::int64_t>::max() / 2);
+            cv.crc32 = std::uint32_t(integerIn(mf, member(mf, v, "crc32", where), where + "crc32", 0,
+                                               0xFFFFFFFFll));
+        }
+        cap.views[std::size_t(g)] = cv;
     }
+    cap.repair = captureRepairCommand(dirIn, man.contains("command") ? man["command"] : json());
     std::size_t missing = 0, expected = 0;
     std::string example;
     for (std::size_t g = 0; g < total; ++g) {
@@ -325,20 +370,40 @@ Capture openCapture(const fs::path& dirIn) {
                      std::to_string(missing) + ", e.g. " + example);
     }
     missing = 0;
+    std::size_t damaged = 0;
+    std::string damagedExample;
     const CaptureView* first = nullptr;
     for (const CaptureView& v : cap.views) {
         if (v.file.empty()) continue;
         if (!first) first = &v;
-        if (!fs::is_regular_file(v.file, ec) && missing++ == 0) example = v.file.string();
+        if (!fs::is_regular_file(v.file, ec)) {
+            if (missing++ == 0) example = v.file.string();
+            continue;
+        }
+        const std::uintmax_t size = fs::file_size(v.file, ec);
+        if (v.bytes >= 0 && !ec && size != std::uintmax_t(v.bytes) && damaged++ == 0) {
+            damagedExample = v.file.string() + ": damaged view: the file is " + std::to_string(size) +
+                             " bytes, the manifest records " + std::to_string(v.bytes);
+        }
     }
     if (missing > 0) {
         fail(example, "view image is missing" +
                           (missing > 1 ? " (" + std::to_string(missing) + " of " +
                                              std::to_string(expected) + " view images are missing)"
-                                       : std::string()));
+                                       : std::string()) + "; " + cap.repair);
+    }
+    if (damaged > 0) {
+        throw Error(damagedExample +
+                    (damaged > 1 ? " (" + std::to_string(damaged) + " of " + std::to_string(expected) +
+                                       " view files have another size than the manifest records)"
+                                 : std::string()) + "; " + cap.repair);
     }
     ExrChannels ch;
-    cap.hasDepth = openExr(first->file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
+    try {
+        cap.hasDepth = openExr(first->file, cap.res.spatial, ch)->spec().nchannels > 0 && ch.z >= 0;
+    } catch (const Error& e) {
+        throw Error(std::string(e.what()) + "; " + cap.repair);
+    }
     return cap;
 }
 
@@ -415,9 +480,31 @@ void writeEnvironmentExr(const fs::path& file, const EnvironmentMap& map) {
     });
 }
 
-void readCaptureView(const Capture& cap, int g, std::span<glm::vec4> rgba, std::span<float> depth,
-                     const CaptureReadOptions& options, CaptureStats& stats) {
-    const fs::path& file = cap.views[std::size_t(g)].file;
+namespace {
+
+void readCaptureViewUnchecked(const Capture& cap, int g, std::span<glm::vec4> rgba,
+                              std::span<float> depth, const CaptureReadOptions& options,
+                              CaptureStats& stats) {
+    const CaptureView& view = cap.views[std::size_t(g)];
+    const fs::path& file = view.file;
+    if (view.bytes >= 0) {
+        std::ifstream in(file, std::ios::binary);
+        if (!in) fail(file, "cannot open the view image for reading");
+        std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        if (in.bad()) fail(file, "cannot read the view image");
+        if (std::int64_t(bytes.size()) != view.bytes) {
+            fail(file, "damaged view: the file is " + std::to_string(bytes.size()) +
+                           " bytes, the manifest records " + std::to_string(view.bytes));
+        }
+        const std::uint32_t crc =
+            crc32(std::span<const std::byte>(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()));
+        if (crc != view.crc32) {
+            char buf[128];
+            std::snprintf(buf, sizeof buf, "damaged view: its CRC-32 is %08x, the manifest records %08x",
+                          unsigned(crc), unsigned(view.crc32));
+            fail(file, buf);
+        }
+    }
     const int w = cap.res.spatial;
     ExrChannels ch;
     auto in = openExr(file, w, ch);
@@ -479,6 +566,18 @@ void readCaptureView(const Capture& cap, int g, std::span<glm::vec4> rgba, std::
     stats.alphaAbove1 += above;
     stats.nonFinite += nonFinite;
     stats.badDepth += badDepth;
+}
+
+}  // namespace
+
+void readCaptureView(const Capture& cap, int g, std::span<glm::vec4> rgba, std::span<float> depth,
+                     const CaptureReadOptions& options, CaptureStats& stats) {
+    try {
+        readCaptureViewUnchecked(cap, g, rgba, depth, options, stats);
+    } catch (const Error& e) {
+        if (cap.repair.empty()) throw;
+        throw Error(std::string(e.what()) + "; " + cap.repair);
+    }
 }
 
 LightField readCapture(const fs::path& dir, const CaptureReadOptions& options,

@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -740,7 +741,7 @@ void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile
     const auto head = encodeHeader(h);
     writeAtomically(file, [&](const std::filesystem::path& temp) {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out) fail(file.string(), "cannot open for writing");
+        if (!out) fail(file.string(), std::string("cannot open for writing: ") + std::strerror(errno));
         std::uint64_t at = 0;
         const std::vector<std::byte> zeros(kPayloadAlignment);
         // Zeros up to `offset`, then the section.
@@ -755,7 +756,23 @@ void writeLightFieldFile(const std::filesystem::path& file, const LightFieldFile
         if (h.depthResolution > 0) section(h.depthOffset, depth);
         if (h.environmentWidth > 0) section(h.environmentOffset, environment);
         out.close();
-        if (!out) fail(file.string(), "cannot write (disk full?)");
+        if (!out) {
+            const int err = errno;
+            const std::filesystem::path folder = std::filesystem::absolute(file).parent_path();
+            std::error_code ec;
+            const auto space = std::filesystem::space(folder, ec);
+            const std::uint64_t needed = at;
+            if (err == ENOSPC || err == EDQUOT || (!ec && space.available < needed)) {
+                fail(file.string(), "cannot write: no space left on the device: the file system of " +
+                                        folder.string() + " has " +
+                                        (ec ? std::string("an unknown number of") : std::to_string(space.available)) +
+                                        " bytes free, the file needs " + std::to_string(needed) +
+                                        "; nothing was written (no half-written file is left): free some "
+                                        "space and pack again");
+            }
+            fail(file.string(), std::string("cannot write: ") + (err ? std::strerror(err) : "I/O error") +
+                                    "; nothing was written (no half-written file is left)");
+        }
     });
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
 
+#include "cslf/block_codec.h"
 #include "cslf/error.h"
 #include "test_util.h"
 
@@ -395,6 +396,82 @@ TEST(CaptureReader, BadViewImages) {
     writeCaptureView(v0, 8, px64, {}, true);
     EXPECT_FALSE(openCapture(dir).hasDepth);
     EXPECT_EQ(readError(dir), "");
+}
+
+// The capture's record of every view file (docs/capture.md, "Damaged views"), as
+// blender_capture/cslf_capture/integrity.py writes it: size and CRC-32 of the file's bytes.
+void addRecords(const fs::path& dir, json command = nullptr) {
+    json j = loadManifest(dir);
+    for (json& v : j["views"]) {
+        const auto b = test::readBytes(dir / v["file"].get<std::string>());
+        v["bytes"] = b.size();
+        v["crc32"] = crc32(b);
+    }
+    if (!command.is_null()) j["command"] = command;
+    saveManifest(dir, j);
+}
+
+TEST(CaptureReader, Crc32IsZlibs) {
+    const std::string s = "123456789";
+    EXPECT_EQ(crc32(std::span<const std::byte>(reinterpret_cast<const std::byte*>(s.data()), s.size())),
+              0xCBF43926u);
+}
+
+TEST(CaptureReader, DamagedViewsAreRefusedWithTheRepairCommand) {
+    const fs::path dir = makeCapture(scratchDir());
+    addRecords(dir, {{"scene", "/work/scenes/my scene.blend"}, {"blender", "4.5"},
+                     {"options", {"--angular", "2", "--spatial", "8", "--pairs=-Y:+Y"}}});
+    EXPECT_EQ(readError(dir), "");
+    const std::string repair = "to repair: ./cslf capture '/work/scenes/my scene.blend' -o " + dir.string() +
+                               " --blender 4.5 --angular 2 --spatial 8 --pairs=-Y:+Y --verify";
+    const fs::path v = dir / "views" / "m3_i1_j0_n2.exr";
+    const auto original = test::readBytes(v);
+    // overwritten with seven bytes (a failed copy): found from its size, before any pixel is read
+    test::writeBytes(v, std::vector<std::byte>(7, std::byte(0x41)));
+    EXPECT_ERROR(openError(dir), v,
+                 "damaged view: the file is 7 bytes, the manifest records " + std::to_string(original.size()));
+    EXPECT_NE(openError(dir).find(repair), std::string::npos) << openError(dir);
+    // truncated
+    test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + 100));
+    EXPECT_ERROR(openError(dir), v, "the file is 100 bytes");
+    // the same size, other bytes: the CRC-32 when the view is read
+    auto flipped = original;
+    flipped[flipped.size() / 2] ^= std::byte(0x01);
+    test::writeBytes(v, flipped);
+    EXPECT_EQ(openError(dir), "");
+    EXPECT_ERROR(readError(dir), v, "damaged view: its CRC-32 is ");
+    EXPECT_NE(readError(dir).find(repair), std::string::npos) << readError(dir);
+    // deleted
+    fs::remove(v);
+    EXPECT_ERROR(openError(dir), v, "view image is missing; " + repair);
+    test::writeBytes(v, original);
+    EXPECT_EQ(readError(dir), "");
+    // several of another size: counted
+    fs::resize_file(dir / "views" / "m0_i0_j0_n1.exr", 3);
+    fs::resize_file(dir / "views" / "m5_i1_j1_n4.exr", 3);
+    EXPECT_NE(openError(dir).find("(2 of 120 view files have another size than the manifest records)"),
+              std::string::npos) << openError(dir);
+    // a record of the wrong type is a manifest error
+    json j = loadManifest(dir);
+    j["views"][3]["crc32"] = "beef";
+    saveManifest(dir, j);
+    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"views[3].crc32\" must be an integer");
+}
+
+TEST(CaptureReader, WithoutARecordedCommandTheRepairIsTheGeneralForm) {
+    const fs::path dir = makeCapture(scratchDir());
+    addRecords(dir);
+    const fs::path v = dir / "views" / "m0_i1_j1_n5.exr";
+    test::writeBytes(v, std::vector<std::byte>(7));
+    EXPECT_ERROR(openError(dir), v, "damaged view: the file is 7 bytes");
+    EXPECT_NE(openError(dir).find("to repair: run the capture again with --verify: ./cslf capture SCENE -o " +
+                                  dir.string() + " --verify with the options it was made with"),
+              std::string::npos) << openError(dir);
+    // a capture without records (older, or unpacked): the image's own checks, with the hint
+    makeCapture(dir);
+    test::writeBytes(v, std::vector<std::byte>(7));
+    EXPECT_ERROR(readError(dir), v, "cannot read the view image");
+    EXPECT_NE(readError(dir).find("--verify"), std::string::npos) << readError(dir);
 }
 
 TEST(CaptureReader, NanInfAndNegativePixels) {

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include "cslf/block_codec.h"
 #include "cslf/error.h"
 #include "test_util.h"
 
@@ -277,6 +279,67 @@ TEST(Cli, BadCapturesFailCleanly) {
     // Bad command lines exit non-zero too.
     EXPECT_NE(runPack(pack + " --codec bc9").status, 0);
     EXPECT_NE(runPack("").status, 0);
+}
+
+TEST(Cli, DamagedViewIsRefusedWithTheRepairCommand) {
+    const fs::path dir = scratchDir();
+    const fs::path out = dir / "out";
+    fs::create_directories(out);
+    const fs::path cap = makeCapture(dir / "capture");
+    json j;
+    {
+        std::ifstream in(cap / "manifest.json");
+        j = json::parse(in);
+    }
+    for (json& v : j["views"]) {
+        const auto b = test::readBytes(cap / v["file"].get<std::string>());
+        v["bytes"] = b.size();
+        v["crc32"] = crc32(b);
+    }
+    j["command"] = {{"scene", "/s/scene.blend"}, {"blender", nullptr}, {"options", {"--angular", "2"}}};
+    std::ofstream(cap / "manifest.json") << j.dump();
+    const std::string pack = q(cap) + " -o " + q(out / "scene.cslf");
+    const fs::path v = cap / "views" / "m2_i0_j1_n3.exr";
+    const auto original = test::readBytes(v);
+    const std::string repair = "to repair: ./cslf capture /s/scene.blend -o " + cap.string() + " --angular 2 --verify";
+    test::writeBytes(v, std::vector<std::byte>(7));
+    expectPackFails(pack, out, v.string(), "damaged view: the file is 7 bytes, the manifest records");
+    expectPackFails(pack, out, v.string(), repair);
+    auto bad = original;
+    bad[bad.size() - 20] ^= std::byte(0x10);
+    test::writeBytes(v, bad);
+    expectPackFails(pack, out, v.string(), "damaged view: its CRC-32 is");
+    expectPackFails(pack, out, v.string(), repair);
+    test::writeBytes(v, original);
+    const Result r = runPack(pack);
+    EXPECT_EQ(r.status, 0) << r.output;
+}
+
+// The packer's output on a file system that fills up: a clear error naming the folder and its
+// free space, no half-written file; packing again once there is space works. Needs root (it
+// mounts a small tmpfs).
+TEST(Cli, FullDiskLeavesNoHalfWrittenOutput) {
+    if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    const fs::path mnt = dir / "small";
+    fs::create_directories(mnt);
+    if (std::system(("mount -t tmpfs -o size=16k tmpfs " + q(mnt) + " 2>/dev/null").c_str()) != 0) {
+        GTEST_SKIP() << "cannot mount a tmpfs here";
+    }
+    const std::string pack = q(cap) + " -o " + q(mnt / "scene.cslf") + " --codec rgba16f --depth full";
+    const Result r = runPack(pack);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("cslf-pack: error: " + (mnt / "scene.cslf").string() +
+                            ": cannot write: no space left on the device: the file system of " + mnt.string() +
+                            " has "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" bytes free, the file needs "), std::string::npos) << r.output;
+    EXPECT_EQ(entries(mnt), 0u) << "a half-written output was left";
+    EXPECT_EQ(std::system(("mount -o remount,size=4m " + q(mnt)).c_str()), 0);
+    const Result again = runPack(pack);
+    EXPECT_EQ(again.status, 0) << again.output;
+    EXPECT_EQ(entries(mnt), 1u);
+    EXPECT_EQ(std::system(("umount " + q(mnt)).c_str()), 0);
 }
 
 TEST(Cli, BadPackedFilesFailCleanly) {

@@ -30,6 +30,10 @@ inline constexpr int kMaxCaptureSpatial = 8192;
 struct CaptureView {
     ViewId id;
     std::filesystem::path file;  // absolute or relative to the working directory
+    // The manifest's record of the file ("bytes", "crc32": CRC-32 of all its bytes), when it
+    // has one (docs/capture.md, "Damaged views"); bytes < 0: none.
+    std::int64_t bytes = -1;
+    std::uint32_t crc32 = 0;
 };
 
 struct Capture {
@@ -45,6 +49,9 @@ struct Capture {
     int environmentWidth = 0;
     std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
                                      // a pair not captured has an empty file name
+    // How to repair a damaged or missing view: the capture command with --verify, from the
+    // manifest's "command" when it has one (captureRepairCommand). Ends every view error.
+    std::string repair;
 
     bool captured(int g) const {
         return pairCaptured[std::size_t(pairOfGlobalIndex(g, res))];
@@ -67,11 +74,13 @@ struct CaptureStats {
 
 // Parses and checks DIR/manifest.json: format, version, complete, box, resolutions, captured
 // pairs, world colour, every view of a captured pair listed exactly once, done and present on
-// disk; probes the first view for its channels.
+// disk with the size the manifest records; probes the first view for its channels.
 Capture openCapture(const std::filesystem::path& dir);
 
 // Reads captured view g into rgba (W*W, row 0 at t smallest) and, when depth is not empty,
-// its Z (W*W). Thread-safe.
+// its Z (W*W); first checks the file's size and CRC-32 against the manifest's record, when
+// it has one. Every problem is an Error naming the file, the problem and capture.repair.
+// Thread-safe.
 void readCaptureView(const Capture& capture, int g, std::span<glm::vec4> rgba,
                      std::span<float> depth, const CaptureReadOptions& options,
                      CaptureStats& stats);
@@ -101,6 +110,9 @@ void writeCapture(const std::filesystem::path& dir, const LightField& lf,
                   const nlohmann::json& extra = nlohmann::json::object());
 
 std::string viewName(const ViewId& v);  // m{m}_i{i}_j{j}_n{n}
+// "to repair: ./cslf capture SCENE -o DIR OPTIONS --verify ..." from a manifest's "command"
+// ({"scene", "blender", "options"}; null or absent: the general form).
+std::string captureRepairCommand(const std::filesystem::path& dir, const nlohmann::json& command);
 // Global view index g of a view (sample_grid.h): base(pair) + j Nu + i.
 constexpr int globalIndex(const ViewId& v, const Resolution& res) {
     return globalViewIndex(res, facePairIndex(v.m, v.n), v.i, v.j);
