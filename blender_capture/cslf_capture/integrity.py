@@ -75,20 +75,21 @@ def expected_channels(man):
     return list(img.get("channels") or ["R", "G", "B", "A"])
 
 
-def content_problem(path, width, channels):
-    """None when the EXR reads back whole with these channels, width x width pixels, finite
-    colour and depth that is not NaN or negative (+inf: nothing hit), else what is wrong.
-    Without OpenImageIO: None (not checked)."""
+def content_problem(path, width, channels, height=None):
+    """None when the EXR reads back whole with these channels, width x height pixels (height
+    None: width), finite colour and depth that is not NaN or negative (+inf: nothing hit),
+    else what is wrong. Without OpenImageIO: None (not checked)."""
     if oiio is None:
         return None
+    height = width if height is None else height
     inp = oiio.ImageInput.open(path)
     if inp is None:
         return "cannot read it (%s)" % oiio.geterror().replace("\n", " ").strip()
     try:
         spec = inp.spec()
-        if (spec.width, spec.height) != (width, width):
+        if (spec.width, spec.height) != (width, height):
             return "it is %d x %d pixels, the manifest says %d x %d" % (
-                spec.width, spec.height, width, width)
+                spec.width, spec.height, width, height)
         names = list(spec.channelnames)
         lacking = [c for c in channels if c not in names]
         if lacking:
@@ -98,7 +99,7 @@ def content_problem(path, width, channels):
             return "cannot read its pixels (%s)" % inp.geterror().replace("\n", " ").strip()
     finally:
         inp.close()
-    px = np.asarray(px).reshape(width, width, len(names))
+    px = np.asarray(px).reshape(height, width, len(names))
     for c in channels:
         x = px[:, :, names.index(c)]
         bad = np.isnan(x) | (x < 0) if c == "Z" else ~np.isfinite(x)

@@ -155,9 +155,10 @@ def write_view_exr(path, rgba, depth, depth_type, attrs):
 
 
 def _write_exr_atomically(path, spec, data):
-    """Write data under spec to a temporary name beside path, then rename it to path; returns
-    the file's (size, CRC-32), taken from the bytes renamed. A failure leaves no temporary
-    (and says so when the disk is full)."""
+    """Write data under spec to a temporary name beside path, read it back whole, then rename
+    it to path; returns the file's (size, CRC-32), taken from the bytes renamed. A failure
+    leaves no temporary (and says so when the disk is full). The read-back matters: on a full
+    disk the EXR writer can report success for a file cut short."""
     d, b = os.path.split(path)
     tmp = os.path.join(d, ".%s.tmp%d.exr" % (b[:-4], os.getpid()))
     try:
@@ -169,6 +170,10 @@ def _write_exr_atomically(path, spec, data):
         ok = out.close() is not False and ok
         if not ok:
             raise CaptureError("cannot write %s: %s" % (tmp, err or out.geterror()))
+        problem = integrity.content_problem(tmp, spec.width, list(spec.channelnames),
+                                            spec.height)
+        if problem is not None:
+            raise CaptureError("%s was written but does not read back: %s" % (path, problem))
         rec = integrity.file_record(tmp)
         os.replace(tmp, path)
         return rec

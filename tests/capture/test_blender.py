@@ -27,6 +27,7 @@ sys.path.insert(0, HERE)
 
 from cslf_capture import budget as bg  # noqa: E402
 from cslf_capture import geometry as g  # noqa: E402
+from cslf_capture import integrity  # noqa: E402
 from cslf_capture import manifest as mf  # noqa: E402
 
 from scenes import (HDRI_H, HDRI_W, MARKER, MARKER_EDGE, MARKER_LONG, MARKER_TIGHT,  # noqa: E402
@@ -381,6 +382,14 @@ class TightBox(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+def assert_records_match(tc, outdir, man):
+    """Every view of man is done, with the size and CRC-32 of its file on disk."""
+    for v in man["views"]:
+        tc.assertTrue(v["done"], v["name"])
+        tc.assertEqual((v.get("bytes"), v.get("crc32")),
+                       integrity.file_record(os.path.join(outdir, v["file"])), v["name"])
+
+
 class Reliability(unittest.TestCase):
     """Resume after a killed run, settings mismatch, shards and merge, nothing visible."""
 
@@ -406,7 +415,13 @@ class Reliability(unittest.TestCase):
         first = sorted(glob.glob(os.path.join(out, "views", "*.exr")))
         self.assertEqual(len(first), 25)
         mtimes = {f: os.stat(f).st_mtime_ns for f in first}
+        # the 25 views came after the manifest's last write (every 15 s): no record of them
+        killed = {v["name"]: v for v in mf.read(os.path.join(out, "manifest.json"))["views"]}
+        self.assertFalse(any(integrity.has_record(v) for v in killed.values()))
         p = capture(self.blend, out, *self.args)
+        # read back whole once (checksum, channels, finite values), then recorded
+        self.assertIn("resuming: 25 view(s) without a checksum in the manifest (finished after "
+                      "its last write) read back and recorded", p.stdout)
         self.assertIn("resuming: 25 of 120 views already done", p.stdout)
         self.assertIn("rendered 95 views", p.stdout)
         for f, t in mtimes.items():
@@ -414,6 +429,7 @@ class Reliability(unittest.TestCase):
         man = mf.read(os.path.join(out, "manifest.json"))
         self.assertTrue(man["complete"])
         self.assertEqual(len(glob.glob(os.path.join(out, "views", "*"))), 120)
+        assert_records_match(self, out, man)
         # nothing left: a third run renders nothing
         p = capture(self.blend, out, *self.args)
         self.assertNotIn("rendered", p.stdout)
@@ -424,6 +440,158 @@ class Reliability(unittest.TestCase):
         self.assertIn("cslf capture: error:", p.stderr)
         self.assertIn("other settings", p.stderr)
         self.assertIn("samples", p.stderr)
+
+    def test_damaged_views_are_rendered_again(self):
+        """Overwritten (7 bytes), truncated or deleted: the same command renders only those
+        again; the same size with other bytes: --verify. The packer refuses each with the
+        command that repairs it. The capture then packs."""
+        out = os.path.join(self.tmp, "damaged")
+        args = ["--angular", "1", "--spatial", "8", "--samples", "1", "--seed", "5"]
+        capture(self.blend, out, *args)
+        man = mf.read(os.path.join(out, "manifest.json"))
+        assert_records_match(self, out, man)
+        path = {v["name"]: os.path.join(out, v["file"]) for v in man["views"]}
+        names = sorted(path)
+        over, trunc, gone, flip = names[3], names[11], names[20], names[27]
+        with open(path[over], "wb") as f:
+            f.write(b"garbage")
+        with open(path[trunc], "r+b") as f:
+            f.truncate(os.path.getsize(path[trunc]) // 2)
+        size = os.path.getsize(path[flip])
+        with open(path[flip], "r+b") as f:
+            f.seek(size // 2)
+            b = f.read(1)
+            f.seek(size // 2)
+            f.write(bytes([b[0] ^ 0x20]))
+        pack = os.environ.get("CSLF_PACK")
+        if pack:
+            p = run([pack, out, "-o", os.path.join(self.tmp, "damaged.cslf")], check=False)
+            self.assertEqual(p.returncode, 1, p.stdout)
+            self.assertIn("damaged view: the file is 7 bytes, the manifest records", p.stderr)
+            self.assertIn(path[over], p.stderr)
+            self.assertIn("to repair: ./cslf capture %s -o %s --angular 1 --spatial 8 --samples 1 "
+                          "--seed 5 --verify" % (self.blend, out), p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(self.tmp, "damaged.cslf")))
+        os.remove(path[gone])
+        if pack:
+            p = run([pack, out, "-o", os.path.join(self.tmp, "damaged.cslf")], check=False)
+            self.assertEqual(p.returncode, 1, p.stdout)
+            self.assertIn("%s: view image is missing; to repair: ./cslf capture" % path[gone],
+                          p.stderr)
+        before = {n: os.stat(f) for n, f in path.items() if os.path.exists(f)}
+        p = capture(self.blend, out, *args)
+        self.assertIn("%s: damaged view: the file is 7 bytes, the manifest records"
+                      % man["views"][[v["name"] for v in man["views"]].index(over)]["file"], p.stdout)
+        self.assertIn("damaged view: the file is %d bytes" % (before[trunc].st_size), p.stdout)
+        self.assertIn("resuming: 27 of 30 views already done; 2 damaged view(s) to render again",
+                      p.stdout)
+        self.assertIn("rendered 3 views", p.stdout)
+        self.assertIn("30 of 30 views done (complete)", p.stdout)
+        for n, st in before.items():
+            again = os.stat(path[n])
+            if n in (over, trunc):
+                self.assertNotEqual(again.st_ino, st.st_ino, n)
+            else:  # not rendered again
+                self.assertEqual((again.st_ino, again.st_mtime_ns), (st.st_ino, st.st_mtime_ns), n)
+        # the flipped byte keeps the size: the packer finds it by its CRC-32, --verify repairs it
+        if pack:
+            p = run([pack, out, "-o", os.path.join(self.tmp, "damaged.cslf")], check=False)
+            self.assertEqual(p.returncode, 1, p.stdout)
+            self.assertIn("%s: damaged view: its CRC-32 is" % path[flip], p.stderr)
+            self.assertIn("--verify", p.stderr)
+        p = capture(self.blend, out, *args, "--verify")
+        self.assertIn("damaged view: its CRC-32 is", p.stdout)
+        self.assertIn("--verify: read back 30 view file(s): 29 good, 1 damaged", p.stdout)
+        self.assertIn("rendered 1 views", p.stdout)
+        man = mf.read(os.path.join(out, "manifest.json"))
+        self.assertTrue(man["complete"])
+        assert_records_match(self, out, man)
+        self.assertNotEqual(os.stat(path[flip]).st_ino, before[flip].st_ino)
+        # --verify on a sound capture renders nothing
+        p = capture(self.blend, out, *args, "--verify")
+        self.assertIn("30 good, 0 damaged", p.stdout)
+        self.assertNotIn("rendered", p.stdout)
+        if pack:
+            run([pack, out, "-o", os.path.join(self.tmp, "damaged.cslf")])
+
+    def test_two_writers_on_one_folder(self):
+        """A farm re-queues a task while its first worker still runs: two identical captures
+        into one folder at once. Today's behaviour, held: both finish, no view is lost, the
+        manifest is complete, its records match the files (the last to finish records again
+        the views the other replaced), no temporary is left, and it packs."""
+        out = os.path.join(self.tmp, "two")
+        args = ["--angular", "1", "--spatial", "8", "--samples", "1", "--seed", "4"]
+        cmd = [BLENDER, "-b", "--factory-startup", self.blend, "--python-exit-code", "1",
+               "--python", CLI, "--", "capture", "-o", out] + args
+        procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for _ in range(2)]
+        outs = [p.communicate() for p in procs]
+        for p, (o, e) in zip(procs, outs):
+            self.assertEqual(p.returncode, 0, e[-2000:])
+            self.assertIn("30 of 30 views done (complete)", o)
+        man = mf.read(os.path.join(out, "manifest.json"))
+        self.assertTrue(man["complete"])
+        self.assertEqual(len(man["views"]), 30)
+        assert_records_match(self, out, man)
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "views"))),
+                         sorted(os.path.basename(v["file"]) for v in man["views"]))
+        self.assertEqual(sorted(os.listdir(out)), ["manifest.json", "views"])
+        pack = os.environ.get("CSLF_PACK")
+        if pack:
+            run([pack, out, "-o", os.path.join(self.tmp, "two.cslf")])
+
+    def test_full_disk(self):
+        """A capture into a file system that fills up stops with an error naming the folder
+        and its free space, leaves no half-written view or temporary and the manifest whole;
+        once space is freed the same command resumes to a complete capture (only the missing
+        views rendered) that packs. Root only: it mounts a small tmpfs."""
+        if os.geteuid() != 0 or not shutil.which("mount"):
+            self.skipTest("needs root to mount a small tmpfs")
+        mnt = os.path.join(self.tmp, "small")
+        os.makedirs(mnt)
+        r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", mnt],
+                           stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            self.skipTest("cannot mount a tmpfs here: %s" % r.stderr.strip())
+        try:
+            filler = os.path.join(mnt, "filler")
+            with open(filler, "wb") as f:  # leave 48 KiB: the manifest and a few views fit
+                f.write(b"\0" * (shutil.disk_usage(mnt).free - 48 * 1024))
+            out = os.path.join(mnt, "cap")
+            args = ["--angular", "1", "--spatial", "8", "--samples", "1", "--seed", "6"]
+            p = capture(self.blend, out, *args, check=False)
+            self.assertEqual(p.returncode, 1, p.stdout[-2000:])
+            self.assertIn("cslf capture: error: no space left on the device: the file system of "
+                          "%s" % out, p.stderr)
+            self.assertRegex(p.stderr, r"has \d+ bytes( \([\d.]+ KiB\))? free")
+            self.assertIn("run the same command again: it resumes", p.stderr)
+            self.assertNotIn("Traceback", p.stderr)
+            # no temporary, no half-written view; the manifest is whole and not complete
+            hidden = [f for d in (out, os.path.join(out, "views")) for f in os.listdir(d)
+                      if f.startswith(".")]
+            self.assertEqual(hidden, [])
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertFalse(man["complete"])
+            written = sorted(os.listdir(os.path.join(out, "views")))
+            self.assertGreater(len(written), 0)
+            self.assertLess(len(written), 30)
+            for f in written:
+                self.assertIsNone(integrity.content_problem(os.path.join(out, "views", f), 8,
+                                                            ["R", "G", "B", "A", "Z"]), f)
+            stats = {f: os.stat(os.path.join(out, "views", f)).st_ino for f in written}
+            os.remove(filler)
+            p = capture(self.blend, out, *args)
+            self.assertIn("rendered %d views" % (30 - len(written)), p.stdout)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertTrue(man["complete"])
+            assert_records_match(self, out, man)
+            for f, ino in stats.items():
+                self.assertEqual(os.stat(os.path.join(out, "views", f)).st_ino, ino, f)
+            pack = os.environ.get("CSLF_PACK")
+            if pack:
+                run([pack, out, "-o", os.path.join(self.tmp, "full.cslf")])
+        finally:
+            subprocess.run(["umount", mnt])
 
     def test_shards_union_is_whole(self):
         whole = os.path.join(self.tmp, "whole")
