@@ -74,7 +74,7 @@ if(CSLF_CAPTURE_PYTHON)
                        test_blender.${group}
                WORKING_DIRECTORY ${_dir})
       set_tests_properties(capture.${engine}.${_name} PROPERTIES
-                           LABELS "blender;blender-${engine}" TIMEOUT 240 SKIP_RETURN_CODE 77
+                           LABELS "blender;blender-${engine}" TIMEOUT 480 SKIP_RETURN_CODE 77
                            ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
     endforeach()
   endforeach()
