@@ -44,6 +44,17 @@ if(CSLF_CAPTURE_PYTHON)
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
 endif()
 
+# The Flamenco job type's tasks and command lines, compiled with node in a stand-in for the
+# Manager (Flamenco itself cannot be installed here: the Go module proxy refuses it).
+find_program(CSLF_NODE node)
+if(CSLF_NODE)
+  add_test(NAME capture.unit.flamenco_job
+           COMMAND ${CSLF_NODE} ${_dir}/flamenco_dry_run.js
+                   ${CMAKE_SOURCE_DIR}/blender_capture/flamenco/cslf_capture.js)
+  set_tests_properties(capture.unit.flamenco_job PROPERTIES LABELS unit TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "FLAMENCO DRY RUN OK")
+endif()
+
 # The Blender tests run once per Blender: Debian's (the blender package) and the official
 # builds of the bpy module in the project's virtual environments (blender_capture/
 # blender_engines.sh; `./cslf setup --blender 4.5 --blender 5.0` installs them). A Blender that
