@@ -424,8 +424,8 @@ def report(results, outdir):
              (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
              "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
              "at %d samples per pixel, mean over %d novel views of %dx%d outside the box. Frame time: "
-             "wall clock around the draw and glFinish, median of %d frames (llvmpipe's GPU timer "
-             "covers almost none of its work; on a real GPU read gpu_timer_ms in results.json)." %
+             "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where cslf-render trusts it, is "
+             "gpu_timer_ms in results.json; llvmpipe's is not)." %
              (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
              "## Error against speed", "",
              "| N | W | codec | layout | mode | frame ms | PSNR dB | SSIM | GPU MiB | Pareto |",
@@ -550,7 +550,9 @@ def main():
                     rs = [x for x in rj["results"] if x["mode"] == mode]
                     p = {"N": n, "W": w, "codec": codec, "layout": rj.get("layout", layout), "mode": mode,
                          "frame_ms": mean([x["wall_ms"] for x in rs]),
-                         "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs]),
+                         # cslf-render leaves out a timer it cannot trust (llvmpipe's)
+                         "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs])
+                         if all("gpu_timer_ms" in x for x in rs) else None,
                          "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
                          "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)

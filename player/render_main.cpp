@@ -63,6 +63,10 @@ cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, c
     return t;
 }
 
+// Whether a timer query's figure is possible: positive and at most the wall time measured
+// around the same frame (with 5 % and 0.1 ms of slack for the clocks' resolutions).
+bool gpuTimerTrusted(double gpuMs, double wallMs) { return gpuMs > 0.0 && gpuMs <= 1.05 * wallMs + 0.1; }
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
@@ -124,6 +128,7 @@ int run(const Options& o) {
         throw Error("--truth analytic needs an analytic scene, not a file");
     }
     nlohmann::json results = nlohmann::json::array();
+    bool gpuTimerWarned = false;  // say once that the timer is left out
     for (std::size_t k = 0; k < cameras.size(); ++k) {
         const Camera& c = cameras[k];
         const std::optional<Image> truth =
@@ -168,12 +173,25 @@ int run(const Options& o) {
             std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
             writePng(o.outDir / (std::string(name) + ".png"), image);
-            std::printf("%s %dx%d %s: %.2f ms wall (median of %d), %.3f ms GPU timer", name,
-                        c.width, c.height, o.backend.c_str(), median(wall), o.frames, median(gpu));
+            std::printf("%s %dx%d %s: %.2f ms wall (median of %d)", name, c.width, c.height,
+                        o.backend.c_str(), median(wall), o.frames);
             nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", c.width},
                                 {"height", c.height}, {"backend", o.backend},
-                                {"wall_ms", median(wall)}, {"gpu_timer_ms", median(gpu)},
-                                {"frames", o.frames}, {"eye_inside", eyeInside}};
+                                {"wall_ms", median(wall)}, {"frames", o.frames},
+                                {"eye_inside", eyeInside}};
+            // The GPU's own timer, where it can be trusted: a frame's GPU time cannot exceed
+            // the wall time around it (draw to glFinish); llvmpipe's timer queries report
+            // such impossible figures (a million ms for a 27 ms frame), so they are left out.
+            if (renderer) {
+                if (gpuTimerTrusted(median(gpu), median(wall))) {
+                    std::printf(", %.3f ms GPU timer", median(gpu));
+                    r["gpu_timer_ms"] = median(gpu);
+                } else if (!gpuTimerWarned) {
+                    std::printf(" (this GPU's timer reported %.1f ms: not trusted, left out)",
+                                median(gpu));
+                    gpuTimerWarned = true;
+                }
+            }
             if (truth) {
                 const double p = psnr(image, *truth), q = ssim(image, *truth);
                 std::printf(", PSNR %.2f dB, SSIM %.4f", p, q);
