@@ -3,7 +3,8 @@
 //
 //   middle mouse: orbit     Shift + middle mouse: pan     wheel: zoom
 //   F: fly mode on/off (WASD, Q/E down/up, right mouse: look)
-//   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off (files with depth)
+//   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off     6: edge-aware EBLI on/off
+//   (C and 6: files with depth)
 //   P: play the camera path     Home: back to the start view     F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
 #include <chrono>
@@ -200,7 +201,7 @@ int run(const Options& o) {
                     glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
                     path = PathPlayer{};
                     nav = startView(loaded->gpu->box());
-                    if (isDepthCorrected(mode) && !loaded->gpu->hasDepth()) mode = paperMode(mode);
+                    if (needsDepth(mode) && !loaded->gpu->hasDepth()) mode = paperMode(mode);
                     loadError.clear();
                 } catch (const std::exception& e) {
                     loadError = e.what();
@@ -250,6 +251,9 @@ int run(const Options& o) {
                 for (int p = 0; p < pressed[GLFW_KEY_C] && lf.hasDepth(); ++p) {
                     mode = isDepthCorrected(mode) ? paperMode(mode) : depthCorrected(mode);
                 }
+                for (int p = 0; p < pressed[GLFW_KEY_6] && lf.hasDepth(); ++p) {
+                    mode = mode == Interp::EBLI ? Interp::DBLI : Interp::EBLI;
+                }
                 if (pressed[GLFW_KEY_F] % 2) fly = !fly;
                 if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
                 if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
@@ -284,18 +288,25 @@ int run(const Options& o) {
             ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
                         lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
                         loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+            // the overlay changes the mode only when clicked (EBLI has no radio button of its own)
             int modeIndex = static_cast<int>(paperMode(mode));
+            bool changed = false;
             for (int k = 0; k < 5; ++k) {
                 if (k) ImGui::SameLine();
-                ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
+                changed |= ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
             }
             bool corrected = isDepthCorrected(mode);
+            bool edgeAware = isEdgeAware(mode);
             if (lf.hasDepth()) {
-                ImGui::Checkbox("depth-corrected (C)", &corrected);
+                changed |= ImGui::Checkbox("depth-corrected (C)", &corrected);
+                ImGui::SameLine();
+                if (ImGui::Checkbox("edge-aware EBLI (6)", &edgeAware)) {
+                    mode = edgeAware ? Interp::EBLI : Interp::DBLI;
+                }
             } else {
                 ImGui::TextDisabled("depth-corrected: this light field has no depth");
             }
-            mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+            if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
             ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                         fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
             if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
