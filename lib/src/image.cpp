@@ -72,4 +72,36 @@ Image readImage(const std::filesystem::path& file) {
     return image;
 }
 
+namespace {
+int channelIndex(const OIIO::ImageSpec& spec, const std::string& name) {
+    for (int c = 0; c < spec.nchannels; ++c) {
+        if (std::string(spec.channel_name(c)) == name) return c;
+    }
+    return -1;
+}
+}  // namespace
+
+bool hasChannel(const std::filesystem::path& file, const std::string& name) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) throw Error(file.string() + ": cannot open image: " + OIIO::geterror());
+    return channelIndex(in->spec(), name) >= 0;
+}
+
+std::vector<float> readChannel(const std::filesystem::path& file, const std::string& name) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) throw Error(file.string() + ": cannot open image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    const int c = channelIndex(spec, name);
+    if (c < 0) {
+        std::string names;
+        for (int k = 0; k < spec.nchannels; ++k) names += (k ? ", " : "") + std::string(spec.channel_name(k));
+        throw Error(file.string() + ": no channel " + name + " (it has " + names + ")");
+    }
+    std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height);
+    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, data.data())) {
+        throw Error(file.string() + ": cannot read channel " + name + ": " + in->geterror());
+    }
+    return data;
+}
+
 }  // namespace cslf

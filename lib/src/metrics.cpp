@@ -1,5 +1,6 @@
 #include "cslf/metrics.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -92,6 +93,105 @@ double ssim(const Image& a, const Image& b) {
         }
     }
     return total / windows;
+}
+
+std::vector<bool> objectMask(const Image& truth) {
+    std::vector<bool> mask(truth.pixels.size());
+    for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = truth.pixels[k].a > 0.0f;
+    return mask;
+}
+
+std::vector<bool> edgeBand(const std::vector<float>& depth, int width, int height, double relativeStep,
+                           int radius) {
+    if (width < 1 || height < 1 || depth.size() != std::size_t(width) * std::size_t(height)) {
+        throw Error("edge band: the depth map is not width x height");
+    }
+    if (radius < 0 || !(relativeStep >= 0.0)) throw Error("edge band: negative radius or step");
+    const auto hits = [&](std::size_t k) { return std::isfinite(depth[k]); };
+    const auto discontinuous = [&](std::size_t p, std::size_t q) {
+        if (hits(p) != hits(q)) return true;
+        if (!hits(p)) return false;
+        const double a = depth[p], b = depth[q];
+        return std::abs(a - b) > relativeStep * std::min(a, b);
+    };
+    std::vector<bool> edge(depth.size(), false);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const std::size_t p = std::size_t(y) * width + x;
+            if (x + 1 < width && discontinuous(p, p + 1)) edge[p] = edge[p + 1] = true;
+            if (y + 1 < height && discontinuous(p, p + width)) edge[p] = edge[p + width] = true;
+        }
+    }
+    // Dilate by the square of side 2 radius + 1: rows, then columns (separable).
+    std::vector<bool> rows(depth.size(), false), band(depth.size(), false);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            if (!edge[std::size_t(y) * width + x]) continue;
+            for (int dx = std::max(0, x - radius); dx <= std::min(width - 1, x + radius); ++dx) {
+                rows[std::size_t(y) * width + dx] = true;
+            }
+        }
+    }
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            if (!rows[std::size_t(y) * width + x]) continue;
+            for (int dy = std::max(0, y - radius); dy <= std::min(height - 1, y + radius); ++dy) {
+                band[std::size_t(dy) * width + x] = true;
+            }
+        }
+    }
+    return band;
+}
+
+double phantomShare(const Image& render, const Image& truth, double threshold) {
+    requireSameSize(render, truth);
+    std::size_t background = 0, phantoms = 0;
+    for (std::size_t k = 0; k < truth.pixels.size(); ++k) {
+        if (truth.pixels[k].a > 0.0f) continue;
+        ++background;
+        const glm::vec4& r = render.pixels[k];
+        bool drawn = r.a > float(threshold);  // in the image's own precision: 0.05f is not over 0.05
+        for (int c = 0; c < 3 && !drawn; ++c) {
+            drawn = std::abs(double(srgbEncode(r[c])) - srgbEncode(truth.pixels[k][c])) > threshold;
+        }
+        phantoms += drawn;
+    }
+    return background == 0 ? std::numeric_limits<double>::quiet_NaN() : double(phantoms) / double(background);
+}
+
+ImageErrors measureErrors(const Image& render, const Image& truth, const std::vector<float>& truthDepth) {
+    requireSameSize(render, truth);
+    ImageErrors e;
+    e.psnr = psnr(render, truth);
+    e.ssim = ssim(render, truth);
+    const std::vector<bool> objects = objectMask(truth);
+    const std::vector<bool> band = edgeBand(truthDepth, truth.width, truth.height);
+    e.objectPsnr = psnr(render, truth, objects);
+    e.edgePsnr = psnr(render, truth, band);
+    e.phantomShare = phantomShare(render, truth);
+    e.objectPixels = std::size_t(std::count(objects.begin(), objects.end(), true));
+    e.edgePixels = std::size_t(std::count(band.begin(), band.end(), true));
+    e.backgroundPixels = objects.size() - e.objectPixels;
+    return e;
+}
+
+Image errorPicture(const Image& render, const Image& truth, float gain) {
+    requireSameSize(render, truth);
+    const int w = truth.width;
+    Image out(3 * w, truth.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (int y = 0; y < truth.height; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const glm::vec4 &t = truth.at(x, y), &r = render.at(x, y);
+            glm::vec4 d(0.0f, 0.0f, 0.0f, 1.0f);
+            for (int c = 0; c < 3; ++c) {
+                d[c] = srgbDecode(std::min(1.0f, gain * std::abs(srgbEncode(r[c]) - srgbEncode(t[c]))));
+            }
+            out.at(x, y) = glm::vec4(glm::vec3(t), 1.0f);
+            out.at(w + x, y) = glm::vec4(glm::vec3(r), 1.0f);
+            out.at(2 * w + x, y) = d;
+        }
+    }
+    return out;
 }
 
 }  // namespace cslf

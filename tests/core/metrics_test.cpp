@@ -1,7 +1,10 @@
 // PSNR and SSIM against values known in closed form.
 #include "cslf/metrics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +69,117 @@ TEST(Metrics, MaskedPsnrCountsOnlyTheIncludedPixels) {
     EXPECT_LT(psnr(a, b), psnr(a, b, include));
     EXPECT_TRUE(std::isinf(psnr(a, b, std::vector<bool>(16, false))));
     EXPECT_THROW(psnr(a, b, std::vector<bool>(15, true)), std::runtime_error);
+}
+
+// Issue 12: the error over the objects, at their edges, and the phantoms, on hand-made images.
+
+// A w x h depth map: z for x < split, no hit (+inf) from split on.
+std::vector<float> halfPlane(int w, int h, int split, float z) {
+    std::vector<float> d(std::size_t(w) * h, std::numeric_limits<float>::infinity());
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < split; ++x) d[std::size_t(y) * w + x] = z;
+    }
+    return d;
+}
+
+std::size_t count(const std::vector<bool>& m) { return std::size_t(std::count(m.begin(), m.end(), true)); }
+
+TEST(Metrics, ObjectMaskIsTruthAlphaAboveZero) {
+    Image t(3, 1, glm::vec4(0.0f));
+    t.pixels[1].a = 0.01f;
+    t.pixels[2].a = 1.0f;
+    EXPECT_EQ(objectMask(t), (std::vector<bool>{false, true, true}));
+}
+
+TEST(Metrics, EdgeBandOfAnObjectAgainstTheBackground) {
+    // 10 x 6, object in columns 0..4: the discontinuity lies between columns 4 and 5, so columns
+    // 4 and 5 are edge pixels, and with radius 2 the band is columns 2..7: 6 x 6 pixels.
+    const std::vector<float> d = halfPlane(10, 6, 5, 2.0f);
+    const std::vector<bool> band = edgeBand(d, 10, 6, 0.05, 2);
+    EXPECT_EQ(count(band), 36u);
+    for (int x = 0; x < 10; ++x) EXPECT_EQ(band[std::size_t(3 * 10 + x)], x >= 2 && x <= 7) << x;
+    EXPECT_EQ(count(edgeBand(d, 10, 6, 0.05, 0)), 12u);  // columns 4 and 5 only
+    // Nothing but background, or one flat surface: no edge.
+    EXPECT_EQ(count(edgeBand(halfPlane(10, 6, 0, 1.0f), 10, 6)), 0u);
+    EXPECT_EQ(count(edgeBand(halfPlane(10, 6, 10, 1.0f), 10, 6)), 0u);
+    EXPECT_THROW(edgeBand(d, 10, 5), std::runtime_error);
+}
+
+TEST(Metrics, EdgeBandStepIsRelativeToDepth) {
+    // A step of 4 % of the nearer depth is a slope, one of 6 % an edge, at any distance.
+    for (float z : {0.5f, 2.0f, 40.0f}) {
+        std::vector<float> d(16, z);
+        for (int y = 0; y < 4; ++y) d[std::size_t(y) * 4 + 3] = 1.04f * z;
+        EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 0)), 0u) << z;
+        for (int y = 0; y < 4; ++y) d[std::size_t(y) * 4 + 3] = 1.06f * z;
+        EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 0)), 8u) << z;  // columns 2 and 3
+        EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 1)), 12u) << z;  // and column 1
+    }
+}
+
+TEST(Metrics, PhantomsAreBackgroundPixelsTheRenderDrawsOn) {
+    // Truth: 8 background pixels (alpha 0, black) and 8 object pixels. On the background the
+    // render has: coverage 0.1 but black (a phantom), a colour 0.04 off (not), 0.06 off in one
+    // channel (a phantom), an uncovered pixel (alpha -1) showing black (not). 2 of 8.
+    Image truth(4, 4, glm::vec4(0.0f)), render(4, 4, glm::vec4(0.0f));
+    for (int k = 8; k < 16; ++k) {
+        truth.pixels[std::size_t(k)] = glm::vec4(0.3f, 0.3f, 0.3f, 1.0f);
+        render.pixels[std::size_t(k)] = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);  // wrong, but not a phantom
+    }
+    render.pixels[0].a = 0.1f;
+    render.pixels[1] = glm::vec4(glm::vec3(encodedAs(0.04f)), 0.0f);
+    render.pixels[2] = glm::vec4(0.0f, encodedAs(0.06f), 0.0f, 0.0f);
+    render.pixels[3] = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    render.pixels[4].a = 0.05f;  // at the threshold: not over it
+    EXPECT_DOUBLE_EQ(phantomShare(render, truth), 2.0 / 8.0);
+    EXPECT_DOUBLE_EQ(phantomShare(truth, truth), 0.0);
+    EXPECT_TRUE(std::isnan(phantomShare(render, Image(4, 4, glm::vec4(1.0f)))));  // no background
+}
+
+TEST(Metrics, MeasureErrorsSplitsTheFrame) {
+    // 20 x 12; the object covers columns 0..9. The render is off by 0.1 (encoded) on the object's
+    // pixels of columns 0..7 only: object MSE 0.01 * 8/10, whole 0.01 * 8/20; the edge band
+    // (radius 2 around columns 9 and 10: columns 7..12, 6 of them) holds one wrong column of six.
+    const int w = 20, h = 12;
+    Image truth(w, h, glm::vec4(0.0f)), render(w, h, glm::vec4(0.0f));
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < 10; ++x) {
+            truth.at(x, y) = glm::vec4(glm::vec3(encodedAs(0.5f)), 1.0f);
+            render.at(x, y) = glm::vec4(glm::vec3(encodedAs(x < 8 ? 0.6f : 0.5f)), 1.0f);
+        }
+    }
+    const ImageErrors e = measureErrors(render, truth, halfPlane(w, h, 10, 3.0f));
+    EXPECT_EQ(e.objectPixels, 120u);
+    EXPECT_EQ(e.backgroundPixels, 120u);
+    EXPECT_EQ(e.edgePixels, 72u);
+    EXPECT_NEAR(e.objectPsnr, -10.0 * std::log10(0.01 * 8.0 / 10.0), 1e-3);
+    EXPECT_NEAR(e.psnr, -10.0 * std::log10(0.01 * 8.0 / 20.0), 1e-3);
+    EXPECT_NEAR(e.edgePsnr, -10.0 * std::log10(0.01 * 1.0 / 6.0), 1e-3);
+    EXPECT_DOUBLE_EQ(e.phantomShare, 0.0);
+    EXPECT_NEAR(e.ssim, ssim(render, truth), 1e-12);
+    // A render that is right on the objects and draws a faint ghost over the whole background.
+    Image ghost = truth;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 10; x < w; ++x) ghost.at(x, y) = glm::vec4(glm::vec3(encodedAs(0.2f)), 0.2f);
+    }
+    const ImageErrors g = measureErrors(ghost, truth, halfPlane(w, h, 10, 3.0f));
+    EXPECT_TRUE(std::isinf(g.objectPsnr));
+    EXPECT_DOUBLE_EQ(g.phantomShare, 1.0);
+    EXPECT_NEAR(g.edgePsnr, -10.0 * std::log10(0.04 * 3.0 / 6.0), 1e-3);  // columns 10..12 of 7..12
+}
+
+TEST(Metrics, ErrorPictureIsTruthRenderAndAmplifiedDifference) {
+    Image truth(12, 11, glm::vec4(glm::vec3(encodedAs(0.5f)), 1.0f));
+    Image render(12, 11, glm::vec4(glm::vec3(encodedAs(0.6f)), 1.0f));
+    render.at(3, 4) = glm::vec4(1.0f);  // off by 0.5: 4 x 0.5 clamps to 1
+    const Image p = errorPicture(render, truth);
+    ASSERT_EQ(p.width, 36);
+    ASSERT_EQ(p.height, 11);
+    EXPECT_NEAR(srgbEncode(p.at(0, 0).r), 0.5f, 1e-5);
+    EXPECT_NEAR(srgbEncode(p.at(12, 0).g), 0.6f, 1e-5);
+    EXPECT_NEAR(srgbEncode(p.at(24, 0).b), 0.4f, 1e-4);  // 4 x 0.1
+    EXPECT_NEAR(srgbEncode(p.at(24 + 3, 4).r), 1.0f, 1e-6);
+    EXPECT_NEAR(srgbEncode(errorPicture(render, truth, 1.0f).at(24, 0).r), 0.1f, 1e-4);
 }
 
 TEST(Metrics, MismatchedSizesAreAnError) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -30,5 +31,9 @@ float srgbDecode(float encoded);
 void writeExr(const std::filesystem::path& file, const Image& image);
 void writePng(const std::filesystem::path& file, const Image& image);  // RGB, sRGB-encoded
 Image readImage(const std::filesystem::path& file);  // any format OpenImageIO reads, as RGBA
+// One channel by name (e.g. "Z", the ray depth of a truth or view EXR), row-major; throws Error
+// naming the file and its channels when it has none of that name.
+std::vector<float> readChannel(const std::filesystem::path& file, const std::string& name);
+bool hasChannel(const std::filesystem::path& file, const std::string& name);
 
 }  // namespace cslf

@@ -20,4 +20,48 @@ double rmse(const Image& a, const Image& b);
 // leave the image are skipped (the "valid" region).
 double ssim(const Image& a, const Image& b);
 
+// Where the error goes (issue 12). A truth is a Cycles render (`./cslf truth`): premultiplied
+// RGBA, alpha the coverage (0 where the camera ray meets nothing), and its Z channel, the ray
+// distance from the eye (+inf where nothing is hit).
+
+// Object pixels: truth alpha > 0.
+std::vector<bool> objectMask(const Image& truth);
+
+// The edge band of a depth map (row-major, width x height, +inf for no hit). Two 4-neighbours
+// are a depth discontinuity when exactly one of them hits something (an object against the
+// background), or both do and |z_p - z_q| > relativeStep * min(z_p, z_q). Both pixels of every
+// discontinuous pair are edge pixels; the band is every pixel within `radius` pixels of one
+// (Chebyshev distance: a (2 radius + 1)^2 square around each), so a straight edge gives a band
+// 2 (radius + 1) pixels wide. NaN depths count as no hit.
+inline constexpr double kEdgeRelativeStep = 0.05;
+inline constexpr int kEdgeRadius = 2;
+std::vector<bool> edgeBand(const std::vector<float>& depth, int width, int height,
+                           double relativeStep = kEdgeRelativeStep, int radius = kEdgeRadius);
+
+// Phantoms: of the truth's background pixels (truth alpha <= 0), the share where the render
+// draws something: its alpha (the light field's coverage) exceeds `threshold`, or any of its
+// sRGB-encoded R, G, B differs from the truth's by more than `threshold` (both composited over
+// the same background). An uncovered pixel (alpha -1, docs/conventions.md) shows the background
+// and counts by its colour alone. NaN when the truth has no background pixel.
+inline constexpr double kPhantomThreshold = 0.05;
+double phantomShare(const Image& render, const Image& truth, double threshold = kPhantomThreshold);
+
+struct ImageErrors {
+    double psnr = 0;          // whole frame, dB
+    double ssim = 0;          // whole frame
+    double objectPsnr = 0;    // over objectMask(truth); +inf if exact or none
+    double edgePsnr = 0;      // over edgeBand(truth depth); +inf if exact or none
+    double phantomShare = 0;  // phantomShare(render, truth); NaN without background pixels
+    std::size_t objectPixels = 0, edgePixels = 0, backgroundPixels = 0;
+};
+// All of the above. `render` and `truth` are both composited over the same background (their
+// alpha kept: the coverage); `truthDepth` is the truth's Z channel (width x height).
+ImageErrors measureErrors(const Image& render, const Image& truth, const std::vector<float>& truthDepth);
+
+// The error picture: truth | render | gain * |render - truth| side by side (3 width x height),
+// all three on sRGB-encoded values (the difference per channel, clamped to 1), stored as the
+// linear values whose encoding they are, so writePng shows exactly them.
+inline constexpr float kErrorPictureGain = 4.0f;
+Image errorPicture(const Image& render, const Image& truth, float gain = kErrorPictureGain);
+
 }  // namespace cslf
