@@ -2,3 +2,10 @@
 add_test(NAME bench.quick_report_is_sane
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_quick_bench.py ${CMAKE_BINARY_DIR})
 set_tests_properties(bench.quick_report_is_sane PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 900)
+
+# cslf-compare end to end on hand-made images (label unit: no GPU, no Blender).
+add_executable(cslf_compare_tests compare_cli_test.cpp)
+target_link_libraries(cslf_compare_tests PRIVATE cslf::cslf PkgConfig::OpenImageIO GTest::gtest_main cslf_warnings)
+target_compile_definitions(cslf_compare_tests PRIVATE CSLF_COMPARE_EXE="$<TARGET_FILE:cslf-compare>")
+add_dependencies(cslf_compare_tests cslf-compare)
+gtest_discover_tests(cslf_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
