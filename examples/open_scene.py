@@ -1,0 +1,149 @@
+"""Build an open scene for cslf: objects against open background.
+
+  blender -b --factory-startup --python examples/open_scene.py -- OUT.blend
+
+The bundled Cornell box is a closed room and the glossy scene stands before a backdrop, so
+neither has objects seen against nothing. Here a checkered table top (3 m x 1.6 m, 4 cm thick,
+its top at z = 0) floats with nothing around it: a mirror sphere, a glass cube and a red
+cylinder on it, lit by an area light, the world a plain dark colour (camera rays that miss
+everything give alpha 0). The capture box, fitted to the objects, is mostly empty: what the
+light field draws there is a phantom (bench: `--plan budget`). Cycles, 64 samples, no
+denoising, few bounces (quick to capture).
+
+Works on Blender 3.4 and 4.x (Principled BSDF sockets are looked up by their names in both).
+"""
+import math
+import sys
+
+import bpy
+
+
+def _input(node, *names):
+    """The first of `names` that `node` has as an input socket (Blender 4 renamed several)."""
+    for n in names:
+        if n in node.inputs:
+            return node.inputs[n]
+    raise KeyError("%s has none of the inputs %s" % (node.name, ", ".join(names)))
+
+
+def _use_nodes(owner):
+    if bpy.app.version < (5, 0, 0):  # always on (and deprecated) from Blender 5
+        owner.use_nodes = True
+
+
+def principled(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.45, specular=0.5):
+    m = bpy.data.materials.new(name)
+    _use_nodes(m)
+    p = m.node_tree.nodes["Principled BSDF"]
+    _input(p, "Base Color").default_value = (*color, 1.0)
+    _input(p, "Metallic").default_value = metallic
+    _input(p, "Roughness").default_value = roughness
+    _input(p, "Transmission Weight", "Transmission").default_value = transmission
+    _input(p, "IOR").default_value = ior
+    _input(p, "Specular IOR Level", "Specular").default_value = specular
+    return m
+
+
+def checker_material():
+    m = bpy.data.materials.new("table_checker")
+    _use_nodes(m)
+    nt = m.node_tree
+    p = nt.nodes["Principled BSDF"]
+    _input(p, "Roughness").default_value = 0.5
+    _input(p, "Specular IOR Level", "Specular").default_value = 0.3
+    tc = nt.nodes.new("ShaderNodeTexCoord")
+    ch = nt.nodes.new("ShaderNodeTexChecker")
+    ch.inputs["Scale"].default_value = 1.0
+    ch.inputs["Color1"].default_value = (0.75, 0.72, 0.65, 1.0)
+    ch.inputs["Color2"].default_value = (0.12, 0.12, 0.14, 1.0)
+    # Object coordinates: 0.4 m squares whatever the mesh's UVs (a checker of scale 1 has
+    # squares of 1 unit; the mapping scales the coordinates by 2.5).
+    mp = nt.nodes.new("ShaderNodeMapping")
+    mp.inputs["Scale"].default_value = (2.5, 2.5, 2.5)
+    nt.links.new(tc.outputs["Object"], mp.inputs["Vector"])
+    nt.links.new(mp.outputs["Vector"], ch.inputs["Vector"])
+    nt.links.new(ch.outputs["Color"], _input(p, "Base Color"))
+    return m
+
+
+def build():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    sc = bpy.context.scene
+
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0.0, 0.0, -0.02))
+    table = bpy.context.active_object
+    table.name = "table_top"
+    table.scale = (3.0, 1.6, 0.04)
+    bpy.ops.object.transform_apply(location=False, rotation=False, scale=True)
+    table.data.materials.append(checker_material())
+
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.3, location=(-0.75, 0.15, 0.3), segments=48, ring_count=24)
+    o = bpy.context.active_object
+    o.name = "mirror_sphere"
+    bpy.ops.object.shade_smooth()
+    o.data.materials.append(principled("mirror", (0.9, 0.9, 0.92), metallic=1.0, roughness=0.03))
+
+    bpy.ops.mesh.primitive_cube_add(size=0.4, location=(0.1, -0.25, 0.2), rotation=(0.0, 0.0, math.radians(25.0)))
+    o = bpy.context.active_object
+    o.name = "glass_cube"
+    o.data.materials.append(principled("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.45))
+
+    bpy.ops.mesh.primitive_cylinder_add(radius=0.18, depth=0.6, location=(0.85, 0.3, 0.3), vertices=48)
+    o = bpy.context.active_object
+    o.name = "red_cylinder"
+    o.data.materials.append(principled("red", (0.7, 0.06, 0.04), roughness=0.35))
+
+    area = bpy.data.objects.new("area", bpy.data.lights.new("area", "AREA"))
+    area.data.size = 1.5
+    area.data.energy = 400.0
+    area.location = (-0.6, -1.0, 2.4)
+    area.rotation_euler = (math.radians(25.0), 0.0, math.radians(-30.0))
+    sc.collection.objects.link(area)
+
+    world = bpy.data.worlds.new("World")
+    _use_nodes(world)
+    bg = world.node_tree.nodes["Background"]
+    bg.inputs[0].default_value = (0.05, 0.05, 0.06, 1.0)
+    bg.inputs[1].default_value = 1.0
+    sc.world = world
+
+    cd = bpy.data.cameras.new("Camera")
+    cam = bpy.data.objects.new("Camera", cd)
+    cam.location = (0.0, -4.6, 1.6)
+    cam.rotation_euler = (math.radians(74.0), 0.0, 0.0)
+    cd.sensor_fit = "VERTICAL"
+    cd.angle_y = math.radians(40.0)
+    sc.collection.objects.link(cam)
+    sc.camera = cam
+
+    sc.render.engine = "CYCLES"
+    sc.cycles.device = "CPU"
+    sc.cycles.samples = 64
+    sc.cycles.use_denoising = False
+    sc.cycles.seed = 0
+    sc.cycles.max_bounces = 6
+    sc.cycles.diffuse_bounces = 2
+    sc.cycles.glossy_bounces = 4
+    sc.cycles.transmission_bounces = 6
+    sc.cycles.transparent_max_bounces = 4
+    sc.render.resolution_x = 256
+    sc.render.resolution_y = 256
+    sc.view_settings.view_transform = "Standard"
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    if len(argv) != 1:
+        raise SystemExit("usage: blender -b --factory-startup --python open_scene.py -- OUT.blend")
+    build()
+    bpy.ops.wm.save_as_mainfile(filepath=argv[0])
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except SystemExit:
+        raise
+    except Exception as e:
+        print("open_scene.py: error:", e, file=sys.stderr)
+        sys.exit(1)
