@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Speed against error, end to end: capture (cached), pack, ground truth, headless renders.
 
-Run through the driver: ./cslf bench [--scene cornell|glossy|SCENE.blend|SCENE.py] [--quick]
+Run through the driver: ./cslf bench [--scene cornell|glossy|open|SCENE.blend|SCENE.py] [--quick]
+                                    [--plan quick|lite|full|budget]
 Writes bench/results/<scene>/report.md, results.json and plots. Every number in them is
 measured by this run (or by a cached capture/truth render, whose own timing is reported).
 """
@@ -43,6 +44,17 @@ PLANS = {
              "codecs": ["bc1", "rgba8", "rgba16f"], "views": 6, "view_size": 256,
              "truth_samples": 1024, "cycles_curve": [1, 4, 16, 64, 256], "frames": 15,
              "scaling_sizes": [512, 1024, 2048, 4096]},
+    # budget: issue 12's error budget (budget_main): from a base light field, one factor changed
+    # at a time; error over the whole frame, the objects, their edges, and phantoms.
+    "budget": {"budget": True, "base": {"N": 8, "W": 32, "samples": 16, "codec": "bc1", "depth": "quarter"},
+               "factors": [("samples x4", {"samples": 64}), ("W x2", {"W": 64}), ("N x2", {"N": 16}),
+                           ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f", {"codec": "rgba16f"}),
+                           ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"})],
+               "modes": ["CBSI", "DBLI"], "views": 4, "view_size": 192,
+               # the bound's views start from these novel views (the first and the fourth: the
+               # front and a high one, whose central rays enter faces away from the geometry)
+               "bound_from": [0, 3],
+               "truth_samples": 256, "frames": 1},
 }
 
 
@@ -62,8 +74,8 @@ def run(cmd, **kw):
 
 def scene_paths(scene):
     """The scene file and its camera path of novel views."""
-    if scene in ("cornell", "glossy"):
-        name = {"cornell": "cornell_box", "glossy": "glossy_scene"}[scene]
+    if scene in ("cornell", "glossy", "open"):
+        name = {"cornell": "cornell_box", "glossy": "glossy_scene", "open": "open_scene"}[scene]
         return os.path.join(ROOT, "examples", name + ".py"), os.path.join(ROOT, "examples", name + "_views.json")
     views = os.path.splitext(scene)[0] + "_views.json"
     if not os.path.exists(views):
@@ -121,10 +133,10 @@ def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_sampl
                  "overhead_ms_per_view": 1e3 * (wall - cycles) / views if wall and cycles else None}
 
 
-def pack(capture_dir, codec):
-    out = os.path.join(capture_dir, "packed_%s_depth_%s.cslf" % (codec, DEPTH))
+def pack(capture_dir, codec, depth=DEPTH):
+    out = os.path.join(capture_dir, "packed_%s_depth_%s.cslf" % (codec, depth))
     text = run([os.path.join(BIN, "cslf-pack"), "pack", capture_dir, "-o", out, "--codec", codec,
-                "--depth", DEPTH])
+                "--depth", depth])
     mpix = re.search(r"([0-9.]+) Mpixel/s", text)
     return out, {"codec": codec, "file_bytes": os.path.getsize(out),
                  "mpixel_per_s": float(mpix.group(1)) if mpix else None}
@@ -140,9 +152,12 @@ def truth(scene_file, views, out, samples):
     return json.load(open(info))
 
 
-def compare(reference, images, covered_in=None):
+def compare(reference, images, covered_in=None, error_pictures=None):
+    """cslf-compare's lines; against a truth with depth they also hold the object, edge-band and
+    phantom errors (bench/compare_main.cpp)."""
     text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background", BACKGROUND] +
-               (["--covered-in", covered_in] if covered_in else []))
+               (["--covered-in", covered_in] if covered_in else []) +
+               (["--error-pictures", error_pictures] if error_pictures else []))
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
 
 
@@ -502,12 +517,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="cornell")
     ap.add_argument("--quick", action="store_true", help="the CI smoke run (small, under 5 minutes)")
-    ap.add_argument("--plan", choices=sorted(PLANS), help="quick, lite (slow scenes) or full (default)")
+    ap.add_argument("--plan", choices=sorted(PLANS),
+                    help="quick, lite (slow scenes), full (default), or budget (the error budget: one factor at a time)")
     ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
     ap.add_argument("--cache", help="captures and ground truth to reuse (default bench/cache/<scene>)")
     a = ap.parse_args()
     plan_name = "quick" if a.quick else (a.plan or "full")
     plan = PLANS[plan_name]
+    if plan.get("budget"):
+        import error_budget
+        error_budget.budget_main(sys.modules[__name__], a, plan, plan_name)
+        return
     start = time.time()
     scene_file, views_file = scene_paths(a.scene)
     name = os.path.splitext(os.path.basename(a.scene))[0]

@@ -9,3 +9,10 @@ target_link_libraries(cslf_compare_tests PRIVATE cslf::cslf PkgConfig::OpenImage
 target_compile_definitions(cslf_compare_tests PRIVATE CSLF_COMPARE_EXE="$<TARGET_FILE:cslf-compare>")
 add_dependencies(cslf_compare_tests cslf-compare)
 gtest_discover_tests(cslf_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The error budget's plain-Python parts: the bound's cameras, the report (label unit).
+find_program(CSLF_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME bench.unit.error_budget
+         COMMAND ${CSLF_BENCH_PYTHON} -m unittest -v test_error_budget
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(bench.unit.error_budget PROPERTIES LABELS unit ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
