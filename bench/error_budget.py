@@ -172,6 +172,10 @@ def budget_main(rb, a, plan, plan_name):
         tag = "N%d_W%d_s%d_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], cfg["codec"], cfg["depth"])
         render_dir = os.path.join(outdir, "renders", tag)
         vm = all_modes if label == "base" else modes
+        if set(change) == {"depth"}:  # the paper's modes do not read depth: their rows are the base's
+            vm = [m for m in vm if m in rb.DEPTH_MODES]
+            if not vm:
+                continue
         rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm)
         per_view = measure(rb, ref_dir, render_dir, len(views), vm, os.path.join(outdir, "errors", tag))
         novel_mean, at_mean, off_mean = (summary(per_view, idx) for idx in (novel_idx, at_idx, off_idx))
@@ -247,6 +251,22 @@ def report(results, outdir):
                 _pct(n["phantom_share"]),
                 _gain(n["psnr_db"], base["psnr_db"]), _gain(n["object_psnr_db"], base["object_psnr_db"]),
                 _gain(n["edge_psnr_db"], base["edge_psnr_db"])))
+    lines += ["", "Depth rows are given for the depth-corrected modes only (the paper's modes do not read depth)."]
+    for m in r["modes"]:
+        base = _base_row(r, m)["novel"]
+        others = [x for x in r["rows"] if x["mode"] == m and x["factor"] != "base"]
+        parts = []
+        for key, what in (("psnr_db", "whole frame"), ("object_psnr_db", "objects"), ("edge_psnr_db", "edge band")):
+            ok = [x for x in others if x["novel"][key] is not None and base[key] is not None]
+            if ok:
+                best = max(ok, key=lambda x: x["novel"][key])
+                parts.append("%s %s (%+.2f dB)" % (what, best["factor"], best["novel"][key] - base[key]))
+        ok = [x for x in others if x["novel"]["phantom_share"] is not None and base["phantom_share"] is not None]
+        if ok:
+            best = min(ok, key=lambda x: x["novel"]["phantom_share"])
+            parts.append("phantoms %s (%.2f%% to %.2f%%)" % (best["factor"], 100 * base["phantom_share"],
+                                                            100 * best["novel"]["phantom_share"]))
+        lines.append("Largest gain for %s: %s." % (m, "; ".join(parts)))
     lines += ["", "![gain of each factor](error_budget.png)", "",
               "## The reconstruction: every mode on the base light field", "",
               "| mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms |", "|---|---|---|---|---|---|---|"]

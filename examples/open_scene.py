@@ -95,7 +95,7 @@ def build():
 
     area = bpy.data.objects.new("area", bpy.data.lights.new("area", "AREA"))
     area.data.size = 1.5
-    area.data.energy = 400.0
+    area.data.energy = 80.0
     area.location = (-0.6, -1.0, 2.4)
     area.rotation_euler = (math.radians(25.0), 0.0, math.radians(-30.0))
     sc.collection.objects.link(area)
