@@ -17,7 +17,8 @@ moved half a sample spacing diagonally (the farthest point from every sample). T
 interpolating between sample points costs on the same content.
 
 New factors (another depth codec, a new mode) are entries of the plan: a factor may set any of
-N, W, samples, codec, depth, and modes are names cslf-render accepts.
+N, W, samples, codec, depth (any cslf-pack --depth), denoise, and modes are names cslf-render
+accepts.
 """
 import json
 import math
@@ -143,9 +144,10 @@ def budget_main(rb, a, plan, plan_name):
     captures = {}
 
     def capture_of(cfg):
-        key = (cfg["N"], cfg["W"], cfg["samples"])
+        key = (cfg["N"], cfg["W"], cfg["samples"], bool(cfg.get("denoise")))
         if key not in captures:
-            captures[key] = rb.capture(scene_file, cache, cfg["N"], cfg["W"], cfg["samples"])
+            captures[key] = rb.capture(scene_file, cache, cfg["N"], cfg["W"], cfg["samples"],
+                                       denoise=bool(cfg.get("denoise")))
         return captures[key]
 
     base_dir, base_cap = capture_of(base)
@@ -169,7 +171,8 @@ def budget_main(rb, a, plan, plan_name):
         cfg = dict(base, **change)
         cap_dir, cap = capture_of(cfg)
         packed, info = rb.pack(cap_dir, cfg["codec"], cfg["depth"])
-        tag = "N%d_W%d_s%d_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], cfg["codec"], cfg["depth"])
+        tag = "N%d_W%d_s%d%s_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], "_denoised" if cfg.get("denoise")
+                                             else "", cfg["codec"], cfg["depth"])
         render_dir = os.path.join(outdir, "renders", tag)
         vm = all_modes if label == "base" else modes
         if set(change) == {"depth"}:  # the paper's modes do not read depth: their rows are the base's

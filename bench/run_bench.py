@@ -50,6 +50,8 @@ PLANS = {
                "factors": [("samples x4", {"samples": 64}), ("W x2", {"W": 64}), ("N x2", {"N": 16}),
                            ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f", {"codec": "rgba16f"}),
                            ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"})],
+               # A factor may set N, W, samples, codec, depth or denoise (True: Cycles' denoiser on the
+               # captured views; Debian's Blender 3.4 has none, so "denoised" is not in this list).
                "modes": ["CBSI", "DBLI"], "views": 4, "view_size": 192,
                # the bound's views start from these novel views (the first and the fourth: the
                # front and a high one, whose central rays enter faces away from the geometry)
@@ -103,11 +105,13 @@ def machine():
     return {"cpu": cpu, "cores": os.cpu_count(), "os": platform.platform()}
 
 
-def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform", budget=None):
+def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform", budget=None,
+            denoise=False):
     """A cached capture; with `budget` (bytes) the capture chooses its grids and W itself
-    (capture --budget, docs/capture.md) and n, w are ignored."""
+    (capture --budget, docs/capture.md) and n, w are ignored; `denoise`: Cycles' denoiser on
+    every view (a Blender built with OpenImageDenoise; Debian's is not)."""
     kind = ("2pp_" if pairs else "") + ("tight_" if box == "tight" else "") + \
-        ("prop_" if face_samples == "proportional" else "")
+        ("prop_" if face_samples == "proportional" else "") + ("denoised_" if denoise else "")
     name = "capture_%sbudget_%d_s%d" % (kind, budget, samples) if budget else \
         "capture_%sN%d_W%d_s%d" % (kind, n, w, samples)
     out = os.path.join(cache, name)
@@ -120,7 +124,7 @@ def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_sampl
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
              "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples", face_samples] +
-            (["--pairs=" + pairs] if pairs else []))
+            (["--pairs=" + pairs] if pairs else []) + (["--denoise", "on"] if denoise else []))
     m = json.load(open(manifest))
     if budget:
         n, w = m["angular_resolution"], m["spatial_resolution"]
