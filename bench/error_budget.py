@@ -166,7 +166,7 @@ def budget_main(rb, a, plan, plan_name):
     shutil.copy(views_path, os.path.join(outdir, "views.json"))
 
     variants = [("base", {})] + [(label, change) for label, change in plan["factors"]]
-    rows = []
+    rows, renderer = [], ""
     for label, change in variants:
         cfg = dict(base, **change)
         cap_dir, cap = capture_of(cfg)
@@ -180,6 +180,7 @@ def budget_main(rb, a, plan, plan_name):
             if not vm:
                 continue
         rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm)
+        renderer = rj.get("renderer", "")
         per_view = measure(rb, ref_dir, render_dir, len(views), vm, os.path.join(outdir, "errors", tag))
         novel_mean, at_mean, off_mean = (summary(per_view, idx) for idx in (novel_idx, at_idx, off_idx))
         for m in vm:
@@ -188,7 +189,8 @@ def budget_main(rb, a, plan, plan_name):
                          "capture_s": cap["render_wall_s"], "views_captured": cap["views"],
                          "novel": novel_mean[m], "at_sample": at_mean[m], "off_sample": off_mean[m],
                          "per_view": [x for x in per_view if x["mode"] == m]})
-    results = {"scene": name, "plan": plan_name, "machine": rb.machine(), "base": base, "modes": modes,
+    results = {"scene": name, "plan": plan_name, "machine": rb.machine(), "renderer": renderer, "base": base,
+               "modes": modes,
                "command": "./cslf bench --scene %s --plan %s" % (a.scene, plan_name),
                "views": len(novel), "bound_views": len(at), "view_size": plan["view_size"],
                "truth_samples": plan["truth_samples"], "truth_s": truth_info.get("total_s"),
@@ -227,8 +229,9 @@ def report(results, outdir):
     r = results
     b = r["base"]
     lines = ["# cslf error budget: %s" % r["scene"], "",
-             "Machine: %s, %d cores. Command: `%s`. Run took %.0f s (captures and truth cached or not, as "
-             "reported in results.json)." % (r["machine"]["cpu"], r["machine"]["cores"], r["command"], r["elapsed_s"]),
+             "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s (with the captures and the "
+             "truth it found cached; the captures' own times are below)." % (
+                 r["machine"]["cpu"], r["machine"]["cores"], r.get("renderer") or "?", r["command"], r["elapsed_s"]),
              "",
              "Base light field: N=%d, W=%d, %d samples per pixel in the capture, %s, depth %s. Each factor below "
              "changes that alone. Error against Cycles at %d samples per pixel, %d novel views of %dx%d outside the "
