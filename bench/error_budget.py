@@ -286,7 +286,8 @@ def report(results, outdir):
               "box, looking the same way (eye 1e-3 box sizes outside the face), and the same views half a sample "
               "spacing off diagonally. At the sample point only what is stored limits the light field (W, codec, "
               "capture noise); the difference to the off-sample view is what interpolating between sample points "
-              "costs on nearly the same content. The views:" % r["bound_views"], ""]
+              "costs, plus what the two cameras see differently: with N x2 both stand midway between samples, so "
+              "its row's difference is the content's share alone. The views:" % r["bound_views"], ""]
     for v in r["bound"]["at"] + r["bound"]["off"]:
         lines.append("- eye (%.3f, %.3f, %.3f): %s" % (v["eye"][0], v["eye"][1], v["eye"][2], v["note"]))
     lines += ["", "| factor | mode | at sample: whole / object / edge dB, phantoms | half off: whole / object / edge dB, "
