@@ -30,7 +30,8 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
-                   ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
+                   ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py
+                   ${CMAKE_SOURCE_DIR}/examples/open_scene.py)
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)

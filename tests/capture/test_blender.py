@@ -587,7 +587,8 @@ class Examples(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix="cslf_ex_")
         try:
             for name, want_c, want_h in (("cornell_box", (0, 0, 0), 1.02),
-                                         ("glossy_scene", (0, 0, 0.8), 1.53)):
+                                         ("glossy_scene", (0, 0, 0.8), 1.53),
+                                         ("open_scene", (0, 0, 0.28), 1.53)):
                 blend = os.path.join(tmp, name + ".blend")
                 run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                      os.path.join(ROOT, "examples", name + ".py"), "--", blend])
