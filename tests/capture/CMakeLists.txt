@@ -37,7 +37,8 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py
                    ${CMAKE_SOURCE_DIR}/examples/blender_compat.py
                    ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
-                   ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py)
+                   ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py
+                   ${CMAKE_SOURCE_DIR}/examples/open_scene.py)
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
                        capture.unit.compile
                        PROPERTIES

@@ -756,9 +756,11 @@ class Examples(unittest.TestCase):
     def test_examples(self):
         tmp = tempfile.mkdtemp(prefix="cslf_ex_")
         try:
-            # the default tight box: the room is a cube, the glossy scene a flat 3 m floor
+            # the default tight box: the room is a cube, the glossy scene a flat 3 m floor, the
+            # open scene a table top 3 x 1.6 m
             for name, want_c, want_h in (("cornell_box", (0, 0, 0), (1.02, 1.02, 1.02)),
-                                         ("glossy_scene", (0, 0, 0.8), (1.53, 1.53, 0.83))):
+                                         ("glossy_scene", (0, 0, 0.8), (1.53, 1.53, 0.83)),
+                                         ("open_scene", (0, 0, 0.28), (1.53, 0.83, 0.35))):
                 blend = os.path.join(tmp, name + ".blend")
                 run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                      os.path.join(ROOT, "examples", name + ".py"), "--", blend])
