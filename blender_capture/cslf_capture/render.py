@@ -711,6 +711,9 @@ class Capture:
     def finish(self):
         if os.path.exists(self.tmp_blender):
             os.remove(self.tmp_blender)
+        if self.tiled is not None:
+            self.tiled.restore()
+            self.tiled = None
         # a view file replaced since it was recorded (another process on the same folder
         # rendered it too) is recorded again from the file there, read back whole
         for v in self.man["views"]:

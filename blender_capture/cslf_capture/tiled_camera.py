@@ -272,7 +272,23 @@ class TiledCamera:
         obj.matrix_world = mathutils.Matrix.Translation(mathutils.Vector(box["center"]))
         self.cam, self.obj = cam, obj
         vl = bpy.context.view_layer
+        # what set_batch changes, for restore()
+        r = scene.render
+        self._saved = (scene.camera, r.resolution_x, r.resolution_y, vl.use_pass_position)
         vl.use_pass_position = True
+
+    def restore(self):
+        """Leaves the scene as the per-view loop does: its camera, image size and passes as
+        they were, the tiled camera removed."""
+        import bpy
+        camera, rx, ry, position = self._saved
+        r = self.scene.render
+        self.scene.camera = camera
+        r.resolution_x, r.resolution_y = rx, ry
+        bpy.context.view_layer.use_pass_position = position
+        bpy.data.objects.remove(self.obj)
+        bpy.data.cameras.remove(self.cam)
+        self.obj = self.cam = None
 
     def set_batch(self, views):
         p, (w, h) = batch_params(self.box, self.grids, self.W, self.gap, views)

@@ -51,7 +51,15 @@ def main():
     assert os.path.exists(os.path.join(out, "environment.exr"))
     man = cap.run()
     assert man["complete"], "capture not complete"
-    assert state(sc) == after
+    # ... and the views leave it as it was too (the tiled path's camera, made by prepare(),
+    # is removed when the capture finishes)
+    final = state(sc)
+    tiled = "cslf_tiled_camera"
+    after["visible_camera"].pop(tiled, None)
+    for k in ("objects", "cameras"):
+        after[k] = [n for n in after[k] if n != tiled]
+    for k in after:
+        assert final[k] == after[k], "%s: %r after the environment, %r after the views" % (k, after[k], final[k])
     print("ENVIRONMENT CHECK OK")
 
 

@@ -597,11 +597,14 @@ class Reliability(unittest.TestCase):
 
     def test_shards_union_is_whole(self):
         whole = os.path.join(self.tmp, "whole")
-        capture(self.blend, whole, *self.args)
+        # the per-view loop: a view's pixels do not depend on which views share its render
+        # (the tiled path's do: its shards agree statistically, test TiledCamera)
+        args = list(self.args) + ["--camera-path", "per-view"]
+        capture(self.blend, whole, *args)
         a, b = os.path.join(self.tmp, "sa"), os.path.join(self.tmp, "sb")
-        capture(self.blend, a, *self.args, "--shard", "1/3")
-        capture(self.blend, a, *self.args, "--shard", "2/3")
-        capture(self.blend, b, *self.args, "--shard", "3/3")
+        capture(self.blend, a, *args, "--shard", "1/3")
+        capture(self.blend, a, *args, "--shard", "2/3")
+        capture(self.blend, b, *args, "--shard", "3/3")
         sets = []
         for d, k in ((a, 1), (a, 2), (b, 3)):
             m = mf.read(os.path.join(d, "manifest_shard%dof3.json" % k))
