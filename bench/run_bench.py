@@ -20,10 +20,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(os.environ.get("CSLF_BUILD", os.path.join(ROOT, "build")), "bin")
 PAPER_MODES = ["NNI", "LI", "BLI", "BCI", "CBSI"]
 DEPTH_MODES = ["D" + m for m in PAPER_MODES]  # depth-corrected (lib/include/cslf/depth_correction.h)
-MODES = PAPER_MODES + DEPTH_MODES
-# Depth is packed at W/4 (--depth quarter): 1/8 byte per colour texel, a quarter of bc1's own
-# size. The paper's modes do not read it, so their memory is the colour payload alone.
-DEPTH = "quarter"
+EDGE_MODES = ["EBLI"]  # edge-aware (lib/include/cslf/edge_aware.h)
+MODES = PAPER_MODES + DEPTH_MODES + EDGE_MODES
+# Depth is packed as BC4 at W/2 (--depth bc4-half, cslf-pack's default): 1/8 byte per colour
+# texel, a quarter of bc1's own size. The paper's modes do not read it, so their memory is the
+# colour payload alone.
+DEPTH = "bc4-half"
 # The two-parallel-plane light field (Levoy and Hanrahan's light slab) the cube is compared
 # with: one face pair of the same box, front (-Y, the side the camera paths look in from) to
 # back, with all of the cube's memory: N' = ceil(sqrt(30) N) samples per side of the front face.
@@ -302,7 +304,7 @@ def stability():
 def gpu_bytes_for(render_json, mode):
     """GPU memory a mode needs: the colour payload, plus the depth texture if it reads it."""
     total, depth = render_json.get("gpu_bytes", 0), render_json.get("gpu_depth_bytes", 0)
-    return total if mode in DEPTH_MODES else total - depth
+    return total if mode in DEPTH_MODES + EDGE_MODES else total - depth  # they read the depth
 
 
 def mean(xs):

@@ -92,10 +92,13 @@ int runPack(const PackArgs& a) {
     else throw Error("unknown BC1 encoder \"" + a.bc1Encoder + "\"");
 
     const Capture cap = openCapture(a.dir);
-    // auto: half resolution, the best the depth-corrected modes measured (docs/format.md) at a
-    // quarter of full depth's size; full where W is odd.
-    if (a.depth == "auto") opt.depthDivisor = !cap.hasDepth ? 0 : cap.res.spatial % 2 == 0 ? 2 : 1;
-    else if (a.depth == "none") opt.depthDivisor = 0;
+    // auto: BC4 at half resolution (full where W is odd): at the bytes of binary16 at W/4 it
+    // measured +0.45 dB (Cornell) and +0.74 dB (open scene) for DBLI over it, and above
+    // binary16 at W/2, which takes four times the bytes (docs/format.md)
+    if (a.depth == "auto") {
+        opt.depthDivisor = !cap.hasDepth ? 0 : cap.res.spatial % 2 == 0 ? 2 : 1;
+        opt.depthCodec = DepthCodec::Bc4;
+    } else if (a.depth == "none") opt.depthDivisor = 0;
     else {
         // bc4: BC4 blocks of the distance as a fraction of each texel's ray (docs/format.md), at
         // W (bc4) or W/2 (bc4-half); the others binary16 metres.
@@ -300,8 +303,8 @@ int main(int argc, char** argv) {
                         "squish (default), squish-iter or stb")
         ->check(CLI::IsMember({"squish", "squish-iter", "stb"}));
     packCmd->add_option("--depth", pack.depth,
-                        "depth section: auto (half if the views have Z), full, half, quarter (binary16), "
-                        "bc4, bc4-half (BC4 at W, W/2), none")
+                        "depth section: auto (bc4-half if the views have Z), full, half, quarter "
+                        "(binary16), bc4, bc4-half (BC4 at W, W/2), none")
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");

@@ -284,8 +284,10 @@ class TightBox(unittest.TestCase):
             blend = os.path.join(tmp, "long.blend")
             build_scene("marker_long", blend)
             out = os.path.join(tmp, "cap")
+            # the per-view loop: the shards below must give the whole capture's pixels bit
+            # for bit (the tiled path's agree statistically: TiledCamera.test_tight_box_shards)
             args = ["--box", "tight", "--angular", "4", "--spatial", "16", "--samples", "4",
-                    "--seed", "5"]
+                    "--seed", "5", "--camera-path", "per-view"]
             p = capture(blend, out, *args)
             man = mf.read(os.path.join(out, "manifest.json"))
             self.assertTrue(man["complete"])
@@ -1197,7 +1199,7 @@ class Budget(unittest.TestCase):
             self.assertIn("sample grids: %s" % g.grids_text(mm["face_samples"]), p.stdout)
             info = run([pack, "info", f]).stdout
             payload = int(re.search(r"payload bytes: (\d+)", info).group(1))
-            depth = int(re.search(r"depth: .*half float, (\d+) bytes", info).group(1))
+            depth = int(re.search(r"^depth: .*, (\d+) bytes$", info, re.M).group(1))  # any codec
             print("packed: payload %d + depth %d bytes, budget %d" % (payload, depth,
                                                                       mm["budget"]["bytes"]))
             self.assertLessEqual(payload + depth, mm["budget"]["bytes"])
