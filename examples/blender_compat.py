@@ -1,6 +1,8 @@
 """What the scene builders need to run on Blender 3.4 and on 4.x/5.x alike (feature tests,
 not version strings, wherever Blender allows it). Imported by examples/*.py and
 tests/capture/scenes.py, which put this folder on sys.path."""
+import sys
+
 import bpy
 
 
@@ -30,3 +32,20 @@ def linear_colorspace_name(colorspace_settings):
         if name in items:
             return name
     raise KeyError("no scene-linear Rec.709 colour space among %s" % ", ".join(items))
+
+
+def build_and_save(build, script):
+    """The builders' command line, `blender -b --factory-startup --python SCRIPT -- OUT.blend`:
+    build() the scene, save it as OUT.blend; any error is one line and exit status 1."""
+    try:
+        argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+        if len(argv) != 1:
+            raise SystemExit("usage: blender -b --factory-startup --python %s -- OUT.blend"
+                             % script)
+        build()
+        bpy.ops.wm.save_as_mainfile(filepath=argv[0])
+    except SystemExit:
+        raise
+    except Exception as e:  # noqa: BLE001 - a builder's error is a message, not a traceback
+        print("%s: error: %s" % (script, e), file=sys.stderr)
+        sys.exit(1)

@@ -14,7 +14,7 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
-from blender_compat import new_node_tree, node_input  # noqa: E402
+from blender_compat import build_and_save, new_node_tree, node_input  # noqa: E402
 
 
 def principled(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.45,
@@ -131,19 +131,5 @@ def build():
     sc.view_settings.view_transform = "Standard"
 
 
-def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    if len(argv) != 1:
-        raise SystemExit("usage: blender -b --factory-startup --python glossy_scene.py -- OUT.blend")
-    build()
-    bpy.ops.wm.save_as_mainfile(filepath=argv[0])
-
-
 if __name__ == "__main__":
-    try:
-        main()
-    except SystemExit:
-        raise
-    except Exception as e:
-        print("glossy_scene.py: error:", e, file=sys.stderr)
-        sys.exit(1)
+    build_and_save(build, "glossy_scene.py")

@@ -10,47 +10,36 @@ everything give alpha 0). The capture box, fitted to the objects, is mostly empt
 light field draws there is a phantom (bench: `--plan budget`). Cycles, 64 samples, no
 denoising, few bounces (quick to capture).
 
-Works on Blender 3.4 and 4.x (Principled BSDF sockets are looked up by their names in both).
+Works on Blender 3.4, 4.x and 5.0 (examples/blender_compat.py).
 """
 import math
+import os
 import sys
 
 import bpy
 
-
-def _input(node, *names):
-    """The first of `names` that `node` has as an input socket (Blender 4 renamed several)."""
-    for n in names:
-        if n in node.inputs:
-            return node.inputs[n]
-    raise KeyError("%s has none of the inputs %s" % (node.name, ", ".join(names)))
-
-
-def _use_nodes(owner):
-    if bpy.app.version < (5, 0, 0):  # always on (and deprecated) from Blender 5
-        owner.use_nodes = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
+from blender_compat import build_and_save, new_node_tree, node_input  # noqa: E402
 
 
 def principled(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.45, specular=0.5):
     m = bpy.data.materials.new(name)
-    _use_nodes(m)
-    p = m.node_tree.nodes["Principled BSDF"]
-    _input(p, "Base Color").default_value = (*color, 1.0)
-    _input(p, "Metallic").default_value = metallic
-    _input(p, "Roughness").default_value = roughness
-    _input(p, "Transmission Weight", "Transmission").default_value = transmission
-    _input(p, "IOR").default_value = ior
-    _input(p, "Specular IOR Level", "Specular").default_value = specular
+    p = new_node_tree(m).nodes["Principled BSDF"]
+    node_input(p, "Base Color").default_value = (*color, 1.0)
+    node_input(p, "Metallic").default_value = metallic
+    node_input(p, "Roughness").default_value = roughness
+    node_input(p, "Transmission Weight", "Transmission").default_value = transmission
+    node_input(p, "IOR").default_value = ior
+    node_input(p, "Specular IOR Level", "Specular").default_value = specular
     return m
 
 
 def checker_material():
     m = bpy.data.materials.new("table_checker")
-    _use_nodes(m)
-    nt = m.node_tree
+    nt = new_node_tree(m)
     p = nt.nodes["Principled BSDF"]
-    _input(p, "Roughness").default_value = 0.5
-    _input(p, "Specular IOR Level", "Specular").default_value = 0.3
+    node_input(p, "Roughness").default_value = 0.5
+    node_input(p, "Specular IOR Level", "Specular").default_value = 0.3
     tc = nt.nodes.new("ShaderNodeTexCoord")
     ch = nt.nodes.new("ShaderNodeTexChecker")
     ch.inputs["Scale"].default_value = 1.0
@@ -62,7 +51,7 @@ def checker_material():
     mp.inputs["Scale"].default_value = (2.5, 2.5, 2.5)
     nt.links.new(tc.outputs["Object"], mp.inputs["Vector"])
     nt.links.new(mp.outputs["Vector"], ch.inputs["Vector"])
-    nt.links.new(ch.outputs["Color"], _input(p, "Base Color"))
+    nt.links.new(ch.outputs["Color"], node_input(p, "Base Color"))
     return m
 
 
@@ -101,8 +90,7 @@ def build():
     sc.collection.objects.link(area)
 
     world = bpy.data.worlds.new("World")
-    _use_nodes(world)
-    bg = world.node_tree.nodes["Background"]
+    bg = new_node_tree(world).nodes["Background"]
     bg.inputs[0].default_value = (0.05, 0.05, 0.06, 1.0)
     bg.inputs[1].default_value = 1.0
     sc.world = world
@@ -131,19 +119,5 @@ def build():
     sc.view_settings.view_transform = "Standard"
 
 
-def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    if len(argv) != 1:
-        raise SystemExit("usage: blender -b --factory-startup --python open_scene.py -- OUT.blend")
-    build()
-    bpy.ops.wm.save_as_mainfile(filepath=argv[0])
-
-
 if __name__ == "__main__":
-    try:
-        main()
-    except SystemExit:
-        raise
-    except Exception as e:
-        print("open_scene.py: error:", e, file=sys.stderr)
-        sys.exit(1)
+    build_and_save(build, "open_scene.py")
