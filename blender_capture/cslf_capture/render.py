@@ -19,7 +19,7 @@ import time
 import bpy
 import numpy as np
 
-from . import blender_scene, budget, geometry, integrity, manifest, tiled_camera
+from . import blender_exr, blender_scene, budget, geometry, integrity, manifest, tiled_camera
 
 try:
     import OpenImageIO as oiio
@@ -88,47 +88,12 @@ def _parse_time(s):
     return t
 
 
-def _find_channel(names, layer_part, chan):
-    for k, n in enumerate(names):
-        parts = n.split(".")
-        if len(parts) >= 2 and parts[-1] == chan and parts[-2] == layer_part:
-            return k
-    raise CaptureError("Blender's EXR lacks a %s.%s channel (has %s)" % (layer_part, chan, names))
-
-
-def _read_all_parts(path):
-    """(channel names, HxWxC float32 pixels, the first part's spec) of every part of an EXR:
-    Blender 5.0 writes a multilayer EXR with one part per pass, earlier builds one part."""
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        raise CaptureError("cannot read %s: %s" % (path, oiio.geterror()))
-    first = inp.spec()
-    names, planes, part = [], [], 0
-    while inp.seek_subimage(part, 0):
-        spec = inp.spec()
-        if (spec.width, spec.height) != (first.width, first.height):
-            break  # not a pass of this image
-        px = inp.read_image(oiio.FLOAT)
-        if px is None:
-            raise CaptureError("cannot read %s: %s" % (path, inp.geterror()))
-        names += list(spec.channelnames)
-        planes.append(px.reshape(spec.height, spec.width, spec.nchannels))
-        part += 1
-    inp.close()
-    return names, np.concatenate(planes, axis=2), first
-
-
 def read_blender_exr(path, depth=True):
     """(rgba HxWx4 float32, planar depth HxW float32, metadata dict) of Blender's EXR
     (depth None with depth=False)."""
-    names, px, spec = _read_all_parts(path)
-    idx = [_find_channel(names, "Combined", c) for c in "RGBA"]
-    zi = _find_channel(names, "Depth", "Z") if depth else None
-    meta = {}
-    for a in spec.extra_attribs:
-        if a.name.startswith("cycles.") or a.name in ("RenderTime",):
-            meta[a.name] = a.value
-    return px[:, :, idx], (px[:, :, zi] if depth else None), meta
+    passes, meta = blender_exr.read_passes(path, {"Combined": "RGBA", "Depth": "Z"} if depth
+                                           else {"Combined": "RGBA"})
+    return passes["Combined"], passes.get("Depth"), meta
 
 
 def write_view_exr(path, rgba, depth, depth_type, attrs):

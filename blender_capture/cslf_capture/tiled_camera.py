@@ -171,31 +171,12 @@ def split_tiles(rgba, hit_depth, position, box, grids, W, gap, views):
     return out
 
 
-def _channel(names, layer_part, chan):
-    for k, n in enumerate(names):
-        parts = n.split(".")
-        if len(parts) >= 2 and parts[-1] == chan and parts[-2] == layer_part:
-            return k
-    raise RuntimeError("Blender's EXR lacks a %s.%s channel (has %s)" % (layer_part, chan, names))
-
-
 def read_blender_exr(path):
     """(rgba H x W x 4, Depth pass H x W, Position pass H x W x 3, metadata) of the batch's
     multilayer EXR written by Blender (float32, rows top to bottom)."""
-    import OpenImageIO as oiio
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        raise RuntimeError("cannot read %s: %s" % (path, oiio.geterror()))
-    spec = inp.spec()
-    px = inp.read_image(oiio.FLOAT)
-    inp.close()
-    names = list(spec.channelnames)
-    rgba = px[:, :, [_channel(names, "Combined", c) for c in "RGBA"]]
-    depth = px[:, :, _channel(names, "Depth", "Z")]
-    position = px[:, :, [_channel(names, "Position", c) for c in "XYZ"]]
-    meta = {a.name: a.value for a in spec.extra_attribs
-            if a.name.startswith("cycles.") or a.name == "RenderTime"}
-    return rgba, depth, position, meta
+    from . import blender_exr
+    p, meta = blender_exr.read_passes(path, {"Combined": "RGBA", "Depth": "Z", "Position": "XYZ"})
+    return p["Combined"], p["Depth"], p["Position"], meta
 
 
 # -- Blender ---------------------------------------------------------------------------------

@@ -32,6 +32,7 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/tiled_camera.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_exr.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/programs.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py
