@@ -877,7 +877,10 @@ class BudgetCapture:
                              self.pilot_samples, self.box_mode, self.margin, self.depth_type,
                              None, self.denoise, self.seed, None, self.quiet, self._pilot_log,
                              None, "never", 1024, "proportional",
-                             camera_path=self.camera_path, progress=self._pilot_progress,
+                             # the per-view loop: a view's pixels do not depend on which views
+                             # share its render, so a resumed pilot measures what a whole one
+                             # does, and every farm node's plan is the same
+                             camera_path="per-view", progress=self._pilot_progress,
                              verify=self.verify)
         self.pilot.cancelled = self._cancelled
         self.pilot.prepare()

@@ -29,7 +29,7 @@ def main():
         check("## Error against speed" in report and "## Against path tracing" in report, "report sections")
         check(os.path.exists(os.path.join(out, "error_vs_speed.png")), "error_vs_speed.png")
         configs = r["configurations"]
-        check(len(configs) == 30, "30 configurations (bc1 atlas, rgba8 atlas and volume, 10 modes)")
+        check(len(configs) == 33, "33 configurations (bc1 atlas, rgba8 atlas and volume, 11 modes)")
         for p in configs:
             name = "%s %s %s" % (p["codec"], p["layout"], p["mode"])
             check(p["frame_ms"] > 0 and math.isfinite(p["frame_ms"]), name + ": frame time")
@@ -45,6 +45,7 @@ def main():
         check(by[("bc1", "atlas", "BLI")] > by[("bc1", "atlas", "NNI")], "BLI beats NNI")
         # Depth correction beats the paper's blend on the same light field.
         check(by[("bc1", "atlas", "DBLI")] > by[("bc1", "atlas", "BLI")], "DBLI beats BLI")
+        check(by[("bc1", "atlas", "EBLI")] > by[("bc1", "atlas", "BLI")], "EBLI beats BLI")
         check("## Depth-corrected interpolation against the paper's CBSI" in report, "depth-correction section")
         # The light slab fails where rays miss one of its two planes, and answers elsewhere.
         two = r["two_plane"]["rows"]

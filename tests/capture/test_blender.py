@@ -493,8 +493,9 @@ class Reliability(unittest.TestCase):
         self.assertIn("30 of 30 views done (complete)", p.stdout)
         for n, st in before.items():
             again = os.stat(path[n])
-            if n in (over, trunc):
-                self.assertNotEqual(again.st_ino, st.st_ino, n)
+            if n in (over, trunc):  # written again (a freed inode number may come back)
+                self.assertNotEqual((again.st_ino, again.st_mtime_ns, again.st_size),
+                                    (st.st_ino, st.st_mtime_ns, st.st_size), n)
             else:  # not rendered again
                 self.assertEqual((again.st_ino, again.st_mtime_ns), (st.st_ino, st.st_mtime_ns), n)
         # the flipped byte keeps the size: the packer finds it by its CRC-32, --verify repairs it
