@@ -970,19 +970,23 @@ void decodeTile(Codec codec, int w, const std::byte* in, std::span<glm::vec4> ou
     }
 }
 
+// The nearest distance among the pixels of depth texel (x, y), div x div pixels of a w x w
+// view; infinity where none hits (NaN and negatives count as nothing hit).
+float nearestInTexel(std::span<const float> d, int w, int div, int x, int y) {
+    float m = std::numeric_limits<float>::infinity();
+    for (int yy = 0; yy < div; ++yy) {
+        for (int xx = 0; xx < div; ++xx) {
+            const float v = d[std::size_t(y * div + yy) * std::size_t(w) + std::size_t(x * div + xx)];
+            if (v >= 0.0f && v < m) m = v;
+        }
+    }
+    return m;
+}
+
 void encodeDepth(int w, int dr, std::span<const float> d, std::uint16_t* out) {
-    const int div = w / dr;
     for (int y = 0; y < dr; ++y) {
         for (int x = 0; x < dr; ++x) {
-            float m = std::numeric_limits<float>::infinity();
-            for (int yy = 0; yy < div; ++yy) {
-                for (int xx = 0; xx < div; ++xx) {
-                    const float v = d[std::size_t(y * div + yy) * std::size_t(w) +
-                                      std::size_t(x * div + xx)];
-                    if (v >= 0.0f && v < m) m = v;  // NaN and negatives count as nothing hit
-                }
-            }
-            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] = floatToHalf(m);
+            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] = floatToHalf(nearestInTexel(d, w, w / dr, x, y));
         }
     }
 }
@@ -992,17 +996,9 @@ void encodeDepth(int w, int dr, std::span<const float> d, std::uint16_t* out) {
 // as on it); -1 where nothing is hit.
 void depthFractions(const Box& box, Resolution res, const ViewId& v, int w, int dr,
                     std::span<const float> d, float* out) {
-    const int div = w / dr;
     for (int y = 0; y < dr; ++y) {
         for (int x = 0; x < dr; ++x) {
-            float m = std::numeric_limits<float>::infinity();
-            for (int yy = 0; yy < div; ++yy) {
-                for (int xx = 0; xx < div; ++xx) {
-                    const float value = d[std::size_t(y * div + yy) * std::size_t(w) +
-                                          std::size_t(x * div + xx)];
-                    if (value >= 0.0f && value < m) m = value;
-                }
-            }
+            const float m = nearestInTexel(d, w, w / dr, x, y);
             out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] =
                 std::isfinite(m) ? float(std::clamp(double(m) / depthTexelRayLength(box, res, v, x, y, dr), 0.0, 1.0))
                                  : -1.0f;
