@@ -1442,7 +1442,9 @@ class TiledCamera(unittest.TestCase):
                              sorted(x.name for x in sb.extra_attribs))
             self.assertEqual(sa.get_string_attribute("cslf.view"), n)
             self.assertEqual(sa.get_string_attribute("cycles.ViewLayer.samples"), "16")
-        self.assertGreater(t["timing"]["cycles_render_s"], 0.0)
+        # Blender records render times to 10 ms: these tiny renders may read 0
+        self.assertGreaterEqual(t["timing"]["cycles_render_s"], 0.0)
+        self.assertGreater(t["timing"]["render_wall_s"], 0.0)
         self.assertTrue(all(v["cycles_render_s"] >= 0 and v["render_s"] > 0
                             for v in t["views"]))
 
