@@ -1,6 +1,6 @@
-// Writes small valid .cslf files (every codec, with and without depth and an environment map,
-// uniform and per-face sample grids, every view table entry: stored, empty and missing views)
-// as fuzzer seeds.
+// Writes small valid .cslf files (every codec, with and without depth (binary16, BC4) and an
+// environment map, uniform and per-face sample grids, every view table entry: stored, empty and
+// missing views) as fuzzer seeds.
 #include <cstdio>
 #include <string>
 
@@ -10,10 +10,12 @@ int main(int argc, char** argv) {
     if (argc != 2) return 2;
     int k = 0;
     for (cslf::Codec c : {cslf::Codec::Rgba8, cslf::Codec::Bc1, cslf::Codec::Rgba16f}) {
-        for (int div : {0, 1, 4}) {
+        // depth: none, binary16 at W and W/4, BC4 at W (the 4 x 4 views are one BC4 block)
+        for (int div : {0, 1, 4, -1}) {
             cslf::EncodeOptions o;
             o.codec = c;
-            o.depthDivisor = div;
+            o.depthDivisor = div < 0 ? 1 : div;
+            if (div < 0) o.depthCodec = cslf::DepthCodec::Bc4;
             o.threads = 1;
             o.captured = [](int g) { return g % 7 != 3; };
             // Depth at W/4 goes with per-face grids of 1 to 2 samples a side.
