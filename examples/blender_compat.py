@@ -1,6 +1,8 @@
-"""What the scene builders need to run on Blender 3.4 and on 4.x/5.x alike (feature tests,
-not version strings, wherever Blender allows it). Imported by examples/*.py and
-tests/capture/scenes.py, which put this folder on sys.path."""
+"""What the scene builders share: running on Blender 3.4 and on 4.x/5.x alike (feature tests,
+not version strings, wherever Blender allows it), their world, camera and render settings, and
+their command line. Imported by examples/*.py and tests/capture/scenes.py, which put this
+folder on sys.path."""
+import math
 import sys
 
 import bpy
@@ -49,3 +51,40 @@ def build_and_save(build, script):
     except Exception as e:  # noqa: BLE001 - a builder's error is a message, not a traceback
         print("%s: error: %s" % (script, e), file=sys.stderr)
         sys.exit(1)
+
+
+def uniform_world(scene, rgb, strength):
+    """A world of one colour (the capture stores it as the file's background)."""
+    world = bpy.data.worlds.new("World")
+    bg = new_node_tree(world).nodes["Background"]
+    bg.inputs[0].default_value = (*rgb, 1.0)
+    bg.inputs[1].default_value = strength
+    scene.world = world
+
+
+def add_scene_camera(scene, location, pitch_deg, fov_deg=40.0):
+    """The scene's camera at location, looking along +Y tilted pitch_deg from straight down
+    (90: level), vertical field of view fov_deg: where the player starts."""
+    data = bpy.data.cameras.new("Camera")
+    cam = bpy.data.objects.new("Camera", data)
+    cam.location = location
+    cam.rotation_euler = (math.radians(pitch_deg), 0.0, 0.0)
+    data.sensor_fit = "VERTICAL"
+    data.angle_y = math.radians(fov_deg)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+
+
+def cycles_settings(scene, samples=64, **bounces):
+    """Cycles on the CPU, samples per pixel, no denoising, seed 0, 256 x 256, the Standard view
+    transform; bounces: e.g. max_bounces=12 (cycles settings by name)."""
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False
+    scene.cycles.seed = 0
+    for k, v in bounces.items():
+        setattr(scene.cycles, k, v)
+    scene.render.resolution_x = 256
+    scene.render.resolution_y = 256
+    scene.view_settings.view_transform = "Standard"

@@ -16,7 +16,8 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
-from blender_compat import build_and_save, new_node_tree, node_input  # noqa: E402
+from blender_compat import (add_scene_camera, build_and_save, cycles_settings,  # noqa: E402
+                            new_node_tree, node_input, uniform_world)
 
 
 def material(name, color, emission=0.0):
@@ -78,25 +79,9 @@ def build():
     for k in ("visible_diffuse", "visible_glossy", "visible_transmission",
               "visible_volume_scatter", "visible_shadow"):
         setattr(panel, k, False)
-    world = bpy.data.worlds.new("World")
-    new_node_tree(world).nodes["Background"].inputs[1].default_value = 0.0
-    sc.world = world
-    cd = bpy.data.cameras.new("Camera")
-    cam = bpy.data.objects.new("Camera", cd)
-    cam.location = (0.0, -3.9, 0.0)
-    cam.rotation_euler = (math.radians(90.0), 0.0, 0.0)
-    cd.sensor_fit = "VERTICAL"
-    cd.angle_y = math.radians(40.0)
-    sc.collection.objects.link(cam)
-    sc.camera = cam
-    sc.render.engine = "CYCLES"
-    sc.cycles.device = "CPU"
-    sc.cycles.samples = 64
-    sc.cycles.use_denoising = False
-    sc.cycles.seed = 0
-    sc.render.resolution_x = 256
-    sc.render.resolution_y = 256
-    sc.view_settings.view_transform = "Standard"
+    uniform_world(sc, (0.0, 0.0, 0.0), 0.0)  # black: the room is lit by its panel only
+    add_scene_camera(sc, (0.0, -3.9, 0.0), 90.0)
+    cycles_settings(sc)
 
 
 if __name__ == "__main__":

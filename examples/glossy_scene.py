@@ -14,7 +14,8 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # blender_compat
-from blender_compat import build_and_save, new_node_tree, node_input  # noqa: E402
+from blender_compat import (add_scene_camera, build_and_save, cycles_settings,  # noqa: E402
+                            new_node_tree, node_input, uniform_world)
 
 
 def principled(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.45,
@@ -103,32 +104,11 @@ def build():
     area.rotation_euler = (math.radians(45.0), 0.0, math.radians(-35.0))
     sc.collection.objects.link(area)
 
-    world = bpy.data.worlds.new("World")
-    bg = new_node_tree(world).nodes["Background"]
-    bg.inputs[0].default_value = (0.5, 0.55, 0.6, 1.0)
-    bg.inputs[1].default_value = 0.6
-    sc.world = world
+    uniform_world(sc, (0.5, 0.55, 0.6), 0.6)
 
-    cd = bpy.data.cameras.new("Camera")
-    cam = bpy.data.objects.new("Camera", cd)
-    cam.location = (0.0, -4.0, 1.2)
-    cam.rotation_euler = (math.radians(77.0), 0.0, 0.0)
-    cd.sensor_fit = "VERTICAL"
-    cd.angle_y = math.radians(40.0)
-    sc.collection.objects.link(cam)
-    sc.camera = cam
+    add_scene_camera(sc, (0.0, -4.0, 1.2), 77.0)
 
-    sc.render.engine = "CYCLES"
-    sc.cycles.device = "CPU"
-    sc.cycles.samples = 64
-    sc.cycles.use_denoising = False
-    sc.cycles.seed = 0
-    sc.cycles.max_bounces = 12
-    sc.cycles.transmission_bounces = 12
-    sc.cycles.glossy_bounces = 8
-    sc.render.resolution_x = 256
-    sc.render.resolution_y = 256
-    sc.view_settings.view_transform = "Standard"
+    cycles_settings(sc, max_bounces=12, transmission_bounces=12, glossy_bounces=8)
 
 
 if __name__ == "__main__":
