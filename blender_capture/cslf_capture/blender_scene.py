@@ -277,7 +277,9 @@ def apply_render_settings(scene, width, height, samples=None, denoise="off", see
     return denoising
 
 
-def make_camera(scene, name="cslf_capture_camera"):
+def camera_object(scene, name, kind):
+    """The capture's own camera object `name` (made, or reused from an interrupted run),
+    linked into the scene and rendered, its camera data of type kind, without depth of field."""
     cam = bpy.data.cameras.get(name) or bpy.data.cameras.new(name)
     obj = bpy.data.objects.get(name)
     if obj is None:
@@ -285,8 +287,13 @@ def make_camera(scene, name="cslf_capture_camera"):
     if obj.name not in scene.collection.objects:
         scene.collection.objects.link(obj)
     obj.hide_render = False
-    cam.type = "PERSP"
+    cam.type = kind
     cam.dof.use_dof = False
+    return obj
+
+
+def make_camera(scene, name="cslf_capture_camera"):
+    obj = camera_object(scene, name, "PERSP")
     scene.camera = obj
     return obj
 

@@ -232,15 +232,9 @@ class TiledCamera:
         self.scene, self.box, self.grids, self.W = scene, box, grids, int(W)
         c = scene.cycles
         self.gap = guard_pixels(c.pixel_filter_type, c.filter_width)
-        cam = bpy.data.cameras.get(NAME) or bpy.data.cameras.new(NAME)
-        obj = bpy.data.objects.get(NAME)
-        if obj is None:
-            obj = bpy.data.objects.new(NAME, cam)
-        if obj.name not in scene.collection.objects:
-            scene.collection.objects.link(obj)
-        obj.hide_render = False
-        cam.type = "CUSTOM"
-        cam.dof.use_dof = False
+        from . import blender_scene
+        obj = blender_scene.camera_object(scene, NAME, "CUSTOM")
+        cam = obj.data
         cam.clip_start = clip_start
         cam.clip_end = clip_end
         cam.shift_x = cam.shift_y = 0.0
