@@ -18,27 +18,16 @@
 
 #include "cslf/image.h"
 #include "cslf/metrics.h"
+#include "../pack/test_util.h"
 
 namespace cslf {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status;
-    std::string output;
-};
+using Result = test::CommandResult;
 
-Result runCompare(const std::string& args) {
-    const fs::path log = fs::temp_directory_path() / ("cslf_compare_cli_" + std::to_string(::getpid()) + ".log");
-    const std::string cmd = std::string(CSLF_COMPARE_EXE) + " " + args + " > '" + log.string() + "' 2>&1";
-    const int raw = std::system(cmd.c_str());
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    fs::remove(log);
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
+Result runCompare(const std::string& args) { return test::runCommand(CSLF_COMPARE_EXE, args); }
 
 std::string q(const fs::path& p) {  // quoted for the shell (GCC 12 warns on "'" + string)
     std::string s(1, '\'');

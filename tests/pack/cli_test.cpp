@@ -24,21 +24,9 @@ using test::scratchDir;
 
 constexpr Resolution kRes{2, 8};
 
-struct Result {
-    int status;
-    std::string output;  // stdout + stderr
-};
+using Result = test::CommandResult;
 
-Result runPack(const std::string& args) {
-    const fs::path log = fs::temp_directory_path() / ("cslf_pack_cli_" + std::to_string(::getpid()) + ".log");
-    const std::string cmd = std::string(CSLF_PACK_EXE) + " " + args + " > '" + log.string() + "' 2>&1";
-    const int raw = std::system(cmd.c_str());
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    fs::remove(log);
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
+Result runPack(const std::string& args) { return test::runCommand(CSLF_PACK_EXE, args); }
 
 std::string q(const fs::path& p) {
     std::string s(1, '\'');

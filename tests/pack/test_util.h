@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <sstream>
+
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cslf/analytic_scene.h"
@@ -25,6 +28,25 @@
 namespace cslf::test {
 
 namespace fs = std::filesystem;
+
+// A program's exit status and its stdout and stderr together.
+struct CommandResult {
+    int status;
+    std::string output;
+};
+
+// Runs `exe args` through the shell (args as written on a command line).
+inline CommandResult runCommand(const std::string& exe, const std::string& args) {
+    const fs::path log = fs::temp_directory_path() /
+                         ("cslf_cli_" + std::to_string(::getpid()) + ".log");
+    const std::string cmd = exe + " " + args + " > '" + log.string() + "' 2>&1";
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    fs::remove(log);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
 
 // This process's scratch root, removed at exit unless CSLF_KEEP_TEST_FILES is set.
 inline const fs::path& scratchRoot() {
