@@ -511,7 +511,9 @@ class Reliability(unittest.TestCase):
         man = mf.read(os.path.join(out, "manifest.json"))
         self.assertTrue(man["complete"])
         assert_records_match(self, out, man)
-        self.assertNotEqual(os.stat(path[flip]).st_ino, before[flip].st_ino)
+        again = os.stat(path[flip])  # written again: a freed inode number may come back
+        self.assertNotEqual((again.st_ino, again.st_mtime_ns), (before[flip].st_ino,
+                                                                before[flip].st_mtime_ns))
         # --verify on a sound capture renders nothing
         p = capture(self.blend, out, *args, "--verify")
         self.assertIn("30 good, 0 damaged", p.stdout)
