@@ -79,6 +79,19 @@ struct PackArgs {
     bool sanitize = false;
 };
 
+// "scene camera: eye x y z, target x y z, up x y z, fov 40 deg, 320x240" or "... none".
+std::string sceneCameraText(const LightFieldFile& f) {
+    if (!f.sceneCamera) return "scene camera: none";
+    const Camera& c = *f.sceneCamera;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "scene camera: eye %.9g %.9g %.9g, target %.9g %.9g %.9g, up %.9g %.9g %.9g, "
+                  "fov %.9g deg, %dx%d",
+                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y,
+                  c.up.z, c.fovDeg, c.width, c.height);
+    return text;
+}
+
 int runPack(const PackArgs& a) {
     const auto start = Clock::now();
     const auto codec = parseCodec(a.codec);
@@ -126,6 +139,7 @@ int runPack(const PackArgs& a) {
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
         });
     f.background = cap.background;
+    f.sceneCamera = cap.sceneCamera;
     if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
@@ -167,6 +181,7 @@ int runPack(const PackArgs& a) {
         std::printf("environment map %dx%d, RGB half float, %s\n", f.environmentWidth,
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
+    std::printf("%s\n", sceneCameraText(f).c_str());
     const ViewCounts n = countViews(f);
     const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
@@ -227,6 +242,7 @@ int runInfo(const std::string& file) {
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
     std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
                 double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
+    std::printf("%s\n", sceneCameraText(f).c_str());
     std::printf("checksums: ok\n");
     return 0;
 }
@@ -268,6 +284,7 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
                             {"codec", std::string(codecName(f.codec))},
                             {"world_colour", {f.background.r, f.background.g, f.background.b}}};
+    if (f.sceneCamera) extra["scene"] = {{"camera", cameraToJson(*f.sceneCamera)}};
     if (f.environmentWidth > 0) {
         extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},
                                 {"height", f.environmentHeight()}};

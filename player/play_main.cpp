@@ -5,7 +5,8 @@
 //   F: fly mode on/off (WASD, Q/E down/up, right mouse: look)
 //   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off     6: edge-aware EBLI on/off
 //   (C and 6: files with depth)
-//   P: play the camera path     Home: back to the start view     F12: screenshot     Esc: quit
+//   P: play the camera path     Home: back to the start view (the scene camera, if recorded)
+//   F1: overlay on/off     F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
 #include <chrono>
 #include <cstdio>
@@ -46,6 +47,7 @@ struct Options {
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
     std::filesystem::path screenshot;
+    bool overlay = true;  // F1 toggles it; --no-overlay starts without (clean screenshots)
     std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
 };
@@ -159,17 +161,32 @@ int run(const Options& o) {
         GpuTimer timer;
         PathPlayer path;
         if (!o.path.empty()) path.views = loadCameras(o.path);
-        // Where the player starts, and Home returns: the path's first view, else a view of
-        // the whole box
-        const auto startView = [&path](const Box& box) {
+        // Where the player starts, and Home returns: the path's first view, else the scene
+        // camera the file recorded (version 5), else a view of the whole box at 40 degrees.
+        const auto startCamera = [&path](const Loaded& l) -> std::optional<Camera> {
+            if (!path.views.empty()) return path.views.front();
+            if (l.source.file && l.source.file->sceneCamera) return *l.source.file->sceneCamera;
+            return std::nullopt;
+        };
+        double fovDeg = 40.0;
+        const auto startView = [&](const Loaded& l) {
+            const Box box = l.gpu->box();
             Navigation start(box.center, 3.5 * glm::length(box.halfExtents));
-            if (!path.views.empty()) start.setView(path.views.front());
+            const std::optional<Camera> camera = startCamera(l);
+            if (camera) start.setView(*camera);
+            fovDeg = camera ? camera->fovDeg : 40.0;
             return start;
         };
-        Navigation nav = startView(loaded->gpu->box());
+        Navigation nav = startView(*loaded);
+        const auto sayStart = [&](const Loaded& l) {
+            std::printf("start view: %s\n", !path.views.empty() ? "the camera path's first view"
+                                            : startCamera(l) ? "the scene camera the file recorded"
+                                                             : "the whole box (no scene camera recorded)");
+        };
+        sayStart(*loaded);
+        bool overlay = o.overlay;
         Interp mode = o.mode == "auto" ? (loaded->gpu->hasDepth() ? Interp::DBLI : Interp::BLI)
                                        : *parseInterp(o.mode);
-        double fovDeg = path.views.empty() ? 40.0 : path.views.front().fovDeg;
         bool fly = false;
         int screenshots = 0;
         std::string loadError;  // the last dropped file that could not be opened, and why
@@ -200,7 +217,8 @@ int run(const Options& o) {
                     loaded = load(o, *events.dropped);
                     glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
                     path = PathPlayer{};
-                    nav = startView(loaded->gpu->box());
+                    nav = startView(*loaded);
+                    sayStart(*loaded);
                     if (needsDepth(mode) && !loaded->gpu->hasDepth()) mode = paperMode(mode);
                     loadError.clear();
                 } catch (const std::exception& e) {
@@ -255,10 +273,11 @@ int run(const Options& o) {
                     mode = mode == Interp::EBLI ? Interp::DBLI : Interp::EBLI;
                 }
                 if (pressed[GLFW_KEY_F] % 2) fly = !fly;
+                if (pressed[GLFW_KEY_F1] % 2) overlay = !overlay;
                 if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
                 if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
                 if (pressed[GLFW_KEY_HOME]) {
-                    nav = startView(box);
+                    nav = startView(*loaded);
                     path.playing = false;
                     fly = false;
                 }
@@ -280,43 +299,45 @@ int run(const Options& o) {
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 
-            ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-            ImGui::Begin("cslf", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-            const double meanMs = std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
-            ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
-            ImGui::Text("render %d x %d", fbWidth, fbHeight);
-            ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
-                        lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
-                        loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
-            // the overlay changes the mode only when clicked (EBLI has no radio button of its own)
-            int modeIndex = static_cast<int>(paperMode(mode));
-            bool changed = false;
-            for (int k = 0; k < 5; ++k) {
-                if (k) ImGui::SameLine();
-                changed |= ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
-            }
-            bool corrected = isDepthCorrected(mode);
-            bool edgeAware = isEdgeAware(mode);
-            if (lf.hasDepth()) {
-                changed |= ImGui::Checkbox("depth-corrected (C)", &corrected);
-                ImGui::SameLine();
-                if (ImGui::Checkbox("edge-aware EBLI (6)", &edgeAware)) {
-                    mode = edgeAware ? Interp::EBLI : Interp::DBLI;
+            if (overlay) {  // hidden: nothing of it is drawn or takes the mouse
+                ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+                ImGui::Begin("cslf", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+                const double meanMs = std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
+                ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
+                ImGui::Text("render %d x %d", fbWidth, fbHeight);
+                ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
+                            lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
+                            loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+                // the overlay changes the mode only when clicked (EBLI has no radio button of its own)
+                int modeIndex = static_cast<int>(paperMode(mode));
+                bool changed = false;
+                for (int k = 0; k < 5; ++k) {
+                    if (k) ImGui::SameLine();
+                    changed |= ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
                 }
-            } else {
-                ImGui::TextDisabled("depth-corrected: this light field has no depth");
+                bool corrected = isDepthCorrected(mode);
+                bool edgeAware = isEdgeAware(mode);
+                if (lf.hasDepth()) {
+                    changed |= ImGui::Checkbox("depth-corrected (C)", &corrected);
+                    ImGui::SameLine();
+                    if (ImGui::Checkbox("edge-aware EBLI (6)", &edgeAware)) {
+                        mode = edgeAware ? Interp::EBLI : Interp::DBLI;
+                    }
+                } else {
+                    ImGui::TextDisabled("depth-corrected: this light field has no depth");
+                }
+                if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+                ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
+                            fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
+                if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
+                ImGui::TextDisabled("Home: back to the start view; drop a .cslf on the window to open it");
+                if (!loadError.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", loadError.c_str());
+                if (!drawn) {
+                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "The eye is inside the light-field box:");
+                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "the light field only answers from outside. Zoom out.");
+                }
+                ImGui::End();
             }
-            if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
-            ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
-                        fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
-            if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
-            ImGui::TextDisabled("Home: back to the start view; drop a .cslf on the window to open it");
-            if (!loadError.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", loadError.c_str());
-            if (!drawn) {
-                ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "The eye is inside the light-field box:");
-                ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "the light field only answers from outside. Zoom out.");
-            }
-            ImGui::End();
             ImGui::Render();
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -359,6 +380,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
+    app.add_flag("!--no-overlay", o.overlay, "start with the overlay hidden (F1 shows it)");
     CLI11_PARSE(app, argc, argv);
     if (o.mode != "auto" && !parseInterp(o.mode)) {
         std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());

@@ -74,10 +74,6 @@ double median(std::vector<double> v) {
 
 int run(const Options& o) {
     using namespace cslf;
-    std::vector<Camera> cameras = loadCameras(o.views);
-    for (Camera& c : cameras) {
-        if (o.size > 0) c.width = c.height = o.size;
-    }
     std::vector<Interp> modes;
     for (const std::string& name : o.modes) {
         const auto mode = parseInterp(name);
@@ -92,6 +88,21 @@ int run(const Options& o) {
     const LightFieldSource source = o.scene.empty()
                                         ? analyticSource(o.analytic, {o.angular, o.spatial}, codec)
                                         : fileSource(o.scene);
+    // --views scene: the camera the file recorded (version 5), as the player starts from it.
+    std::vector<Camera> cameras;
+    if (o.views == "scene") {
+        if (!source.file || !source.file->sceneCamera) {
+            throw Error((o.scene.empty() ? std::string("the analytic scene") : o.scene.string()) +
+                        ": --views scene: the light field records no scene camera (packed "
+                        "before format version 5, or captured without a perspective camera)");
+        }
+        cameras.push_back(*source.file->sceneCamera);
+    } else {
+        cameras = loadCameras(o.views);
+    }
+    for (Camera& c : cameras) {
+        if (o.size > 0) c.width = c.height = o.size;
+    }
     // The world: --background, else the file's environment map, else its world colour.
     const bool useEnvironment = o.background.empty() && source.file && source.file->environmentWidth > 0;
     const EnvironmentMap environment = useEnvironment ? decodeEnvironment(*source.file) : EnvironmentMap{};
@@ -249,7 +260,9 @@ int main(int argc, char** argv) {
     app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
     app.add_option("--angular", o.angular, "analytic light field: N samples per face side")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
-    app.add_option("--views", o.views, "camera views JSON (docs/conventions.md)")->required()->check(CLI::ExistingFile);
+    app.add_option("--views", o.views, "camera views JSON (docs/conventions.md), or 'scene': the scene camera the file recorded")
+        ->required()
+        ->check(CLI::ExistingFile | CLI::IsMember({"scene"}));
     app.add_option("-o,--out", o.outDir, "output folder")->required();
     app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected), EBLI (edge-aware)")->delimiter(',');
     app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));

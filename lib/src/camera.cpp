@@ -54,6 +54,28 @@ glm::dvec3 vec3From(const nlohmann::json& j, const char* key, const std::string&
 }
 }  // namespace
 
+Camera cameraFromJson(const nlohmann::json& v, const std::string& where) {
+    if (!v.is_object()) throw Error(where + ": must be an object");
+    Camera c;
+    c.eye = vec3From(v, "eye", where);
+    c.target = vec3From(v, "target", where);
+    if (v.contains("up")) c.up = vec3From(v, "up", where);
+    const auto number = [&](const char* key, double fallback) {
+        if (!v.contains(key)) return fallback;
+        if (!v[key].is_number()) throw Error(where + ": '" + key + "' must be a number");
+        return v[key].get<double>();
+    };
+    c.fovDeg = number("fov_deg", c.fovDeg);
+    const double w = number("width", c.width), h = number("height", c.height);
+    if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 16384 || h > 16384) {
+        throw Error(where + ": width and height must be whole numbers in 1..16384");
+    }
+    c.width = static_cast<int>(w);
+    c.height = static_cast<int>(h);
+    c.validate(where);
+    return c;
+}
+
 std::vector<Camera> loadCameras(const std::filesystem::path& file) {
     std::ifstream in(file);
     if (!in) throw Error(file.string() + ": cannot open camera file");
@@ -68,42 +90,24 @@ std::vector<Camera> loadCameras(const std::filesystem::path& file) {
     }
     std::vector<Camera> cameras;
     for (std::size_t k = 0; k < doc["views"].size(); ++k) {
-        const auto& v = doc["views"][k];
-        const std::string where = file.string() + ": view " + std::to_string(k);
-        if (!v.is_object()) throw Error(where + ": must be an object");
-        Camera c;
-        c.eye = vec3From(v, "eye", where);
-        c.target = vec3From(v, "target", where);
-        if (v.contains("up")) c.up = vec3From(v, "up", where);
-        const auto number = [&](const char* key, double fallback) {
-            if (!v.contains(key)) return fallback;
-            if (!v[key].is_number()) throw Error(where + ": '" + key + "' must be a number");
-            return v[key].get<double>();
-        };
-        c.fovDeg = number("fov_deg", c.fovDeg);
-        const double w = number("width", c.width), h = number("height", c.height);
-        if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 16384 || h > 16384) {
-            throw Error(where + ": width and height must be whole numbers in 1..16384");
-        }
-        c.width = static_cast<int>(w);
-        c.height = static_cast<int>(h);
-        c.validate(where);
-        cameras.push_back(c);
+        cameras.push_back(cameraFromJson(doc["views"][k], file.string() + ": view " + std::to_string(k)));
     }
     if (cameras.empty()) throw Error(file.string() + ": 'views' is empty");
     return cameras;
 }
 
+nlohmann::json cameraToJson(const Camera& c) {
+    return {{"eye", {c.eye.x, c.eye.y, c.eye.z}},
+            {"target", {c.target.x, c.target.y, c.target.z}},
+            {"up", {c.up.x, c.up.y, c.up.z}},
+            {"fov_deg", c.fovDeg},
+            {"width", c.width},
+            {"height", c.height}};
+}
+
 void saveCameras(const std::filesystem::path& file, const std::vector<Camera>& cameras) {
     nlohmann::json views = nlohmann::json::array();
-    for (const Camera& c : cameras) {
-        views.push_back({{"eye", {c.eye.x, c.eye.y, c.eye.z}},
-                         {"target", {c.target.x, c.target.y, c.target.z}},
-                         {"up", {c.up.x, c.up.y, c.up.z}},
-                         {"fov_deg", c.fovDeg},
-                         {"width", c.width},
-                         {"height", c.height}});
-    }
+    for (const Camera& c : cameras) views.push_back(cameraToJson(c));
     writeFileAtomically(file, nlohmann::json{{"views", views}}.dump(2) + "\n");
 }
 

@@ -289,6 +289,11 @@ Capture openCapture(const fs::path& dirIn) {
                          typeName(c));
         }
     }
+    if (const auto scene = man.find("scene"); scene != man.end() && scene->is_object()) {
+        if (const auto it = scene->find("camera"); it != scene->end() && !it->is_null()) {
+            cap.sceneCamera = cameraFromJson(*it, mf.string() + ": \"scene.camera\"");
+        }
+    }
     if (const auto it = man.find("environment"); it != man.end() && !it->is_null()) {
         if (!it->is_object()) fail(mf, "\"environment\" must be null or an object, got " + typeName(*it));
         const json& file = member(mf, *it, "file", "environment.");

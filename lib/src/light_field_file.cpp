@@ -14,6 +14,9 @@
 #include "cslf/atomic_file.h"
 #include "cslf/error.h"
 #include "cslf/parallel.h"
+#include "byte_fields.h"
+#include "checksum_policy.h"
+#include "header_extension.h"
 
 namespace cslf {
 
@@ -132,7 +135,12 @@ double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int 
 namespace {
 
 constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r', '\n', 0x1a, '\n'};
-constexpr std::size_t kHeaderSize = 256;
+// Versions 1 to 4: 256 bytes; version 5 adds the 256-byte extension (header_extension.h).
+constexpr std::size_t kBaseHeaderSize = 256;
+constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize;
+constexpr std::size_t headerSizeOf(std::uint32_t version) {
+    return version >= 5 ? kHeaderSize : kBaseHeaderSize;
+}
 constexpr std::size_t kHeaderCrcOffset = 252;
 constexpr std::uint32_t kLayoutAtlas = 1;
 constexpr std::uint32_t kDepthNone = 0;
@@ -141,13 +149,6 @@ constexpr std::uint32_t kDepthBc4 = 2;
 constexpr std::uint32_t kEnvironmentNone = 0;
 constexpr std::uint32_t kEnvironmentRgbHalf = 1;
 
-// The fuzzer build (tests/pack/run_fuzz.sh) skips the CRC checks so that mutated inputs reach
-// every size check and decoder behind them; everything else is the same code.
-#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-constexpr bool kVerifyChecksums = false;
-#else
-constexpr bool kVerifyChecksums = true;
-#endif
 
 struct Header {
     std::uint32_t version = kLightFieldFileVersion;
@@ -174,55 +175,14 @@ struct Header {
     std::uint16_t faceSamples[kFaceCount][2]{};
     // Version 4: the range of BC4 depth fractions (0, 0 for other depth encodings).
     float depthRange[2]{};
-};
-
-class Writer {
-public:
-    explicit Writer(std::byte* p) : p_(p) {}
-    void u16(std::size_t at, std::uint16_t v) {
-        p_[at] = std::byte(v & 0xffu);
-        p_[at + 1] = std::byte(v >> 8);
-    }
-    void u32(std::size_t at, std::uint32_t v) {
-        for (int k = 0; k < 4; ++k) p_[at + k] = std::byte((v >> (8 * k)) & 0xffu);
-    }
-    void u64(std::size_t at, std::uint64_t v) {
-        for (int k = 0; k < 8; ++k) p_[at + k] = std::byte((v >> (8 * k)) & 0xffu);
-    }
-    void f64(std::size_t at, double v) { u64(at, std::bit_cast<std::uint64_t>(v)); }
-    void f32(std::size_t at, float v) { u32(at, std::bit_cast<std::uint32_t>(v)); }
-
-private:
-    std::byte* p_;
-};
-
-class Reader {
-public:
-    explicit Reader(const std::byte* p) : p_(p) {}
-    std::uint16_t u16(std::size_t at) const {
-        return std::uint16_t(std::uint16_t(p_[at]) | (std::uint16_t(p_[at + 1]) << 8));
-    }
-    std::uint32_t u32(std::size_t at) const {
-        std::uint32_t v = 0;
-        for (int k = 0; k < 4; ++k) v |= std::uint32_t(p_[at + k]) << (8 * k);
-        return v;
-    }
-    std::uint64_t u64(std::size_t at) const {
-        std::uint64_t v = 0;
-        for (int k = 0; k < 8; ++k) v |= std::uint64_t(p_[at + k]) << (8 * k);
-        return v;
-    }
-    double f64(std::size_t at) const { return std::bit_cast<double>(u64(at)); }
-    float f32(std::size_t at) const { return std::bit_cast<float>(u32(at)); }
-
-private:
-    const std::byte* p_;
+    // Version 5: the header extension.
+    HeaderExtension extension;
 };
 
 std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     std::array<std::byte, kHeaderSize> b{};
     std::memcpy(b.data(), kMagic.data(), kMagic.size());
-    Writer w(b.data());
+    FieldWriter w(b.data());
     w.u32(8, h.version);
     w.u32(12, h.headerSize);
     for (int k = 0; k < 3; ++k) w.f64(16 + 8 * std::size_t(k), h.center[k]);
@@ -260,6 +220,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     w.f32(244, h.depthRange[0]);
     w.f32(248, h.depthRange[1]);
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
+    encodeHeaderExtension(h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset,
+                                                            kHeaderExtensionSize));
     return b;
 }
 
@@ -346,11 +308,11 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     if (std::memcmp(bytes.data(), kMagic.data(), magicHave) != 0) {
         fail(name, "not a .cslf light field file (bad magic)");
     }
-    if (actualSize < kHeaderSize || bytes.size() < kHeaderSize) {
+    if (actualSize < kBaseHeaderSize || bytes.size() < kBaseHeaderSize) {
         fail(name, "truncated: " + str(actualSize) + " bytes, shorter than the " +
-                       str(kHeaderSize) + "-byte header");
+                       str(kBaseHeaderSize) + "-byte header");
     }
-    const Reader r(bytes.data());
+    const FieldReader r(bytes.data());
     Header h;
     h.version = r.u32(8);
     if (h.version < 1 || h.version > kLightFieldFileVersion) {
@@ -358,9 +320,13 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
                        str(kLightFieldFileVersion) + ")");
     }
     h.headerSize = r.u32(12);
-    if (h.headerSize != kHeaderSize) {
-        fail(name, "bad header size " + str(h.headerSize) + " (versions 1 to 4 have " +
-                       str(kHeaderSize) + ")");
+    if (h.headerSize != headerSizeOf(h.version)) {
+        fail(name, "bad header size " + str(h.headerSize) + " (version " + str(h.version) +
+                       " has " + str(headerSizeOf(h.version)) + ")");
+    }
+    if (actualSize < h.headerSize || bytes.size() < h.headerSize) {
+        fail(name, "truncated: " + str(actualSize) + " bytes, shorter than the " +
+                       str(h.headerSize) + "-byte header");
     }
     const std::uint32_t headerCrc = r.u32(kHeaderCrcOffset);
     if (kVerifyChecksums && crc32(bytes.first(kHeaderCrcOffset)) != headerCrc) {
@@ -405,6 +371,12 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
     if (h.version >= 4) {
         h.depthRange[0] = r.f32(244);
         h.depthRange[1] = r.f32(248);
+    }
+    if (h.version >= 5) {
+        h.extension = decodeHeaderExtension(
+            std::span<const std::byte, kHeaderExtensionSize>(bytes.data() + kHeaderExtensionOffset,
+                                                             kHeaderExtensionSize),
+            name);
     }
 
     if (actualSize < h.fileSize) {
@@ -545,6 +517,7 @@ LightFieldFile fromHeader(const Header& h, const std::string& name) {
     if (f.depthCodec == DepthCodec::Bc4) f.depthRange = {h.depthRange[0], h.depthRange[1]};
     f.background = {h.background[0], h.background[1], h.background[2]};
     f.environmentWidth = int(h.environmentWidth);
+    f.sceneCamera = h.extension.sceneCamera;
     return f;
 }
 
@@ -576,7 +549,7 @@ void decodeViewTable(std::span<const std::byte> bytes, const Header& h, LightFie
         return;
     }
     if (kVerifyChecksums && crc32(bytes) != h.tableCrc) fail(name, "view table checksum mismatch (corrupt file)");
-    const Reader r(bytes.data());
+    const FieldReader r(bytes.data());
     f.viewSlots.resize(bytes.size() / 4);
     for (std::size_t g = 0; g < f.viewSlots.size(); ++g) f.viewSlots[g] = r.u32(4 * g);
     if (const std::string p = viewTableProblem(f.viewSlots, h.storedViews); !p.empty()) fail(name, p);
@@ -618,7 +591,7 @@ std::vector<std::byte> depthBytes(const LightFieldFile& lf) {
 
 std::vector<std::byte> viewTableBytes(const std::vector<std::uint32_t>& slots) {
     std::vector<std::byte> out(slots.size() * 4);
-    Writer w(out.data());
+    FieldWriter w(out.data());
     for (std::size_t g = 0; g < slots.size(); ++g) w.u32(4 * g, slots[g]);
     return out;
 }
@@ -679,6 +652,8 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
     h.tiles = std::uint32_t(lf.tilesPerSide);
     h.layers = std::uint32_t(lf.layers);
     h.layerBytes = lf.layerBytes;
+    if (lf.sceneCamera) lf.sceneCamera->validate("light field file: scene camera");
+    h.extension.sceneCamera = lf.sceneCamera;
     h.payloadOffset = kPayloadAlignment;
     h.payloadSize = lf.payload.size();
     h.payloadCrc = crc32(lf.payload);

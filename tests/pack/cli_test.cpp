@@ -74,7 +74,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
-        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 4, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 5, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
         EXPECT_EQ(infoField(r.output, "empty views"), "24");
@@ -170,6 +170,39 @@ TEST(Cli, EnvironmentMapIsPackedShownAndUnpacked) {
     ASSERT_TRUE(fs::exists(dir / "un" / "environment.exr"));
     ASSERT_EQ(runPack(q(dir / "un") + " -o " + q(dir / "again.cslf") + " --codec rgba8").status, 0);
     EXPECT_EQ(readLightFieldFile(dir / "again.cslf").environment, f.environment);
+}
+
+// The scene camera: from the manifest's "scene.camera" into the file (version 5), shown by
+// info, written back by unpack; a bad one fails with the manifest named.
+TEST(Cli, SceneCameraIsPackedShownAndUnpacked) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "none.cslf")).status, 0);
+    EXPECT_EQ(infoField(runPack("info " + q(dir / "none.cslf")).output, "scene camera"), "none");
+    json man;
+    std::ifstream(cap / "manifest.json") >> man;
+    const json camera = {{"eye", {0.5, -4.0, 0.25}}, {"target", {0.0, 0.0, 0.125}},
+                         {"up", {0.0, 0.0, 1.0}}, {"fov_deg", 37.5}, {"width", 320},
+                         {"height", 240}};
+    man["scene"] = {{"name", "Scene"}, {"camera", camera}};
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    const fs::path out = dir / "camera.cslf";
+    Result r = runPack(q(cap) + " -o " + q(out));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string shown = "eye 0.5 -4 0.25, target 0 0 0.125, up 0 0 1, fov 37.5 deg, 320x240";
+    EXPECT_EQ(infoField(r.output, "scene camera"), shown) << r.output;
+    EXPECT_EQ(infoField(runPack("info " + q(out)).output, "scene camera"), shown);
+    ASSERT_EQ(runPack("unpack " + q(out) + " -o " + q(dir / "unpacked")).status, 0);
+    json back;
+    std::ifstream(dir / "unpacked" / "manifest.json") >> back;
+    EXPECT_EQ(back["scene"]["camera"], camera) << back.dump(1);
+    ASSERT_EQ(runPack(q(dir / "unpacked") + " -o " + q(dir / "again.cslf")).status, 0);
+    EXPECT_EQ(infoField(runPack("info " + q(dir / "again.cslf")).output, "scene camera"), shown);
+
+    man["scene"]["camera"]["fov_deg"] = 0;
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    expectPackFails(q(cap) + " -o " + q(dir / "bad" / "bad.cslf"), dir / "bad",
+                    (cap / "manifest.json").string(), "\"scene.camera\": fov_deg must be in (0, 180)");
 }
 
 TEST(Cli, PerFaceSampleGridsArePackedAndShown) {

@@ -251,7 +251,7 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
             });
         const std::vector<std::byte> bytes = serializeLightFieldFile(f);
         const LightFieldFile back = parseLightFieldFile(bytes, "mem");
-        EXPECT_EQ(back.formatVersion, 4u);
+        EXPECT_EQ(back.formatVersion, 5u);
         ASSERT_EQ(back.depthCodec, DepthCodec::Bc4);
         ASSERT_EQ(back.depthResolution, 8 / div);
         EXPECT_EQ(back.depthBlocks, f.depthBlocks);
@@ -413,8 +413,7 @@ TEST(CorruptBc4, DepthFieldsAreChecked) {
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("(bc4)"), std::string::npos) << parseError(b);
     b = good;
-    put32(b, kVersion, 3);
-    fixHeaderCrc(b);
+    test::asVersion(b, 3);
     EXPECT_NE(parseError(b).find("unknown depth encoding 2"), std::string::npos) << parseError(b);
     b = good;
     put32(b, kDepthEncoding, 1);  // binary16 with a range
@@ -457,8 +456,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 5);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 5 (this program reads 1 to 4)"),
+    put32(b, kVersion, 6);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 6 (this program reads 1 to 5)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
@@ -566,7 +565,7 @@ TEST(RoundTrip, EnvironmentMapKeptToHalfPrecision) {
     const LightFieldFile f = withSky(64);
     writeLightFieldFile(dir / "sky.cslf", f);
     const LightFieldFile back = readLightFieldFile(dir / "sky.cslf");
-    EXPECT_EQ(back.formatVersion, 4u);
+    EXPECT_EQ(back.formatVersion, 5u);
     EXPECT_EQ(back.environmentWidth, 64);
     EXPECT_EQ(back.environmentHeight(), 32);
     EXPECT_EQ(back.environment, f.environment);
@@ -591,8 +590,7 @@ TEST(RoundTrip, VersionTwoFilesStillRead) {
     // Version 3 without an environment map is version 2's layout with zeros at 188..219.
     const LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Bc1, 2);
     std::vector<std::byte> b = serializeLightFieldFile(f);
-    put32(b, kVersion, 2);
-    fixHeaderCrc(b);
+    test::asVersion(b, 2);
     const LightFieldFile back = parseLightFieldFile(b, "v2.cslf");
     EXPECT_EQ(back.formatVersion, 2u);
     EXPECT_EQ(back.environmentWidth, 0);
@@ -656,6 +654,78 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     put32(b, kEnvWidth, 0);
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("environment section given without an environment width"), std::string::npos);
+}
+
+// The scene camera (version 5): the header extension, bytes 256..511 with their own CRC.
+TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
+    LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Bc1, 2);
+    const std::vector<std::byte> none = serializeLightFieldFile(f);
+    EXPECT_FALSE(parseLightFieldFile(none, "none.cslf").sceneCamera.has_value());
+    EXPECT_EQ(test::get32(none, 12), 512u);  // header_size
+    for (std::size_t at = 256; at < 508; ++at) ASSERT_EQ(none[at], std::byte{0}) << at;
+
+    Camera c;
+    c.eye = {1.5, -4.25, 0.7500000001};  // doubles kept exactly
+    c.target = {0.1, 0.2, 0.3};
+    c.up = {0.0, 0.1, 1.0};
+    c.fovDeg = 37.25;
+    c.width = 320;
+    c.height = 240;
+    f.sceneCamera = c;
+    const std::vector<std::byte> good = serializeLightFieldFile(f);
+    const LightFieldFile back = parseLightFieldFile(good, "camera.cslf");
+    ASSERT_TRUE(back.sceneCamera.has_value());
+    EXPECT_EQ(back.sceneCamera->eye, c.eye);
+    EXPECT_EQ(back.sceneCamera->target, c.target);
+    EXPECT_EQ(back.sceneCamera->up, c.up);
+    EXPECT_EQ(back.sceneCamera->fovDeg, c.fovDeg);
+    EXPECT_EQ(back.sceneCamera->width, 320);
+    EXPECT_EQ(back.sceneCamera->height, 240);
+    EXPECT_EQ(back.payload, f.payload);
+
+    // Older versions have no extension: read as no camera, whatever follows byte 256.
+    auto b = good;
+    test::asVersion(b, 4);
+    EXPECT_EQ(parseLightFieldFile(b, "v4.cslf").formatVersion, 4u);
+    EXPECT_FALSE(parseLightFieldFile(b, "v4.cslf").sceneCamera.has_value());
+
+    const auto edited = [&](std::size_t at, std::uint32_t v) {
+        auto e = good;
+        put32(e, at, v);
+        test::fixExtensionCrc(e);
+        return parseError(e);
+    };
+    b = good;
+    b[300] ^= std::byte{0x01};
+    EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"), std::string::npos) << parseError(b);
+    EXPECT_NE(edited(256, 7).find("unknown scene camera kind 7"), std::string::npos);
+    EXPECT_NE(edited(400, 1).find("bytes 96..251 are not zero"), std::string::npos);
+    EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"), std::string::npos);
+    EXPECT_NE(edited(344 + 4, 0).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos)
+        << edited(344 + 4, 0);  // the high word of 37.25: 0 makes a tiny fov
+    b = good;
+    std::copy(b.begin() + 296, b.begin() + 320, b.begin() + 272);  // eye := target
+    test::fixExtensionCrc(b);
+    EXPECT_NE(parseError(b).find("scene camera: eye and target coincide"), std::string::npos) << parseError(b);
+    auto noCamera = none;
+    put32(noCamera, 264, 5);  // a height without a camera
+    test::fixExtensionCrc(noCamera);
+    EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"), std::string::npos);
+    // Version 5 with version 4's header size, and a file that ends inside the extension.
+    b = good;
+    put32(b, 12, 256);
+    fixHeaderCrc(b);
+    EXPECT_NE(parseError(b).find("bad header size 256 (version 5 has 512)"), std::string::npos) << parseError(b);
+    const std::vector<std::byte> cut(good.begin(), good.begin() + 300);
+    EXPECT_NE(parseError(cut).find("truncated"), std::string::npos) << parseError(cut);
+    // The writer refuses a camera that the reader would refuse.
+    f.sceneCamera->fovDeg = 180.0;
+    try {
+        serializeLightFieldFile(f);
+        ADD_FAILURE() << "a 180-degree camera was written";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos) << e.what();
+    }
 }
 
 // Per-face sample grids (version 3): header bytes 220..243, six (Nu, Nv) u16 pairs.

@@ -147,6 +147,18 @@ inline std::uint64_t get64(const std::vector<std::byte>& b, std::size_t at) {
 inline void fixHeaderCrc(std::vector<std::byte>& b) {
     put32(b, kHeaderCrcOffset, crc32(std::span(b).first(kHeaderCrcOffset)));
 }
+// After editing the version-5 header extension (bytes 256..511): its own checksum.
+inline void fixExtensionCrc(std::vector<std::byte>& b) {
+    put32(b, 508, crc32(std::span(b).subspan(256, 252)));
+}
+// A version-5 file's bytes as an older version writes them: the version, the 256-byte
+// header (header_size, and the extension's bytes zero, as old writers leave them).
+inline void asVersion(std::vector<std::byte>& b, std::uint32_t version) {
+    put32(b, 8, version);
+    put32(b, 12, 256);
+    std::fill(b.begin() + 256, b.begin() + 512, std::byte{0});
+    fixHeaderCrc(b);
+}
 // The reader's error for these bytes, named "scene.cslf" ("" if they parse).
 inline std::string parseError(const std::vector<std::byte>& b) {
     try {

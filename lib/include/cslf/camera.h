@@ -2,9 +2,11 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 namespace cslf {
 
@@ -31,7 +33,12 @@ struct CameraBasis {
 };
 CameraBasis cameraBasis(const Camera& camera);
 
-// {"views": [{"eye":[x,y,z], "target":[...], "up":[...], "fov_deg":40, "width":W, "height":H}]}
+// One view object {"eye":[x,y,z], "target":[...], "up":[...], "fov_deg":40, "width":W,
+// "height":H} (up, fov_deg, width and height optional), validated; errors name `where`.
+Camera cameraFromJson(const nlohmann::json& view, const std::string& where);
+nlohmann::json cameraToJson(const Camera& camera);
+
+// {"views": [view, ...]}, each view as cameraFromJson reads it.
 std::vector<Camera> loadCameras(const std::filesystem::path& file);
 void saveCameras(const std::filesystem::path& file, const std::vector<Camera>& cameras);
 

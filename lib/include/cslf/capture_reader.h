@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cslf/box.h"
+#include "cslf/camera.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/light_field_file.h"
@@ -47,6 +49,8 @@ struct Capture {
     // "environment": the world as an equirectangular map (environment_map.h), or none.
     std::filesystem::path environmentFile;  // empty: none
     int environmentWidth = 0;
+    // "scene.camera": the scene's active camera when the capture ran, or none.
+    std::optional<Camera> sceneCamera;
     std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
                                      // a pair not captured has an empty file name
     // How to repair a damaged or missing view: the capture command with --verify, from the

@@ -20,6 +20,7 @@
 
 #include "cslf/block_codec.h"
 #include "cslf/box.h"
+#include "cslf/camera.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/sample_grid.h"
@@ -36,7 +37,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 4;  // versions 1 to 3 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 5;  // versions 1 to 4 are still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -110,6 +111,9 @@ struct LightFieldFile {
     // none, the background colour stands for the world (version 3).
     int environmentWidth = 0;
     std::vector<std::uint16_t> environment;
+    // The scene's active camera when it was captured, for players to start from (version 5;
+    // none in older files and captures without a perspective scene camera).
+    std::optional<Camera> sceneCamera;
 
     int environmentHeight() const { return environmentWidth / 2; }
     int layerSize() const { return tilesPerSide * res.spatial; }  // texels per layer side
