@@ -66,9 +66,15 @@ def log(msg):
     print("cslf bench: " + msg, flush=True)
 
 
-def run(cmd, **kw):
-    """Runs a command, echoing it; raises with its output on failure."""
+def run(cmd, live=False, **kw):
+    """Runs a command, echoing it; raises with its output on failure. live: on a terminal the
+    command writes to it (captures and truth renders show their own progress line) and
+    returns no output."""
     log("$ " + " ".join(cmd))
+    if live and sys.stdout.isatty():
+        if subprocess.run(cmd, **kw).returncode != 0:
+            raise SystemExit("cslf bench: command failed: %s" % " ".join(cmd))
+        return ""
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
     if p.returncode != 0:
         sys.stderr.write(p.stdout)
@@ -133,11 +139,11 @@ def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_sampl
         log("reusing capture %s" % out)
     elif budget:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--budget", str(budget),
-             "--samples", str(samples), "--box", box])
+             "--samples", str(samples), "--box", box], live=True)
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
              "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples", face_samples] +
-            (["--pairs=" + pairs] if pairs else []) + ["--denoise", "oidn" if denoise else "off"])
+            (["--pairs=" + pairs] if pairs else []) + ["--denoise", "oidn" if denoise else "off"], live=True)
     m = json.load(open(manifest))
     if budget:
         n, w = m["angular_resolution"], m["spatial_resolution"]
@@ -163,7 +169,7 @@ def truth(scene_file, views, out, samples):
     info = os.path.join(out, "truth.json")
     if not os.path.exists(info):
         run([os.path.join(ROOT, "cslf"), "truth", scene_file, "--views", views, "-o", out,
-             "--samples", str(samples)])
+             "--samples", str(samples)], live=True)
     else:
         log("reusing ground truth %s" % out)
     return json.load(open(info))

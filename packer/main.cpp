@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "cslf/image.h"
 #include "cslf/light_field_file.h"
 #include "cslf/parallel.h"
+#include "progress_line.h"
 
 namespace fs = std::filesystem;
 using namespace cslf;
@@ -77,6 +79,7 @@ struct PackArgs {
     std::string dir, output, codec = "bc1", bc1Encoder = "squish", depth = "auto";
     int threads = 0;
     bool sanitize = false;
+    bool verbose = false;  // a line per view instead of the terminal's progress line
 };
 
 // "scene camera: eye x y z, target x y z, up x y z, fov 40 deg, 320x240" or "... none".
@@ -132,12 +135,17 @@ int runPack(const PackArgs& a) {
     opt.captured = [&](int g) { return cap.captured(g); };
     // The environment map first: a bad one fails before the views are encoded.
     const EnvironmentMap environment = readCaptureEnvironment(cap, ropt, stats);
+    int captured = 0;
+    for (int g = 0; g < viewCount(cap.res); ++g) captured += cap.captured(g) ? 1 : 0;
+    std::optional<ProgressLine> progress(std::in_place, "packing", "views", captured, a.verbose);
     LightFieldFile f =
         encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
             const auto t0 = Clock::now();
             readCaptureView(cap, g, rgba, d, ropt, stats);
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+            progress->step(viewName(viewOfGlobalIndex(g, cap.res)));
         });
+    progress.reset();  // the line is cleared before the summary
     f.background = cap.background;
     f.sceneCamera = cap.sceneCamera;
     if (!environment.empty()) setEnvironment(f, environment);
@@ -325,6 +333,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
+    packCmd->add_flag("--verbose", pack.verbose,
+                      "a line per view read (a terminal otherwise shows one progress line)");
 
     std::string infoFile;
     auto* infoCmd = app.add_subcommand("info", "print a .cslf file's header (checks checksums)");

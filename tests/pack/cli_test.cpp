@@ -205,6 +205,24 @@ TEST(Cli, SceneCameraIsPackedShownAndUnpacked) {
                     (cap / "manifest.json").string(), "\"scene.camera\": fov_deg must be in (0, 180)");
 }
 
+// Progress: --verbose prints a line per view read; on a pipe (as here) without it, no
+// progress at all, only the summary (a terminal gets one line that updates in place).
+TEST(Cli, ProgressIsALinePerViewWithVerboseAndSilentOnAPipe) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    Result r = runPack(q(cap) + " -o " + q(dir / "a.cslf") + " --verbose");
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::size_t lines = 0;
+    for (std::size_t at = r.output.find("packing m"); at != std::string::npos; at = r.output.find("\npacking m", at + 1)) ++lines;
+    EXPECT_EQ(lines, 120u) << r.output;
+    EXPECT_NE(r.output.find("packing m0_i0_j0_n1 ("), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" of 120 views, "), std::string::npos) << r.output;
+    r = runPack(q(cap) + " -o " + q(dir / "b.cslf"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find("packing"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+}
+
 TEST(Cli, PerFaceSampleGridsArePackedAndShown) {
     const fs::path dir = scratchDir();
     const auto scene = makeAnalyticScene("glossy-wide");

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
                 for (int t = 0; t < 8; ++t) sky.texels.push_back(glm::vec3(float(t), 0.5f, 2.0f));
                 cslf::setEnvironment(f, sky);
             }
+            if (div == 2) {  // a scene camera (version 5's header extension)
+                cslf::Camera camera;
+                camera.eye = {0.5, -3.0, 0.25};
+                f.sceneCamera = camera;
+            }
             cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
         }
     }
