@@ -16,8 +16,11 @@ add_library(cslf
   src/light_field_file.cpp
   src/metrics.cpp
   src/parallel.cpp
+  src/progress_line.cpp
   src/reference_renderer.cpp
   src/sample_grid.cpp
+  src/stereo.cpp
+  src/camera_path.cpp
 )
 add_library(cslf::cslf ALIAS cslf)
 # libsquish (BC1 encoder) is private to the codec; stb_dxt is header-only. Debian's

@@ -19,7 +19,7 @@
 #include "cslf/image.h"
 #include "cslf/light_field_file.h"
 #include "cslf/parallel.h"
-#include "progress_line.h"
+#include "cslf/progress_line.h"
 
 namespace fs = std::filesystem;
 using namespace cslf;

@@ -35,7 +35,7 @@ add_library(cslf_gl STATIC
 target_include_directories(cslf_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_warnings)
 
-add_executable(cslf-render render_main.cpp)
+add_executable(cslf-render render_main.cpp video_writer.cpp)
 target_link_libraries(cslf-render PRIVATE cslf_gl CLI11::CLI11 cslf_warnings)
 
 add_executable(cslf-play play_main.cpp)

@@ -26,7 +26,11 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
     const glm::dmat4 projection =
         glm::perspective(glm::radians(camera.fovDeg), double(camera.width) / camera.height,
                          nearPlane, 2.0 * farthest);
-    return glm::mat4(projection * view);
+    // The lens shift moves what the image shows by -shift in NDC: clip x' = x - shift.x w.
+    glm::dmat4 shift(1.0);
+    shift[3][0] = -camera.shift.x;  // column 3: the w coordinate's factor
+    shift[3][1] = -camera.shift.y;
+    return glm::mat4(shift * projection * view);
 }
 
 LightFieldRenderer::LightFieldRenderer() {

@@ -1,5 +1,6 @@
 // cslf-render: renders camera views of a light field headless, on the GPU through EGL or on
-// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB), printing frame times.
+// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB), printing frame times; or
+// a camera path (a turntable orbit, or any views) to an H.264 video; mono or stereo.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -14,12 +15,16 @@
 
 #include "cslf/analytic_scene.h"
 #include "cslf/atomic_file.h"
+#include "cslf/camera_path.h"
 #include "cslf/metrics.h"
 #include "cslf/error.h"
+#include "cslf/progress_line.h"
 #include "cslf/reference_renderer.h"
+#include "cslf/stereo.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
+#include "video_writer.h"
 
 namespace {
 
@@ -39,6 +44,22 @@ struct Options {
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
+    // --orbit K: a turntable path instead of --views
+    cslf::OrbitSettings orbit{0};
+    // --stereo LAYOUT: two eyes per view
+    std::string stereo;
+    std::string convergence = "offaxis";
+    cslf::StereoSettings stereoSettings;
+    // --video FILE: the views as the frames of one H.264 video (per mode)
+    std::filesystem::path video;
+    double fps = 30.0;
+};
+
+// One rendering of one camera: its image and frame times.
+struct Shot {
+    cslf::Image image;
+    bool eyeInside = false;
+    std::vector<double> wall, gpu;  // per timed frame, ms
 };
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
@@ -90,7 +111,10 @@ int run(const Options& o) {
                                         : fileSource(o.scene);
     // --views scene: the camera the file recorded (version 5), as the player starts from it.
     std::vector<Camera> cameras;
-    if (o.views == "scene") {
+    if ((o.orbit.frames > 0) == !o.views.empty()) throw Error("give either --views or --orbit");
+    if (o.orbit.frames > 0) {
+        cameras = orbitPath(source.file ? source.file->box : source.exact->box(), o.orbit);
+    } else if (o.views == "scene") {
         if (!source.file || !source.file->sceneCamera) {
             throw Error((o.scene.empty() ? std::string("the analytic scene") : o.scene.string()) +
                         ": --views scene: the light field records no scene camera (packed "
@@ -111,7 +135,7 @@ int run(const Options& o) {
                                       ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
                                   : source.file ? Background(source.file->background)
                                                 : Background(glm::vec3(0.0f));
-    std::filesystem::create_directories(o.outDir);
+    if (!o.outDir.empty()) std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
     std::unique_ptr<GpuLightField> gpuLf;
@@ -138,6 +162,72 @@ int run(const Options& o) {
     if (!o.truth.empty() && o.truth == "analytic" && !o.scene.empty()) {
         throw Error("--truth analytic needs an analytic scene, not a file");
     }
+    // One camera in one mode: timed over o.frames on the display format a window uses, the
+    // image read from a float target (GPU), or the CPU reference's.
+    const auto render = [&](const Camera& c, Interp mode) {
+        Shot shot;
+        if (renderer) {
+            OffscreenTarget display(c.width, c.height, TargetFormat::Display);
+            display.bind();
+            const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
+                                                       : GpuBackground(background.colour);
+            for (int f = 0; f < o.frames; ++f) {
+                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside);
+                shot.wall.push_back(t.wallMs);
+                shot.gpu.push_back(t.gpuMs);
+            }
+            OffscreenTarget linear(c.width, c.height, TargetFormat::Float);
+            linear.bind();
+            renderer->draw(*gpuLf, c, mode, world);
+            shot.image = linear.read();
+        } else {
+            for (int f = 0; f < o.frames; ++f) {
+                const auto start = std::chrono::steady_clock::now();
+                Rendering r = renderReference(*cpuLf, c, mode, background);
+                shot.wall.push_back(std::chrono::duration<double, std::milli>(
+                                        std::chrono::steady_clock::now() - start).count());
+                shot.gpu.push_back(0.0);
+                shot.image = std::move(r.image);
+                shot.eyeInside = r.eyeInside;
+            }
+        }
+        return shot;
+    };
+    std::optional<StereoLayout> stereo;
+    StereoSettings stereoSettings = o.stereoSettings;
+    if (!o.stereo.empty()) {
+        stereo = parseStereoLayout(o.stereo);
+        stereoSettings.layout = *stereo;
+        stereoSettings.convergence = *parseStereoConvergence(o.convergence);
+        if (!o.truth.empty()) throw Error("--truth compares mono views: leave out --stereo");
+    }
+    // --video: one file per mode (FILE, or FILE's name with _MODE before .mp4 for several)
+    std::vector<std::unique_ptr<VideoWriter>> videos;
+    std::optional<ProgressLine> progress;
+    const auto displayed = [](Image image) {  // the sRGB encoding of the PNGs
+        for (glm::vec4& p : image.pixels) p = glm::vec4(srgbEncode(p.r), srgbEncode(p.g), srgbEncode(p.b), 1.0f);
+        return image;
+    };
+    if (!o.video.empty()) {
+        if (!o.truth.empty()) throw Error("--truth measures views: leave out --video");
+        const glm::ivec2 frame = stereoFrameSize(stereo.value_or(StereoLayout::Anaglyph),
+                                                 cameras.front().width, cameras.front().height);
+        for (const Camera& c : cameras) {
+            if (c.width != cameras.front().width || c.height != cameras.front().height) {
+                throw Error("--video: every view must have the same size (give --size)");
+            }
+        }
+        for (Interp mode : modes) {
+            std::filesystem::path file = o.video;
+            if (modes.size() > 1) {
+                file.replace_filename(o.video.stem().string() + "_" + std::string(interpName(mode)) +
+                                      o.video.extension().string());
+            }
+            videos.push_back(std::make_unique<VideoWriter>(file, frame.x, frame.y, o.fps));
+        }
+        progress.emplace("rendering", "frames", int(cameras.size() * modes.size()), false);
+    }
+    const auto videoStart = std::chrono::steady_clock::now();
     nlohmann::json results = nlohmann::json::array();
     bool gpuTimerWarned = false;  // say once that the timer is left out
     for (std::size_t k = 0; k < cameras.size(); ++k) {
@@ -150,46 +240,40 @@ int run(const Options& o) {
             writeExr(o.outDir / (std::string(name) + ".exr"), *truth);
             writePng(o.outDir / (std::string(name) + ".png"), *truth);
         }
-        for (Interp mode : modes) {
-            Image image;
-            bool eyeInside = false;
-            std::vector<double> wall, gpu;
-            if (renderer) {
-                // Timed on the display format a window uses; saved from a float target.
-                OffscreenTarget display(c.width, c.height, TargetFormat::Display);
-                display.bind();
-                const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
-                                                           : GpuBackground(background.colour);
-                for (int f = 0; f < o.frames; ++f) {
-                    const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &eyeInside);
-                    wall.push_back(t.wallMs);
-                    gpu.push_back(t.gpuMs);
-                }
-                OffscreenTarget linear(c.width, c.height, TargetFormat::Float);
-                linear.bind();
-                renderer->draw(*gpuLf, c, mode, world);
-                image = linear.read();
+        for (std::size_t mi = 0; mi < modes.size(); ++mi) {
+            const Interp mode = modes[mi];
+            Shot shot;
+            if (stereo) {  // each eye as a mono view; the frame time is both eyes'
+                const auto [leftEye, rightEye] = stereoEyes(c, stereoSettings);
+                Shot left = render(leftEye, mode), right = render(rightEye, mode);
+                shot.image = composeStereo(*stereo, left.image, right.image);
+                shot.eyeInside = left.eyeInside || right.eyeInside;
+                shot.wall = {median(left.wall) + median(right.wall)};
+                shot.gpu = {median(left.gpu) + median(right.gpu)};
             } else {
-                for (int f = 0; f < o.frames; ++f) {
-                    const auto start = std::chrono::steady_clock::now();
-                    Rendering r = renderReference(*cpuLf, c, mode, background);
-                    wall.push_back(std::chrono::duration<double, std::milli>(
-                                       std::chrono::steady_clock::now() - start).count());
-                    gpu.push_back(0.0);
-                    image = std::move(r.image);
-                    eyeInside = r.eyeInside;
-                }
+                shot = render(c, mode);
+            }
+            const Image& image = shot.image;
+            const bool eyeInside = shot.eyeInside;
+            const std::vector<double>& wall = shot.wall;
+            const std::vector<double>& gpu = shot.gpu;
+            if (!videos.empty()) {  // a frame of the video; no files, lines or errors per view
+                videos[mi]->write(displayed(image));
+                progress->step(std::to_string(k));
+                continue;
             }
             char name[64];
             std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
             writePng(o.outDir / (std::string(name) + ".png"), image);
-            std::printf("%s %dx%d %s: %.2f ms wall (median of %d)", name, c.width, c.height,
-                        o.backend.c_str(), median(wall), o.frames);
-            nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", c.width},
-                                {"height", c.height}, {"backend", o.backend},
+            std::printf("%s %dx%d%s %s: %.2f ms wall (median of %d%s)", name, image.width,
+                        image.height, stereo ? (" " + std::string(stereoLayoutName(*stereo))).c_str() : "",
+                        o.backend.c_str(), median(wall), o.frames, stereo ? ", both eyes" : "");
+            nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", image.width},
+                                {"height", image.height}, {"backend", o.backend},
                                 {"wall_ms", median(wall)}, {"frames", o.frames},
                                 {"eye_inside", eyeInside}};
+            if (stereo) r["stereo"] = stereoLayoutName(*stereo);
             // The GPU's own timer, where it can be trusted: a frame's GPU time cannot exceed
             // the wall time around it (draw to glFinish); llvmpipe's timer queries report
             // such impossible figures (a million ms for a 27 ms frame), so they are left out.
@@ -244,6 +328,21 @@ int run(const Options& o) {
         }
         writeFileAtomically(o.json, doc.dump(2) + "\n");
     }
+    if (!videos.empty()) {
+        progress.reset();
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - videoStart).count();
+        const glm::ivec2 frame = stereoFrameSize(stereo.value_or(StereoLayout::Anaglyph),
+                                                 cameras.front().width, cameras.front().height);
+        for (std::size_t mi = 0; mi < videos.size(); ++mi) {
+            videos[mi]->finish();
+            std::printf("wrote %s: %d frames of %dx%d at %.4g fps, H.264, %s\n",
+                        videos[mi]->file().c_str(), videos[mi]->frames(), frame.x, frame.y, o.fps,
+                        std::string(interpName(modes[mi])).c_str());
+        }
+        std::printf("rendered and encoded %zu frames in %.1f s (%.1f ms per frame)\n",
+                    cameras.size() * modes.size(), seconds, 1e3 * seconds / double(cameras.size() * modes.size()));
+        return 0;
+    }
     std::printf("wrote %zu views to %s\n", cameras.size() * modes.size(), o.outDir.c_str());
     return 0;
 }
@@ -261,9 +360,24 @@ int main(int argc, char** argv) {
     app.add_option("--angular", o.angular, "analytic light field: N samples per face side")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
     app.add_option("--views", o.views, "camera views JSON (docs/conventions.md), or 'scene': the scene camera the file recorded")
-        ->required()
         ->check(CLI::ExistingFile | CLI::IsMember({"scene"}));
-    app.add_option("-o,--out", o.outDir, "output folder")->required();
+    app.add_option("--orbit", o.orbit.frames, "instead of --views: a turntable of K views about the box")->check(CLI::Range(1, 100000));
+    app.add_option("--elevation", o.orbit.elevationDeg, "orbit: degrees above the box centre (default 20)")->check(CLI::Range(-89.0, 89.0));
+    app.add_option("--distance", o.orbit.distance, "orbit: distance from the box centre (default: the box fills the view)");
+    app.add_option("--fov", o.orbit.fovDeg, "orbit: vertical field of view, degrees (default 40)")->check(CLI::Range(1.0, 170.0));
+    app.add_option("--width", o.orbit.width, "orbit: image width (default 640)")->check(CLI::Range(1, 16384));
+    app.add_option("--height", o.orbit.height, "orbit: image height (default 480)")->check(CLI::Range(1, 16384));
+    app.add_option("--stereo", o.stereo, "two eyes per view: sbs (side by side), ou (over-under, left on top), anaglyph (red-cyan)")
+        ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
+    app.add_option("--interocular", o.stereoSettings.interocularDistance, "stereo: distance between the eyes, scene units (default 0.065, Blender's)")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--convergence-distance", o.stereoSettings.convergenceDistance, "stereo: distance of the convergence plane (default 1.95, Blender's)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--convergence", o.convergence, "stereo: offaxis (Blender's default), parallel or toe-in")
+        ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
+    app.add_option("--video", o.video, "write the views as the frames of an H.264 MP4 video (per mode) instead of images");
+    app.add_option("--fps", o.fps, "video frame rate (default 30)")->check(CLI::Range(1.0, 240.0));
+    app.add_option("-o,--out", o.outDir, "output folder (not needed with --video)");
     app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected), EBLI (edge-aware)")->delimiter(',');
     app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));
     app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")->check(CLI::Range(1, 4096));
@@ -272,6 +386,10 @@ int main(int argc, char** argv) {
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
     app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
     CLI11_PARSE(app, argc, argv);
+    if (o.outDir.empty() && o.video.empty()) {
+        std::fprintf(stderr, "cslf-render: -o DIR is required (unless --video FILE)\n");
+        return 1;
+    }
     try {
         return run(o);
     } catch (const std::exception& e) {

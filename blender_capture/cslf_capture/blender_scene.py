@@ -227,6 +227,59 @@ def check_working_space():
     return space
 
 
+# Every setting apply_render_settings and apply_denoising may change, by where it lives: what
+# snapshot_render_settings saves so that a capture run from the artist's open file gives the
+# scene back as it was (render size, samples, film, output format, denoiser, camera).
+CHANGED_SETTINGS = (
+    ("render", ("engine", "resolution_x", "resolution_y", "resolution_percentage",
+                "pixel_aspect_x", "pixel_aspect_y", "use_border", "use_crop_to_border",
+                "film_transparent", "use_persistent_data", "use_compositing", "use_sequencer",
+                "use_multiview", "use_single_layer", "use_stamp")),
+    ("cycles", ("device", "samples", "seed", "use_animated_seed", "use_denoising")
+     + tuple(k for k, _ in OIDN_SETTINGS)),
+    ("image_settings", ("media_type", "file_format", "color_depth", "exr_codec",
+                        "use_exr_interleave", "color_management")),
+    ("view_layer", ("use", "use_pass_combined", "use_pass_z")),
+)
+
+
+def _settings_owner(scene, where):
+    return {"render": lambda: scene.render, "cycles": lambda: scene.cycles,
+            "image_settings": lambda: scene.render.image_settings,
+            "view_layer": lambda: bpy.context.view_layer}[where]()
+
+
+def snapshot_render_settings(scene):
+    """What restore_render_settings gives back: CHANGED_SETTINGS' values and the scene camera.
+    (The order matters on the way back: the media type before the file format, in 5.0.)"""
+    # without OpenImageDenoise Blender 3.4 holds a denoiser value its enum lacks (reading it
+    # warns), and the capture leaves the denoiser choice alone
+    skip = () if denoiser_available() else tuple(k for k, _ in OIDN_SETTINGS)
+    values = [(where, k, getattr(_settings_owner(scene, where), k))
+              for where, keys in CHANGED_SETTINGS for k in keys
+              if k not in skip and hasattr(_settings_owner(scene, where), k)]
+    return {"values": values, "camera": scene.camera}
+
+
+def restore_render_settings(scene, snapshot):
+    for where, k, v in snapshot["values"]:
+        owner = _settings_owner(scene, where)
+        if getattr(owner, k) != v:
+            try:
+                setattr(owner, k, v)
+            except (AttributeError, TypeError, ValueError):
+                pass  # read-only in this state (e.g. a format the media type hides)
+    scene.camera = snapshot["camera"]
+
+
+def remove_camera_object(obj):
+    """Removes a capture camera object and its camera data."""
+    data = obj.data
+    bpy.data.objects.remove(obj)
+    if data is not None and data.users == 0:
+        bpy.data.cameras.remove(data)
+
+
 def apply_render_settings(scene, width, height, samples=None, denoise="off", seed=None):
     """Set every render setting the capture needs, before the first render of the session;
     returns the denoising record (apply_denoising).
@@ -345,8 +398,8 @@ def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5):
 
 def scene_camera_view(scene):
     """The scene's active camera as a cslf view (docs/conventions.md, Cameras: eye, target,
-    up, vertical fov, size), for the player to start from; None without a perspective camera.
-    The lens shift is left out (a cslf view is centred)."""
+    up, vertical fov, size and lens shift), for the player to start from; None without a
+    perspective camera."""
     obj = scene.camera
     if obj is None or obj.type != "CAMERA" or obj.data.type != "PERSP":
         return None
@@ -357,12 +410,18 @@ def scene_camera_view(scene):
     # Blender's own frame (sensor fit and aspect applied), in camera space at z = -d
     frame = obj.data.view_frame(scene=scene)
     d = -frame[0].z
-    half_h = max(abs(c.y) for c in frame)
+    # the frame is off-centre by the lens shift: its centre, in half-sizes, is the shift
+    xs, ys = [c.x for c in frame], [c.y for c in frame]
+    half_w, half_h = (max(xs) - min(xs)) / 2.0, (max(ys) - min(ys)) / 2.0
+    shift = [(max(xs) + min(xs)) / 2.0 / half_w, (max(ys) + min(ys)) / 2.0 / half_h]
     r = scene.render
     w = max(1, int(r.resolution_x * r.resolution_percentage / 100))
     h = max(1, int(r.resolution_y * r.resolution_percentage / 100))
-    return {"eye": list(eye), "target": list(eye + forward), "up": list(up),
+    view = {"eye": list(eye), "target": list(eye + forward), "up": list(up),
             "fov_deg": math.degrees(2.0 * math.atan2(half_h, d)), "width": w, "height": h}
+    if any(abs(s) > 1e-9 for s in shift):
+        view["shift"] = shift
+    return view
 
 
 def camera_frame_world(scene, cam_obj):

@@ -321,6 +321,7 @@ class Capture:
         self.progress = progress or self.log
         self.cancelled = False
         self.kill_after = int(os.environ.get("CSLF_CAPTURE_KILL_AFTER", "0") or 0)
+        self.cam = None  # the capture's camera (prepare); finish() removes it
 
     # -- setup ---------------------------------------------------------------------------
     def prepare(self):
@@ -341,6 +342,8 @@ class Capture:
         # the artist's camera and frame, for the player to start from (before the capture's
         # own camera and resolution replace them)
         scene_camera = blender_scene.scene_camera_view(sc)
+        # given back by finish(): a capture from the artist's open file leaves it as it was
+        self.saved_settings = blender_scene.snapshot_render_settings(sc)
         denoising = blender_scene.apply_render_settings(sc, self.W, self.W, self.samples,
                                                         self.denoise, self.seed)
         self.cam = blender_scene.make_camera(sc)
@@ -679,6 +682,10 @@ class Capture:
         if self.tiled is not None:
             self.tiled.restore()
             self.tiled = None
+        if self.cam is not None:
+            blender_scene.restore_render_settings(self.scene, self.saved_settings)
+            blender_scene.remove_camera_object(self.cam)
+            self.cam = None
         # a view file replaced since it was recorded (another process on the same folder
         # rendered it too) is recorded again from the file there, read back whole
         for v in self.man["views"]:

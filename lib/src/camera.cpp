@@ -16,7 +16,8 @@ CameraBasis cameraBasis(const Camera& camera) {
     const glm::dvec3 u = glm::cross(r, f);
     const double tanHalf = std::tan(glm::radians(camera.fovDeg) * 0.5);
     const double aspect = double(camera.width) / double(camera.height);
-    return {f, r * (tanHalf * aspect), u * tanHalf};
+    const glm::dvec3 right = r * (tanHalf * aspect), up = u * tanHalf;
+    return {f + camera.shift.x * right + camera.shift.y * up, right, up};
 }
 
 glm::dvec3 Camera::rayDirection(double x, double y) const {
@@ -35,6 +36,10 @@ void Camera::validate(const std::string& what) const {
         throw Error(what + ": up is parallel to the viewing direction");
     }
     if (!(fovDeg > 0.0 && fovDeg < 180.0)) throw Error(what + ": fov_deg must be in (0, 180)");
+    if (!(std::abs(shift.x) <= kMaxShift && std::abs(shift.y) <= kMaxShift)) {
+        throw Error(what + ": shift must be finite, within +-" + std::to_string(int(kMaxShift)) +
+                    " half images");
+    }
     if (width < 1 || height < 1 || width > 16384 || height > 16384) {
         throw Error(what + ": width and height must be in 1..16384");
     }
@@ -66,6 +71,13 @@ Camera cameraFromJson(const nlohmann::json& v, const std::string& where) {
         return v[key].get<double>();
     };
     c.fovDeg = number("fov_deg", c.fovDeg);
+    if (v.contains("shift")) {
+        const auto& s = v["shift"];
+        if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number()) {
+            throw Error(where + ": 'shift' must be an array of 2 numbers");
+        }
+        c.shift = {s[0].get<double>(), s[1].get<double>()};
+    }
     const double w = number("width", c.width), h = number("height", c.height);
     if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 16384 || h > 16384) {
         throw Error(where + ": width and height must be whole numbers in 1..16384");
@@ -97,12 +109,14 @@ std::vector<Camera> loadCameras(const std::filesystem::path& file) {
 }
 
 nlohmann::json cameraToJson(const Camera& c) {
-    return {{"eye", {c.eye.x, c.eye.y, c.eye.z}},
-            {"target", {c.target.x, c.target.y, c.target.z}},
-            {"up", {c.up.x, c.up.y, c.up.z}},
-            {"fov_deg", c.fovDeg},
-            {"width", c.width},
-            {"height", c.height}};
+    nlohmann::json j = {{"eye", {c.eye.x, c.eye.y, c.eye.z}},
+                        {"target", {c.target.x, c.target.y, c.target.z}},
+                        {"up", {c.up.x, c.up.y, c.up.z}},
+                        {"fov_deg", c.fovDeg},
+                        {"width", c.width},
+                        {"height", c.height}};
+    if (c.shift != glm::dvec2(0.0)) j["shift"] = {c.shift.x, c.shift.y};
+    return j;
 }
 
 void saveCameras(const std::filesystem::path& file, const std::vector<Camera>& cameras) {

@@ -19,7 +19,8 @@ constexpr std::size_t kCameraEye = 16;     // f64[3]
 constexpr std::size_t kCameraTarget = 40;  // f64[3]
 constexpr std::size_t kCameraUp = 64;      // f64[3]
 constexpr std::size_t kCameraFov = 88;     // f64, vertical, degrees
-constexpr std::size_t kUsedEnd = 96;       // bytes 96..251 are zero in version 5
+constexpr std::size_t kCameraShift = 96;   // f64[2], half images
+constexpr std::size_t kUsedEnd = 112;      // bytes 112..251 are zero in version 5
 constexpr std::size_t kCrc = 252;          // u32: CRC-32 of bytes 0..251
 
 constexpr std::uint32_t kNoCamera = 0;
@@ -46,6 +47,8 @@ void encodeHeaderExtension(const HeaderExtension& e, HeaderExtensionBytes out) {
         writeVec(w, kCameraTarget, c.target);
         writeVec(w, kCameraUp, c.up);
         w.f64(kCameraFov, c.fovDeg);
+        w.f64(kCameraShift, c.shift.x);
+        w.f64(kCameraShift + 8, c.shift.y);
     }
     w.u32(kCrc, crc32(std::span<const std::byte>(out.data(), kCrc)));
 }
@@ -60,7 +63,7 @@ HeaderExtension decodeHeaderExtension(std::span<const std::byte, kHeaderExtensio
         return std::all_of(in.begin() + std::ptrdiff_t(from), in.begin() + std::ptrdiff_t(kCrc),
                            [](std::byte b) { return b == std::byte{0}; });
     };
-    if (!zeroFrom(kUsedEnd)) throw Error(name + ": header extension bytes 96..251 are not zero");
+    if (!zeroFrom(kUsedEnd)) throw Error(name + ": header extension bytes 112..251 are not zero");
     HeaderExtension e;
     const std::uint32_t kind = r.u32(kCameraKind);
     if (kind == kNoCamera) {
@@ -81,6 +84,7 @@ HeaderExtension decodeHeaderExtension(std::span<const std::byte, kHeaderExtensio
     c.target = readVec(r, kCameraTarget);
     c.up = readVec(r, kCameraUp);
     c.fovDeg = r.f64(kCameraFov);
+    c.shift = {r.f64(kCameraShift), r.f64(kCameraShift + 8)};
     c.validate(name + ": scene camera");
     e.sceneCamera = c;
     return e;

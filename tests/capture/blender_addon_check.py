@@ -122,8 +122,20 @@ def main():
     assert st.environment == "auto" and st.environment_size == 1024
     st.environment = "always"  # the scene's world is uniform: auto would render none
     st.environment_size = 8
+    # the artist's own camera and render settings, which the capture must give back
+    sc = bpy.context.scene
+    mine = bpy.data.objects.new("artist_camera", bpy.data.cameras.new("artist_camera"))
+    sc.collection.objects.link(mine)
+    sc.camera = mine
+    sc.render.resolution_x, sc.render.resolution_y, sc.cycles.samples = 1280, 720, 77
+    sc.render.film_transparent = False
     r = bpy.ops.cslf.capture()
     assert r == {"FINISHED"}, r
+    assert sc.camera == mine, sc.camera
+    assert (sc.render.resolution_x, sc.render.resolution_y, sc.cycles.samples) == (1280, 720, 77), \
+        (sc.render.resolution_x, sc.render.resolution_y, sc.cycles.samples)
+    assert not sc.render.film_transparent
+    assert "cslf_capture_camera" not in bpy.data.objects, list(bpy.data.objects)
     with open(os.path.join(out, "manifest.json")) as f:
         man = json.load(f)
     assert man["complete"] and len(man["views"]) == 30, man["complete"]

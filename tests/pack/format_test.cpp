@@ -669,6 +669,7 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     c.target = {0.1, 0.2, 0.3};
     c.up = {0.0, 0.1, 1.0};
     c.fovDeg = 37.25;
+    c.shift = {0.125, -0.0625};
     c.width = 320;
     c.height = 240;
     f.sceneCamera = c;
@@ -679,6 +680,7 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     EXPECT_EQ(back.sceneCamera->target, c.target);
     EXPECT_EQ(back.sceneCamera->up, c.up);
     EXPECT_EQ(back.sceneCamera->fovDeg, c.fovDeg);
+    EXPECT_EQ(back.sceneCamera->shift, c.shift);
     EXPECT_EQ(back.sceneCamera->width, 320);
     EXPECT_EQ(back.sceneCamera->height, 240);
     EXPECT_EQ(back.payload, f.payload);
@@ -699,7 +701,9 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     b[300] ^= std::byte{0x01};
     EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"), std::string::npos) << parseError(b);
     EXPECT_NE(edited(256, 7).find("unknown scene camera kind 7"), std::string::npos);
-    EXPECT_NE(edited(400, 1).find("bytes 96..251 are not zero"), std::string::npos);
+    EXPECT_NE(edited(400, 1).find("bytes 112..251 are not zero"), std::string::npos);
+    EXPECT_NE(edited(352 + 4, 0x7FF80000).find("scene camera: shift must be finite"), std::string::npos)
+        << edited(352 + 4, 0x7FF80000);  // a NaN shift
     EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"), std::string::npos);
     EXPECT_NE(edited(344 + 4, 0).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos)
         << edited(344 + 4, 0);  // the high word of 37.25: 0 makes a tiny fov

@@ -11,9 +11,10 @@ add_test(NAME player.window_smoke_under_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/play_smoke_test.sh $<TARGET_FILE:cslf-play>)
 set_tests_properties(player.window_smoke_under_xvfb PROPERTIES LABELS gpu RUN_SERIAL TRUE)
 
-add_executable(cslf_player_start_tests play_start_view_test.cpp)
-target_link_libraries(cslf_player_start_tests PRIVATE cslf GTest::gtest_main cslf_warnings)
-target_compile_definitions(cslf_player_start_tests PRIVATE
+# The programs end to end (they start their own GL contexts: run one at a time).
+add_executable(cslf_player_cli_tests play_start_view_test.cpp render_cli_test.cpp)
+target_link_libraries(cslf_player_cli_tests PRIVATE cslf GTest::gtest_main cslf_warnings)
+target_compile_definitions(cslf_player_cli_tests PRIVATE
   CSLF_PLAY_EXE="$<TARGET_FILE:cslf-play>" CSLF_RENDER_EXE="$<TARGET_FILE:cslf-render>")
-add_dependencies(cslf_player_start_tests cslf-play cslf-render)
-gtest_discover_tests(cslf_player_start_tests PROPERTIES LABELS gpu RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+add_dependencies(cslf_player_cli_tests cslf-play cslf-render)
+gtest_discover_tests(cslf_player_cli_tests PROPERTIES LABELS gpu RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)

@@ -139,6 +139,51 @@ TEST_F(GpuVsCpu, NovelView) {
     expectAgreement("glossy", {6, 24}, lookingAt({3.1, -2.4, 1.3}, {0, 0, 0}, 45), "novel");
 }
 
+// A shifted (off-axis) camera sees exactly one half of a camera twice as wide: shift.x = 1
+// moves the image by half its width, so its pixel i is the wide camera's pixel W + i. Held on
+// the GPU and the CPU, and the GPU against the CPU for the shifted camera itself.
+TEST_F(GpuVsCpu, ShiftedCameraIsTheMatchingHalfOfAWiderOne) {
+    const auto scene = makeAnalyticScene("glossy");
+    const LightField lf = captureAnalytic(*scene, scene->box(), {6, 24});
+    const GpuLightField gpuLf(lf, GpuLayout::Atlas);
+    LightFieldRenderer renderer;
+    Camera wide = lookingAt({3.1, -2.4, 1.3}, {0, 0, 0}, 45);
+    wide.width = 2 * wide.height;
+    for (const glm::dvec2 shift : {glm::dvec2(1.0, 0.0), glm::dvec2(-1.0, 0.0)}) {
+        Camera half = wide;
+        half.width = wide.width / 2;
+        half.shift = shift;
+        const int x0 = shift.x > 0 ? half.width : 0;
+        OffscreenTarget wideTarget(wide.width, wide.height), halfTarget(half.width, half.height);
+        wideTarget.bind();
+        ASSERT_TRUE(renderer.draw(gpuLf, wide, Interp::BLI, kBackground));
+        const Image gpuWide = wideTarget.read();
+        halfTarget.bind();
+        ASSERT_TRUE(renderer.draw(gpuLf, half, Interp::BLI, kBackground));
+        const Image gpuHalf = halfTarget.read();
+        const Image cpuWide = renderReference(lf, wide, Interp::BLI, kBackground).image;
+        const Image cpuHalf = renderReference(lf, half, Interp::BLI, kBackground).image;
+        double gpuMax = 0.0, cpuMax = 0.0;
+        for (int y = 0; y < half.height; ++y) {
+            for (int x = 0; x < half.width; ++x) {
+                const glm::vec4 dg = glm::abs(gpuHalf.at(x, y) - gpuWide.at(x0 + x, y));
+                const glm::vec4 dc = glm::abs(cpuHalf.at(x, y) - cpuWide.at(x0 + x, y));
+                gpuMax = std::max<double>(gpuMax, std::max(std::max(dg.r, dg.g), std::max(dg.b, dg.a)));
+                cpuMax = std::max<double>(cpuMax, std::max(std::max(dc.r, dc.g), std::max(dc.b, dc.a)));
+            }
+        }
+        // The same rays up to rounding (the CPU in double); the GPU rasterises the box
+        // outline of each frustum on its own, so its outline pixels may differ.
+        EXPECT_LT(cpuMax, 1e-5) << shift.x;
+        EXPECT_LT(gpuMax, kPixelTolerance) << shift.x;
+        const Comparison outline = compare(gpuHalf, cpuHalf, half, lf.box());
+        expectPasses(outline, Interp::BLI, "shifted");
+        EXPECT_GT(outline.compared, half.width * half.height / 10);
+        std::printf("shift %+.0f: CPU half against wide max %.2e, GPU %.2e; GPU against CPU max %.2e\n",
+                    shift.x, cpuMax, gpuMax, outline.maxError);
+    }
+}
+
 TEST_F(GpuVsCpu, AxisAlignedEye) {
     expectAgreement("matte", {5, 20}, lookingAt({0, -4, 0}, {0, 0, 0}, 50), "axis");
     expectAgreement("matte", {5, 20}, lookingAt({0, 0, 4}, {0, 0, 0}, 50), "axis-top");

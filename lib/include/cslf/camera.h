@@ -10,6 +10,8 @@
 
 namespace cslf {
 
+inline constexpr double kMaxShift = 100.0;  // |shift| per axis, in half images
+
 struct Camera {
     glm::dvec3 eye{0.0, -5.0, 0.0};
     glm::dvec3 target{0.0};
@@ -17,6 +19,11 @@ struct Camera {
     double fovDeg = 40.0;  // vertical
     int width = 256;
     int height = 256;
+    // Lens shift (an off-axis frustum, Blender's shift_x/y): the image centre looks along
+    // forward + shift.x right + shift.y up in cameraBasis' units, i.e. the image moves by
+    // shift half-images (1: by half its width or height). Stereo eyes and thin-lens samples
+    // are shifted cameras; the scene camera keeps the artist's shift.
+    glm::dvec2 shift{0.0};
 
     // Direction (not normalised) of the ray through the centre of pixel (x, y), row 0 on top.
     glm::dvec3 rayDirection(double x, double y) const;
@@ -25,7 +32,8 @@ struct Camera {
 };
 
 // The pixel at normalised device coordinates (x, y) in [-1, 1]^2 (y up) looks along
-// forward + x right + y up: right and up carry the tangent of the half field of view.
+// forward + x right + y up: right and up carry the tangent of the half field of view, and
+// forward is the unit view direction plus the lens shift (shift.x right + shift.y up).
 struct CameraBasis {
     glm::dvec3 forward;
     glm::dvec3 right;

@@ -1,4 +1,4 @@
-#include "progress_line.h"
+#include "cslf/progress_line.h"
 
 #include <cstdio>
 

@@ -1,0 +1,132 @@
+// cslf-render end to end: stereo frames whose halves are the mono renders from the two eye
+// positions, in every layout, on the GPU and the CPU; and turntable videos that FFmpeg reads
+// back with the frame count and size asked for.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../pack/test_util.h"
+#include "cslf/camera_path.h"
+#include "cslf/stereo.h"
+
+namespace cslf {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {  // built by append: GCC 12 warns falsely on "'" + string
+    std::string s(1, '\'');
+    s.append(p.string());
+    s.push_back('\'');
+    return s;
+}
+
+test::CommandResult render(const std::string& args) { return test::runCommand(CSLF_RENDER_EXE, args); }
+
+Camera viewCamera() {
+    Camera c;
+    c.eye = {2.2, -2.9, 1.1};
+    c.target = {0.0, 0.0, 0.1};
+    c.fovDeg = 45.0;
+    c.width = 64;
+    c.height = 48;
+    return c;
+}
+
+// The largest difference of a frame's region (x0, y0, w x h) from an image.
+double maxDifference(const Image& frame, int x0, int y0, const Image& part) {
+    double m = 0.0;
+    for (int y = 0; y < part.height; ++y) {
+        for (int x = 0; x < part.width; ++x) {
+            const glm::vec4 d = glm::abs(frame.at(x0 + x, y0 + y) - part.at(x, y));
+            m = std::max<double>(m, std::max(std::max(d.r, d.g), std::max(d.b, d.a)));
+        }
+    }
+    return m;
+}
+
+TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
+    const fs::path dir = test::scratchDir();
+    saveCameras(dir / "view.json", {viewCamera()});
+    StereoSettings s;
+    s.interocularDistance = 0.3;  // wide, so that the eyes' images differ clearly
+    s.convergenceDistance = 3.0;
+    const auto [left, right] = stereoEyes(viewCamera(), s);
+    saveCameras(dir / "eyes.json", {left, right});
+    const std::string scene = " --analytic glossy --angular 5 --spatial 16 --interp BLI,DBLI";
+    for (const char* backend : {"gpu", "cpu"}) {
+        const std::string b = std::string(" --backend ") + backend;
+        test::CommandResult r = render("--views " + q(dir / "eyes.json") + scene + b + " -o " + q(dir / "mono"));
+        ASSERT_EQ(r.status, 0) << r.output;
+        for (const char* mode : {"BLI", "DBLI"}) {
+            const Image l = readImage(dir / "mono" / ("view_000_" + std::string(mode) + ".exr"));
+            const Image rr = readImage(dir / "mono" / ("view_001_" + std::string(mode) + ".exr"));
+            EXPECT_GT(maxDifference(l, 0, 0, rr), 0.05) << "the eyes see the same image";
+            for (const char* layout : {"sbs", "ou", "anaglyph"}) {
+                const fs::path out = dir / (std::string(backend) + layout);
+                r = render("--views " + q(dir / "view.json") + scene + b + " --stereo " + layout +
+                           " --interocular 0.3 --convergence-distance 3 -o " + q(out));
+                ASSERT_EQ(r.status, 0) << r.output;
+                const Image frame = readImage(out / ("view_000_" + std::string(mode) + ".exr"));
+                const std::string what = std::string(backend) + " " + layout + " " + mode;
+                if (std::string(layout) == "sbs") {
+                    ASSERT_EQ(frame.width, 128) << what;
+                    EXPECT_EQ(maxDifference(frame, 0, 0, l), 0.0) << what;
+                    EXPECT_EQ(maxDifference(frame, 64, 0, rr), 0.0) << what;
+                    EXPECT_NE(r.output.find("128x48 sbs " + std::string(backend)), std::string::npos) << r.output;
+                } else if (std::string(layout) == "ou") {
+                    ASSERT_EQ(frame.height, 96) << what;
+                    EXPECT_EQ(maxDifference(frame, 0, 0, l), 0.0) << what;
+                    EXPECT_EQ(maxDifference(frame, 0, 48, rr), 0.0) << what;
+                } else {
+                    ASSERT_EQ(frame.width, 64) << what;
+                    for (std::size_t p = 0; p < frame.pixels.size(); ++p) {
+                        ASSERT_EQ(frame.pixels[p].r, l.pixels[p].r) << what << p;
+                        ASSERT_EQ(frame.pixels[p].g, rr.pixels[p].g) << what << p;
+                        ASSERT_EQ(frame.pixels[p].b, rr.pixels[p].b) << what << p;
+                    }
+                }
+            }
+        }
+    }
+    const test::CommandResult bad = render("--views " + q(dir / "view.json") + scene + " --stereo sbs --truth analytic -o " + q(dir / "x"));
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.output.find("--truth compares mono views: leave out --stereo"), std::string::npos) << bad.output;
+}
+
+// What ffprobe says of a video's first stream: "codec width height frames".
+std::string probe(const fs::path& video) {
+    return test::runCommand("ffprobe", "-v error -count_frames -select_streams v:0 -show_entries "
+                                       "stream=codec_name,width,height,nb_read_frames -of csv=p=0 " + q(video))
+        .output;
+}
+
+TEST(RenderCli, OrbitVideosReadBackWithTheirFrameCountAndSize) {
+    const fs::path dir = test::scratchDir();
+    const std::string scene = " --analytic matte --angular 4 --spatial 16";
+    test::CommandResult r = render(scene + " --orbit 12 --width 96 --height 64 --video " + q(dir / "orbit.mp4"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("wrote " + (dir / "orbit.mp4").string() + ": 12 frames of 96x64 at 30 fps, H.264, BLI"),
+              std::string::npos) << r.output;
+    EXPECT_EQ(probe(dir / "orbit.mp4"), "h264,96,64,12\n");
+    // stereo, two modes (a file each), an odd size (padded to even for H.264's 4:2:0)
+    r = render(scene + " --orbit 5 --width 47 --height 31 --stereo sbs --interp BLI,NNI --fps 24 --video " +
+               q(dir / "pair.mp4"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(probe(dir / "pair_BLI.mp4"), "h264,94,32,5\n");
+    EXPECT_EQ(probe(dir / "pair_NNI.mp4"), "h264,94,32,5\n");
+    // a folder that does not exist: an error naming the file, nothing left behind
+    r = render(scene + " --orbit 3 --width 32 --height 32 --video " + q(dir / "missing" / "o.mp4"));
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find((dir / "missing" / "o.mp4").string() + ": ffmpeg"), std::string::npos) << r.output;
+    std::size_t left = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++left;
+    EXPECT_EQ(left, 3u);  // orbit.mp4, pair_BLI.mp4, pair_NNI.mp4: no temporaries
+    r = render(scene + " -o " + q(dir / "x"));
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("give either --views or --orbit"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace cslf
