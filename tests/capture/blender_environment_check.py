@@ -5,7 +5,9 @@
 Prepares a capture (which sets the capture's own render settings and camera), records the
 scene, renders the environment map, and checks that the scene camera, the render settings
 it changes and every object's camera visibility are back, including an object that was
-already invisible to camera rays, and that its camera is gone.
+already invisible to camera rays, and that its camera is gone; then that the finished
+capture gives the artist's scene back as it was before it began (camera, render settings,
+no capture cameras left).
 Prints 'ENVIRONMENT CHECK OK' and exits 0, or exits 1.
 """
 import os
@@ -38,6 +40,7 @@ def main():
     bpy.ops.mesh.primitive_cube_add(size=0.1, location=(0.5, 0.5, 0.5))
     bpy.context.active_object.name = "already_hidden"
     bpy.context.active_object.visible_camera = False
+    original = state(sc)
     cap = render.Capture(sc, out, 1, 4, 1, environment="always", environment_size=16,
                          pairs=[0])
     cap.prepare()
@@ -51,15 +54,10 @@ def main():
     assert os.path.exists(os.path.join(out, "environment.exr"))
     man = cap.run()
     assert man["complete"], "capture not complete"
-    # ... and the views leave it as it was too (the tiled path's camera, made by prepare(),
-    # is removed when the capture finishes)
+    # ... and the finished capture leaves the scene as it was before the capture began
     final = state(sc)
-    tiled = "cslf_tiled_camera"
-    after["visible_camera"].pop(tiled, None)
-    for k in ("objects", "cameras"):
-        after[k] = [n for n in after[k] if n != tiled]
-    for k in after:
-        assert final[k] == after[k], "%s: %r after the environment, %r after the views" % (k, after[k], final[k])
+    for k in original:
+        assert final[k] == original[k], "%s: %r before the capture, %r after it" % (k, original[k], final[k])
     print("ENVIRONMENT CHECK OK")
 
 
