@@ -20,6 +20,7 @@ add_library(cslf
   src/reference_renderer.cpp
   src/sample_grid.cpp
   src/stereo.cpp
+  src/thin_lens.cpp
   src/camera_path.cpp
 )
 add_library(cslf::cslf ALIAS cslf)

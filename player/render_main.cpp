@@ -21,6 +21,7 @@
 #include "cslf/progress_line.h"
 #include "cslf/reference_renderer.h"
 #include "cslf/stereo.h"
+#include "cslf/thin_lens.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
@@ -53,6 +54,9 @@ struct Options {
     // --video FILE: the views as the frames of one H.264 video (per mode)
     std::filesystem::path video;
     double fps = 30.0;
+    // depth of field: --fstop or --aperture, --focus-distance, --lens-samples
+    double fStop = 0.0, apertureRadius = 0.0, focusDistance = 0.0;
+    int lensSamples = 16;
 };
 
 // One rendering of one camera: its image and frame times.
@@ -164,7 +168,7 @@ int run(const Options& o) {
     }
     // One camera in one mode: timed over o.frames on the display format a window uses, the
     // image read from a float target (GPU), or the CPU reference's.
-    const auto render = [&](const Camera& c, Interp mode) {
+    const auto renderPinhole = [&](const Camera& c, Interp mode) {
         Shot shot;
         if (renderer) {
             OffscreenTarget display(c.width, c.height, TargetFormat::Display);
@@ -191,6 +195,30 @@ int run(const Options& o) {
                 shot.eyeInside = r.eyeInside;
             }
         }
+        return shot;
+    };
+    // With depth of field: the mean of the lens points' pinhole images; the frame time is
+    // all of theirs (one pass each).
+    if ((o.fStop > 0.0 || o.apertureRadius > 0.0) && !(o.focusDistance > 0.0)) {
+        throw Error("depth of field needs --focus-distance");
+    }
+    const auto render = [&](const Camera& c, Interp mode) {
+        const double radius = o.fStop > 0.0 ? apertureRadiusForFStop(c, o.fStop) : o.apertureRadius;
+        if (!(radius > 0.0)) return renderPinhole(c, mode);
+        Shot shot;
+        double wall = 0.0, gpu = 0.0;
+        for (const Camera& lensPoint : lensSampleCameras(c, {radius, o.focusDistance}, o.lensSamples)) {
+            Shot pass = renderPinhole(lensPoint, mode);
+            if (shot.image.pixels.empty()) shot.image = Image(pass.image.width, pass.image.height);
+            for (std::size_t p = 0; p < pass.image.pixels.size(); ++p) {
+                shot.image.pixels[p] += pass.image.pixels[p] / float(o.lensSamples);
+            }
+            shot.eyeInside = shot.eyeInside || pass.eyeInside;
+            wall += median(pass.wall);
+            gpu += median(pass.gpu);
+        }
+        shot.wall = {wall};
+        shot.gpu = {gpu};
         return shot;
     };
     std::optional<StereoLayout> stereo;
@@ -375,6 +403,14 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--convergence", o.convergence, "stereo: offaxis (Blender's default), parallel or toe-in")
         ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
+    auto* fStop = app.add_option("--fstop", o.fStop, "depth of field: Blender's aperture f-stop (36 mm sensor fitted to the wider side)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--aperture", o.apertureRadius, "depth of field: the lens radius in scene units, instead of --fstop (0: a pinhole)")
+        ->check(CLI::NonNegativeNumber)
+        ->excludes(fStop);
+    app.add_option("--focus-distance", o.focusDistance, "depth of field: distance along the view to the plane in focus")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--lens-samples", o.lensSamples, "depth of field: lens points per pixel (default 16)")->check(CLI::Range(1, 4096));
     app.add_option("--video", o.video, "write the views as the frames of an H.264 MP4 video (per mode) instead of images");
     app.add_option("--fps", o.fps, "video frame rate (default 30)")->check(CLI::Range(1.0, 240.0));
     app.add_option("-o,--out", o.outDir, "output folder (not needed with --video)");

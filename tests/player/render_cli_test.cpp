@@ -95,6 +95,46 @@ TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
     EXPECT_NE(bad.output.find("--truth compares mono views: leave out --stereo"), std::string::npos) << bad.output;
 }
 
+double meanDifference(const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (std::size_t p = 0; p < a.pixels.size(); ++p) {
+        const glm::vec4 d = glm::abs(a.pixels[p] - b.pixels[p]);
+        sum += d.r + d.g + d.b;
+    }
+    return sum / double(3 * a.pixels.size());
+}
+
+TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
+    const fs::path dir = test::scratchDir();
+    Camera c = viewCamera();
+    c.width = 128;
+    c.height = 96;
+    saveCameras(dir / "view.json", {c});
+    const double toObject = glm::length(c.target - c.eye);  // the glossy scene's sphere
+    const std::string base = "--views " + q(dir / "view.json") + " --analytic glossy --angular 6 --spatial 32 --interp BLI";
+    ASSERT_EQ(render(base + " -o " + q(dir / "pinhole")).status, 0);
+    test::CommandResult r = render(base + " --aperture 0 --focus-distance 2 -o " + q(dir / "zero"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Image pinhole = readImage(dir / "pinhole" / "view_000_BLI.exr");
+    EXPECT_EQ(maxDifference(readImage(dir / "zero" / "view_000_BLI.exr"), 0, 0, pinhole), 0.0);
+    const auto focused = [&](double distance, const std::string& name) {
+        const test::CommandResult f = render(base + " --aperture 0.15 --lens-samples 24 --focus-distance " +
+                                             std::to_string(distance) + " -o " + q(dir / name));
+        EXPECT_EQ(f.status, 0) << f.output;
+        return readImage(dir / name / "view_000_BLI.exr");
+    };
+    const Image onObject = focused(toObject, "object"), near = focused(0.3 * toObject, "near");
+    // The object on the focus plane keeps the pinhole's detail: it differs from the pinhole
+    // image far less than the same view focused in front of it, which blurs everything.
+    const double dObject = meanDifference(onObject, pinhole), dNear = meanDifference(near, pinhole);
+    std::printf("mean difference from the pinhole: focused on the object %.5f, focused at 0.3 x %.5f\n",
+                dObject, dNear);
+    EXPECT_LT(dObject, 0.25 * dNear);
+    r = render(base + " --fstop 2.8 -o " + q(dir / "x"));
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("depth of field needs --focus-distance"), std::string::npos) << r.output;
+}
+
 // What ffprobe says of a video's first stream: "codec width height frames".
 std::string probe(const fs::path& video) {
     return test::runCommand("ffprobe", "-v error -count_frames -select_streams v:0 -show_entries "

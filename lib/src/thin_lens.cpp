@@ -1,0 +1,46 @@
+#include "cslf/thin_lens.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "cslf/error.h"
+
+namespace cslf {
+
+double apertureRadiusForFStop(const Camera& camera, double fStop) {
+    if (!(std::isfinite(fStop) && fStop > 0.0)) throw Error("depth of field: the f-stop must be > 0");
+    const double tanHalfV = std::tan(glm::radians(camera.fovDeg) * 0.5);
+    const double aspect = double(camera.width) / double(camera.height);
+    const double focalLength = 0.5 * 0.036 / (tanHalfV * std::max(aspect, 1.0));  // metres
+    return focalLength / (2.0 * fStop);
+}
+
+std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples) {
+    if (samples < 1 || samples > 4096) throw Error("depth of field: lens samples must be in 1..4096");
+    if (!(std::isfinite(lens.apertureRadius) && lens.apertureRadius >= 0.0)) {
+        throw Error("depth of field: the aperture radius must be finite and >= 0");
+    }
+    if (!(std::isfinite(lens.focusDistance) && lens.focusDistance > 0.0)) {
+        throw Error("depth of field: the focus distance must be finite and > 0");
+    }
+    const CameraBasis basis = cameraBasis(camera);
+    const double rightLength = glm::length(basis.right), upLength = glm::length(basis.up);
+    const glm::dvec3 right = basis.right / rightLength, up = basis.up / upLength;
+    const double goldenAngle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    std::vector<Camera> cameras;
+    for (int k = 0; k < samples; ++k) {
+        const double r = lens.apertureRadius * std::sqrt((double(k) + 0.5) / double(samples));
+        const double a = r * std::cos(goldenAngle * k), b = r * std::sin(goldenAngle * k);
+        Camera c = camera;
+        const glm::dvec3 offset = a * right + b * up;
+        c.eye += offset;
+        c.target += offset;
+        // Rays from the moved eye meet the pinhole's on the focus plane: the image shifts by
+        // the offset over the focus distance, in units of the basis' right and up.
+        c.shift -= glm::dvec2(a / (lens.focusDistance * rightLength), b / (lens.focusDistance * upLength));
+        cameras.push_back(c);
+    }
+    return cameras;
+}
+
+}  // namespace cslf
