@@ -103,6 +103,11 @@ def parse(argv):
     t.add_argument("--samples", type=int, default=None)
     t.add_argument("--denoise", choices=DENOISE_MODES, default="off", help=DENOISE_HELP)
     t.add_argument("--seed", type=int, default=None)
+    t.add_argument("--aperture", type=float, default=0.0,
+                   help="depth of field: a lens of this radius in metres (Cycles' own), as "
+                        "cslf-render --aperture; needs --focus-distance")
+    t.add_argument("--focus-distance", type=float, default=None,
+                   help="depth of field: distance along the view to the plane in focus")
     t.add_argument("--verbose", action="store_true")
     m = sub.add_parser("merge")
     m.add_argument("dirs", nargs="+")
@@ -200,7 +205,8 @@ def main(argv):
     scene = bpy.context.scene
     if a.cmd == "truth":
         render.render_truth(scene, a.views, a.output, a.samples, denoise, a.seed,
-                            quiet=not a.verbose)
+                            quiet=not a.verbose, aperture=a.aperture,
+                            focus_distance=a.focus_distance)
         return 0
     shard = None
     if a.shard:

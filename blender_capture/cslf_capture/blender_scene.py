@@ -380,7 +380,11 @@ def set_view_camera(scene, cam_obj, params, clip_start, clip_end):
     cam_obj.matrix_world = _matrix(params["axes"], params["location"])
 
 
-def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5):
+def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5, aperture=0.0,
+                     focus_distance=None):
+    """The truth camera of a cslf view: a vertical-fit sensor, the view's lens shift (Blender's
+    shift is in units of the fitted side: the height), and with aperture > 0 Cycles' depth of
+    field with a lens of that radius (its f-stop is the focal length over twice the radius)."""
     eye, axes, th, w, h = geometry.truth_camera(view)
     cam = cam_obj.data
     cam.type = "PERSP"
@@ -388,8 +392,16 @@ def set_truth_camera(scene, cam_obj, view, clip_start=1e-3, clip_end=1e5):
     cam.sensor_height = 24.0
     cam.sensor_width = 24.0
     cam.lens = 12.0 / th
-    cam.shift_x = 0.0
-    cam.shift_y = 0.0
+    sx, sy = geometry.view_shift(view)
+    cam.shift_x = sx * 0.5 * w / h
+    cam.shift_y = sy * 0.5
+    cam.dof.use_dof = aperture > 0.0
+    if aperture > 0.0:
+        cam.dof.focus_object = None
+        cam.dof.focus_distance = float(focus_distance)
+        cam.dof.aperture_fstop = cam.lens * 1e-3 / (2.0 * aperture)
+        cam.dof.aperture_blades = 0
+        cam.dof.aperture_ratio = 1.0
     cam.clip_start = clip_start
     cam.clip_end = clip_end
     cam_obj.matrix_world = _matrix(axes, eye)

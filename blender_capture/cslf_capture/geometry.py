@@ -355,9 +355,16 @@ def truth_camera(view):
     return eye, (r, u2, scale(f, -1.0)), th, int(view["width"]), int(view["height"])
 
 
+def view_shift(view):
+    """A view's lens shift (sx, sy) in half images (docs/conventions.md, "Lens shift")."""
+    s = view.get("shift") or (0.0, 0.0)
+    return float(s[0]), float(s[1])
+
+
 def truth_pixel_dir(view, x, y):
     eye, (r, u2, mf), th, w, h = truth_camera(view)
     f = scale(mf, -1.0)
-    a = (2.0 * (x + 0.5) / w - 1.0) * th * w / h
-    b = (1.0 - 2.0 * (y + 0.5) / h) * th
+    sx, sy = view_shift(view)
+    a = (2.0 * (x + 0.5) / w - 1.0 + sx) * th * w / h
+    b = (1.0 - 2.0 * (y + 0.5) / h + sy) * th
     return add(f, add(scale(r, a), scale(u2, b)))

@@ -200,8 +200,9 @@ def ray_factor_grid(box, samples, m, i, j, n, W):
 
 def truth_factor_grid(view):
     eye, axes, th, w, h = geometry.truth_camera(view)
-    x = (2 * (np.arange(w) + 0.5) / w - 1) * th * w / h
-    y = (1 - 2 * (np.arange(h) + 0.5) / h) * th
+    sx, sy = geometry.view_shift(view)
+    x = (2 * (np.arange(w) + 0.5) / w - 1 + sx) * th * w / h
+    y = (1 - 2 * (np.arange(h) + 0.5) / h + sy) * th
     return np.sqrt(1.0 + x[None, :] ** 2 + y[:, None] ** 2)
 
 
@@ -1016,8 +1017,12 @@ def _build_hash():
 
 
 def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=None, quiet=True,
-                 log=None):
-    """Ordinary Cycles renders of the camera views in views_path (docs/conventions.md)."""
+                 log=None, aperture=0.0, focus_distance=None):
+    """Ordinary Cycles renders of the camera views in views_path (docs/conventions.md); with
+    aperture > 0, through Cycles' own depth of field: a lens of that radius (metres) focused
+    at focus_distance along the view, as `cslf-render --aperture R --focus-distance D`."""
+    if aperture > 0.0 and not (focus_distance and focus_distance > 0.0):
+        raise CaptureError("--aperture needs --focus-distance")
     need_oiio()
     log = log or (lambda s: (print(s), sys.stdout.flush()))
     with open(views_path) as f:
@@ -1032,7 +1037,8 @@ def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=No
     out = []
     t_all = time.time()
     for k, view in enumerate(views):
-        w, h = blender_scene.set_truth_camera(scene, cam, view)
+        w, h = blender_scene.set_truth_camera(scene, cam, view, aperture=aperture,
+                                              focus_distance=focus_distance)
         if (w, h) != (scene.render.resolution_x, scene.render.resolution_y):
             scene.render.resolution_x, scene.render.resolution_y = w, h
         t0 = time.time()
@@ -1065,6 +1071,8 @@ def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=No
             "blender_build": manifest.blender_build(bpy.app.version_string, _build_hash()),
             "cycles": blender_scene.cycles_settings(scene),
             "denoising": denoising,
+            "depth_of_field": ({"aperture_radius": aperture, "focus_distance": focus_distance}
+                               if aperture > 0.0 else None),
             "channels": ["R", "G", "B", "A", "Z"],
             "png": "sRGB-encoded premultiplied RGB over black, 8 bit",
             "total_s": round(time.time() - t_all, 3), "views": out}

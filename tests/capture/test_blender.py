@@ -718,7 +718,10 @@ class Truth(unittest.TestCase):
                 {"eye": list(eye), "target": list(MARKER), "up": [0, 0, 1], "fov_deg": 30,
                  "width": 32, "height": 24},
                 {"eye": list(eye), "target": [0.0, -0.2, -0.2], "up": [0, 0, 1], "fov_deg": 30,
-                 "width": 32, "height": 24}]}
+                 "width": 32, "height": 24},
+                # third: the first with a lens shift (the image moves by -shift half-sizes)
+                {"eye": list(eye), "target": list(MARKER), "up": [0, 0, 1], "fov_deg": 30,
+                 "width": 32, "height": 24, "shift": [0.5, -0.25]}]}
             vp = os.path.join(tmp, "views.json")
             with open(vp, "w") as f:
                 json.dump(views, f)
@@ -727,7 +730,8 @@ class Truth(unittest.TestCase):
                  "--python", CLI, "--", "truth", "--views", vp, "-o", out, "--samples", "3"])
             with open(os.path.join(out, "truth.json")) as f:
                 info = json.load(f)
-            self.assertEqual(len(info["views"]), 2)
+            self.assertEqual(len(info["views"]), 3)
+            self.assertIsNone(info["depth_of_field"])
             for k, view in enumerate(views["views"]):
                 px, spec = read_exr(os.path.join(out, "view_%03d.exr" % k))
                 self.assertEqual((spec.width, spec.height), (32, 24))
@@ -740,8 +744,9 @@ class Truth(unittest.TestCase):
                 fwd = g.scale(mfw, -1.0)
                 a = g.dot(d, r) / g.dot(d, fwd)
                 b = g.dot(d, u2) / g.dot(d, fwd)
-                ex = (a / (th * w / h) + 1) / 2 * w
-                ey = (1 - b / th) / 2 * h
+                sx, sy = g.view_shift(view)
+                ex = (a / (th * w / h) - sx + 1) / 2 * w
+                ey = (1 - (b / th - sy)) / 2 * h
                 lum = px[:, :, 0]
                 wgt = np.where(lum > 0.05 * lum.max(), lum, 0)
                 ys, xs = np.mgrid[0:h, 0:w]
@@ -751,8 +756,31 @@ class Truth(unittest.TestCase):
                 self.assertLess(abs(cy - ey), 1.0, (k, cy, ey))
                 y, x = np.unravel_index(np.argmax(lum), lum.shape)
                 self.assertLess(abs(px[y, x, 4] - g.norm(d)), 1.2 * RADIUS)
-            self.assertGreater(ex, w / 2 + 2)  # view 1: right of centre
-            self.assertLess(ey, h / 2 - 1)     # and above it
+                if k == 1:
+                    self.assertGreater(ex, w / 2 + 2)  # view 1: right of centre
+                    self.assertLess(ey, h / 2 - 1)     # and above it
+                if k == 2:
+                    self.assertLess(ex, w / 2 - 6)  # view 2: shifted right, so the marker left
+                spread = math.sqrt((wgt * ((xs + 0.5 - cx) ** 2 + (ys + 0.5 - cy) ** 2)).sum() / wgt.sum())
+                if k == 0:
+                    sharp = spread
+            # Cycles' depth of field, focused 1 m away: the marker 4 m away spreads out
+            out = os.path.join(tmp, "dof")
+            views["views"] = views["views"][:1]
+            with open(vp, "w") as f:
+                json.dump(views, f)
+            run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                 "--python", CLI, "--", "truth", "--views", vp, "-o", out, "--samples", "16",
+                 "--aperture", "0.1", "--focus-distance", "1.0"])
+            with open(os.path.join(out, "truth.json")) as f:
+                self.assertEqual(json.load(f)["depth_of_field"],
+                                 {"aperture_radius": 0.1, "focus_distance": 1.0})
+            lum = read_exr(os.path.join(out, "view_000.exr"))[0][:, :, 0]
+            wgt = np.where(lum > 0.05 * lum.max(), lum, 0)
+            cx = (wgt * (xs + 0.5)).sum() / wgt.sum()
+            cy = (wgt * (ys + 0.5)).sum() / wgt.sum()
+            blurred = math.sqrt((wgt * ((xs + 0.5 - cx) ** 2 + (ys + 0.5 - cy) ** 2)).sum() / wgt.sum())
+            self.assertGreater(blurred, 1.5 * sharp, (blurred, sharp))
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
