@@ -59,6 +59,11 @@ PLANS = {
                # front and a high one, whose central rays enter faces away from the geometry)
                "bound_from": [0, 3],
                "truth_samples": 256, "frames": 1},
+    # effects: issue 16's stereo, depth of field and video (bench/view_effects.py)
+    "effects": {"effects": True, "N": 8, "W": 64, "samples": 64, "codec": "bc1", "modes": ["DBLI", "EBLI"],
+                "stereo_size": 1024, "frames": 5, "view_size": 256, "truth_samples": 256,
+                "aperture": 0.12, "focus_distance": 3.5, "focus_far": 4.9, "lens_samples": [1, 4, 8, 16, 32, 64],
+                "video_frames": 120},
 }
 
 
@@ -544,9 +549,14 @@ def main():
                     help="quick, lite (slow scenes), full (default), or budget (the error budget: one factor at a time)")
     ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
     ap.add_argument("--cache", help="captures and ground truth to reuse (default bench/cache/<scene>)")
+    ap.add_argument("--light-field", help="effects plan: measure this .cslf file instead of capturing one")
     a = ap.parse_args()
     plan_name = "quick" if a.quick else (a.plan or "full")
     plan = PLANS[plan_name]
+    if plan.get("effects"):
+        import view_effects
+        view_effects.effects_main(sys.modules[__name__], a, plan, plan_name)
+        return
     if plan.get("budget"):
         import error_budget
         error_budget.budget_main(sys.modules[__name__], a, plan, plan_name)

@@ -32,6 +32,7 @@
 #include "light_field_renderer.h"
 #include "light_field_source.h"
 #include "navigation.h"
+#include "path_recorder.h"
 
 namespace {
 
@@ -43,6 +44,7 @@ struct Options {
     int angular = 8;
     int spatial = 32;
     std::filesystem::path path;  // camera path JSON
+    std::filesystem::path recordPath;  // where the walk is written on exit
     int width = 1280;
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
@@ -87,11 +89,12 @@ Image readWindow(int width, int height) {
 
 struct PathPlayer {
     std::vector<Camera> views;
+    double viewsPerSecond = 1.0;  // a recorded walk's own rate, else one view a second
     bool playing = false;
     double t = 0.0;  // in segments
     std::optional<Camera> advance(double seconds) {
         if (!playing || views.empty()) return std::nullopt;
-        t += seconds;
+        t += seconds * viewsPerSecond;
         if (t >= double(views.size() - 1)) {
             t = 0.0;
             playing = false;
@@ -160,7 +163,11 @@ int run(const Options& o) {
         LightFieldRenderer renderer;
         GpuTimer timer;
         PathPlayer path;
-        if (!o.path.empty()) path.views = loadCameras(o.path);
+        if (!o.path.empty()) {
+            path.views = loadCameras(o.path);
+            path.viewsPerSecond = pathViewsPerSecond(o.path);
+        }
+        PathRecorder recorder;
         // Where the player starts, and Home returns: the path's first view, else the scene
         // camera the file recorded (version 5), else a view of the whole box at 40 degrees.
         const auto startCamera = [&path](const Loaded& l) -> std::optional<Camera> {
@@ -292,6 +299,7 @@ int run(const Options& o) {
             if (const auto c = path.advance(dt)) nav.setView(*c);
 
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
+            if (!o.recordPath.empty()) recorder.add(camera, frame == 0 ? 0.0 : dt);
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
             glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
@@ -356,6 +364,12 @@ int run(const Options& o) {
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
         ImGui::DestroyContext();
+        if (!o.recordPath.empty()) {
+            recorder.save(o.recordPath);
+            std::printf("recorded the walk: %zu views at %.0f per second (%.1f s) to %s\n", recorder.size(),
+                        kRecordedViewsPerSecond, double(recorder.size()) / kRecordedViewsPerSecond,
+                        o.recordPath.c_str());
+        }
     }
     glfwDestroyWindow(window);
     glfwTerminate();
@@ -372,6 +386,7 @@ int main(int argc, char** argv) {
     app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
+    app.add_option("--record-path", o.recordPath, "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
     app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected); "

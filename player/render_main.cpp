@@ -2,6 +2,7 @@
 // the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB), printing frame times; or
 // a camera path (a turntable orbit, or any views) to an H.264 video; mono or stereo.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -41,6 +42,7 @@ struct Options {
     std::vector<std::string> modes{"BLI"};
     std::string backend = "gpu";
     int size = 0;  // 0: the views' own size
+    int width = 0, height = 0;  // 0: the views' own (one alone keeps each view's aspect)
     int frames = 1;
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
@@ -117,7 +119,10 @@ int run(const Options& o) {
     std::vector<Camera> cameras;
     if ((o.orbit.frames > 0) == !o.views.empty()) throw Error("give either --views or --orbit");
     if (o.orbit.frames > 0) {
-        cameras = orbitPath(source.file ? source.file->box : source.exact->box(), o.orbit);
+        OrbitSettings orbit = o.orbit;
+        orbit.width = o.width > 0 ? o.width : 640;
+        orbit.height = o.height > 0 ? o.height : o.width > 0 ? o.width * 3 / 4 : 480;
+        cameras = orbitPath(source.file ? source.file->box : source.exact->box(), orbit);
     } else if (o.views == "scene") {
         if (!source.file || !source.file->sceneCamera) {
             throw Error((o.scene.empty() ? std::string("the analytic scene") : o.scene.string()) +
@@ -130,6 +135,11 @@ int run(const Options& o) {
     }
     for (Camera& c : cameras) {
         if (o.size > 0) c.width = c.height = o.size;
+        if (o.width > 0 || o.height > 0) {  // the vertical field of view is kept
+            const double aspect = double(c.width) / double(c.height);
+            c.width = o.width > 0 ? o.width : std::max(1, int(std::lround(o.height * aspect)));
+            c.height = o.height > 0 ? o.height : std::max(1, int(std::lround(o.width / aspect)));
+        }
     }
     // The world: --background, else the file's environment map, else its world colour.
     const bool useEnvironment = o.background.empty() && source.file && source.file->environmentWidth > 0;
@@ -393,8 +403,10 @@ int main(int argc, char** argv) {
     app.add_option("--elevation", o.orbit.elevationDeg, "orbit: degrees above the box centre (default 20)")->check(CLI::Range(-89.0, 89.0));
     app.add_option("--distance", o.orbit.distance, "orbit: distance from the box centre (default: the box fills the view)");
     app.add_option("--fov", o.orbit.fovDeg, "orbit: vertical field of view, degrees (default 40)")->check(CLI::Range(1.0, 170.0));
-    app.add_option("--width", o.orbit.width, "orbit: image width (default 640)")->check(CLI::Range(1, 16384));
-    app.add_option("--height", o.orbit.height, "orbit: image height (default 480)")->check(CLI::Range(1, 16384));
+    app.add_option("--width", o.width, "every view's width (alone: the height follows each view's aspect); orbit: default 640")
+        ->check(CLI::Range(1, 16384));
+    app.add_option("--height", o.height, "every view's height (alone: the width follows); orbit: default 480")
+        ->check(CLI::Range(1, 16384));
     app.add_option("--stereo", o.stereo, "two eyes per view: sbs (side by side), ou (over-under, left on top), anaglyph (red-cyan)")
         ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
     app.add_option("--interocular", o.stereoSettings.interocularDistance, "stereo: distance between the eyes, scene units (default 0.065, Blender's)")

@@ -2,7 +2,10 @@
 // 5): its first frame, overlay hidden, is cslf-render's image of that camera (`--views
 // scene`), and a file without one starts elsewhere. Both programs draw with the same
 // renderer on the same Mesa driver, so they agree to within the sRGB rounding of the window.
+#include <fstream>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../pack/test_util.h"
 
@@ -69,6 +72,42 @@ TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
     EXPECT_EQ(none.status, 1);
     EXPECT_NE(none.output.find("plain.cslf: --views scene: the light field records no scene camera"),
               std::string::npos) << none.output;
+}
+
+// --record-path: the walk, 30 views a second from the first frame, each the camera of its
+// moment (here the scene camera: nothing moves it), which cslf-render renders again bigger.
+TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
+    const fs::path dir = test::scratchDir();
+    LightFieldFile f = encodeLightField(test::analyticLightField({4, 16}), Codec::Rgba8);
+    Camera c;
+    c.eye = {1.9, -2.6, 1.3};
+    c.target = {0.1, 0.0, -0.2};
+    c.fovDeg = 50.0;
+    c.width = 320;
+    c.height = 240;
+    f.sceneCamera = c;
+    writeLightFieldFile(dir / "camera.cslf", f);
+    const test::CommandResult r = test::runCommand(
+        "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
+                        " --frames 12 --width 320 --height 240 --record-path " + q(dir / "walk.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("recorded the walk: "), std::string::npos) << r.output;
+    nlohmann::json walk;
+    std::ifstream(dir / "walk.json") >> walk;
+    EXPECT_EQ(walk["views_per_second"], 30.0);
+    const std::vector<Camera> views = loadCameras(dir / "walk.json");
+    ASSERT_GE(views.size(), 1u);
+    for (const Camera& v : views) {
+        EXPECT_LT(glm::length(v.eye - c.eye), 1e-9);
+        EXPECT_NEAR(v.fovDeg, 50.0, 1e-9);
+        EXPECT_EQ(v.width, 320);
+    }
+    const test::CommandResult video = test::runCommand(
+        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "walk.json") + " --width 640 --video " +
+                             q(dir / "walk.mp4"));
+    ASSERT_EQ(video.status, 0) << video.output;
+    EXPECT_NE(video.output.find(": " + std::to_string(views.size()) + " frames of 640x480 at 30 fps"),
+              std::string::npos) << video.output;
 }
 
 }  // namespace
