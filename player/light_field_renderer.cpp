@@ -60,8 +60,9 @@ const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool
 
 namespace {
 
-// Sets the camera basis of a program's per-pixel rays (docs/conventions.md).
-void setRayUniforms(const GlProgram& prog, const Camera& camera) {
+// Sets the camera basis of a program's per-pixel rays (docs/conventions.md), for a viewport
+// at `origin` (gl_FragCoord counts from the framebuffer's corner).
+void setRayUniforms(const GlProgram& prog, const Camera& camera, glm::ivec2 origin) {
     const CameraBasis basis = cameraBasis(camera);
     const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
     const glm::vec2 viewport(camera.width, camera.height);
@@ -69,6 +70,8 @@ void setRayUniforms(const GlProgram& prog, const Camera& camera) {
     glUniform3fv(prog.uniform("uRight"), 1, &right[0]);
     glUniform3fv(prog.uniform("uUp"), 1, &up[0]);
     glUniform2fv(prog.uniform("uViewportSize"), 1, &viewport[0]);
+    const glm::vec2 corner(origin);
+    glUniform2fv(prog.uniform("uViewportOrigin"), 1, &corner[0]);
 }
 
 }  // namespace
@@ -80,10 +83,11 @@ const GlProgram& LightFieldRenderer::backgroundProgram() {
     return *backgroundProgram_;
 }
 
-void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironment& environment) {
+void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironment& environment,
+                                         glm::ivec2 origin) {
     const GlProgram& prog = backgroundProgram();
     prog.use();
-    setRayUniforms(prog, camera);
+    setRayUniforms(prog, camera, origin);
     glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
     environment.bind();
     glDisable(GL_DEPTH_TEST);
@@ -94,13 +98,16 @@ void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironm
 }
 
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
-                              const GpuBackground& world) {
-    glViewport(0, 0, camera.width, camera.height);
+                              const GpuBackground& world, glm::ivec2 origin) {
+    glViewport(origin.x, origin.y, camera.width, camera.height);
     if (world.environment) {
-        drawEnvironment(camera, *world.environment);
-    } else {
+        drawEnvironment(camera, *world.environment, origin);
+    } else {  // the clear kept to the viewport: the other eye may be beside it
+        glScissor(origin.x, origin.y, camera.width, camera.height);
+        glEnable(GL_SCISSOR_TEST);
         glClearColor(world.colour.r, world.colour.g, world.colour.b, 0.0f);
         glClear(GL_COLOR_BUFFER_BIT);
+        glDisable(GL_SCISSOR_TEST);
     }
     const glm::dvec3 eye = camera.eye - lf.box().center;
     if (insideClosedBox(eye, lf.box().halfExtents)) return false;
@@ -121,7 +128,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
     const glm::vec3 half(lf.box().halfExtents);
     glUniform3fv(prog.uniform("uHalfExtents"), 1, &half[0]);
-    setRayUniforms(prog, camera);
+    setRayUniforms(prog, camera, origin);
     const Resolution& res = lf.resolution();
     glUniform1i(prog.uniform("uAngular"), res.angular);
     std::array<glm::ivec2, kFaceCount> faceSamples{};

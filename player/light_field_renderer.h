@@ -28,11 +28,13 @@ public:
     LightFieldRenderer(const LightFieldRenderer&) = delete;
     LightFieldRenderer& operator=(const LightFieldRenderer&) = delete;
 
-    // Draws into the bound framebuffer (viewport camera.width x camera.height): the world
-    // first (cleared to its colour, or the environment map drawn), then the box. Returns
-    // false, drawing only the world, if the eye is inside the box. Throws Error for a
-    // depth-corrected mode on a light field without depth.
-    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world);
+    // Draws into the bound framebuffer (viewport camera.width x camera.height at `origin`:
+    // one eye of a stereo pair shares the window with the other): the world first (cleared
+    // to its colour, or the environment map drawn), then the box. Returns false, drawing only
+    // the world, if the eye is inside the box. Throws Error for a depth-corrected mode on a
+    // light field without depth.
+    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world,
+              glm::ivec2 origin = glm::ivec2(0));
     // draw() with glFinish and a timer query around it.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
                         const GpuBackground& world, bool* eyeInside = nullptr);
@@ -43,7 +45,7 @@ private:
     const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
                              bool bc4Depth);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
-    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment);
+    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin);
     std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2];
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;

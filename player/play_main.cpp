@@ -6,7 +6,8 @@
 //   1-5: NNI, LI, BLI, BCI, CBSI     C: depth correction on/off     6: edge-aware EBLI on/off
 //   (C and 6: files with depth)
 //   P: play the camera path     Home: back to the start view (the scene camera, if recorded)
-//   F1: overlay on/off     F12: screenshot     Esc: quit
+//   V: stereo off, side by side, over-under, anaglyph     F1: overlay on/off
+//   F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
 #include <chrono>
 #include <cstdio>
@@ -33,6 +34,7 @@
 #include "light_field_source.h"
 #include "navigation.h"
 #include "path_recorder.h"
+#include "stereo_draw.h"
 
 namespace {
 
@@ -45,6 +47,9 @@ struct Options {
     int spatial = 32;
     std::filesystem::path path;  // camera path JSON
     std::filesystem::path recordPath;  // where the walk is written on exit
+    std::string stereo;                // start in stereo: sbs, ou, anaglyph (V cycles)
+    std::string convergence = "offaxis";
+    StereoSettings stereoSettings;
     int width = 1280;
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
@@ -192,6 +197,10 @@ int run(const Options& o) {
         };
         sayStart(*loaded);
         bool overlay = o.overlay;
+        StereoSettings stereo = o.stereoSettings;
+        stereo.convergence = *parseStereoConvergence(o.convergence);
+        std::optional<StereoLayout> stereoLayout;
+        if (!o.stereo.empty()) stereoLayout = parseStereoLayout(o.stereo);
         Interp mode = o.mode == "auto" ? (loaded->gpu->hasDepth() ? Interp::DBLI : Interp::BLI)
                                        : *parseInterp(o.mode);
         bool fly = false;
@@ -281,6 +290,12 @@ int run(const Options& o) {
                 }
                 if (pressed[GLFW_KEY_F] % 2) fly = !fly;
                 if (pressed[GLFW_KEY_F1] % 2) overlay = !overlay;
+                for (int p = 0; p < pressed[GLFW_KEY_V]; ++p) {  // off, sbs, ou, anaglyph, off, ...
+                    stereoLayout = !stereoLayout ? std::optional(StereoLayout::SideBySide)
+                                   : *stereoLayout == StereoLayout::SideBySide ? std::optional(StereoLayout::OverUnder)
+                                   : *stereoLayout == StereoLayout::OverUnder ? std::optional(StereoLayout::Anaglyph)
+                                                                               : std::nullopt;
+                }
                 if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
                 if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
                 if (pressed[GLFW_KEY_HOME]) {
@@ -303,7 +318,13 @@ int run(const Options& o) {
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
             glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
-            const bool drawn = renderer.draw(lf, camera, mode, loaded->background);
+            bool drawn = false;
+            if (stereoLayout) {
+                stereo.layout = *stereoLayout;
+                drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
+            } else {
+                drawn = renderer.draw(lf, camera, mode, loaded->background);
+            }
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 
@@ -335,6 +356,13 @@ int run(const Options& o) {
                     ImGui::TextDisabled("depth-corrected: this light field has no depth");
                 }
                 if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+                if (stereoLayout) {
+                    ImGui::Text("stereo %s (V): interocular %.3g, convergence %.3g",
+                                std::string(stereoLayoutName(*stereoLayout)).c_str(), stereo.interocularDistance,
+                                stereo.convergenceDistance);
+                } else {
+                    ImGui::TextDisabled("V: stereo (side by side, over-under, anaglyph)");
+                }
                 ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                             fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
                 if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
@@ -386,6 +414,14 @@ int main(int argc, char** argv) {
     app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
+    app.add_option("--stereo", o.stereo, "start in stereo: sbs, ou (left on top), anaglyph (red-cyan); V cycles")
+        ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
+    app.add_option("--interocular", o.stereoSettings.interocularDistance, "stereo: eye distance (default 0.065, Blender's)")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--convergence-distance", o.stereoSettings.convergenceDistance, "stereo: convergence plane distance (default 1.95)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--convergence", o.convergence, "stereo: offaxis (default), parallel, toe-in")
+        ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
     app.add_option("--record-path", o.recordPath, "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));

@@ -31,6 +31,7 @@ uniform vec3 uForward;          // camera basis: forward, and right and up scale
 uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
 uniform vec3 uUp;               // uForward + x uRight + y uUp (docs/conventions.md)
 uniform vec2 uViewportSize;
+uniform vec2 uViewportOrigin;    // the viewport's corner in the framebuffer
 uniform int uAngular;           // N: the largest per-face count (the volume's slices)
 // Per-face grids (docs/conventions.md, "Sample grids"), read only when CSLF_UNIFORM_GRID is 0:
 // with N x N on every face the same numbers are arithmetic, which llvmpipe runs far faster
@@ -132,7 +133,7 @@ void main() {
     // The ray's direction comes from the camera basis: vBoxPoint - eye would cancel
     // catastrophically for an eye near the box. Its origin is the rasterised point, exact at
     // box scale however far the eye, snapped onto its face.
-    vec2 ndc = 2.0 * gl_FragCoord.xy / uViewportSize - 1.0;
+    vec2 ndc = 2.0 * (gl_FragCoord.xy - uViewportOrigin) / uViewportSize - 1.0;
     vec3 d = uForward + ndc.x * uRight + ndc.y * uUp;
     RayCoords c = rayCoordsFromBoxPoint(snapToFace(vFace, vBoxPoint, uHalfExtents), d, uHalfExtents);
     if (!c.hit) {

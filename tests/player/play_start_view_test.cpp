@@ -2,6 +2,7 @@
 // 5): its first frame, overlay hidden, is cslf-render's image of that camera (`--views
 // scene`), and a file without one starts elsewhere. Both programs draw with the same
 // renderer on the same Mesa driver, so they agree to within the sRGB rounding of the window.
+#include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -30,11 +31,11 @@ double meanAbsoluteDifference(const Image& a, const Image& b) {
     return sum / double(3 * a.pixels.size());
 }
 
-Image playFirstFrame(const fs::path& file, const fs::path& shot) {
+Image playFirstFrame(const fs::path& file, const fs::path& shot, const std::string& extra = "") {
     const test::CommandResult r = test::runCommand(
         "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(file) +
                         " --interp BLI --no-overlay --frames 3 --width 320 --height 240 --screenshot " +
-                        q(shot));
+                        q(shot) + extra);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("start view: "), std::string::npos) << r.output;
     return readImage(shot);
@@ -108,6 +109,40 @@ TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
     ASSERT_EQ(video.status, 0) << video.output;
     EXPECT_NE(video.output.find(": " + std::to_string(views.size()) + " frames of 640x480 at 30 fps"),
               std::string::npos) << video.output;
+}
+
+// The player's stereo draws both eyes into the window as cslf-render composes them: side by
+// side each eye is half the window (its own aspect), anaglyph both are the whole window.
+TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
+    const fs::path dir = test::scratchDir();
+    LightFieldFile f = encodeLightField(test::analyticLightField({4, 32}), Codec::Rgba8);
+    Camera c;
+    c.eye = {1.9, -2.6, 1.3};
+    c.target = {0.1, 0.0, -0.2};
+    c.fovDeg = 50.0;
+    c.width = 320;
+    c.height = 240;
+    f.sceneCamera = c;
+    writeLightFieldFile(dir / "camera.cslf", f);
+    for (const std::string layout : {"sbs", "anaglyph"}) {
+        Camera eye = c;
+        if (layout == "sbs") eye.width = 160;
+        saveCameras(dir / "eye.json", {eye});
+        const std::string stereo = " --stereo " + layout + " --interocular 0.3 --convergence-distance 3";
+        const test::CommandResult r = test::runCommand(
+            CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "eye.json") + " --interp BLI" + stereo +
+                                 " -o " + q(dir / layout));
+        ASSERT_EQ(r.status, 0) << r.output;
+        const Image expected = readImage(dir / layout / "view_000_BLI.png");
+        const Image played = playFirstFrame(dir / "camera.cslf", dir / (layout + ".png"), stereo);
+        ASSERT_EQ(played.width, expected.width);
+        const double same = meanAbsoluteDifference(played, expected);
+        const Image mono = playFirstFrame(dir / "camera.cslf", dir / (layout + "_mono.png"));
+        const double other = meanAbsoluteDifference(mono, expected);  // stereo is not mono
+        std::printf("%s: the window against cslf-render %.5f, the mono window %.5f\n", layout.c_str(), same, other);
+        EXPECT_LT(same, 0.002) << layout;
+        EXPECT_GT(other, 4.0 * same + 0.004) << layout;
+    }
 }
 
 }  // namespace
