@@ -8,6 +8,7 @@ add_library(cslf
   src/depth_correction.cpp
   src/edge_aware.cpp
   src/environment_map.cpp
+  src/focus_pick.cpp
   src/header_extension.cpp
   src/camera.cpp
   src/image.cpp

@@ -13,7 +13,8 @@ set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
   ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
   ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl)
+  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/lens_average.frag)
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_custom_command(
   OUTPUT ${shader_cpp}
@@ -38,5 +39,5 @@ target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_wa
 add_executable(cslf-render render_main.cpp video_writer.cpp)
 target_link_libraries(cslf-render PRIVATE cslf_gl CLI11::CLI11 cslf_warnings)
 
-add_executable(cslf-play play_main.cpp path_recorder.cpp stereo_draw.cpp)
+add_executable(cslf-play play_main.cpp path_recorder.cpp stereo_draw.cpp lens_accumulator.cpp)
 target_link_libraries(cslf-play PRIVATE cslf_gl glfw PkgConfig::imgui CLI11::CLI11 cslf_warnings)

@@ -32,6 +32,10 @@ std::string backgroundFragmentSource() {
            k_background_frag;
 }
 
+std::string lensAverageFragmentSource() {
+    return std::string(\"#version 450 core\\n\") + k_lens_average_frag;
+}
+
 }  // namespace cslf\n")
 file(WRITE ${OUTPUT}.tmp "${text}")
 file(RENAME ${OUTPUT}.tmp ${OUTPUT})

@@ -7,6 +7,7 @@
 //   (C and 6: files with depth)
 //   P: play the camera path     Home: back to the start view (the scene camera, if recorded)
 //   V: stereo off, side by side, over-under, anaglyph     F1: overlay on/off
+//   L: depth of field on/off (left click focuses on the surface under the cursor)
 //   F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
 #include <chrono>
@@ -28,11 +29,13 @@
 
 #include "cslf/analytic_scene.h"
 #include "cslf/error.h"
+#include "cslf/focus_pick.h"
 #include "cslf/image.h"
 #include "key_presses.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
 #include "navigation.h"
+#include "lens_accumulator.h"
 #include "path_recorder.h"
 #include "stereo_draw.h"
 
@@ -50,6 +53,7 @@ struct Options {
     std::string stereo;                // start in stereo: sbs, ou, anaglyph (V cycles)
     std::string convergence = "offaxis";
     StereoSettings stereoSettings;
+    double fStop = 0.0, apertureRadius = 0.0, focusDistance = 0.0;  // start with depth of field
     int width = 1280;
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
@@ -206,6 +210,11 @@ int run(const Options& o) {
         bool fly = false;
         int screenshots = 0;
         std::string loadError;  // the last dropped file that could not be opened, and why
+        // Depth of field: L toggles it, a click focuses on the surface under the cursor.
+        LensAccumulator accumulator;
+        bool dof = o.fStop > 0.0 || o.apertureRadius > 0.0;
+        ThinLens lens{o.apertureRadius, o.focusDistance > 0.0 ? o.focusDistance : 3.5 * glm::length(loaded->gpu->box().halfExtents)};
+        std::string focusNote;
 
         // Installed before ImGui's callbacks, which call them after their own.
         WindowEvents events;
@@ -261,6 +270,9 @@ int run(const Options& o) {
             int fbWidth = 0, fbHeight = 0;
             glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
 
+            const bool clicked = !io.WantCaptureMouse && io.MouseClicked[0];
+            int windowWidth = 1, windowHeight = 1;
+            glfwGetWindowSize(window, &windowWidth, &windowHeight);
             if (!io.WantCaptureMouse) {
                 const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
                                    glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
@@ -290,6 +302,7 @@ int run(const Options& o) {
                 }
                 if (pressed[GLFW_KEY_F] % 2) fly = !fly;
                 if (pressed[GLFW_KEY_F1] % 2) overlay = !overlay;
+                if (pressed[GLFW_KEY_L] % 2) dof = !dof;
                 for (int p = 0; p < pressed[GLFW_KEY_V]; ++p) {  // off, sbs, ou, anaglyph, off, ...
                     stereoLayout = !stereoLayout ? std::optional(StereoLayout::SideBySide)
                                    : *stereoLayout == StereoLayout::SideBySide ? std::optional(StereoLayout::OverUnder)
@@ -315,11 +328,27 @@ int run(const Options& o) {
 
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
             if (!o.recordPath.empty()) recorder.add(camera, frame == 0 ? 0.0 : dt);
+            if (o.fStop > 0.0 && frame == 0) lens.apertureRadius = apertureRadiusForFStop(camera, o.fStop);
+            if (clicked) {  // the cursor in framebuffer pixels (HiDPI windows differ)
+                const glm::dvec2 pixel = mouse * glm::dvec2(double(fbWidth) / windowWidth, double(fbHeight) / windowHeight);
+                const std::optional<double> at =
+                    loaded->source.file ? focusDistanceAt(*loaded->source.file, camera, pixel.x, pixel.y) : std::nullopt;
+                char note[96];
+                if (at && *at > 0.0) {
+                    lens.focusDistance = *at;
+                    std::snprintf(note, sizeof note, "focused at %.3g (the surface under the cursor)", *at);
+                } else {
+                    std::snprintf(note, sizeof note, "nothing to focus on there (no depth seen)");
+                }
+                focusNote = note;
+            }
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
             glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
             bool drawn = false;
-            if (stereoLayout) {
+            if (dof && !stereoLayout && lens.apertureRadius > 0.0) {
+                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background, 0);
+            } else if (stereoLayout) {
                 stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
             } else {
@@ -356,6 +385,19 @@ int run(const Options& o) {
                     ImGui::TextDisabled("depth-corrected: this light field has no depth");
                 }
                 if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+                ImGui::Checkbox("depth of field (L; click to focus)", &dof);
+                if (dof) {
+                    const float size = float(glm::length(box.halfExtents));
+                    float radius = float(lens.apertureRadius), focus = float(lens.focusDistance);
+                    if (ImGui::SliderFloat("aperture radius", &radius, 0.0f, 0.2f * size, "%.4f")) lens.apertureRadius = radius;
+                    if (ImGui::SliderFloat("focus distance", &focus, 0.01f * size, 20.0f * size, "%.3f",
+                                           ImGuiSliderFlags_Logarithmic)) {
+                        lens.focusDistance = focus;
+                    }
+                    ImGui::Text("%d of %d lens passes%s", accumulator.passes(), LensAccumulator::kMaxPasses,
+                                stereoLayout ? " (not in stereo)" : "");
+                    if (!focusNote.empty()) ImGui::TextDisabled("%s", focusNote.c_str());
+                }
                 if (stereoLayout) {
                     ImGui::Text("stereo %s (V): interocular %.3g, convergence %.3g",
                                 std::string(stereoLayoutName(*stereoLayout)).c_str(), stereo.interocularDistance,
@@ -422,6 +464,13 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--convergence", o.convergence, "stereo: offaxis (default), parallel, toe-in")
         ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
+    auto* fStop = app.add_option("--fstop", o.fStop, "start with depth of field: Blender's f-stop (as cslf-render)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--aperture", o.apertureRadius, "start with depth of field: lens radius in scene units")
+        ->check(CLI::NonNegativeNumber)
+        ->excludes(fStop);
+    app.add_option("--focus-distance", o.focusDistance, "depth of field: focus distance (default 3.5 box half-diagonals)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--record-path", o.recordPath, "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));

@@ -16,5 +16,8 @@ std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, b
 // The background pass: the environment map behind the box (shaders/background.frag).
 std::string backgroundVertexSource();
 std::string backgroundFragmentSource();
+// Depth of field in the player: a full-screen copy (shaders/lens_average.frag), drawn with
+// backgroundVertexSource().
+std::string lensAverageFragmentSource();
 
 }  // namespace cslf

@@ -15,8 +15,18 @@ double apertureRadiusForFStop(const Camera& camera, double fStop) {
     return focalLength / (2.0 * fStop);
 }
 
-std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples) {
-    if (samples < 1 || samples > 4096) throw Error("depth of field: lens samples must be in 1..4096");
+namespace {
+
+double radicalInverse2(unsigned k) {
+    double v = 0.0, place = 0.5;
+    for (; k; k >>= 1, place *= 0.5) v += (k & 1u) * place;
+    return v;
+}
+
+}  // namespace
+
+Camera lensSampleCamera(const Camera& camera, const ThinLens& lens, int k) {
+    if (k < 0) throw Error("depth of field: a lens point's index must be >= 0");
     if (!(std::isfinite(lens.apertureRadius) && lens.apertureRadius >= 0.0)) {
         throw Error("depth of field: the aperture radius must be finite and >= 0");
     }
@@ -27,19 +37,22 @@ std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens
     const double rightLength = glm::length(basis.right), upLength = glm::length(basis.up);
     const glm::dvec3 right = basis.right / rightLength, up = basis.up / upLength;
     const double goldenAngle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    const double r = lens.apertureRadius * std::sqrt(radicalInverse2(unsigned(k)));
+    const double a = r * std::cos(goldenAngle * k), b = r * std::sin(goldenAngle * k);
+    Camera c = camera;
+    const glm::dvec3 offset = a * right + b * up;
+    c.eye += offset;
+    c.target += offset;
+    // Rays from the moved eye meet the pinhole's on the focus plane: the image shifts by the
+    // offset over the focus distance, in units of the basis' right and up.
+    c.shift -= glm::dvec2(a / (lens.focusDistance * rightLength), b / (lens.focusDistance * upLength));
+    return c;
+}
+
+std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples) {
+    if (samples < 1 || samples > 4096) throw Error("depth of field: lens samples must be in 1..4096");
     std::vector<Camera> cameras;
-    for (int k = 0; k < samples; ++k) {
-        const double r = lens.apertureRadius * std::sqrt((double(k) + 0.5) / double(samples));
-        const double a = r * std::cos(goldenAngle * k), b = r * std::sin(goldenAngle * k);
-        Camera c = camera;
-        const glm::dvec3 offset = a * right + b * up;
-        c.eye += offset;
-        c.target += offset;
-        // Rays from the moved eye meet the pinhole's on the focus plane: the image shifts by
-        // the offset over the focus distance, in units of the basis' right and up.
-        c.shift -= glm::dvec2(a / (lens.focusDistance * rightLength), b / (lens.focusDistance * upLength));
-        cameras.push_back(c);
-    }
+    for (int k = 0; k < samples; ++k) cameras.push_back(lensSampleCamera(camera, lens, k));
     return cameras;
 }
 

@@ -57,10 +57,17 @@ TEST(ThinLens, TheFocusPlaneIsSharpOtherDepthsSpreadWithTheAperture) {
     EXPECT_LT(spread(0.05, onPlane), 1e-12);
     EXPECT_GT(spread(0.05, nearer), 1e-3);
     EXPECT_NEAR(spread(0.10, nearer) / spread(0.05, nearer), 2.0, 1e-9);  // linear in the radius
-    // the lens points are centred on the eye
-    glm::dvec3 mean(0.0);
-    for (const Camera& l : lensSampleCameras(c, {0.05, focus}, 64)) mean += (l.eye - c.eye) / 64.0;
-    EXPECT_LT(glm::length(mean), 0.05 * 0.05);
+    // the lens points are centred on the eye, the first is the pinhole, and any first K are
+    // spread over the disc: their mean is near the centre
+    const std::vector<Camera> points = lensSampleCameras(c, {0.05, focus}, 64);
+    EXPECT_EQ(points[0].eye, c.eye);
+    EXPECT_EQ(points[0].shift, c.shift);
+    for (int k : {8, 16, 64}) {
+        glm::dvec3 mean(0.0);
+        for (int i = 0; i < k; ++i) mean += (points[std::size_t(i)].eye - c.eye) / double(k);
+        EXPECT_LT(glm::length(mean), 0.2 * 0.05) << k;
+    }
+    EXPECT_EQ(lensSampleCamera(c, {0.05, focus}, 17).eye, points[17].eye);
     EXPECT_THROW(lensSampleCameras(c, {0.05, 0.0}, 4), Error);
     EXPECT_THROW(lensSampleCameras(c, {0.05, 1.0}, 0), Error);
 }

@@ -6,6 +6,7 @@ add_executable(cslf_pack_tests
   format_test.cpp
   capture_reader_test.cpp
   cli_test.cpp
+  focus_pick_test.cpp
   view_table_test.cpp
 )
 # OpenImageIO: to write the odd EXRs (a cropped data window) that the capture reader refuses.

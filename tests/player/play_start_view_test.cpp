@@ -145,5 +145,41 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
     }
 }
 
+// Depth of field in the window: still, the player adds one lens point a frame, so its frame
+// K is cslf-render's image with K lens samples (the same progressive sequence).
+TEST(Player, DepthOfFieldConvergesToCslfRendersKSampleImage) {
+    const fs::path dir = test::scratchDir();
+    LightFieldFile f = encodeLightField(test::analyticLightField({4, 32}), Codec::Rgba8);
+    Camera c;
+    c.eye = {1.9, -2.6, 1.3};
+    c.target = {0.1, 0.0, -0.2};
+    c.fovDeg = 50.0;
+    c.width = 320;
+    c.height = 240;
+    f.sceneCamera = c;
+    writeLightFieldFile(dir / "camera.cslf", f);
+    const std::string lens = " --aperture 0.2 --focus-distance 1.5";
+    const test::CommandResult r = test::runCommand(
+        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --lens-samples 8" + lens + " -o " +
+                             q(dir / "render"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Image expected = readImage(dir / "render" / "view_000_BLI.png");
+    const Image afterThree = playFirstFrame(dir / "camera.cslf", dir / "dof3.png", lens);  // 3 frames
+    // --frames 8: frames 0..7, lens points 0..7
+    const test::CommandResult eight = test::runCommand(
+        "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
+                        " --interp BLI --no-overlay --frames 8 --width 320 --height 240 --screenshot " +
+                        q(dir / "dof8.png") + lens);
+    ASSERT_EQ(eight.status, 0) << eight.output;
+    const double same = meanAbsoluteDifference(readImage(dir / "dof8.png"), expected);
+    const double three = meanAbsoluteDifference(afterThree, expected);
+    const double pinhole = meanAbsoluteDifference(playFirstFrame(dir / "camera.cslf", dir / "pin.png"), expected);
+    std::printf("against 8 lens samples: the window after 8 frames %.5f, after 3 %.5f, the pinhole %.5f\n", same,
+                three, pinhole);
+    EXPECT_LT(same, 0.002);
+    EXPECT_GT(three, 2.0 * same);
+    EXPECT_GT(pinhole, 4.0 * same);
+}
+
 }  // namespace
 }  // namespace cslf

@@ -20,10 +20,14 @@ struct ThinLens {
 // default) that gives the camera's field of view.
 double apertureRadiusForFStop(const Camera& camera, double fStop);
 
-// K >= 1 cameras, one per lens point: the points of a Vogel (golden-angle) spiral over the
-// disc, evenly spread for any K without randomness, so frames are reproducible. Each looks
-// along the same axis, shifted so that the focus plane is where the pinhole camera sees it.
-// A pinhole (radius 0) gives K copies of the camera. Throws Error on bad settings.
+// Lens point k (k = 0, 1, 2, ...) of a progressive sequence over the disc: the golden angle
+// k times round, at the radius of the base-2 radical inverse of k (area-uniform), so that any
+// first K points are spread evenly: the player accumulates them one per frame and its image
+// after K frames is the headless image with K samples. Point 0 is the centre: the pinhole.
+// The camera looks along the same axis from the lens point, shifted so that the focus plane
+// is where the pinhole sees it. Throws Error on bad settings.
+Camera lensSampleCamera(const Camera& camera, const ThinLens& lens, int k);
+// The first K >= 1 of them.
 std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples);
 
 }  // namespace cslf
