@@ -63,7 +63,8 @@ PLANS = {
     "effects": {"effects": True, "N": 8, "W": 64, "samples": 64, "codec": "bc1", "modes": ["DBLI", "EBLI"],
                 "stereo_size": 1024, "frames": 5, "view_size": 256, "truth_samples": 256,
                 "aperture": 0.12, "focus_distance": 3.5, "focus_far": 4.9, "lens_samples": [1, 4, 8, 16, 32, 64],
-                "video_frames": 120},
+                # a room: a 100-degree swing across its open front (its walls' backs are black)
+                "video_frames": 120, "video_arc": 100},
 }
 
 

@@ -108,7 +108,8 @@ def effects_main(rb, a, plan, plan_name):
     t0 = time.time()
     video = os.path.join(outdir, "orbit.mp4")
     text = rb.run([render_exe, packed, "--background", rb.BACKGROUND, "--orbit", str(plan["video_frames"]),
-                   "--width", "640", "--height", "480", "--interp", modes[-1], "--video", video])
+                   "--arc", str(plan["video_arc"]), "--width", "640", "--height", "480", "--interp", modes[-1],
+                   "--video", video])
     video_s = time.time() - t0
     strip = os.path.join(outdir, "strip")
     os.makedirs(strip)
@@ -126,7 +127,7 @@ def effects_main(rb, a, plan, plan_name):
                "truth_samples": plan["truth_samples"],
                "pinhole": [{"mode": x["mode"], "psnr_db": x["psnr_db"], "ssim": x["ssim"]} for x in pinhole["results"]],
                "dof": dof, "passes_to_converge": converge,
-               "video": {"frames": plan["video_frames"], "size": "640x480", "seconds": video_s,
+               "video": {"frames": plan["video_frames"], "arc": plan["video_arc"], "size": "640x480", "seconds": video_s,
                          "ms_per_frame": 1e3 * float(frames_line.group(2)) / int(frames_line.group(1))
                          if frames_line else None},
                "elapsed_s": time.time() - start}
@@ -162,9 +163,9 @@ def report(r, outdir):
               "(focused at %g m)." % (r["focus_distance"], r["focus_distance"]), "",
               "![refocused](pictures/refocus.png)", "",
               "## Video", "",
-              "A turntable of %d frames at %s, rendered and encoded to H.264: %.1f ms per frame (%.1f s in all, "
-              "with the program's start)." % (r["video"]["frames"], r["video"]["size"], r["video"]["ms_per_frame"] or 0.0,
-                                               r["video"]["seconds"]), "",
+              "A %g-degree orbit of %d frames at %s, rendered and encoded to H.264: %.1f ms per frame (%.1f s in "
+              "all, with the program's start)." % (r["video"]["arc"], r["video"]["frames"], r["video"]["size"],
+                                                   r["video"]["ms_per_frame"] or 0.0, r["video"]["seconds"]), "",
               "![video frames](pictures/orbit_strip.png)", ""]
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(lines))

@@ -402,6 +402,8 @@ int main(int argc, char** argv) {
     app.add_option("--orbit", o.orbit.frames, "instead of --views: a turntable of K views about the box")->check(CLI::Range(1, 100000));
     app.add_option("--elevation", o.orbit.elevationDeg, "orbit: degrees above the box centre (default 20)")->check(CLI::Range(-89.0, 89.0));
     app.add_option("--distance", o.orbit.distance, "orbit: distance from the box centre (default: the box fills the view)");
+    app.add_option("--arc", o.orbit.arcDeg, "orbit: degrees of the circle (default 360; less: a swing across the front)")
+        ->check(CLI::Range(1.0, 360.0));
     app.add_option("--fov", o.orbit.fovDeg, "orbit: vertical field of view, degrees (default 40)")->check(CLI::Range(1.0, 170.0));
     app.add_option("--width", o.width, "every view's width (alone: the height follows each view's aspect); orbit: default 640")
         ->check(CLI::Range(1, 16384));

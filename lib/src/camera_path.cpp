@@ -11,6 +11,7 @@ namespace cslf {
 std::vector<Camera> orbitPath(const Box& box, const OrbitSettings& s) {
     if (s.frames < 1 || s.frames > 100000) throw Error("orbit: the frame count must be in 1..100000");
     if (!(std::abs(s.elevationDeg) < 90.0)) throw Error("orbit: the elevation must be within (-90, 90) degrees");
+    if (!(s.arcDeg > 0.0 && s.arcDeg <= 360.0)) throw Error("orbit: the arc must be within (0, 360] degrees");
     const double radius = glm::length(box.halfExtents);  // the box's bounding sphere
     const double tanHalf = std::tan(glm::radians(s.fovDeg) * 0.5);
     const double aspect = double(s.width) / double(s.height);
@@ -25,7 +26,10 @@ std::vector<Camera> orbitPath(const Box& box, const OrbitSettings& s) {
     const double elevation = glm::radians(s.elevationDeg);
     for (int k = 0; k < s.frames; ++k) {
         // angle 0 is -Y (in front), growing counter-clockwise seen from +Z
-        const double a = 2.0 * std::numbers::pi * double(k) / double(s.frames) - 0.5 * std::numbers::pi;
+        const double arc = glm::radians(s.arcDeg);
+        const double a = (s.arcDeg >= 360.0 ? arc * double(k) / double(s.frames)
+                          : s.frames == 1 ? 0.0 : arc * (double(k) / double(s.frames - 1) - 0.5)) -
+                         0.5 * std::numbers::pi;
         Camera c;
         c.eye = box.center + distance * glm::dvec3(std::cos(elevation) * std::cos(a),
                                                    std::cos(elevation) * std::sin(a), std::sin(elevation));

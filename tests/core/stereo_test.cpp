@@ -112,6 +112,17 @@ TEST(Orbit, EvenlySpacedFromTheFrontLookingAtTheCentreWithTheBoxInView) {
     }
     EXPECT_NEAR(path[0].eye.x, box.center.x, 1e-9);  // the first in front, on -Y
     EXPECT_LT(path[0].eye.y, box.center.y);
+    // an arc: a swing across the front, its ends at +-arc/2 about -Y
+    s.arcDeg = 90.0;
+    s.frames = 5;
+    const std::vector<Camera> swing = orbitPath(box, s);
+    const auto azimuth = [&](const Camera& c) { return std::atan2(c.eye.y - box.center.y, c.eye.x - box.center.x); };
+    EXPECT_NEAR(azimuth(swing[0]), glm::radians(-90.0 - 45.0), 1e-12);
+    EXPECT_NEAR(azimuth(swing[2]), glm::radians(-90.0), 1e-12);
+    EXPECT_NEAR(azimuth(swing[4]), glm::radians(-90.0 + 45.0), 1e-12);
+    s.arcDeg = 0.0;
+    EXPECT_THROW(orbitPath(box, s), Error);
+    s.arcDeg = 360.0;
     s.distance = 1.0;  // inside the bounding sphere
     EXPECT_THROW(orbitPath(box, s), Error);
 }
