@@ -18,3 +18,10 @@ target_compile_definitions(cslf_player_cli_tests PRIVATE
   CSLF_PLAY_EXE="$<TARGET_FILE:cslf-play>" CSLF_RENDER_EXE="$<TARGET_FILE:cslf-render>")
 add_dependencies(cslf_player_cli_tests cslf-play cslf-render)
 gtest_discover_tests(cslf_player_cli_tests PROPERTIES LABELS gpu RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+
+# Every shader variant through glslangValidator, no GL context needed.
+add_executable(cslf_shader_variants_dump shader_variants_dump.cpp)
+target_link_libraries(cslf_shader_variants_dump PRIVATE cslf_gl cslf_warnings)
+add_test(NAME player.shader_variants_compile
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compile_shaders.sh $<TARGET_FILE:cslf_shader_variants_dump>)
+set_tests_properties(player.shader_variants_compile PROPERTIES LABELS unit)
