@@ -4,8 +4,29 @@
 const int kEdgeRefinements = 2;
 const float kFreeMargin = 2.0;
 const float kRelativeTolerance = 0.1;
+const float kCovered = 0.5;
 const float kSpreadFloor = 1e-4;
 const float kSpreadRatio = 0.5;
+
+// The ray, its four taps (k = 0..3: (i0, j0), (i1, j0), (i0, j1), (i1, j1)) and the
+// tolerance: what every step reads.
+struct EdgeRay {
+    int m, n, pairN;
+    vec2 st;
+    vec3 a, b, dir;
+    float len;
+    ivec4 ti, tj;
+    vec4 tw;
+    vec3 tp[4];
+};
+
+// Step 2's verdicts of the four taps on one candidate.
+struct Verdicts {
+    float consistent, free_;  // C and F
+    bool empty;               // a tap sees nothing through X, or its depth holds X, its colour not
+    vec4 w;                   // w_k of the consistent taps, 0 elsewhere
+    vec4 col[4];              // their colours where their rays through X leave
+};
 
 float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
     vec3 mean = (w.x * c0.rgb + w.y * c1.rgb + w.z * c2.rgb + w.w * c3.rgb) / total;
@@ -13,58 +34,138 @@ float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
     return (w.x * dot(d0, d0) + w.y * dot(d1, d1) + w.z * dot(d2, d2) + w.w * dot(d3, d3)) / total;
 }
 
-// kEdgeRefinements times: the surface the tap at p sees in the direction of the ray's point
-// z, projected back onto the ray.
-float refineFrom(vec3 p, int i, int j, float z, int m, vec3 a, vec3 dir, float len, vec3 halfExtents) {
-    for (int r = 0; r < kEdgeRefinements; ++r) {
-        vec3 x = a + z * dir;
-        Reprojection q = reproject(m, p, x, halfExtents);
+float onRay(EdgeRay r, vec3 seen) { return clamp(dot(seen - r.a, r.dir), 1e-3 * r.len, r.len); }
+
+// kEdgeRefinements times: the surface tap k sees towards the ray's point z, back on the ray.
+float refineFrom(EdgeRay r, int k, float z) {
+    for (int it = 0; it < kEdgeRefinements; ++it) {
+        vec3 x = r.a + z * r.dir;
+        Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
         if (!q.ok) break;
-        float d = depthAt(facePairIndex(m, q.n), i, j, q.st);
+        float d = depthAt(facePairIndex(r.m, q.n), r.ti[k], r.tj[k], q.st);
         if (!isFiniteDepth(d)) break;
-        z = clamp(dot(p + d * normalize(x - p) - a, dir), 1e-3 * len, len);
+        z = onRay(r, r.tp[k] + d * normalize(x - r.tp[k]));
     }
     return z;
 }
 
+// Step 2. relative: whether the tolerance grows with the distance (off at an edge between an
+// object and nothing, where the ray itself must meet the object).
+Verdicts judge(EdgeRay r, float z, bool relative) {
+    vec3 x = r.a + z * r.dir;
+    Verdicts v;
+    v.consistent = 0.0;
+    v.free_ = 0.0;
+    v.empty = false;
+    v.w = vec4(0.0);
+    for (int k = 0; k < 4; ++k) {
+        v.col[k] = vec4(0.0);
+        Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
+        int pair = facePairIndex(r.m, q.ok ? q.n : r.n);
+        vec2 st = q.ok ? q.st : r.st;
+        float d = depthAt(pair, r.ti[k], r.tj[k], st);
+        float e = length(x - r.tp[k]);
+        float tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
+        if (abs(d - e) <= tol) {
+            vec4 colour = sampleView(pair, r.ti[k], r.tj[k], st);
+            if (colour.a < kCovered) {
+                v.free_ += r.tw[k];
+                v.empty = v.empty || r.tw[k] > 0.0;
+                continue;
+            }
+            v.consistent += r.tw[k];
+            v.w[k] = r.tw[k];
+            v.col[k] = colour;
+        } else if (!(d <= e + kFreeMargin * tol)) {
+            v.free_ += r.tw[k];
+            v.empty = v.empty || (r.tw[k] > 0.0 && !isFiniteDepth(d));
+        }
+    }
+    return v;
+}
+
+vec4 blend(Verdicts v) {
+    vec4 sum = v.w.x * v.col[0] + v.w.y * v.col[1] + v.w.z * v.col[2] + v.w.w * v.col[3];
+    return sum / v.consistent;
+}
+
+// Step 4 where every tap is consistent: plain BLI when the unaligned colours agree better,
+// and only where the paper rays see this surface too (onSurface).
+vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
+    vec4 aligned = blend(v);
+    float spread = weightedSpread(v.col[0], v.col[1], v.col[2], v.col[3], v.w, v.consistent);
+    if (!onSurface || !(spread > kSpreadFloor)) return aligned;
+    vec4 p0 = sampleView(r.pairN, r.ti[0], r.tj[0], r.st);
+    vec4 p1 = sampleView(r.pairN, r.ti[1], r.tj[1], r.st);
+    vec4 p2 = sampleView(r.pairN, r.ti[2], r.tj[2], r.st);
+    vec4 p3 = sampleView(r.pairN, r.ti[3], r.tj[3], r.st);
+    vec4 bli = r.tw.x * p0 + r.tw.y * p1 + r.tw.z * p2 + r.tw.w * p3;
+    return weightedSpread(p0, p1, p2, p3, r.tw, 1.0) < kSpreadRatio * spread ? bli : aligned;
+}
+
+bool allConsistent(EdgeRay r, Verdicts v) {
+    return all(bvec4(r.tw.x == 0.0 || v.w.x > 0.0, r.tw.y == 0.0 || v.w.y > 0.0,
+                     r.tw.z == 0.0 || v.w.z > 0.0, r.tw.w == 0.0 || v.w.w > 0.0));
+}
+
 vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
-    vec3 a = facePoint(c.m, c.uv, halfExtents);
-    vec3 b = facePoint(c.n, c.st, halfExtents);
-    float len = length(b - a);
-    vec3 dir = (b - a) / len;
+    EdgeRay r;
+    r.m = c.m;
+    r.n = c.n;
+    r.st = c.st;
+    r.a = facePoint(c.m, c.uv, halfExtents);
+    r.b = facePoint(c.n, c.st, halfExtents);
+    r.len = length(r.b - r.a);
+    r.dir = (r.b - r.a) / r.len;
+    r.pairN = facePairIndex(c.m, c.n);
     ivec2 samples = faceSamples(c.m);
-    int pairN = facePairIndex(c.m, c.n);
     Taps1D tu = taps1D(kLinear, c.uv.x * float(samples.x) - 0.5, samples.x);
     Taps1D tv = taps1D(kLinear, c.uv.y * float(samples.y) - 0.5, samples.y);
-    ivec4 ti = ivec4(tu.index[0], tu.index[1], tu.index[0], tu.index[1]);
-    ivec4 tj = ivec4(tv.index[0], tv.index[0], tv.index[1], tv.index[1]);
-    vec4 tw = vec4(tu.weight[0] * tv.weight[0], tu.weight[1] * tv.weight[0],
-                   tu.weight[0] * tv.weight[1], tu.weight[1] * tv.weight[1]);
-    vec3 tp[4];
-    for (int k = 0; k < 4; ++k) tp[k] = samplePoint(c.m, ti[k], tj[k], halfExtents);
+    r.ti = ivec4(tu.index[0], tu.index[1], tu.index[0], tu.index[1]);
+    r.tj = ivec4(tv.index[0], tv.index[0], tv.index[1], tv.index[1]);
+    r.tw = vec4(tu.weight[0] * tv.weight[0], tu.weight[1] * tv.weight[0],
+                tu.weight[0] * tv.weight[1], tu.weight[1] * tv.weight[1]);
+    for (int k = 0; k < 4; ++k) r.tp[k] = samplePoint(c.m, r.ti[k], r.tj[k], halfExtents);
 
-    // 1. One candidate per tap that sees something towards b, refined from that tap.
-    // The fifth: DBLI's surface point, the nearest of the four unrefined, refined from the
-    // nearest sample point (the tap of the largest weight, lower k on ties).
+    // 1. The paper rays' surfaces on the ray; none: nothing is there for any tap.
     float z[5];
     bool has[5];
-    int nearest = 0;
-    for (int k = 1; k < 4; ++k) nearest = tw[k] > tw[nearest] ? k : nearest;
-    has[4] = false;
+    int nearest = 0, seeing = 0;
+    for (int k = 1; k < 4; ++k) nearest = r.tw[k] > r.tw[nearest] ? k : nearest;
     z[4] = 0.0;
     for (int k = 0; k < 4; ++k) {
         has[k] = false;
         z[k] = 0.0;
-        float d = depthAt(pairN, ti[k], tj[k], c.st);
+        float d = depthAt(r.pairN, r.ti[k], r.tj[k], c.st);
         if (!isFiniteDepth(d)) continue;
         has[k] = true;
-        vec3 seen = tp[k] + d * normalize(b - tp[k]);
-        float zk = clamp(dot(seen - a, dir), 1e-3 * len, len);
-        z[4] = has[4] ? min(z[4], zk) : zk;
-        has[4] = true;
-        z[k] = refineFrom(tp[k], ti[k], tj[k], zk, c.m, a, dir, len, halfExtents);
+        z[k] = onRay(r, r.tp[k] + d * normalize(r.b - r.tp[k]));
+        z[4] = seeing++ > 0 ? min(z[4], z[k]) : z[k];
     }
-    if (has[4]) z[4] = refineFrom(tp[nearest], ti[nearest], tj[nearest], z[4], c.m, a, dir, len, halfExtents);
+    if (seeing == 0) return vec4(0.0);
+    // An edge between an object and nothing: some tap of weight sees nothing.
+    bool mixed = false;
+    for (int k = 0; k < 4; ++k) mixed = mixed || (!has[k] && r.tw[k] > 0.0);
+    has[4] = true;
+    z[4] = refineFrom(r, nearest, z[4]);
+
+    // The common case: DBLI's point, and every tap agrees on it.
+    Verdicts first = judge(r, z[4], !mixed);
+    if (allConsistent(r, first)) {
+        bool onSurface = !mixed;
+        vec3 x = r.a + z[4] * r.dir;
+        for (int k = 0; k < 4; ++k) {
+            float tol = uDepthTolerance + kRelativeTolerance * length(x - r.tp[k]);
+            onSurface = onSurface && (r.tw[k] == 0.0 || abs(z[k] - z[4]) <= tol);
+        }
+        return viewDependent(r, first, onSurface);
+    }
+
+    // 2 and 3. An edge: one candidate per tap that sees something, refined from that tap, and
+    // DBLI's; the nearest that more of the taps see than see past.
+    for (int k = 0; k < 4; ++k) {
+        if (has[k]) z[k] = refineFrom(r, k, z[k]);
+    }
     // Nearest first (ties: lower index first), as a stable sort: rank = candidates before k.
     int order[5];
     for (int k = 0; k < 5; ++k) order[k] = 4;
@@ -72,67 +173,22 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         if (!has[k]) continue;
         int rank = 0;
         for (int q = 0; q < 5; ++q) {
-            bool before = has[q] && (z[q] < z[k] || (z[q] == z[k] && q < k));
-            rank += before ? 1 : 0;
+            rank += has[q] && (z[q] < z[k] || (z[q] == z[k] && q < k)) ? 1 : 0;
         }
         order[rank] = k;
     }
-    int candidates = 0;
-    for (int k = 0; k < 5; ++k) candidates += has[k] ? 1 : 0;
-
-    // 2 and 3. The nearest candidate that more of the taps see than see past.
-    for (int o = 0; o < candidates; ++o) {
-        vec3 x = a + z[order[o]] * dir;
-        float consistent = 0.0, free_ = 0.0;
-        vec4 col[4];
-        vec4 w = vec4(0.0);
-        for (int k = 0; k < 4; ++k) {
-            Reprojection q = reproject(c.m, tp[k], x, halfExtents);
-            int pair = facePairIndex(c.m, q.ok ? q.n : c.n);
-            vec2 st = q.ok ? q.st : c.st;
-            float d = depthAt(pair, ti[k], tj[k], st);
-            float e = length(x - tp[k]);
-            col[k] = vec4(0.0);
-            float tol = uDepthTolerance + kRelativeTolerance * e;
-            if (abs(d - e) <= tol) {
-                consistent += tw[k];
-                w[k] = tw[k];
-                col[k] = sampleView(pair, ti[k], tj[k], st);
-            } else if (!(d <= e + kFreeMargin * tol)) {
-                free_ += tw[k];
-            }
-        }
-        if (!(consistent > free_)) continue;
-        vec4 sum = (w.x * col[0] + w.y * col[1] + w.z * col[2] + w.w * col[3]) / consistent;
-        // 4. View dependence: only where no tap disagrees.
-        bool agree = all(bvec4(tw.x == 0.0 || w.x > 0.0, tw.y == 0.0 || w.y > 0.0,
-                             tw.z == 0.0 || w.z > 0.0, tw.w == 0.0 || w.w > 0.0));
-        if (agree) {
-            float aligned = weightedSpread(col[0], col[1], col[2], col[3], w, consistent);
-            if (aligned > kSpreadFloor) {
-                vec4 p0 = sampleView(pairN, ti[0], tj[0], c.st), p1 = sampleView(pairN, ti[1], tj[1], c.st);
-                vec4 p2 = sampleView(pairN, ti[2], tj[2], c.st), p3 = sampleView(pairN, ti[3], tj[3], c.st);
-                if (weightedSpread(p0, p1, p2, p3, tw, 1.0) < kSpreadRatio * aligned) {
-                    return tw.x * p0 + tw.y * p1 + tw.z * p2 + tw.w * p3;
-                }
-            }
-        }
-        return sum;
+    bool nothing = mixed || first.empty;
+    for (int o = 0; o < seeing + 1; ++o) {
+        int kc = order[o];
+        Verdicts v = kc == 4 ? first : judge(r, z[kc], !mixed);
+        if (v.consistent > v.free_) return blend(v);
+        nothing = nothing || v.empty;
     }
 
-    // Nothing on the ray: the taps whose parallel rays see nothing.
-    float nothing = 0.0;
-    vec4 sum = vec4(0.0);
-    for (int k = 0; k < 4; ++k) {
-        Reprojection q = reproject(c.m, tp[k], tp[k] + dir, halfExtents);
-        int pair = facePairIndex(c.m, q.ok ? q.n : c.n);
-        vec2 st = q.ok ? q.st : c.st;
-        if (isFiniteDepth(depthAt(pair, ti[k], tj[k], st))) continue;
-        nothing += tw[k];
-        sum += tw[k] * sampleView(pair, ti[k], tj[k], st);
-    }
-    if (nothing > 0.0) return sum / nothing;
+    // None holds: where some tap sees nothing (on its paper ray or through a candidate), the
+    // ray meets nothing; between two surfaces, BLI.
+    if (nothing) return vec4(0.0);
     vec4 bli = vec4(0.0);
-    for (int k = 0; k < 4; ++k) bli += tw[k] * sampleView(pairN, ti[k], tj[k], c.st);
+    for (int k = 0; k < 4; ++k) bli += r.tw[k] * sampleView(r.pairN, r.ti[k], r.tj[k], c.st);
     return bli;
 }
