@@ -26,6 +26,7 @@ struct Verdicts {
     bool empty;               // a tap sees nothing through X, or its depth holds X, its colour not
     vec4 w;                   // w_k of the consistent taps, 0 elsewhere
     vec4 col[4];              // their colours where their rays through X leave
+    bvec4 occluded;           // the taps that see a surface nearer than X
 };
 
 float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
@@ -58,6 +59,7 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
     v.free_ = 0.0;
     v.empty = false;
     v.w = vec4(0.0);
+    v.occluded = bvec4(false);
     for (int k = 0; k < 4; ++k) {
         v.col[k] = vec4(0.0);
         Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
@@ -79,6 +81,8 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
         } else if (!(d <= e + kFreeMargin * tol)) {
             v.free_ += r.tw[k];
             v.empty = v.empty || (r.tw[k] > 0.0 && !isFiniteDepth(d));
+        } else {
+            v.occluded[k] = d < e;
         }
     }
     return v;
@@ -162,9 +166,16 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     }
 
     // 2 and 3. An edge: one candidate per tap that sees something, refined from that tap, and
-    // DBLI's; the nearest that more of the taps see than see past.
+    // DBLI's; the nearest that more of the taps see than see past. Where DBLI's point holds,
+    // only a surface nearer on the ray can come first, and only a tap that something nearer
+    // hides X from proposes one.
+    bool holds = first.consistent > first.free_;
+    int candidates = 1;
     for (int k = 0; k < 4; ++k) {
-        if (has[k]) z[k] = refineFrom(r, k, z[k]);
+        has[k] = has[k] && (!holds || first.occluded[k]);
+        if (!has[k]) continue;
+        z[k] = refineFrom(r, k, z[k]);
+        ++candidates;
     }
     // Nearest first (ties: lower index first), as a stable sort: rank = candidates before k.
     int order[5];
@@ -178,7 +189,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         order[rank] = k;
     }
     bool nothing = mixed || first.empty;
-    for (int o = 0; o < seeing + 1; ++o) {
+    for (int o = 0; o < candidates; ++o) {
         int kc = order[o];
         Verdicts v = kc == 4 ? first : judge(r, z[kc], !mixed);
         if (v.consistent > v.free_) return blend(v);

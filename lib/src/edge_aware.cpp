@@ -34,6 +34,7 @@ struct Verdicts {
     bool empty = false;  // a tap sees nothing through X, or its depth holds X and its colour not
     std::array<double, 4> w{};            // w_k of the consistent taps, 0 elsewhere
     std::array<glm::dvec4, 4> colour{};   // their colours where their rays through X leave
+    std::array<bool, 4> occluded{};       // the taps that see a surface nearer than X
 };
 
 // Where the ray from p (on face m) along dir leaves the box: its exit face and (s, t); false
@@ -114,6 +115,8 @@ Verdicts judge(const LightField& lf, const RayCoords<double>& c, const Ray& r, d
         } else if (!(d <= e + kFreeMargin * tol)) {  // also +inf
             v.free += t.w;
             v.empty = v.empty || (t.w > 0.0 && !std::isfinite(d));
+        } else {
+            v.occluded[std::size_t(k)] = d < e;
         }
     }
     return v;
@@ -215,9 +218,13 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
     }
 
     // 2 and 3. An edge: one candidate per tap that sees something, refined from that tap, and
-    // DBLI's; the nearest that more of the taps see than see past.
+    // DBLI's; the nearest that more of the taps see than see past. Where DBLI's point holds,
+    // only a surface nearer on the ray can come first, and only a tap that something nearer
+    // hides X from proposes one.
+    const bool holds = first.consistent > first.free;
     for (int k = 0; k < 4; ++k) {
         const auto q = std::size_t(k);
+        has[q] = has[q] && (!holds || first.occluded[q]);
         if (has[q]) z[q] = refineFrom(lf, c, r, r.taps[q], z[q]);
     }
     std::array<int, 5> order = {0, 1, 2, 3, 4};
