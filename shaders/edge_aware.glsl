@@ -189,11 +189,14 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         order[rank] = k;
     }
     bool nothing = mixed || first.empty;
+    float judged = -1.0;  // the last candidate that failed: one within tol after it fails too
     for (int o = 0; o < candidates; ++o) {
         int kc = order[o];
+        if (kc != 4 && z[kc] - judged <= uDepthTolerance) continue;
         Verdicts v = kc == 4 ? first : judge(r, z[kc], !mixed);
         if (v.consistent > v.free_) return blend(v);
         nothing = nothing || v.empty;
+        judged = z[kc];
     }
 
     // None holds: where some tap sees nothing (on its paper ray or through a candidate), the

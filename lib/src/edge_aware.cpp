@@ -233,12 +233,15 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
         return has[std::size_t(p)] && z[std::size_t(p)] < z[std::size_t(q)];
     });
     bool nothing = mixed || first.empty;
+    double judged = -1.0;  // the last candidate that failed: one within tol after it fails too
     for (int o = 0; o < 5; ++o) {
-        const int kc = order[std::size_t(o)];
-        if (!has[std::size_t(kc)]) break;
-        const Verdicts v = kc == 4 ? first : judge(lf, c, r, z[std::size_t(kc)], !mixed);
+        const auto kc = std::size_t(order[std::size_t(o)]);
+        if (!has[kc]) break;
+        if (kc != 4 && z[kc] - judged <= r.tolerance) continue;
+        const Verdicts v = kc == 4 ? first : judge(lf, c, r, z[kc], !mixed);
         if (v.consistent > v.free) return glm::vec4(blend(v));
         nothing = nothing || v.empty;
+        judged = z[kc];
     }
 
     // None holds: where some tap sees nothing (on its paper ray or through a candidate), the
