@@ -1,6 +1,7 @@
 # libcslf: the light-field math, the sample grids, the file format and the CPU reference
 # renderer. Every program links it; nothing here knows about windows or GL.
 add_library(cslf
+  src/analytic_hard_cases.cpp
   src/analytic_scene.cpp
   src/atomic_file.cpp
   src/block_codec.cpp

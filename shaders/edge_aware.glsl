@@ -3,7 +3,8 @@
 // whose depth and view fetches it uses; main() in light_field.frag calls edgeAwareSample.
 const int kEdgeRefinements = 2;
 const float kFreeMargin = 2.0;
-const float kRelativeTolerance = 0.1;
+const float kRelativeTolerance = 0.05;
+const float kFreeRelative = 0.2;
 const float kCovered = 0.5;
 const float kSpreadFloor = 1e-4;
 const float kSpreadRatio = 0.5;
@@ -27,6 +28,7 @@ struct Verdicts {
     vec4 w;                   // w_k of the consistent taps, 0 elsewhere
     vec4 col[4];              // their colours where their rays through X leave
     bvec4 occluded;           // the taps that see a surface nearer than X
+    bvec4 past;               // the taps that see a surface past X
 };
 
 float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
@@ -60,6 +62,7 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
     v.empty = false;
     v.w = vec4(0.0);
     v.occluded = bvec4(false);
+    v.past = bvec4(false);
     for (int k = 0; k < 4; ++k) {
         v.col[k] = vec4(0.0);
         Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
@@ -68,6 +71,7 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
         float d = depthAt(pair, r.ti[k], r.tj[k], st);
         float e = length(x - r.tp[k]);
         float tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
+        float past = kFreeMargin * uDepthTolerance + (relative ? kFreeRelative * e : 0.0);
         if (abs(d - e) <= tol) {
             vec4 colour = sampleView(pair, r.ti[k], r.tj[k], st);
             if (colour.a < kCovered) {
@@ -78,9 +82,10 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
             v.consistent += r.tw[k];
             v.w[k] = r.tw[k];
             v.col[k] = colour;
-        } else if (!(d <= e + kFreeMargin * tol)) {
+        } else if (!(d <= e + past)) {
             v.free_ += r.tw[k];
             v.empty = v.empty || (r.tw[k] > 0.0 && !isFiniteDepth(d));
+            v.past[k] = isFiniteDepth(d);
         } else {
             v.occluded[k] = d < e;
         }
@@ -159,8 +164,8 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         bool onSurface = !mixed;
         vec3 x = r.a + z[4] * r.dir;
         for (int k = 0; k < 4; ++k) {
-            float tol = uDepthTolerance + kRelativeTolerance * length(x - r.tp[k]);
-            onSurface = onSurface && (r.tw[k] == 0.0 || abs(z[k] - z[4]) <= tol);
+            float past = kFreeMargin * uDepthTolerance + kFreeRelative * length(x - r.tp[k]);
+            onSurface = onSurface && (r.tw[k] == 0.0 || abs(z[k] - z[4]) <= past);
         }
         return viewDependent(r, first, onSurface);
     }
@@ -200,8 +205,20 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     }
 
     // None holds: where some tap sees nothing (on its paper ray or through a candidate), the
-    // ray meets nothing; between two surfaces, BLI.
+    // ray meets nothing; where taps see a surface past DBLI's point (through a gap no
+    // candidate of theirs is seen in), what they see through it; else BLI.
     if (nothing) return vec4(0.0);
+    float behind = 0.0;
+    vec4 through = vec4(0.0);
+    vec3 x = r.a + z[4] * r.dir;
+    for (int k = 0; k < 4; ++k) {
+        if (!first.past[k]) continue;
+        Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
+        behind += r.tw[k];
+        through += r.tw[k] * sampleView(facePairIndex(r.m, q.ok ? q.n : r.n), r.ti[k], r.tj[k],
+                                        q.ok ? q.st : r.st);
+    }
+    if (behind > 0.0) return through / behind;
     vec4 bli = vec4(0.0);
     for (int k = 0; k < 4; ++k) bli += r.tw[k] * sampleView(r.pairN, r.ti[k], r.tj[k], c.st);
     return bli;

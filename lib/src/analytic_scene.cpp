@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "cslf/error.h"
 #include "cslf/parallel.h"
@@ -136,6 +137,21 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
         }
     });
     return lf;
+}
+
+LightFieldFile packAnalytic(const AnalyticScene& scene, Resolution res, Codec codec,
+                            int depthDivisor, DepthCodec depthCodec) {
+    const LightField lf = captureAnalytic(scene, scene.box(), res);
+    EncodeOptions options;
+    options.codec = codec;
+    options.depthDivisor = depthDivisor;
+    options.depthCodec = depthCodec;
+    const auto source = [&](int g, std::span<glm::vec4> rgba, std::span<float> depth) {
+        const ViewId v = viewOfGlobalIndex(g, res);
+        std::ranges::copy(lf.view(v), rgba.begin());
+        std::ranges::copy(lf.viewDepth(v), depth.begin());
+    };
+    return encodeViews(scene.box(), res, options, source);
 }
 
 Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, const Background& world) {

@@ -35,6 +35,7 @@ struct Verdicts {
     std::array<double, 4> w{};            // w_k of the consistent taps, 0 elsewhere
     std::array<glm::dvec4, 4> colour{};   // their colours where their rays through X leave
     std::array<bool, 4> occluded{};       // the taps that see a surface nearer than X
+    std::array<bool, 4> past{};           // the taps that see a surface past X
 };
 
 // Where the ray from p (on face m) along dir leaves the box: its exit face and (s, t); false
@@ -81,25 +82,35 @@ double refineFrom(const LightField& lf, const RayCoords<double>& c, const Ray& r
     return z;
 }
 
+// What tap t sees through the point x: where its ray leaves the box.
+struct Sight {
+    int pair = 0;
+    glm::dvec2 st{};
+};
+Sight sightOf(const LightField& lf, const RayCoords<double>& c, const Tap& t,
+              const glm::dvec3& x) {
+    int exitFace = c.n;
+    glm::dvec2 st = c.st;
+    if (!exitOf(c.m, t.p, x - t.p, lf.box().halfExtents, exitFace, st)) {
+        exitFace = c.n;
+        st = c.st;
+    }
+    return {facePairIndex(c.m, exitFace), st};
+}
+
 // Step 2. `relative`: whether the tolerance grows with the distance (off at an edge between
 // an object and nothing, where the ray itself must meet the object).
 Verdicts judge(const LightField& lf, const RayCoords<double>& c, const Ray& r, double z,
                bool relative) {
-    const glm::dvec3 half = lf.box().halfExtents;
     const glm::dvec3 x = r.a + z * r.dir;
     Verdicts v;
     for (int k = 0; k < 4; ++k) {
         const Tap& t = r.taps[std::size_t(k)];
-        int exitFace = c.n;
-        glm::dvec2 st = c.st;
-        if (!exitOf(c.m, t.p, x - t.p, half, exitFace, st)) {
-            exitFace = c.n;
-            st = c.st;
-        }
-        const int pair = facePairIndex(c.m, exitFace);
+        const auto [pair, st] = sightOf(lf, c, t, x);
         const double d = lf.depthAt(pair, t.i, t.j, st);
         const double e = glm::length(x - t.p);
         const double tol = r.tolerance + (relative ? kRelativeTolerance * e : 0.0);
+        const double past = kFreeMargin * r.tolerance + (relative ? kFreeRelative * e : 0.0);
         if (std::abs(d - e) <= tol) {
             // A depth texel holds its block's nearest surface; the colour, at W, says whether
             // the surface covers this point: under kCovered the tap sees past it.
@@ -112,9 +123,10 @@ Verdicts judge(const LightField& lf, const RayCoords<double>& c, const Ray& r, d
             v.consistent += t.w;
             v.w[std::size_t(k)] = t.w;
             v.colour[std::size_t(k)] = colour;
-        } else if (!(d <= e + kFreeMargin * tol)) {  // also +inf
+        } else if (!(d <= e + past)) {  // also +inf
             v.free += t.w;
             v.empty = v.empty || (t.w > 0.0 && !std::isfinite(d));
+            v.past[std::size_t(k)] = std::isfinite(d);
         } else {
             v.occluded[std::size_t(k)] = d < e;
         }
@@ -211,8 +223,8 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
         const glm::dvec3 x = r.a + z[4] * r.dir;
         for (int k = 0; k < 4; ++k) {
             const Tap& t = r.taps[std::size_t(k)];
-            const double tol = r.tolerance + kRelativeTolerance * glm::length(x - t.p);
-            onSurface = onSurface && (t.w == 0.0 || std::abs(z[std::size_t(k)] - z[4]) <= tol);
+            const double past = kFreeMargin * r.tolerance + kFreeRelative * glm::length(x - t.p);
+            onSurface = onSurface && (t.w == 0.0 || std::abs(z[std::size_t(k)] - z[4]) <= past);
         }
         return glm::vec4(viewDependent(lf, c, r, first, onSurface));
     }
@@ -245,8 +257,19 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
     }
 
     // None holds: where some tap sees nothing (on its paper ray or through a candidate), the
-    // ray meets nothing; between two surfaces, BLI.
+    // ray meets nothing; where taps see a surface past DBLI's point (through a gap no
+    // candidate of theirs is seen in), what they see through it; else BLI.
     if (nothing) return glm::vec4(0.0f);
+    double behind = 0.0;
+    glm::dvec4 through(0.0);
+    for (int k = 0; k < 4; ++k) {
+        if (!first.past[std::size_t(k)]) continue;
+        const Tap& t = r.taps[std::size_t(k)];
+        const Sight s = sightOf(lf, c, t, r.a + z[4] * r.dir);
+        behind += t.w;
+        through += t.w * lf.sampleView(s.pair, t.i, t.j, s.st, Kernel1D::Linear);
+    }
+    if (behind > 0.0) return glm::vec4(through / behind);
     glm::dvec4 bli(0.0);
     for (const Tap& t : r.taps) {
         bli += t.w * lf.sampleView(r.pairN, t.i, t.j, c.st, Kernel1D::Linear);

@@ -7,6 +7,7 @@ add_executable(cslf_core_tests
   camera_test.cpp
   depth_correction_test.cpp
   edge_aware_test.cpp
+  edge_aware_hard_cases_test.cpp
   environment_map_test.cpp
   sample_grid_test.cpp
 )

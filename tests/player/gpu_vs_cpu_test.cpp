@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cslf/analytic_hard_cases.h"
 #include "cslf/analytic_scene.h"
 #include "cslf/error.h"
 #include "cslf/image.h"
@@ -244,6 +245,31 @@ TEST_F(GpuVsCpu, Bc4DepthAgreesWithItsCpuDecode) {
                         r.overCrackError);
             expectPasses(r, mode, "bc4 depth " + std::string(codecName(codec)));
         });
+    }
+}
+
+// EBLI's hard cases (tests/core/edge_aware_hard_cases_test.cpp: a wall through a slit one
+// column of samples sees it through, a grazing top, a mirror), packed as cslf-pack packs a
+// capture (BC4 depth at W/2): the shader makes the same choices as the CPU reference there.
+TEST_F(GpuVsCpu, EdgeAwareHardCases) {
+    const Interp modes[] = {Interp::DBLI, Interp::EBLI};
+    for (const std::string& name : hardCaseSceneNames()) {
+        const auto scene = makeHardCaseScene(name);
+        const LightFieldFile file =
+            packAnalytic(*scene, {8, 32}, Codec::Rgba16f, 2, DepthCodec::Bc4);
+        const Camera camera = hardCaseCamera(name, 96);
+        const auto check = [&](GpuLayout layout, Interp mode, const Image& gpu,
+                               const Rendering& cpu) {
+            const Comparison r = compare(gpu, cpu.image, camera, scene->box(),
+                                         kPixelTolerance + 2.0 / 255.0);
+            std::printf("%-11s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, "
+                        "%d cracks\n",
+                        name.c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        std::string(interpName(mode)).c_str(), r.compared, r.maxError,
+                        r.overTolerance, r.overCrackError);
+            expectPasses(r, mode, name);
+        };
+        forEachLayoutAndMode(file, camera, modes, check);
     }
 }
 

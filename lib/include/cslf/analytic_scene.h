@@ -15,6 +15,7 @@
 #include "cslf/environment_map.h"
 #include "cslf/image.h"
 #include "cslf/light_field.h"
+#include "cslf/light_field_file.h"
 
 namespace cslf {
 
@@ -43,6 +44,10 @@ std::vector<std::string> analyticSceneNames();
 // Samples the light field of `scene` on `box` at resolution `res`, with full-resolution depth
 // (multithreaded).
 LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolution res);
+// The same packed as cslf-pack packs a capture: colour in `codec`, depth at W / depthDivisor
+// (each block's nearest) in depthCodec.
+LightFieldFile packAnalytic(const AnalyticScene& scene, Resolution res, Codec codec,
+                            int depthDivisor, DepthCodec depthCodec);
 
 // A sky for tests: a ground-to-zenith gradient tinted by longitude,
 // with an HDR sun (peak 8) at azimuth 30 degrees, elevation 40; smooth everywhere, including

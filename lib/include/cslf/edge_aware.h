@@ -11,27 +11,31 @@
 //    of weight sees nothing: the ray is at an edge between an object and nothing ("mixed").
 // 2. Verdicts of a candidate X: every tap k reads its depth d_k where its ray through X
 //    leaves the box (any exit face) and compares it with e_k = |X - P_k|: consistent when
-//    |d_k - e_k| <= tol_k (kDepthTolerance depth texels of the box's longest side, plus
-//    kRelativeTolerance e_k except at a mixed edge, where the ray itself must meet the object)
-//    and its colour there covers X (alpha >= kCovered: a depth texel holds its block's
-//    nearest surface, the colour at W says whether it reaches X); free when d_k > e_k +
-//    kFreeMargin tol_k, it sees nothing, or its depth holds X but its colour does not (P_k
-//    sees past X); occluded otherwise (no evidence). C, F: the consistent and free weights.
+//    |d_k - e_k| <= tol + kRelativeTolerance e_k (tol: kDepthTolerance depth texels of the
+//    box's longest side; no relative part at a mixed edge, where the ray itself must meet
+//    the object) and its colour there covers X (alpha >= kCovered: a depth texel holds its
+//    block's nearest surface, the colour at W says whether it reaches X); free when d_k >
+//    e_k + kFreeMargin tol + kFreeRelative e_k, it sees nothing, or its depth holds X but
+//    its colour does not (P_k sees past X); occluded otherwise (no evidence). C, F: the
+//    consistent and free weights.
 // 3. The common case first: DBLI's point (the nearest z_k refined kEdgeRefinements times from
 //    the tap of the largest weight, lower k on ties). Every tap of weight consistent: the
-//    pixel is sum w_k c_k / C, with step 5. Otherwise an edge, and only there the candidates
-//    of each tap (its z_k refined from that tap itself) beside DBLI's, nearest first: the
-//    first with C > F is the ray's surface, blended from its consistent taps (one surface's
-//    views, never a blend across depths). None holds: where some tap saw nothing (step 1, or
-//    through a candidate), nothing; between two surfaces, plain BLI at (s, t).
-// 4. So an object that some taps see but the ray passes (its taps are seen past, or its
-//    depth block reaches X and its colour does not) makes no phantom.
+//    pixel is sum w_k c_k / C, with step 5; nothing else is read.
+// 4. An edge. Candidates: DBLI's point and each tap's z_k refined from that tap itself, but
+//    where DBLI's point holds (C > F) only the taps that something nearer hides it from
+//    propose (only a nearer surface can come first). Nearest first, a candidate within tol
+//    after one that failed skipped: the first with C > F is the ray's surface, blended from
+//    its consistent taps (one surface's views, never a blend across depths; an object that
+//    some taps see but the ray passes is seen past, and makes no phantom). None holds: where
+//    some tap saw nothing (step 1, or through a candidate), nothing; where taps see a surface
+//    past DBLI's point, what they see through it (a gap, such as a slit, that their own
+//    candidates are not seen through); else plain BLI at (s, t).
 // 5. View dependence, where every tap agrees: if the aligned colours spread (weighted
-//    variance of rgb) more than kSpreadFloor and the paper rays see this surface too (every
-//    z_k within tol_k of X: not a grazing face, where they see two surfaces), the unaligned
-//    colours at (s, t) (the paper's BLI) are read; if their spread is below kSpreadRatio
-//    times the aligned one, the pixel is plain BLI: on a mirror or through glass what the
-//    views show does not sit at the surface's depth.
+//    variance of rgb) more than kSpreadFloor and every paper ray sees a surface within the
+//    free margin of X (not a grazing face, where they see its front and what is behind), the
+//    unaligned colours at (s, t) (the paper's BLI) are read; if their spread is below
+//    kSpreadRatio times the aligned one, the pixel is plain BLI: on a mirror or through
+//    glass what the views show does not sit at the surface's depth.
 //
 // shaders/edge_aware.glsl is the same procedure in float (tests/player/gpu_vs_cpu_test.cpp).
 #pragma once
@@ -45,11 +49,13 @@ namespace cslf {
 class LightField;
 
 inline constexpr int kEdgeRefinements = 2;
-inline constexpr double kFreeMargin = 2.0;       // tolerances past e_k before a tap sees past X
-// The verdicts' tolerance: tol + kRelativeTolerance e_k. Without it (0, 0.05) grazing
-// surfaces failed their own taps on the Cornell box (26.06, 27.73 against 26.22, 27.90 dB at
-// bc4 and bc4-half).
-inline constexpr double kRelativeTolerance = 0.1;
+// Consistent within tol + kRelativeTolerance e_k, free past e_k + kFreeMargin tol +
+// kFreeRelative e_k (the relative parts for grazing surfaces). On the Cornell box (N = 8,
+// W = 64, BC4 depth at W/2) 0.1 and 0.2 gave 28.20 dB, 0.05 and 0.1 27.88 dB, 0.05 and 0.2
+// 27.96 dB; the grazing-top hard case 16.1, 28.2 and 28.2 dB (DBLI 22.4).
+inline constexpr double kFreeMargin = 2.0;
+inline constexpr double kRelativeTolerance = 0.05;
+inline constexpr double kFreeRelative = 0.2;
 inline constexpr double kCovered = 0.5;          // colour alpha under which a tap sees past X
 inline constexpr double kSpreadFloor = 1e-4;     // aligned rgb variance below which no check runs
 inline constexpr double kSpreadRatio = 0.5;      // unaligned variance under this x aligned: BLI

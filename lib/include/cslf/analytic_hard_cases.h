@@ -1,0 +1,24 @@
+// Analytic scenes made for what interpolation gets wrong (the edge-aware EBLI's hard cases,
+// lib/include/cslf/edge_aware.h), each in the cube box of half-extent 1 at the origin:
+// - "slit": a wall seen through a slit in a screen, narrower than the sample spacing at
+//   N = 8: each point of the wall through the slit is seen by one column of sample points.
+// - "grazing-top": a block whose bright top is seen at a grazing angle above its dark front.
+// - "mirror": a planar mirror of a smooth world at infinity (view-dependent, and what it
+//   shows is not at the mirror's depth).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cslf/analytic_scene.h"
+
+namespace cslf {
+
+std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name);
+std::vector<std::string> hardCaseSceneNames();
+// The novel view that shows the case, size x size pixels.
+Camera hardCaseCamera(std::string_view name, int size);
+
+}  // namespace cslf
