@@ -175,6 +175,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // only a surface nearer on the ray can come first, and only a tap that something nearer
     // hides X from proposes one.
     bool holds = first.consistent > first.free_;
+    if (holds && !any(first.occluded)) return blend(first);  // no tap proposes: X stands
     int candidates = 1;
     for (int k = 0; k < 4; ++k) {
         has[k] = has[k] && (!holds || first.occluded[k]);
@@ -198,7 +199,12 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     for (int o = 0; o < candidates; ++o) {
         int kc = order[o];
         if (kc != 4 && z[kc] - judged <= uDepthTolerance) continue;
-        Verdicts v = kc == 4 ? first : judge(r, z[kc], !mixed);
+        Verdicts v;
+        if (kc == 4) {
+            v = first;
+        } else {
+            v = judge(r, z[kc], !mixed);
+        }
         if (v.consistent > v.free_) return blend(v);
         nothing = nothing || v.empty;
         judged = z[kc];

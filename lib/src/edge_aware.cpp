@@ -234,6 +234,9 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
     // only a surface nearer on the ray can come first, and only a tap that something nearer
     // hides X from proposes one.
     const bool holds = first.consistent > first.free;
+    bool nearer = false;
+    for (bool o : first.occluded) nearer = nearer || o;
+    if (holds && !nearer) return glm::vec4(blend(first));  // no tap proposes: X stands
     for (int k = 0; k < 4; ++k) {
         const auto q = std::size_t(k);
         has[q] = has[q] && (!holds || first.occluded[q]);
