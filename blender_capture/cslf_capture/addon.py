@@ -67,7 +67,7 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
                                   "(even; the height is half of it)")
     budget: StringProperty(
         name="Budget", default="",
-        description="Memory budget of the packed light field (bc1, half-resolution depth), "
+        description="Memory budget of the packed light field (bc1, BC4 depth at W/2), "
                     "e.g. 400MB, 1.5GiB, 800KiB: a quick pilot capture (OUTPUT/pilot/) "
                     "chooses each face's sample grid and W to fit it. Empty: off (N, W and "
                     "the face samples as set)")

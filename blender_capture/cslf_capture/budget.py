@@ -4,8 +4,8 @@ Pure Python (no bpy; numpy only inside measure()), so the planner is tested with
 (tests/capture/test_budget.py). Everything here is described in docs/capture.md, "Budget".
 
 - parse_size("400MB") -> bytes.
-- light_field_bytes(grids, W): what cslf-pack writes by default (bc1 + half-resolution
-  depth) for these grids and W: V W^2 bytes, V = 5 * sum over faces of Nu * Nv.
+- light_field_bytes(grids, W): what cslf-pack writes by default (bc1 + BC4 depth at W/2)
+  for these grids and W: V 5 W^2 / 8 bytes, V = 5 * sum over faces of Nu * Nv.
 - measure(half, grids, W, load): from the pilot's views, how fast the views change between
   neighbouring sample points (g_u, g_v) and how much detail they have (d), per face.
 - plan(half, measurements, budget): the grids and W with the lowest predicted error whose
@@ -79,19 +79,20 @@ def view_count(grids):
 
 
 def view_bytes(W):
-    """Bytes of one view as cslf-pack stores it by default: bc1 colour (W^2 / 2: 8 bytes per
-    4 x 4 block) and half-resolution binary16 depth ((W/2)^2 * 2): W^2."""
+    """Bytes of one view as cslf-pack stores it by default (--depth bc4-half): bc1 colour
+    (W^2 / 2: 8 bytes per 4 x 4 block) and BC4 depth at W/2 ((W/2)^2 / 2, the same blocks):
+    5 W^2 / 8 (W a multiple of 8, as every W_CHOICES is)."""
     W = int(W)
-    return W * W // 2 + (W // 2) ** 2 * 2
+    return W * W // 2 + (W // 2) ** 2 // 2
 
 
 def light_field_bytes(grids, W):
-    """V * W^2: the payload and depth of every view (an upper bound of the packed file less
+    """V * 5 W^2 / 8: the payload and depth of every view (an upper bound of the packed file less
     its header, view table and environment map: empty views are not stored)."""
     return view_count(grids) * view_bytes(W)
 
 
-SMALLEST_BYTES = 30 * view_bytes(W_CHOICES[0])   # 30 views of 8 x 8: 1920 bytes
+SMALLEST_BYTES = 30 * view_bytes(W_CHOICES[0])   # 30 views of 8 x 8: 1200 bytes
 
 
 def check_budget(budget):
@@ -239,7 +240,8 @@ def spatial_error(half, meas, W):
 def plan_grids(half, meas, budget, W):
     """The sample grids for views of W x W within budget bytes (None when 30 views of W x W do
     not fit): from 1 x 1 on every face, add one sample along the (face, axis) whose E_a
-    decreases most per byte added (5 * the other axis's count * W^2), as long as it fits and
+    decreases most per byte added (5 * the other axis's count * view_bytes(W)), as long as it
+    fits and
     no count exceeds MAX_COUNT. Axes whose gain per byte is equal (to TIE) are added together
     or not at all, so faces that look alike get alike grids; an addition that does not fit
     is not tried again (its cost only grows), and the others are tried on."""
@@ -381,8 +383,8 @@ def budget_record(p, meas, pilot_settings):
         "predicted_error": p["predicted_error"],
         "why": p["why"],
         "candidates": p["candidates"],
-        "model": "bytes = V * W^2, V = 5 * sum of Nu * Nv over the faces (cslf-pack's default: "
-                 "bc1 + half-resolution depth; empty views are not stored)",
+        "model": "bytes = V * 5 W^2 / 8, V = 5 * sum of Nu * Nv over the faces (cslf-pack's "
+                 "default: bc1 + BC4 depth at W/2; empty views are not stored)",
         "not_counted": NOT_COUNTED,
     }
 

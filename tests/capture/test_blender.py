@@ -1140,7 +1140,7 @@ class Budget(unittest.TestCase):
                     check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("too small", p.stderr)
-        self.assertIn("needs 1,920 bytes", p.stderr)
+        self.assertIn("needs 1,200 bytes", p.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "refused")))  # nothing ran
         # another budget into the capture: refused before the pilot or the plan changes
         plan = os.path.join(self.out, "pilot", "plan.json")

@@ -69,16 +69,17 @@ class Sizes(unittest.TestCase):
         self.assertEqual(b.format_size(1610612736), "1,610,612,736 bytes (1.5 GiB)")
 
     def test_size_model(self):
-        # a view: bc1 (8 bytes per 4 x 4 block) + half-resolution binary16 depth = W^2
+        # a view: bc1 (8 bytes per 4 x 4 block) + BC4 depth at W/2 (8 bytes per 4 x 4 block
+        # of depth texels) = 5 W^2 / 8
         for W in b.W_CHOICES:
-            self.assertEqual(b.view_bytes(W), (W // 4) ** 2 * 8 + (W // 2) ** 2 * 2)
-            self.assertEqual(b.view_bytes(W), W * W)
-        self.assertEqual(b.light_field_bytes([[1, 1]] * 6, 8), 1920)
-        self.assertEqual(b.SMALLEST_BYTES, 1920)
-        self.assertEqual(b.light_field_bytes(8, 64), 30 * 64 * 64 * 64)
+            self.assertEqual(b.view_bytes(W), (W // 4) ** 2 * 8 + (W // 8) ** 2 * 8)
+            self.assertEqual(8 * b.view_bytes(W), 5 * W * W)
+        self.assertEqual(b.light_field_bytes([[1, 1]] * 6, 8), 1200)
+        self.assertEqual(b.SMALLEST_BYTES, 1200)
+        self.assertEqual(b.light_field_bytes(8, 64), 30 * 64 * 5 * 64 * 64 // 8)
         grids = g.face_samples((2.0, 1.0, 0.5), 8, "proportional")
         self.assertEqual(b.view_count(grids), 560)
-        self.assertEqual(b.light_field_bytes(grids, 32), 560 * 1024)
+        self.assertEqual(b.light_field_bytes(grids, 32), 560 * 640)
         # V is the manifest's view count of all 30 pairs
         for grids in ([[1, 2], [3, 4], [5, 6], [7, 8], [2, 2], [1, 1]], grids):
             man = mf.new_manifest({"center": (0, 0, 0), "half_extents": (1, 1, 1),
@@ -94,7 +95,7 @@ class Planner(unittest.TestCase):
         rng = random.Random(1)
         for k in range(150):
             half, m = random_case(rng)
-            budget = int(10 ** rng.uniform(math.log10(1920), 10))
+            budget = int(10 ** rng.uniform(math.log10(1200), 10))
             p = b.plan(half, m, budget)
             ch = p["choice"]
             self.assertIn(ch["W"], b.W_CHOICES)
@@ -104,12 +105,12 @@ class Planner(unittest.TestCase):
             self.assertEqual(ch["angular_resolution"], max(max(x) for x in ch["face_samples"]))
             for c in p["candidates"]:
                 self.assertLessEqual(c["bytes"], budget)
-                self.assertLessEqual(30 * c["W"] ** 2, budget)
+                self.assertLessEqual(30 * b.view_bytes(c["W"]), budget)
                 for nu, nv in c["face_samples"]:
                     self.assertTrue(1 <= nu <= b.MAX_COUNT and 1 <= nv <= b.MAX_COUNT)
             # every W where 30 views fit was tried, the lowest E kept
             self.assertEqual([c["W"] for c in p["candidates"]],
-                             [W for W in b.W_CHOICES if 30 * W * W <= budget])
+                             [W for W in b.W_CHOICES if 30 * b.view_bytes(W) <= budget])
             self.assertEqual(p["predicted_error"]["total"],
                              min(c["total"] for c in p["candidates"]))
             self.assertAlmostEqual(p["predicted_error"]["total"], total_error(half, m, p),
@@ -125,10 +126,11 @@ class Planner(unittest.TestCase):
             budget = int(10 ** rng.uniform(4, 8))
             p = b.plan(half, m, budget)
             W, grids = p["choice"]["W"], p["choice"]["face_samples"]
-            cheapest = min(5 * grids[f][1 - a] * W * W for f in range(6) for a in (0, 1)
+            cheapest = min(5 * grids[f][1 - a] * b.view_bytes(W) for f in range(6) for a in (0, 1)
                            if grids[f][a] < b.MAX_COUNT)
             # equal gains are added together: allow for a group of faces
-            self.assertLess(budget - p["predicted_bytes"], 12 * (cheapest + 5 * W * W) + 1)
+            self.assertLess(budget - p["predicted_bytes"],
+                            12 * (cheapest + 5 * b.view_bytes(W)) + 1)
 
     def test_largest_gradient_gets_the_most_samples(self):
         for half in (CUBE, (1.0, 0.9, 1.1)):
@@ -152,7 +154,7 @@ class Planner(unittest.TestCase):
         cases = [random_case(rng) for _ in range(25)]
         cases += [(CUBE, meas([1.0] * 6)), (LONG, meas([1, 1, 5, 5, 2, 2], [1, 1, 3, 3, 2, 2]))]
         for half, m in cases:
-            budget = 1920
+            budget = 1200
             last = None
             while budget < 2 * 10 ** 9:
                 e = total_error(half, m, b.plan(half, m, budget))
@@ -162,30 +164,30 @@ class Planner(unittest.TestCase):
                 budget *= 2
             # and any budget between, against the one twice as large
             for k in range(10):
-                budget = int(10 ** rng.uniform(math.log10(1920), 8))
+                budget = int(10 ** rng.uniform(math.log10(1200), 8))
                 e1 = total_error(half, m, b.plan(half, m, budget))
                 e2 = total_error(half, m, b.plan(half, m, 2 * budget))
                 self.assertLessEqual(e2, e1 * (1 + 1e-12), (half, m, budget))
 
     def test_too_small(self):
-        for budget in (1, 1000, 1919):
+        for budget in (1, 1000, 1199):
             with self.assertRaises(b.BudgetError) as cm:
                 b.plan(CUBE, meas([1.0] * 6), budget)
             self.assertIn("too small", str(cm.exception))
-            self.assertIn("needs 1,920 bytes", str(cm.exception))
+            self.assertIn("needs 1,200 bytes", str(cm.exception))
             self.assertIn("30 views of 8 x 8", str(cm.exception))
             with self.assertRaises(b.BudgetError):
                 b.check_budget(budget)
-        p = b.plan(CUBE, meas([1.0] * 6), 1920)
+        p = b.plan(CUBE, meas([1.0] * 6), 1200)
         self.assertEqual(p["choice"]["W"], 8)
         self.assertEqual(p["choice"]["face_samples"], [[1, 1]] * 6)
-        self.assertEqual(p["predicted_bytes"], 1920)
+        self.assertEqual(p["predicted_bytes"], 1200)
         self.assertIn("the only size", p["why"])
 
     def test_equal_faces_of_a_cube_get_equal_grids(self):
         for m in (meas([1.0] * 6), meas([0.3] * 6, [2.0] * 6, [5.0] * 6),
                   meas([1.0] * 6, d=[0.0] * 6)):
-            budget = 1920
+            budget = 1200
             while budget < 10 ** 10:
                 for bb in (budget, int(budget * 1.37)):
                     p = b.plan(CUBE, m, bb)
