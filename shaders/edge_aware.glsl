@@ -98,7 +98,7 @@ vec4 blend(Verdicts v) {
     return sum / v.consistent;
 }
 
-// Step 4 where every tap is consistent: plain BLI when the unaligned colours agree better,
+// Step 5, where every tap is consistent: plain BLI when the unaligned colours agree better,
 // and only where the paper rays see this surface too (onSurface).
 vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     vec4 aligned = blend(v);
@@ -158,7 +158,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     has[4] = true;
     z[4] = refineFrom(r, nearest, z[4]);
 
-    // The common case: DBLI's point, and every tap agrees on it.
+    // 3. The common case: DBLI's point, and every tap agrees on it.
     Verdicts first = judge(r, z[4], !mixed);
     if (allConsistent(r, first)) {
         bool onSurface = !mixed;
@@ -170,7 +170,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         return viewDependent(r, first, onSurface);
     }
 
-    // 2 and 3. An edge: one candidate per tap that sees something, refined from that tap, and
+    // 4. An edge: one candidate per tap that sees something, refined from that tap, and
     // DBLI's; the nearest that more of the taps see than see past. Where DBLI's point holds,
     // only a surface nearer on the ray can come first, and only a tap that something nearer
     // hides X from proposes one.

@@ -140,7 +140,7 @@ glm::dvec4 blend(const Verdicts& v) {
     return sum / v.consistent;
 }
 
-// Step 4 where every tap is consistent: plain BLI when the unaligned colours agree better,
+// Step 5, where every tap is consistent: plain BLI when the unaligned colours agree better,
 // and only where the paper rays see this surface too (onSurface).
 glm::dvec4 viewDependent(const LightField& lf, const RayCoords<double>& c, const Ray& r,
                          const Verdicts& v, bool onSurface) {
@@ -216,7 +216,7 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
     has[4] = true;
     z[4] = refineFrom(lf, c, r, r.taps[std::size_t(nearest)], z[4]);
 
-    // The common case: DBLI's point, and every tap agrees on it.
+    // 3. The common case: DBLI's point, and every tap agrees on it.
     const Verdicts first = judge(lf, c, r, z[4], !mixed);
     if (allConsistent(r, first)) {
         bool onSurface = !mixed;
@@ -229,7 +229,7 @@ glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c) {
         return glm::vec4(viewDependent(lf, c, r, first, onSurface));
     }
 
-    // 2 and 3. An edge: one candidate per tap that sees something, refined from that tap, and
+    // 4. An edge: one candidate per tap that sees something, refined from that tap, and
     // DBLI's; the nearest that more of the taps see than see past. Where DBLI's point holds,
     // only a surface nearer on the ray can come first, and only a tap that something nearer
     // hides X from proposes one.
