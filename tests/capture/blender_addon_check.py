@@ -154,7 +154,7 @@ def main():
     assert man["complete"] and man["budget"]["bytes"] == 8192, man.get("budget")
     assert man["face_samples"] == man["budget"]["choice"]["face_samples"]
     assert man["spatial_resolution"] == man["budget"]["choice"]["W"]
-    assert man["total_views"] * man["spatial_resolution"] ** 2 <= 8192
+    assert man["total_views"] * 5 * man["spatial_resolution"] ** 2 // 8 <= 8192  # bc1, BC4 at W/2
     with open(os.path.join(out + "_budget", "pilot", "manifest.json")) as f:
         assert json.load(f)["complete"]
     assert st.status.startswith("cslf capture: %d/%d" % ((man["total_views"],) * 2)), st.status
