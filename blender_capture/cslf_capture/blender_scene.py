@@ -9,6 +9,7 @@ import mathutils
 import numpy as np
 
 from . import geometry
+from . import manifest
 from .manifest import DENOISE_MODES
 
 GEOMETRY_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME"}
@@ -145,12 +146,28 @@ def world_colour(scene):
     return tuple(float(c) * float(strength.default_value) for c in colour.default_value[:3])
 
 
+def ocio_config_path():
+    """The OpenColorIO config this Blender manages colour with: $OCIO when set (Blender reads
+    it first), else the build's own datafiles/colormanagement/config.ocio."""
+    env = os.environ.get("OCIO")
+    if env and os.path.isfile(env):
+        return os.path.abspath(env)
+    datafiles = bpy.utils.system_resource("DATAFILES")
+    return os.path.abspath(os.path.join(datafiles, "colormanagement", "config.ocio"))
+
+
 def colour_settings(scene):
+    """The scene's colour management as Blender shows the render, and which config defines
+    its names: the player applies the same view transform (docs/capture.md)."""
     vs, ds = scene.view_settings, scene.display_settings
+    config = ocio_config_path()
     return {"display_device": ds.display_device, "view_transform": vs.view_transform,
             "look": vs.look, "exposure": vs.exposure, "gamma": vs.gamma,
             "sequencer": scene.sequencer_colorspace_settings.name,
             "working_space": working_space(),
+            "ocio_config": config,
+            "ocio_config_sha256": manifest.sha256_file(config) if os.path.isfile(config) else None,
+            "blender_version": bpy.app.version_string,
             "note": "EXR views are scene-linear; the view transform is not applied"}
 
 

@@ -265,6 +265,12 @@ def settings_of(man):
     # perspective render per view) is not a setting: both give the same rays
     if isinstance(s.get("render"), dict):
         s["render"].pop("camera_path", None)
+        # where the build keeps its colour config differs between machines; the build (a
+        # setting) fixes the config, and captures older than these fields resume
+        cm = s["render"].get("colour_management")
+        if isinstance(cm, dict):
+            for k in ("ocio_config", "ocio_config_sha256", "blender_version"):
+                cm.pop(k, None)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
         s["scene"] = {"sha256": s["scene"].get("sha256")}

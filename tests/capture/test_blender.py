@@ -1291,6 +1291,38 @@ class Builds(unittest.TestCase):
         self.assertAlmostEqual(float(clean[..., :3].mean()) / float(noisy[..., :3].mean()), 1.0,
                                delta=0.1)
 
+    def test_the_colour_management_and_its_config_are_recorded(self):
+        # the factory default view transform (Filmic before 4.0, AgX since), and a look,
+        # exposure and gamma the artist set
+        version = tuple(self.features["version"])
+        view = "Filmic" if version < (4, 0) else "AgX"
+        look = "Medium High Contrast" if version < (4, 0) else "AgX - Punchy"
+        blend = os.path.join(self.tmp, "graded.blend")
+        run([BLENDER, "-b", "--factory-startup", self.blend, "--python-exit-code", "1",
+             "--python-expr", "import bpy; s = bpy.context.scene; "
+             "assert s.view_settings.view_transform == %r, s.view_settings.view_transform; "
+             "s.view_settings.look = %r; s.view_settings.exposure = 0.75; "
+             "s.view_settings.gamma = 1.25; bpy.ops.wm.save_as_mainfile(filepath=%r)"
+             % (view, look, blend)])
+        out = os.path.join(self.tmp, "graded")
+        capture(blend, out, "--angular", "1", "--spatial", "32", "--samples", "1",
+                "--pairs", "+Z:-Z")
+        cm = mf.read(os.path.join(out, "manifest.json"))["render"]["colour_management"]
+        self.assertEqual((cm["display_device"], cm["view_transform"], cm["look"]),
+                         ("sRGB", view, look))
+        self.assertAlmostEqual(cm["exposure"], 0.75, places=6)
+        self.assertAlmostEqual(cm["gamma"], 1.25, places=6)
+        self.assertTrue(cm["blender_version"].startswith("%d.%d" % version))
+        # Blender's own config of this build: it exists, is the file hashed, and defines the
+        # view and the look by these names
+        config = cm["ocio_config"]
+        self.assertTrue(config.endswith(os.path.join("datafiles", "colormanagement",
+                                                     "config.ocio")), config)
+        self.assertEqual(cm["ocio_config_sha256"], mf.sha256_file(config))
+        text = open(config, encoding="utf-8").read()
+        self.assertRegex(text, r"- !<View> \{name: %s," % re.escape(view))
+        self.assertRegex(text, r"- !<Look>\n\s+name: %s\n" % re.escape(look))
+
     def test_the_scene_camera_is_recorded(self):
         blend = os.path.join(self.tmp, "camera.blend")
         run([BLENDER, "-b", "--factory-startup", self.blend, "--python-exit-code", "1",

@@ -202,6 +202,20 @@ class Manifest(unittest.TestCase):
         s1 = self._man({"k": 1, "m": 2})
         self.assertEqual(mf.settings_diff(a, s1), [])  # shards of the same capture agree
 
+    def test_colour_config_location_is_not_a_setting(self):
+        # farm nodes keep the same build's config.ocio in other folders; the view transform is
+        # a setting
+        def man(config, view="AgX"):
+            cm = {"view_transform": view, "ocio_config": config,
+                  "ocio_config_sha256": "ab", "blender_version": "4.5.3 LTS"}
+            return mf.new_manifest(g.fit_box((-1, -1, -1), (1, 1, 1)), 2, 8, "float",
+                                   {"colour_management": cm}, {"sha256": "00"}, None)
+        a = man("/opt/blender/4.5/datafiles/colormanagement/config.ocio")
+        self.assertEqual(mf.settings_diff(a, man("/home/n/bpy/4.5/datafiles/config.ocio")), [])
+        d = mf.settings_diff(a, man("/opt/x/config.ocio", view="Filmic"))
+        self.assertEqual(len(d), 1)
+        self.assertIn("render.colour_management.view_transform", d[0])
+
     def test_write_read_merge(self):
         with tempfile.TemporaryDirectory() as t:
             dirs = []
