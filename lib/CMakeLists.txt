@@ -6,6 +6,7 @@ add_library(cslf
   src/block_codec.cpp
   src/capture_reader.cpp
   src/depth_correction.cpp
+  src/display_transform.cpp
   src/edge_aware.cpp
   src/environment_map.cpp
   src/camera.cpp
@@ -14,6 +15,7 @@ add_library(cslf
   src/light_field.cpp
   src/light_field_file.cpp
   src/metrics.cpp
+  src/ocio_config.cpp
   src/parallel.cpp
   src/reference_renderer.cpp
   src/sample_grid.cpp
@@ -23,7 +25,13 @@ add_library(cslf::cslf ALIAS cslf)
 # libsquish.pc names a nonexistent -I/include, so only its link libraries are used (squish.h
 # is in /usr/include).
 pkg_check_modules(libsquish REQUIRED libsquish)
+# OpenColorIO (Blender's colour management) builds the view transforms; Debian ships no CMake
+# config for it, only a pkg-config file.
+pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
 target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OpenImageIO ${libsquish_LINK_LIBRARIES} Threads::Threads cslf_warnings)
+  PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES} Threads::Threads cslf_warnings)
+# Where the checkout's official Blender builds (.venv/bpy-X.Y) keep their colour configs.
+set_source_files_properties(src/ocio_config.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "CSLF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

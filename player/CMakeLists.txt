@@ -13,7 +13,8 @@ set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
   ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
   ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl)
+  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/display_transform.frag)
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_custom_command(
   OUTPUT ${shader_cpp}
@@ -24,6 +25,7 @@ add_custom_command(
   VERBATIM)
 
 add_library(cslf_gl STATIC
+  display_pass.cpp
   egl_context.cpp
   gl_program.cpp
   gpu_environment.cpp

@@ -32,6 +32,10 @@ std::string backgroundFragmentSource() {
            k_background_frag;
 }
 
+std::string displayFragmentSource(const std::string& ocioFunctions) {
+    return std::string(\"#version 450 core\\n\") + ocioFunctions + k_display_transform_frag;
+}
+
 }  // namespace cslf\n")
 file(WRITE ${OUTPUT}.tmp "${text}")
 file(RENAME ${OUTPUT}.tmp ${OUTPUT})

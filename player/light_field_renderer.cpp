@@ -163,7 +163,10 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 }
 
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
-                                        Interp mode, const GpuBackground& world, bool* eyeInside) {
+                                        Interp mode, const GpuBackground& world, bool* eyeInside,
+                                        DisplayPass* display) {
+    GLint target = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     // Compiled on first use: not part of a frame.
     program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
             lf.bc4Depth());
@@ -171,7 +174,9 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
+    if (display) display->bindScene(camera.width, camera.height);
     const bool drawn = draw(lf, camera, mode, world);
+    if (display) display->resolve(GLuint(target));
     glEndQuery(GL_TIME_ELAPSED);
     glFinish();
     const auto end = std::chrono::steady_clock::now();
@@ -184,13 +189,15 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
 OffscreenTarget::OffscreenTarget(int width, int height, TargetFormat format)
     : width_(width), height_(height), format_(format) {
     glCreateRenderbuffers(1, &colour_);
-    glNamedRenderbufferStorage(colour_, format == TargetFormat::Float ? GL_RGBA32F : GL_SRGB8_ALPHA8,
-                               width, height);
+    const GLenum internal = format == TargetFormat::Float     ? GL_RGBA32F
+                            : format == TargetFormat::Display ? GL_SRGB8_ALPHA8
+                                                              : GL_RGBA8;
+    glNamedRenderbufferStorage(colour_, internal, width, height);
     glCreateFramebuffers(1, &framebuffer_);
     glNamedFramebufferRenderbuffer(framebuffer_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
     if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         throw Error("cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
-                    " float framebuffer");
+                    " off-screen framebuffer");
     }
 }
 

@@ -10,6 +10,7 @@
 #include "cslf/camera.h"
 #include "cslf/image.h"
 #include "cslf/interpolation.h"
+#include "display_pass.h"
 #include "gl_program.h"
 #include "gpu_environment.h"
 #include "gpu_light_field.h"
@@ -33,9 +34,11 @@ public:
     // false, drawing only the world, if the eye is inside the box. Throws Error for a
     // depth-corrected mode on a light field without depth.
     bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world);
-    // draw() with glFinish and a timer query around it.
+    // draw() with glFinish and a timer query around it; with `display`, draws into its
+    // scene-linear frame and resolves through the view transform into the bound framebuffer.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
-                        const GpuBackground& world, bool* eyeInside = nullptr);
+                        const GpuBackground& world, bool* eyeInside = nullptr,
+                        DisplayPass* display = nullptr);
 
 private:
     // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth), compiled on
@@ -52,8 +55,9 @@ private:
 
 // An off-screen framebuffer to render into and read back: 32-bit float RGBA keeps the
 // scene-linear values for EXR files and tests; Display is 8-bit sRGB, as a window shows it,
-// and is what frame times are measured on.
-enum class TargetFormat { Float, Display };
+// and is what frame times are measured on; Encoded is 8-bit taking values as they come, the
+// view transform's display-referred output (DisplayPass).
+enum class TargetFormat { Float, Display, Encoded };
 
 class OffscreenTarget {
 public:
@@ -63,6 +67,7 @@ public:
     OffscreenTarget& operator=(const OffscreenTarget&) = delete;
 
     void bind() const;
+    GLuint framebuffer() const { return framebuffer_; }
     Image read() const;  // row 0 on top, as Image holds it
 
 private:

@@ -1,5 +1,6 @@
 // cslf-render: renders camera views of a light field headless, on the GPU through EGL or on
-// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB), printing frame times.
+// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB, or through a Blender view
+// transform with --view-transform: OpenColorIO on the GPU and CPU alike), printing frame times.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -14,8 +15,10 @@
 
 #include "cslf/analytic_scene.h"
 #include "cslf/atomic_file.h"
+#include "cslf/display_transform.h"
 #include "cslf/metrics.h"
 #include "cslf/error.h"
+#include "cslf/ocio_config.h"
 #include "cslf/reference_renderer.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
@@ -39,7 +42,30 @@ struct Options {
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
+    // The view transform: none (PNG through the plain sRGB curve) unless one of these is given.
+    std::string viewTransform, look = "None", display = "sRGB";
+    float exposure = 0.0f, gamma = 1.0f;
+    std::filesystem::path ocioConfig;  // else Blender's config found on this machine
+    bool colourGiven = false;
 };
+
+// The view transform the options ask for; notes (configs skipped, a fallback) on stderr.
+std::optional<cslf::DisplayTransform> displayTransform(const Options& o) {
+    using namespace cslf;
+    if (!o.colourGiven) return std::nullopt;
+    const ColourSettings wanted{o.display, o.viewTransform.empty() ? "Standard" : o.viewTransform,
+                                o.look, o.exposure, o.gamma};
+    const std::vector<std::filesystem::path> configs =
+        o.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{o.ocioConfig};
+    DisplayTransform t = DisplayTransform::load(wanted, configs, !o.ocioConfig.empty() ||
+                                                                     !o.viewTransform.empty());
+    for (const std::string& n : t.notes()) std::fprintf(stderr, "cslf-render: note: %s\n", n.c_str());
+    std::printf("view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s)\n",
+                t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
+                t.settings().gamma, t.settings().display.c_str(),
+                t.config().empty() ? "built-in sRGB, no config" : t.config().c_str());
+    return t;
+}
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
 // Cycles render (premultiplied RGBA) composited the way the light field's pixels are.
@@ -100,18 +126,21 @@ int run(const Options& o) {
                                       ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
                                   : source.file ? Background(source.file->background)
                                                 : Background(glm::vec3(0.0f));
+    const std::optional<DisplayTransform> transform = displayTransform(o);
     std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
     std::unique_ptr<GpuLightField> gpuLf;
     std::unique_ptr<LightFieldRenderer> renderer;
     std::unique_ptr<GpuEnvironment> gpuEnvironment;
+    std::unique_ptr<DisplayPass> displayPass;
     std::optional<LightField> cpuLf;
     if (o.backend == "gpu") {
         context = std::make_unique<EglContext>();
         gpuLf = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
         renderer = std::make_unique<LightFieldRenderer>();
         if (useEnvironment) gpuEnvironment = std::make_unique<GpuEnvironment>(*source.file);
+        if (transform) displayPass = std::make_unique<DisplayPass>(*transform);
         std::printf("renderer: %s\nlight field: %s, N=%d W=%d, %s layout, %.1f MiB on the GPU\n",
                     context->description().c_str(), source.description.c_str(),
                     gpuLf->resolution().angular, gpuLf->resolution().spatial,
@@ -139,18 +168,22 @@ int run(const Options& o) {
             writeExr(o.outDir / (std::string(name) + ".exr"), *truth);
             writePng(o.outDir / (std::string(name) + ".png"), *truth);
         }
+        const std::optional<Image> truthShown =
+            truth && transform ? std::optional<Image>(transform->apply(*truth)) : std::nullopt;
         for (Interp mode : modes) {
-            Image image;
+            Image image, shown;  // scene-linear; through the view transform
             bool eyeInside = false;
             std::vector<double> wall, gpu;
             if (renderer) {
                 // Timed on the display format a window uses; saved from a float target.
-                OffscreenTarget display(c.width, c.height, TargetFormat::Display);
+                OffscreenTarget display(c.width, c.height,
+                                        displayPass ? TargetFormat::Encoded : TargetFormat::Display);
                 display.bind();
                 const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
                                                            : GpuBackground(background.colour);
                 for (int f = 0; f < o.frames; ++f) {
-                    const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &eyeInside);
+                    const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &eyeInside,
+                                                            displayPass.get());
                     wall.push_back(t.wallMs);
                     gpu.push_back(t.gpuMs);
                 }
@@ -158,10 +191,18 @@ int run(const Options& o) {
                 linear.bind();
                 renderer->draw(*gpuLf, c, mode, world);
                 image = linear.read();
+                if (displayPass) {  // the transform's float output, before 8-bit rounding
+                    OffscreenTarget encoded(c.width, c.height, TargetFormat::Float);
+                    displayPass->bindScene(c.width, c.height);
+                    renderer->draw(*gpuLf, c, mode, world);
+                    displayPass->resolve(encoded.framebuffer());
+                    shown = encoded.read();
+                }
             } else {
                 for (int f = 0; f < o.frames; ++f) {
                     const auto start = std::chrono::steady_clock::now();
                     Rendering r = renderReference(*cpuLf, c, mode, background);
+                    if (transform) shown = transform->apply(r.image);
                     wall.push_back(std::chrono::duration<double, std::milli>(
                                        std::chrono::steady_clock::now() - start).count());
                     gpu.push_back(0.0);
@@ -172,9 +213,14 @@ int run(const Options& o) {
             char name[64];
             std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
-            writePng(o.outDir / (std::string(name) + ".png"), image);
-            std::printf("%s %dx%d %s: %.2f ms wall (median of %d)", name, c.width, c.height,
-                        o.backend.c_str(), median(wall), o.frames);
+            if (transform) {
+                writeDisplayPng(o.outDir / (std::string(name) + ".png"), shown);
+            } else {
+                writePng(o.outDir / (std::string(name) + ".png"), image);
+            }
+            std::printf("%s %dx%d %s%s: %.2f ms wall (median of %d)", name, c.width, c.height,
+                        o.backend.c_str(), transform ? " + view transform" : "", median(wall),
+                        o.frames);
             nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", c.width},
                                 {"height", c.height}, {"backend", o.backend},
                                 {"wall_ms", median(wall)}, {"frames", o.frames},
@@ -197,6 +243,11 @@ int run(const Options& o) {
                 std::printf(", PSNR %.2f dB, SSIM %.4f", p, q);
                 r["psnr_db"] = p;
                 r["ssim"] = q;
+                if (truthShown) {  // what the artist sees, through the same transform
+                    const double d = displayPsnr(shown, *truthShown);
+                    std::printf(", display-referred PSNR %.2f dB", d);
+                    r["display_psnr_db"] = d;
+                }
             }
             // Rays the light field does not cover (docs/conventions.md): how many, and the
             // error where it does.
@@ -258,7 +309,22 @@ int main(int argc, char** argv) {
     app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
     app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
+    const std::vector<std::string> colourFlags{"--view-transform", "--look", "--exposure", "--gamma",
+                                               "--display", "--ocio-config"};
+    app.add_option("--view-transform", o.viewTransform,
+                   "Blender view transform after shading: Standard, Filmic, AgX, False Color, ... "
+                   "(the OpenColorIO config's names); PNGs come out through it");
+    app.add_option("--look", o.look, "the view transform's look, e.g. 'AgX - Punchy' (default None)");
+    app.add_option("--exposure", o.exposure, "exposure in stops, before the view transform")
+        ->check(CLI::Range(-32.0f, 32.0f));
+    app.add_option("--gamma", o.gamma, "display gamma after it (Blender's Gamma)")
+        ->check(CLI::Range(0.01f, 100.0f));
+    app.add_option("--display", o.display, "display device (default sRGB)");
+    app.add_option("--ocio-config", o.ocioConfig,
+                   "OpenColorIO config (default: Blender's own found on this machine)")
+        ->check(CLI::ExistingFile);
     CLI11_PARSE(app, argc, argv);
+    for (const std::string& flag : colourFlags) o.colourGiven |= app.count(flag) > 0;
     try {
         return run(o);
     } catch (const std::exception& e) {

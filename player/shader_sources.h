@@ -16,5 +16,8 @@ std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, b
 // The background pass: the environment map behind the box (shaders/background.frag).
 std::string backgroundVertexSource();
 std::string backgroundFragmentSource();
+// The view transform pass (shaders/display_transform.frag) over OpenColorIO's GLSL, which
+// defines `vec4 cslfDisplay(vec4)` and its LUT samplers.
+std::string displayFragmentSource(const std::string& ocioFunctions);
 
 }  // namespace cslf

@@ -41,16 +41,28 @@ void writeExr(const std::filesystem::path& file, const Image& image) {
     writeWithOiio(file, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
 }
 
-void writePng(const std::filesystem::path& file, const Image& image) {
+namespace {
+template <class Encode>
+void writeRgb8(const std::filesystem::path& file, const Image& image, Encode encode) {
     std::vector<std::uint8_t> bytes(image.pixels.size() * 3);
     for (std::size_t k = 0; k < image.pixels.size(); ++k) {
         for (int c = 0; c < 3; ++c) {
             bytes[3 * k + c] =
-                static_cast<std::uint8_t>(std::lround(srgbEncode(image.pixels[k][c]) * 255.0f));
+                static_cast<std::uint8_t>(std::lround(encode(image.pixels[k][c]) * 255.0f));
         }
     }
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
     writeWithOiio(file, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+}  // namespace
+
+void writePng(const std::filesystem::path& file, const Image& image) {
+    writeRgb8(file, image, srgbEncode);
+}
+
+void writeDisplayPng(const std::filesystem::path& file, const Image& image) {
+    // NaN (a transform's output never is) would round to an unspecified code: 0
+    writeRgb8(file, image, [](float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); });
 }
 
 Image readImage(const std::filesystem::path& file) {

@@ -17,7 +17,9 @@ void requireSameSize(const Image& a, const Image& b) {
     }
 }
 
-double meanSquaredError(const Image& a, const Image& b, const std::vector<bool>* include = nullptr) {
+// encode: sRGB-encode (clamped) first; else the values are display-referred already.
+double meanSquaredError(const Image& a, const Image& b, const std::vector<bool>* include = nullptr,
+                        bool encode = true) {
     requireSameSize(a, b);
     double sum = 0.0;
     std::size_t count = 0;
@@ -25,7 +27,9 @@ double meanSquaredError(const Image& a, const Image& b, const std::vector<bool>*
         if (include && !(*include)[k]) continue;
         ++count;
         for (int c = 0; c < 3; ++c) {
-            const double d = double(srgbEncode(a.pixels[k][c])) - srgbEncode(b.pixels[k][c]);
+            const double d = encode ? double(srgbEncode(a.pixels[k][c])) - srgbEncode(b.pixels[k][c])
+                                    : double(std::clamp(a.pixels[k][c], 0.0f, 1.0f)) -
+                                          std::clamp(b.pixels[k][c], 0.0f, 1.0f);
             sum += d * d;
         }
     }
@@ -49,6 +53,10 @@ std::vector<double> luma(const Image& im) {
 double rmse(const Image& a, const Image& b) { return std::sqrt(meanSquaredError(a, b)); }
 
 double psnr(const Image& a, const Image& b) { return psnrOfMse(meanSquaredError(a, b)); }
+
+double displayPsnr(const Image& a, const Image& b) {
+    return psnrOfMse(meanSquaredError(a, b, nullptr, false));
+}
 
 double psnr(const Image& a, const Image& b, const std::vector<bool>& include) {
     if (include.size() != a.pixels.size()) throw Error("PSNR mask size differs from the image's");

@@ -6,6 +6,7 @@ add_executable(cslf_core_tests
   metrics_test.cpp
   camera_test.cpp
   depth_correction_test.cpp
+  display_transform_test.cpp
   edge_aware_test.cpp
   environment_map_test.cpp
   sample_grid_test.cpp

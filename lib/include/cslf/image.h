@@ -30,6 +30,8 @@ float srgbDecode(float encoded);
 // Both write to a temporary name and rename; both throw Error naming the file on failure.
 void writeExr(const std::filesystem::path& file, const Image& image);
 void writePng(const std::filesystem::path& file, const Image& image);  // RGB, sRGB-encoded
+// RGB already display-referred (a view transform's output): clamped to [0, 1], quantised.
+void writeDisplayPng(const std::filesystem::path& file, const Image& image);
 Image readImage(const std::filesystem::path& file);  // any format OpenImageIO reads, as RGBA
 // One channel by name (e.g. "Z", the ray depth of a truth or view EXR), row-major; throws Error
 // naming the file and its channels when it has none of that name.

@@ -13,6 +13,9 @@ double psnr(const Image& a, const Image& b);
 // PSNR over the pixels where include[k] is true (same layout as Image::pixels); +inf when they
 // agree exactly or none is included.
 double psnr(const Image& a, const Image& b, const std::vector<bool>& include);
+// PSNR over R, G, B of images already display-referred (a view transform's output,
+// DisplayTransform::apply), clamped to [0, 1] and compared as they are.
+double displayPsnr(const Image& a, const Image& b);
 // Root mean square error over R, G, B of the encoded values.
 double rmse(const Image& a, const Image& b);
 // SSIM (Wang et al. 2004): 11x11 Gaussian window, sigma 1.5, K1 = 0.01, K2 = 0.03, L = 1, on

@@ -1,0 +1,66 @@
+// A Blender view transform as OpenColorIO builds it from a config: scene-linear Rec.709 in,
+// display-referred values out (docs/conventions.md, "Colour"). The CPU applies it through
+// OCIO's CPU processor; the GPU through the GLSL and LUTs this gives (player/display_pass.h).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "cslf/colour_settings.h"
+#include "cslf/image.h"
+
+namespace cslf {
+
+// One lookup table of the GPU shader, as OCIO's GpuShaderDesc hands it over.
+struct DisplayLut {
+    std::string sampler;  // the GLSL sampler uniform's name
+    int dimensions = 1;   // 1 (width values), 2 (a 1D table wrapped into width x height), 3
+    int width = 0, height = 1, depth = 1;
+    int channels = 3;     // 1 (red) or 3 (RGB) floats per texel
+    bool linear = true;   // GL_LINEAR, else GL_NEAREST
+    std::vector<float> values;
+};
+
+// GLSL (version 4.x) declaring the LUT samplers and `vec4 NAME(vec4)`, and the LUTs' data.
+struct DisplayShader {
+    std::string glsl;
+    std::vector<DisplayLut> luts;
+};
+
+class DisplayTransform {
+public:
+    // Takes the first config of `configs` that loads with this OpenColorIO and has the
+    // display, view and look; the configs it skipped and why are in notes(). With none:
+    // throws Error listing them when `required`, else falls back to Standard (the sRGB curve
+    // of OCIO's own transforms, no config) and says so in notes().
+    static DisplayTransform load(const ColourSettings& wanted,
+                                 const std::vector<std::filesystem::path>& configs, bool required);
+
+    const ColourSettings& settings() const;
+    const std::filesystem::path& config() const;  // empty: the built-in Standard fallback
+    const std::vector<std::string>& notes() const;
+    std::vector<std::string> views() const;       // the views of the display, config order
+
+    // The transform of one scene-linear colour (exposure included).
+    glm::vec3 apply(glm::vec3 linear) const;
+    // Every pixel's RGB through apply(); alpha kept (coverage, or -1 for uncovered rays).
+    Image apply(const Image& linear) const;
+    // The GPU's part: the transform without the exposure, which the shader applies as a scale
+    // 2^exposure from a uniform so that the slider needs no new shader.
+    DisplayShader gpuShader(const std::string& functionName) const;
+    // Same settings and config as `other`, another view/look/exposure/gamma.
+    DisplayTransform with(const ColourSettings& settings) const;
+
+    float exposureScale() const;  // 2^exposure
+
+private:
+    struct State;
+    explicit DisplayTransform(std::shared_ptr<const State> state);
+    std::shared_ptr<const State> state_;
+};
+
+}  // namespace cslf
