@@ -96,6 +96,7 @@ void DisplayPass::resolve(GLuint target) const {
     for (std::size_t k = 0; k < luts_.size(); ++k) glBindTextureUnit(GLuint(lutUnits_[k]), luts_[k]);
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindTextureUnit(0, 0);  // the next frame renders into it: no texture bound and attached
 }
 
 }  // namespace cslf

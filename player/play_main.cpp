@@ -7,6 +7,7 @@
 //   (C and 6: files with depth)
 //   P: play the camera path     Home: back to the start view     F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
+//   the overlay's colour section: the Blender view transform (OpenColorIO) and exposure
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -25,8 +26,11 @@
 #include <imgui.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/display_transform.h"
 #include "cslf/error.h"
 #include "cslf/image.h"
+#include "cslf/ocio_config.h"
+#include "display_pass.h"
 #include "key_presses.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
@@ -48,6 +52,42 @@ struct Options {
     std::filesystem::path screenshot;
     std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
+    // The view transform: off (the plain sRGB curve) unless one of these is given.
+    std::string viewTransform, look = "None", display = "sRGB";
+    float exposure = 0.0f, gamma = 1.0f;
+    std::filesystem::path ocioConfig;
+    bool colourGiven = false;
+};
+
+// The colour the overlay switches: the config (Blender's, found as cslf-render finds it), the
+// views it offers, and the pass when a view transform is on.
+struct Colour {
+    DisplayTransform base;
+    std::unique_ptr<DisplayPass> pass;  // null: off
+    std::string error;                  // the last switch that failed, and why
+
+    explicit Colour(const Options& o)
+        : base(DisplayTransform::load(
+              {o.display, o.viewTransform.empty() ? "Standard" : o.viewTransform, o.look,
+               o.exposure, o.gamma},
+              o.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{o.ocioConfig},
+              o.colourGiven && (!o.ocioConfig.empty() || !o.viewTransform.empty()))) {
+        for (const std::string& n : base.notes()) std::fprintf(stderr, "cslf-play: note: %s\n", n.c_str());
+        if (o.colourGiven) pass = std::make_unique<DisplayPass>(base);
+    }
+    // Another view (and look: kept where the config has it for that view, else None).
+    void switchTo(const std::string& view, const std::string& look, float exposure) {
+        ColourSettings s = base.settings();
+        s.view = view;
+        s.look = look;
+        s.exposure = exposure;
+        try {
+            pass = std::make_unique<DisplayPass>(base.with(s));
+            error.clear();
+        } catch (const std::exception& e) {
+            error = e.what();
+        }
+    }
 };
 
 // GPU frame time without stalls: a ring of timer queries, read a few frames late.
@@ -156,6 +196,8 @@ int run(const Options& o) {
         std::unique_ptr<Loaded> loaded = load(o, o.scene);
         glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
         LightFieldRenderer renderer;
+        Colour colour(o);
+        float exposure = o.exposure;
         GpuTimer timer;
         PathPlayer path;
         if (!o.path.empty()) path.views = loadCameras(o.path);
@@ -273,10 +315,18 @@ int run(const Options& o) {
             if (const auto c = path.advance(dt)) nav.setView(*c);
 
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
-            glBindFramebuffer(GL_FRAMEBUFFER, 0);
-            glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
-            const bool drawn = renderer.draw(lf, camera, mode, loaded->background);
+            bool drawn = false;
+            if (colour.pass) {  // scene-linear frame, then the view transform into the window
+                colour.pass->setExposure(exposure);
+                colour.pass->bindScene(fbWidth, fbHeight);
+                drawn = renderer.draw(lf, camera, mode, loaded->background);
+                colour.pass->resolve(0);
+            } else {
+                glBindFramebuffer(GL_FRAMEBUFFER, 0);
+                glEnable(GL_FRAMEBUFFER_SRGB);
+                drawn = renderer.draw(lf, camera, mode, loaded->background);
+            }
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 
@@ -307,6 +357,29 @@ int run(const Options& o) {
                 ImGui::TextDisabled("depth-corrected: this light field has no depth");
             }
             if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+            // Blender's Color Management panel: view transform (or off: the plain sRGB curve,
+            // clipped at 1) and exposure
+            const std::string current = colour.pass ? colour.pass->transform().settings().view : "Off";
+            if (ImGui::BeginCombo("view transform", current.c_str())) {
+                if (ImGui::Selectable("Off (sRGB curve)", !colour.pass)) colour.pass.reset();
+                for (const std::string& v : colour.base.views()) {
+                    if (ImGui::Selectable(v.c_str(), colour.pass && v == current)) {
+                        const std::string look = colour.pass ? colour.pass->transform().settings().look : "None";
+                        colour.switchTo(v, look, exposure);
+                        if (!colour.error.empty()) colour.switchTo(v, "None", exposure);
+                    }
+                }
+                ImGui::EndCombo();
+            }
+            if (colour.pass) {
+                ImGui::SliderFloat("exposure (EV)", &exposure, -10.0f, 10.0f, "%+.2f");
+                const ColourSettings& cs = colour.pass->transform().settings();
+                ImGui::TextDisabled("look %s, gamma %.2f, %s", cs.look.c_str(), cs.gamma,
+                                    colour.pass->transform().config().empty()
+                                        ? "built-in sRGB (no Blender config found)"
+                                        : colour.pass->transform().config().filename().c_str());
+            }
+            if (!colour.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());
             ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                         fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
             if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
@@ -359,7 +432,18 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
+    const std::vector<std::string> colourFlags{"--view-transform", "--look", "--exposure", "--gamma",
+                                               "--display", "--ocio-config"};
+    app.add_option("--view-transform", o.viewTransform,
+                   "start with this Blender view transform (Standard, Filmic, AgX, False Color, ...)");
+    app.add_option("--look", o.look, "the view transform's look (default None)");
+    app.add_option("--exposure", o.exposure, "exposure in stops")->check(CLI::Range(-10.0f, 10.0f));
+    app.add_option("--gamma", o.gamma, "display gamma")->check(CLI::Range(0.01f, 100.0f));
+    app.add_option("--display", o.display, "display device (default sRGB)");
+    app.add_option("--ocio-config", o.ocioConfig, "OpenColorIO config (default: Blender's own)")
+        ->check(CLI::ExistingFile);
     CLI11_PARSE(app, argc, argv);
+    for (const std::string& flag : colourFlags) o.colourGiven |= app.count(flag) > 0;
     if (o.mode != "auto" && !parseInterp(o.mode)) {
         std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());
         return 1;
