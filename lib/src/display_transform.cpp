@@ -214,8 +214,11 @@ DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const
         unsigned edge = 0;
         OCIO::Interpolation interpolation{};
         desc->get3DTexture(i, texture, sampler, edge, interpolation);
+        // tetrahedral interpolation is OCIO's shader code over fetches at texel centres:
+        // the sampler's own filtering would read 8 texels for each one it uses
         DisplayLut lut{sampler, 3, int(edge), int(edge), int(edge), 3,
-                       interpolation != OCIO::INTERP_NEAREST, {}};
+                       interpolation != OCIO::INTERP_NEAREST &&
+                           interpolation != OCIO::INTERP_TETRAHEDRAL, {}};
         const float* values = nullptr;
         desc->get3DTextureValues(i, values);
         lut.values.assign(values, values + std::size_t(edge) * edge * edge * 3);
