@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "cslf/image.h"
 #include "cslf/light_field_file.h"
 #include "cslf/parallel.h"
+#include "progress_line.h"
 
 namespace fs = std::filesystem;
 using namespace cslf;
@@ -77,7 +79,21 @@ struct PackArgs {
     std::string dir, output, codec = "bc1", bc1Encoder = "squish", depth = "auto";
     int threads = 0;
     bool sanitize = false;
+    bool verbose = false;  // a line per view instead of the terminal's progress line
 };
+
+// "scene camera: eye x y z, target x y z, up x y z, fov 40 deg, 320x240" or "... none".
+std::string sceneCameraText(const LightFieldFile& f) {
+    if (!f.sceneCamera) return "scene camera: none";
+    const Camera& c = *f.sceneCamera;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "scene camera: eye %.9g %.9g %.9g, target %.9g %.9g %.9g, up %.9g %.9g %.9g, "
+                  "fov %.9g deg, %dx%d",
+                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y,
+                  c.up.z, c.fovDeg, c.width, c.height);
+    return text;
+}
 
 int runPack(const PackArgs& a) {
     const auto start = Clock::now();
@@ -119,13 +135,19 @@ int runPack(const PackArgs& a) {
     opt.captured = [&](int g) { return cap.captured(g); };
     // The environment map first: a bad one fails before the views are encoded.
     const EnvironmentMap environment = readCaptureEnvironment(cap, ropt, stats);
+    int captured = 0;
+    for (int g = 0; g < viewCount(cap.res); ++g) captured += cap.captured(g) ? 1 : 0;
+    std::optional<ProgressLine> progress(std::in_place, "packing", "views", captured, a.verbose);
     LightFieldFile f =
         encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
             const auto t0 = Clock::now();
             readCaptureView(cap, g, rgba, d, ropt, stats);
             readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+            progress->step(viewName(viewOfGlobalIndex(g, cap.res)));
         });
+    progress.reset();  // the line is cleared before the summary
     f.background = cap.background;
+    f.sceneCamera = cap.sceneCamera;
     if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
@@ -167,6 +189,7 @@ int runPack(const PackArgs& a) {
         std::printf("environment map %dx%d, RGB half float, %s\n", f.environmentWidth,
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
+    std::printf("%s\n", sceneCameraText(f).c_str());
     const ViewCounts n = countViews(f);
     const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
@@ -227,6 +250,7 @@ int runInfo(const std::string& file) {
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
     std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
                 double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
+    std::printf("%s\n", sceneCameraText(f).c_str());
     std::printf("checksums: ok\n");
     return 0;
 }
@@ -268,6 +292,7 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
                             {"codec", std::string(codecName(f.codec))},
                             {"world_colour", {f.background.r, f.background.g, f.background.b}}};
+    if (f.sceneCamera) extra["scene"] = {{"camera", cameraToJson(*f.sceneCamera)}};
     if (f.environmentWidth > 0) {
         extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},
                                 {"height", f.environmentHeight()}};
@@ -308,6 +333,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
+    packCmd->add_flag("--verbose", pack.verbose,
+                      "a line per view read (a terminal otherwise shows one progress line)");
 
     std::string infoFile;
     auto* infoCmd = app.add_subcommand("info", "print a .cslf file's header (checks checksums)");
