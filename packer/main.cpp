@@ -15,9 +15,11 @@
 #include <CLI/CLI.hpp>
 
 #include "cslf/capture_reader.h"
+#include "cslf/display_transform.h"
 #include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/light_field_file.h"
+#include "cslf/ocio_config.h"
 #include "cslf/parallel.h"
 #include "progress_line.h"
 
@@ -80,6 +82,8 @@ struct PackArgs {
     int threads = 0;
     bool sanitize = false;
     bool verbose = false;  // a line per view instead of the terminal's progress line
+    std::string colourEncoding = "auto";
+    float log2White = 0.0f;  // 0: where the capture's view transform reaches white
 };
 
 // "scene camera: eye x y z, target x y z, up x y z, fov 40 deg, 320x240" or "... none".
@@ -95,6 +99,59 @@ std::string sceneCameraText(const LightFieldFile& f) {
     return text;
 }
 
+// "colour: log2 codes over [-8, 4.0001] stops (white 16), view transform AgX, look None,
+// exposure +0 EV, gamma 1, display sRGB" (what is not recorded: "shown as Standard").
+std::string colourText(const LightFieldFile& f) {
+    std::string t = "colour: ";
+    if (f.codec == Codec::Rgba16f) t += "linear half floats";
+    else if (f.colourEncoding == ColourEncoding::Srgb) t += "sRGB codes of [0, 1]";
+    else {
+        char b[96];
+        std::snprintf(b, sizeof b, "log2 codes over [%.9g, %.9g] stops (white %.6g)", f.log2Range.low,
+                      f.log2Range.high, std::exp2(f.log2Range.high) - std::exp2(f.log2Range.low));
+        t += b;
+    }
+    if (!f.colour) return t + ", no view transform recorded (shown as Standard)";
+    char b[256];
+    std::snprintf(b, sizeof b, ", view transform %s, look %s, exposure %+.3g EV, gamma %.3g, display %s",
+                  f.colour->view.c_str(), f.colour->look.c_str(), f.colour->exposure, f.colour->gamma,
+                  f.colour->display.c_str());
+    return t + b;
+}
+
+// rgba8 / bc1 colour codes: auto takes log2 when the capture shows the scene through a view
+// transform other than Standard (its highlights above 1 stay visible), else sRGB; log2's white
+// is where that transform reaches display white (docs/format.md, "Colour encodings").
+void chooseColourEncoding(const PackArgs& a, const Capture& cap, EncodeOptions& opt) {
+    const auto encoding = parseColourEncoding(a.colourEncoding);
+    const bool log2 = a.colourEncoding == "auto"
+                          ? opt.codec != Codec::Rgba16f && cap.colour && cap.colour->view != "Standard"
+                          : encoding == ColourEncoding::Log2;
+    if (!log2) return;
+    if (opt.codec == Codec::Rgba16f) {
+        throw Error("--colour-encoding log2 is for rgba8 and bc1; rgba16f stays linear");
+    }
+    float white = a.log2White;
+    std::string from = "--log2-white";
+    if (white <= 0.0f && cap.colour) {
+        const DisplayTransform t =
+            DisplayTransform::load(*cap.colour, blenderConfigCandidates(cap.ocioConfig), false);
+        if (t.settings().view == cap.colour->view) {
+            white = t.sceneWhite();
+            from = "where " + cap.colour->view + " of " + t.config().string() + " reaches white";
+        } else {
+            for (const std::string& n : t.notes()) std::cerr << "cslf-pack: note: " << n << "\n";
+        }
+    }
+    if (white <= 0.0f) {
+        white = 16.0f;
+        from = "Filmic's and AgX's white (the capture's view transform cannot be loaded here)";
+    }
+    opt.colourEncoding = ColourEncoding::Log2;
+    opt.log2Range = log2RangeForWhite(white);
+    std::printf("colour encoding: log2 up to %.6g scene-linear, %s\n", white, from.c_str());
+}
+
 int runPack(const PackArgs& a) {
     const auto start = Clock::now();
     const auto codec = parseCodec(a.codec);
@@ -108,6 +165,7 @@ int runPack(const PackArgs& a) {
     else throw Error("unknown BC1 encoder \"" + a.bc1Encoder + "\"");
 
     const Capture cap = openCapture(a.dir);
+    chooseColourEncoding(a, cap, opt);
     // auto: BC4 at half resolution (full where W is odd): at the bytes of binary16 at W/4 it
     // measured +0.45 dB (Cornell) and +0.74 dB (open scene) for DBLI over it, and above
     // binary16 at W/2, which takes four times the bytes (docs/format.md)
@@ -148,6 +206,7 @@ int runPack(const PackArgs& a) {
     progress.reset();  // the line is cleared before the summary
     f.background = cap.background;
     f.sceneCamera = cap.sceneCamera;
+    f.colour = cap.colour;
     if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
@@ -189,7 +248,7 @@ int runPack(const PackArgs& a) {
         std::printf("environment map %dx%d, RGB half float, %s\n", f.environmentWidth,
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
-    std::printf("%s\n", sceneCameraText(f).c_str());
+    std::printf("%s\n%s\n", sceneCameraText(f).c_str(), colourText(f).c_str());
     const ViewCounts n = countViews(f);
     const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
@@ -250,7 +309,7 @@ int runInfo(const std::string& file) {
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
     std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
                 double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
-    std::printf("%s\n", sceneCameraText(f).c_str());
+    std::printf("%s\n%s\n", sceneCameraText(f).c_str(), colourText(f).c_str());
     std::printf("checksums: ok\n");
     return 0;
 }
@@ -331,6 +390,14 @@ int main(int argc, char** argv) {
                         "depth section: auto (bc4-half if the views have Z), full, half, quarter "
                         "(binary16), bc4, bc4-half (BC4 at W, W/2), none")
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
+    packCmd->add_option("--colour-encoding", pack.colourEncoding,
+                        "rgba8 / bc1 colour: auto (log2 when the capture's view transform is not "
+                        "Standard), srgb (clipped at 1), log2 (up to the view transform's white)")
+        ->check(CLI::IsMember({"auto", "srgb", "log2"}));
+    packCmd->add_option("--log2-white", pack.log2White,
+                        "log2: the scene-linear value stored as white (default: where the view "
+                        "transform reaches display white)")
+        ->check(CLI::Range(0.01f, 4096.0f));
     packCmd->add_flag("--sanitize", pack.sanitize,
                       "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
     packCmd->add_flag("--verbose", pack.verbose,

@@ -12,13 +12,14 @@ std::string lightFieldVertexSource() {
 }
 
 std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment,
-                                     bool uniformGrid, bool bc4Depth) {
+                                     bool uniformGrid, bool bc4Depth, bool log2Codes) {
     return std::string(\"#version 450 core\\n#define CSLF_MODE \") + std::to_string(mode) +
            \"\\n#define CSLF_VOLUME \" + (volumeLayout ? \"1\" : \"0\") +
            \"\\n#define CSLF_SPARSE \" + (sparse ? \"1\" : \"0\") +
            \"\\n#define CSLF_ENVIRONMENT \" + (environment ? \"1\" : \"0\") +
            \"\\n#define CSLF_UNIFORM_GRID \" + (uniformGrid ? \"1\" : \"0\") +
-           \"\\n#define CSLF_DEPTH_BC4 \" + (bc4Depth ? \"1\" : \"0\") + \"\\n\" +
+           \"\\n#define CSLF_DEPTH_BC4 \" + (bc4Depth ? \"1\" : \"0\") +
+           \"\\n#define CSLF_LOG2_CODES \" + (log2Codes ? \"1\" : \"0\") + \"\\n\" +
            k_common_box_glsl + k_interpolation_glsl + k_environment_glsl + k_light_field_frag +
            k_depth_correction_glsl + k_edge_aware_glsl;
 }

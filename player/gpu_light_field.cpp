@@ -193,10 +193,19 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
     : box_(file.box), res_(file.res), layout_(layout), formatName_(std::string(codecName(file.codec))) {
     GLenum internalFormat = GL_SRGB8_ALPHA8, type = GL_UNSIGNED_BYTE;
     std::size_t texelBytes = 4;
-    switch (file.codec) {
-        case Codec::Rgba8: break;
+    log2Codes_ = file.colourEncoding == ColourEncoding::Log2;
+    log2Range_ = {file.log2Range.low, file.log2Range.high};
+    switch (file.codec) {  // log2 codes: the sampler returns the codes, the shader decodes them
+        case Codec::Rgba8: internalFormat = log2Codes_ ? GL_RGBA8 : GL_SRGB8_ALPHA8; break;
         case Codec::Rgba16f: internalFormat = GL_RGBA16F; type = GL_HALF_FLOAT; texelBytes = 8; break;
-        case Codec::Bc1: internalFormat = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT; break;
+        case Codec::Bc1:
+            internalFormat = log2Codes_ ? GL_COMPRESSED_RGBA_S3TC_DXT1_EXT
+                                        : GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT;
+            break;
+    }
+    if (log2Codes_ && layout == GpuLayout::Volume) {
+        throw Error("the volume layout filters colour codes across views, which log2 codes "
+                    "(decoded before interpolation) cannot take; use the atlas layout");
     }
     if (file.depthResolution > 0 && file.depthCodec == DepthCodec::Bc4) {  // blocks, in slot order
         const int blocks = file.depthResolution / 4;

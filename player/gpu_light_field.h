@@ -65,6 +65,10 @@ public:
     // bytes), decoded in the shader; depthRange() the fractions' range.
     bool bc4Depth() const { return bc4Depth_; }
     glm::vec2 depthRange() const { return depthRange_; }
+    // rgba8 / bc1 log2 codes (docs/format.md): uploaded as unsigned normalised codes, decoded
+    // in the shader before interpolation; log2Range() the curve's stops. Atlas layout only.
+    bool log2Codes() const { return log2Codes_; }
+    glm::vec2 log2Range() const { return log2Range_; }
 
 private:
     void allocate(GLenum internalFormat, glm::ivec3 size);
@@ -95,6 +99,8 @@ private:
     GLuint depthTexture_ = 0;
     bool bc4Depth_ = false;
     glm::vec2 depthRange_{0.0f, 1.0f};
+    bool log2Codes_ = false;
+    glm::vec2 log2Range_{0.0f};
 };
 
 }  // namespace cslf

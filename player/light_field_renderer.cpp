@@ -30,7 +30,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false);  // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false, false);  // a shader that does not compile fails here
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -41,15 +41,18 @@ LightFieldRenderer::~LightFieldRenderer() {
 }
 
 const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
-                                            bool environment, bool uniformGrid, bool bc4Depth) {
+                                            bool environment, bool uniformGrid, bool bc4Depth,
+                                            bool log2Codes) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
     bc4Depth = bc4Depth && needsDepth(mode);  // the other modes do not read depth: one program
     std::unique_ptr<GlProgram>& p =
-        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0][bc4Depth ? 1 : 0];
+        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0]
+                 [bc4Depth ? 1 : 0][log2Codes ? 1 : 0];
     if (!p) {
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid, bc4Depth));
+                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid,
+                                                                 bc4Depth, log2Codes));
     }
     return *p;
 }
@@ -111,7 +114,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr,
-                                    lf.resolution().uniform(), lf.bc4Depth());
+                                    lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes());
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
@@ -141,6 +144,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
         glUniform3fv(prog.uniform("uBackground"), 1, &world.colour[0]);
     }
     glUniform1i(prog.uniform("uAtlas"), 0);
+    if (lf.log2Codes()) glUniform2fv(prog.uniform("uLog2Range"), 1, &lf.log2Range()[0]);
     glUniform1i(prog.uniform("uVolume"), 1);
     glUniform1i(prog.uniform("uViewTable"), 2);
     if (needsDepth(mode)) {
@@ -169,7 +173,7 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     // Compiled on first use: not part of a frame.
     program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
-            lf.bc4Depth());
+            lf.bc4Depth(), lf.log2Codes());
     if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();

@@ -41,13 +41,13 @@ public:
                         DisplayPass* display = nullptr);
 
 private:
-    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth), compiled on
-    // first use.
+    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth, log2
+    // codes), compiled on first use.
     const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
-                             bool bc4Depth);
+                             bool bc4Depth, bool log2Codes);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
     void drawEnvironment(const Camera& camera, const GpuEnvironment& environment);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2];
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2][2];
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;

@@ -34,7 +34,9 @@ GpuLayout resolveLayout(LayoutChoice choice, const LightFieldSource& source) {
         case LayoutChoice::Volume: return GpuLayout::Volume;
         case LayoutChoice::Auto: break;
     }
-    const bool compressed = source.file && isBlockCodec(source.file->codec);
+    // block codecs and log2 codes need the atlas (GpuLightField)
+    const bool compressed = source.file && (isBlockCodec(source.file->codec) ||
+                                            source.file->colourEncoding == ColourEncoding::Log2);
     const Resolution res = source.file ? source.file->res : source.exact->resolution();
     return !compressed && volumeLayoutFits(res) ? GpuLayout::Volume : GpuLayout::Atlas;
 }

@@ -10,9 +10,10 @@ std::string lightFieldVertexSource();
 // The fragment shader specialised for an interpolation mode (0..10, Interp's order), a layout,
 // whether views go through the view table (sparse) or slot g is view g (dense), whether the
 // world is an environment map or one colour, and whether every face has N x N samples.
-// bc4Depth: the depth texture holds BC4 blocks (docs/format.md, decoded in the shader).
+// bc4Depth: the depth texture holds BC4 blocks (docs/format.md, decoded in the shader);
+// log2Codes: the atlas holds rgba8 / bc1 log2 codes, decoded in the shader.
 std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment,
-                                     bool uniformGrid, bool bc4Depth);
+                                     bool uniformGrid, bool bc4Depth, bool log2Codes);
 // The background pass: the environment map behind the box (shaders/background.frag).
 std::string backgroundVertexSource();
 std::string backgroundFragmentSource();

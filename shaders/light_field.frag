@@ -78,6 +78,19 @@ uint viewSlot(int pair, int i, int j) {
     return kSparse ? texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r : uint(g);
 }
 
+#if CSLF_LOG2_CODES
+// rgba8 / bc1 log2 codes (docs/format.md, "Colour encodings"), decoded texel by texel before
+// the bilinear weights, as GL decodes sRGB codes and as the CPU reference reads every codec.
+uniform vec2 uLog2Range;  // low, high stops
+vec4 decodeCodes(vec4 c) {
+    return vec4(exp2(uLog2Range.x + c.rgb * (uLog2Range.y - uLog2Range.x)) - exp2(uLog2Range.x), c.a);
+}
+vec4 atlasTexel(ivec2 tile, int layer, ivec2 xy) {
+    xy = clamp(xy, ivec2(0), ivec2(uSpatial - 1));
+    return decodeCodes(texelFetch(uAtlas, ivec3(tile * uSpatial + xy, layer), 0));
+}
+#endif
+
 vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     uint slot = viewSlot(pair, i, j);
     if (kSparse && slot >= kMissingView) return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
@@ -87,10 +100,23 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     int layer = int(layerAndTile.x);
     if (nearest) {
         ivec2 xy = clamp(ivec2(floor(st * float(uSpatial))), ivec2(0), ivec2(uSpatial - 1));
+#if CSLF_LOG2_CODES
+        return atlasTexel(tile, layer, xy);
+#else
         return texelFetch(uAtlas, ivec3(tile * uSpatial + xy, layer), 0);
+#endif
     }
+#if CSLF_LOG2_CODES
+    vec2 p = tileTexel(st) - 0.5;  // texel centres at integers, clamped to the view's edge
+    ivec2 base = ivec2(floor(p));
+    vec2 f = p - vec2(base);
+    vec4 below = mix(atlasTexel(tile, layer, base), atlasTexel(tile, layer, base + ivec2(1, 0)), f.x);
+    vec4 above = mix(atlasTexel(tile, layer, base + ivec2(0, 1)), atlasTexel(tile, layer, base + ivec2(1, 1)), f.x);
+    return mix(below, above, f.y);
+#else
     vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);
     return texture(uAtlas, vec3(tc, float(layer)));
+#endif
 }
 
 // Volume: tile (row base of the pair + j), slice coordinate a along u (sample i at a = i),

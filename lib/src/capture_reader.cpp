@@ -175,6 +175,42 @@ std::unique_ptr<OIIO::ImageInput> openExr(const fs::path& file, int width, ExrCh
 
 }  // namespace
 
+namespace {
+
+// "render.colour_management" (docs/capture.md): the names as strings, exposure and gamma as
+// numbers; a capture made before it was recorded has none of it.
+void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
+    const auto text = [&](const char* key, const std::string& otherwise) {
+        const auto it = cm.find(key);
+        if (it == cm.end() || it->is_null()) return otherwise;
+        if (!it->is_string()) {
+            fail(mf, std::string("\"render.colour_management.") + key + "\" must be a string, got " +
+                         typeName(*it));
+        }
+        return it->get<std::string>();
+    };
+    const auto number = [&](const char* key, double otherwise) {
+        const auto it = cm.find(key);
+        if (it == cm.end() || it->is_null()) return otherwise;
+        if (!it->is_number() || !std::isfinite(it->get<double>())) {
+            fail(mf, std::string("\"render.colour_management.") + key +
+                         "\" must be a finite number, got " + typeName(*it));
+        }
+        return it->get<double>();
+    };
+    ColourSettings c;
+    c.view = text("view_transform", "");
+    if (c.view.empty()) return;
+    c.display = text("display_device", c.display);
+    c.look = text("look", c.look);
+    c.exposure = float(number("exposure", 0.0));
+    c.gamma = float(number("gamma", 1.0));
+    cap.colour = c;
+    cap.ocioConfig = text("ocio_config", "");
+}
+
+}  // namespace
+
 Capture openCapture(const fs::path& dirIn) {
     Capture cap;
     cap.dir = dirIn;
@@ -292,6 +328,11 @@ Capture openCapture(const fs::path& dirIn) {
     if (const auto scene = man.find("scene"); scene != man.end() && scene->is_object()) {
         if (const auto it = scene->find("camera"); it != scene->end() && !it->is_null()) {
             cap.sceneCamera = cameraFromJson(*it, mf.string() + ": \"scene.camera\"");
+        }
+    }
+    if (const auto render = man.find("render"); render != man.end() && render->is_object()) {
+        if (const auto it = render->find("colour_management"); it != render->end() && it->is_object()) {
+            readColourManagement(mf, *it, cap);
         }
     }
     if (const auto it = man.find("environment"); it != man.end() && !it->is_null()) {

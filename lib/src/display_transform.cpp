@@ -161,6 +161,21 @@ std::vector<std::string> DisplayTransform::views() const {
 
 float DisplayTransform::exposureScale() const { return std::exp2(state_->settings.exposure); }
 
+float DisplayTransform::sceneWhite() const {
+    const auto white = [&](double stops) {
+        const glm::vec3 c = apply(glm::vec3(float(std::exp2(stops))));
+        return std::min(c.r, std::min(c.g, c.b)) >= 0.999f;
+    };
+    double lo = -8.0, hi = 12.0;
+    if (white(lo)) return float(std::exp2(lo));
+    if (!white(hi)) return float(std::exp2(hi));
+    for (int k = 0; k < 40; ++k) {  // 20 stops / 2^40: far below a float's step
+        const double mid = 0.5 * (lo + hi);
+        (white(mid) ? hi : lo) = mid;
+    }
+    return float(std::exp2(hi));
+}
+
 glm::vec3 DisplayTransform::apply(glm::vec3 linear) const {
     glm::vec3 c = linear * exposureScale();
     state_->cpu->applyRGB(&c[0]);

@@ -1,6 +1,8 @@
 #include "header_extension.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "byte_fields.h"
 #include "checksum_policy.h"
@@ -19,8 +21,18 @@ constexpr std::size_t kCameraEye = 16;     // f64[3]
 constexpr std::size_t kCameraTarget = 40;  // f64[3]
 constexpr std::size_t kCameraUp = 64;      // f64[3]
 constexpr std::size_t kCameraFov = 88;     // f64, vertical, degrees
-constexpr std::size_t kUsedEnd = 96;       // bytes 96..251 are zero in version 5
+constexpr std::size_t kCameraEnd = 96;     // bytes 96..251 are zero in version 5
+// Version 6: colour.
+constexpr std::size_t kColourEncoding = 96;  // u32: ColourEncoding
+constexpr std::size_t kLog2Range = 100;      // f32[2]: low, high stops (log2 only)
+constexpr std::size_t kExposure = 108;       // f32
+constexpr std::size_t kGamma = 112;          // f32
+// Names: UTF-8, NUL-padded, at least one NUL; an empty view transform: none recorded.
+constexpr std::size_t kDisplay = 116, kDisplaySize = 32;
+constexpr std::size_t kView = 148, kViewSize = 48;
+constexpr std::size_t kLook = 196, kLookSize = 56;
 constexpr std::size_t kCrc = 252;          // u32: CRC-32 of bytes 0..251
+static_assert(kLook + kLookSize == kCrc);
 
 constexpr std::uint32_t kNoCamera = 0;
 constexpr std::uint32_t kPerspectiveCamera = 1;
@@ -30,6 +42,46 @@ void writeVec(FieldWriter& w, std::size_t at, const glm::dvec3& v) {
 }
 glm::dvec3 readVec(const FieldReader& r, std::size_t at) {
     return {r.f64(at), r.f64(at + 8), r.f64(at + 16)};
+}
+
+void writeName(std::byte* out, std::size_t size, const std::string& text, const char* field) {
+    if (text.size() >= size || text.find('\0') != std::string::npos) {
+        throw Error(std::string("light field file: ") + field + " '" + text + "' is longer than " +
+                    std::to_string(size - 1) + " bytes of UTF-8");
+    }
+    std::memcpy(out, text.data(), text.size());
+}
+
+// Whether s is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+bool validUtf8(const std::string& s) {
+    for (std::size_t k = 0; k < s.size();) {
+        const auto b = static_cast<unsigned char>(s[k]);
+        const std::size_t n = b < 0x80 ? 1 : (b >> 5) == 6 ? 2 : (b >> 4) == 14 ? 3 : (b >> 3) == 30 ? 4 : 0;
+        if (n == 0 || k + n > s.size()) return false;
+        std::uint32_t cp = n == 1 ? b : b & (0x7Fu >> n);
+        for (std::size_t i = 1; i < n; ++i) {
+            const auto c = static_cast<unsigned char>(s[k + i]);
+            if ((c >> 6) != 2) return false;
+            cp = (cp << 6) | (c & 0x3Fu);
+        }
+        const std::uint32_t least[5] = {0, 0, 0x80, 0x800, 0x10000};
+        if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+        k += n;
+    }
+    return true;
+}
+
+std::string readName(std::span<const std::byte, kHeaderExtensionSize> in, std::size_t at,
+                     std::size_t size, const std::string& name, const char* field) {
+    const char* p = reinterpret_cast<const char*>(in.data() + at);
+    const std::size_t length = std::find(p, p + size, '\0') - p;
+    if (length == size) throw Error(name + ": " + field + " is not NUL-terminated");
+    if (std::any_of(p + length, p + size, [](char c) { return c != '\0'; })) {
+        throw Error(name + ": " + field + " has bytes after its terminating NUL");
+    }
+    std::string text(p, length);
+    if (!validUtf8(text)) throw Error(name + ": " + field + " is not UTF-8");
+    return text;
 }
 
 }  // namespace
@@ -47,24 +99,82 @@ void encodeHeaderExtension(const HeaderExtension& e, HeaderExtensionBytes out) {
         writeVec(w, kCameraUp, c.up);
         w.f64(kCameraFov, c.fovDeg);
     }
+    w.u32(kColourEncoding, static_cast<std::uint32_t>(e.colourEncoding));
+    if (e.colourEncoding == ColourEncoding::Log2) {
+        w.f32(kLog2Range, e.log2Range.low);
+        w.f32(kLog2Range + 4, e.log2Range.high);
+    }
+    if (e.colour) {
+        w.f32(kExposure, e.colour->exposure);
+        w.f32(kGamma, e.colour->gamma);
+        writeName(out.data() + kDisplay, kDisplaySize, e.colour->display, "display");
+        writeName(out.data() + kView, kViewSize, e.colour->view, "view transform");
+        writeName(out.data() + kLook, kLookSize, e.colour->look, "look");
+    }
     w.u32(kCrc, crc32(std::span<const std::byte>(out.data(), kCrc)));
 }
 
+namespace {
+
+// Version 6's fields: the colour encoding and its range, the colour management.
+void decodeColour(std::span<const std::byte, kHeaderExtensionSize> in, const std::string& name,
+                  HeaderExtension& e) {
+    const FieldReader r(in.data());
+    const std::uint32_t encoding = r.u32(kColourEncoding);
+    const float low = r.f32(kLog2Range), high = r.f32(kLog2Range + 4);
+    if (encoding == static_cast<std::uint32_t>(ColourEncoding::Log2)) {
+        if (!(low >= -kLog2RangeLimit && high <= kLog2RangeLimit && low < high)) {
+            throw Error(name + ": log2 colour range [" + std::to_string(low) + ", " +
+                        std::to_string(high) + "] is not low < high within [-24, 24]");
+        }
+        e.colourEncoding = ColourEncoding::Log2;
+        e.log2Range = {low, high};
+    } else if (encoding != static_cast<std::uint32_t>(ColourEncoding::Srgb)) {
+        throw Error(name + ": unknown colour encoding " + std::to_string(encoding));
+    } else if (r.u32(kLog2Range) != 0 || r.u32(kLog2Range + 4) != 0) {
+        throw Error(name + ": log2 colour range given without the log2 encoding");
+    }
+    ColourSettings c;
+    c.view = readName(in, kView, kViewSize, name, "view transform");
+    c.display = readName(in, kDisplay, kDisplaySize, name, "display");
+    c.look = readName(in, kLook, kLookSize, name, "look");
+    c.exposure = r.f32(kExposure);
+    c.gamma = r.f32(kGamma);
+    if (c.view.empty()) {
+        if (!c.display.empty() || !c.look.empty() || r.u32(kExposure) != 0 || r.u32(kGamma) != 0) {
+            throw Error(name + ": colour management fields given without a view transform");
+        }
+        return;
+    }
+    if (!(std::abs(c.exposure) <= 32.0f) || !(c.gamma > 0.0f && c.gamma <= 100.0f)) {
+        throw Error(name + ": colour management: exposure " + std::to_string(c.exposure) +
+                    " or gamma " + std::to_string(c.gamma) + " out of range (|exposure| <= 32, "
+                    "0 < gamma <= 100)");
+    }
+    e.colour = c;
+}
+
+}  // namespace
+
 HeaderExtension decodeHeaderExtension(std::span<const std::byte, kHeaderExtensionSize> in,
-                                      const std::string& name) {
+                                      const std::string& name, std::uint32_t version) {
     const FieldReader r(in.data());
     if (kVerifyChecksums && crc32(in.first(kCrc)) != r.u32(kCrc)) {
         throw Error(name + ": header extension checksum mismatch (corrupt file)");
     }
-    const auto zeroFrom = [&](std::size_t from) {
-        return std::all_of(in.begin() + std::ptrdiff_t(from), in.begin() + std::ptrdiff_t(kCrc),
+    const auto zero = [&](std::size_t from, std::size_t to) {
+        return std::all_of(in.begin() + std::ptrdiff_t(from), in.begin() + std::ptrdiff_t(to),
                            [](std::byte b) { return b == std::byte{0}; });
     };
-    if (!zeroFrom(kUsedEnd)) throw Error(name + ": header extension bytes 96..251 are not zero");
     HeaderExtension e;
+    if (version >= 6) {
+        decodeColour(in, name, e);
+    } else if (!zero(kCameraEnd, kCrc)) {
+        throw Error(name + ": header extension bytes 96..251 are not zero");
+    }
     const std::uint32_t kind = r.u32(kCameraKind);
     if (kind == kNoCamera) {
-        if (!zeroFrom(0)) throw Error(name + ": scene camera fields given without a camera");
+        if (!zero(0, kCameraEnd)) throw Error(name + ": scene camera fields given without a camera");
         return e;
     }
     if (kind != kPerspectiveCamera) {

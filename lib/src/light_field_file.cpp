@@ -138,7 +138,7 @@ constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r', '\n',
 // Versions 1 to 4: 256 bytes; version 5 adds the 256-byte extension (header_extension.h).
 constexpr std::size_t kBaseHeaderSize = 256;
 constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize;
-constexpr std::size_t headerSizeOf(std::uint32_t version) {
+constexpr std::size_t headerSizeOf(std::uint32_t version) {  // version 6: the same as 5
     return version >= 5 ? kHeaderSize : kBaseHeaderSize;
 }
 constexpr std::size_t kHeaderCrcOffset = 252;
@@ -376,7 +376,7 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         h.extension = decodeHeaderExtension(
             std::span<const std::byte, kHeaderExtensionSize>(bytes.data() + kHeaderExtensionOffset,
                                                              kHeaderExtensionSize),
-            name);
+            name, h.version);
     }
 
     if (actualSize < h.fileSize) {
@@ -393,6 +393,10 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
         }
     }
     if (!knownCodec(h.codec)) fail(name, "unknown codec " + str(h.codec));
+    if (h.extension.colourEncoding == ColourEncoding::Log2 &&
+        static_cast<Codec>(h.codec) == Codec::Rgba16f) {
+        fail(name, "the log2 colour encoding is for rgba8 and bc1, not rgba16f (linear)");
+    }
     if (h.layout != kLayoutAtlas) fail(name, "unknown layout " + str(h.layout));
     if (h.angular < 1 || h.angular > std::uint32_t(kMaxAngular)) {
         fail(name, "angular resolution " + str(h.angular) + " is outside 1.." + str(kMaxAngular));
@@ -518,6 +522,9 @@ LightFieldFile fromHeader(const Header& h, const std::string& name) {
     f.background = {h.background[0], h.background[1], h.background[2]};
     f.environmentWidth = int(h.environmentWidth);
     f.sceneCamera = h.extension.sceneCamera;
+    f.colourEncoding = h.extension.colourEncoding;
+    f.log2Range = h.extension.log2Range;
+    f.colour = h.extension.colour;
     return f;
 }
 
@@ -654,6 +661,12 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
     h.layerBytes = lf.layerBytes;
     if (lf.sceneCamera) lf.sceneCamera->validate("light field file: scene camera");
     h.extension.sceneCamera = lf.sceneCamera;
+    if (lf.colourEncoding == ColourEncoding::Log2 && lf.codec == Codec::Rgba16f) {
+        throw Error("light field file: the log2 colour encoding is for rgba8 and bc1, not rgba16f");
+    }
+    h.extension.colourEncoding = lf.colourEncoding;
+    h.extension.log2Range = lf.log2Range;
+    h.extension.colour = lf.colour;
     h.payloadOffset = kPayloadAlignment;
     h.payloadSize = lf.payload.size();
     h.payloadCrc = crc32(lf.payload);
@@ -866,14 +879,15 @@ TileRows tileRows(const LightFieldFile& f, TileLocation t) {
 std::size_t tileBytes(Codec codec, int w) { return std::size_t(layerByteSize(codec, std::uint64_t(w))); }
 
 // Encodes a W x W view into a contiguous tile of its codec.
-void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc1, std::byte* out) {
+void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc1,
+                const TexelCurve& curve, std::byte* out) {
     switch (codec) {
         case Codec::Rgba8:
             for (std::size_t p = 0; p < px.size(); ++p) {
                 const glm::vec4& v = px[p];
-                out[4 * p + 0] = std::byte(srgbEncode8(v.r));
-                out[4 * p + 1] = std::byte(srgbEncode8(v.g));
-                out[4 * p + 2] = std::byte(srgbEncode8(v.b));
+                out[4 * p + 0] = std::byte(curve.encode8(v.r));
+                out[4 * p + 1] = std::byte(curve.encode8(v.g));
+                out[4 * p + 2] = std::byte(curve.encode8(v.b));
                 out[4 * p + 3] = std::byte(unorm8(v.a));
             }
             break;
@@ -893,9 +907,9 @@ void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc
                             const glm::vec4& v = px[std::size_t(4 * by + r) * std::size_t(w) +
                                                     std::size_t(4 * bx + c)];
                             std::uint8_t* o = rgba + 4 * (4 * r + c);
-                            o[0] = srgbEncode8(v.r);
-                            o[1] = srgbEncode8(v.g);
-                            o[2] = srgbEncode8(v.b);
+                            o[0] = curve.encode8(v.r);
+                            o[1] = curve.encode8(v.g);
+                            o[2] = curve.encode8(v.b);
                             o[3] = unorm8(v.a);
                         }
                     }
@@ -909,13 +923,14 @@ void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc
 }
 
 // Decodes a contiguous tile of its codec into W x W pixels.
-void decodeTile(Codec codec, int w, const std::byte* in, std::span<glm::vec4> out) {
+void decodeTile(Codec codec, int w, const std::byte* in, const TexelCurve& curve,
+                std::span<glm::vec4> out) {
     switch (codec) {
         case Codec::Rgba8:
             for (std::size_t p = 0; p < out.size(); ++p) {
                 const std::byte* t = in + 4 * p;
-                out[p] = glm::vec4(srgbDecode8(std::uint8_t(t[0])), srgbDecode8(std::uint8_t(t[1])),
-                                   srgbDecode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
+                out[p] = glm::vec4(curve.decode8(std::uint8_t(t[0])), curve.decode8(std::uint8_t(t[1])),
+                                   curve.decode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
             }
             break;
         case Codec::Rgba16f:
@@ -934,7 +949,7 @@ void decodeTile(Codec codec, int w, const std::byte* in, std::span<glm::vec4> ou
                         for (int c = 0; c < 4; ++c) {
                             const std::uint8_t* p = rgba + 4 * (4 * r + c);
                             out[std::size_t(4 * by + r) * std::size_t(w) + std::size_t(4 * bx + c)] =
-                                glm::vec4(srgbDecode8(p[0]), srgbDecode8(p[1]), srgbDecode8(p[2]),
+                                glm::vec4(curve.decode8(p[0]), curve.decode8(p[1]), curve.decode8(p[2]),
                                           float(p[3]) / 255.0f);
                         }
                     }
@@ -1047,6 +1062,12 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
                     std::to_string((std::uint64_t(pages) * std::uint64_t(pageSize)) >> 20) +
                     " MiB; use a smaller N or W, or bc1");
     }
+    if (options.colourEncoding == ColourEncoding::Log2 && options.codec == Codec::Rgba16f) {
+        throw Error("the log2 colour encoding is for rgba8 and bc1; rgba16f stays linear");
+    }
+    const TexelCurve curve = options.colourEncoding == ColourEncoding::Log2
+                                 ? TexelCurve::log2(options.log2Range)
+                                 : TexelCurve::srgb();
     const int views = viewCount(res);
     const int w = res.spatial;
     const std::size_t w2 = std::size_t(w) * std::size_t(w);
@@ -1074,7 +1095,7 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         if (isEmptyView(rgba, depth)) return;
         e.state = 0;
         e.tile.resize(tileBytes(options.codec, w));
-        encodeTile(options.codec, w, rgba, options.bc1, e.tile.data());
+        encodeTile(options.codec, w, rgba, options.bc1, curve, e.tile.data());
         if (bc4) {
             e.fraction.resize(d2);
             depthFractions(box, res, viewOfGlobalIndex(g, res), w, dr, depth, e.fraction.data());
@@ -1101,6 +1122,8 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     f.depthResolution = dr;
     f.depthCodec = bc4 ? DepthCodec::Bc4 : DepthCodec::Half;
     if (bc4) f.depthRange = {lo, hi};
+    f.colourEncoding = options.colourEncoding;
+    if (f.colourEncoding == ColourEncoding::Log2) f.log2Range = options.log2Range;
     f.viewSlots.resize(std::size_t(views));
     std::uint32_t stored = 0;
     for (int g = 0; g < views; ++g) {
@@ -1140,9 +1163,12 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     return f;
 }
 
-LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, DepthCodec depthCodec) {
+LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, DepthCodec depthCodec,
+                                ColourEncoding colourEncoding, Log2Range log2Range) {
     EncodeOptions options;
     options.codec = codec;
+    options.colourEncoding = colourEncoding;
+    options.log2Range = log2Range;
     options.depthCodec = depthCodec;
     options.threads = threads;
     options.depthDivisor = lf.hasDepth() ? lf.spatial() / lf.depthResolution() : 0;
@@ -1166,6 +1192,10 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, 
                        });
 }
 
+TexelCurve LightFieldFile::texelCurve() const {
+    return colourEncoding == ColourEncoding::Log2 ? TexelCurve::log2(log2Range) : TexelCurve::srgb();
+}
+
 void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
     if (f.viewState(g) != ViewState::Stored) {
         std::fill(out.begin(), out.end(), glm::vec4(0.0f));
@@ -1178,7 +1208,7 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
     for (std::size_t row = 0; row < r.rows; ++row) {
         std::copy_n(layer + row * r.layerRowBytes, r.rowBytes, tile.data() + row * r.rowBytes);
     }
-    decodeTile(f.codec, f.res.spatial, tile.data(), out);
+    decodeTile(f.codec, f.res.spatial, tile.data(), f.texelCurve(), out);
 }
 
 LightField decodeLightField(const LightFieldFile& f, int threads) {

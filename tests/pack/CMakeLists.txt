@@ -3,6 +3,7 @@
 # directories written from analytic light fields, so no Blender is needed).
 add_executable(cslf_pack_tests
   codec_test.cpp
+  colour_format_test.cpp
   format_test.cpp
   capture_reader_test.cpp
   cli_test.cpp

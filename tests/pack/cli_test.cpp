@@ -74,7 +74,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
-        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 5, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 6, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
         EXPECT_EQ(infoField(r.output, "empty views"), "24");

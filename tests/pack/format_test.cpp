@@ -251,7 +251,7 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
             });
         const std::vector<std::byte> bytes = serializeLightFieldFile(f);
         const LightFieldFile back = parseLightFieldFile(bytes, "mem");
-        EXPECT_EQ(back.formatVersion, 5u);
+        EXPECT_EQ(back.formatVersion, kLightFieldFileVersion);
         ASSERT_EQ(back.depthCodec, DepthCodec::Bc4);
         ASSERT_EQ(back.depthResolution, 8 / div);
         EXPECT_EQ(back.depthBlocks, f.depthBlocks);
@@ -565,7 +565,7 @@ TEST(RoundTrip, EnvironmentMapKeptToHalfPrecision) {
     const LightFieldFile f = withSky(64);
     writeLightFieldFile(dir / "sky.cslf", f);
     const LightFieldFile back = readLightFieldFile(dir / "sky.cslf");
-    EXPECT_EQ(back.formatVersion, 5u);
+    EXPECT_EQ(back.formatVersion, kLightFieldFileVersion);
     EXPECT_EQ(back.environmentWidth, 64);
     EXPECT_EQ(back.environmentHeight(), 32);
     EXPECT_EQ(back.environment, f.environment);
@@ -699,7 +699,9 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     b[300] ^= std::byte{0x01};
     EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"), std::string::npos) << parseError(b);
     EXPECT_NE(edited(256, 7).find("unknown scene camera kind 7"), std::string::npos);
-    EXPECT_NE(edited(400, 1).find("bytes 96..251 are not zero"), std::string::npos);
+    // byte 400 is inside version 6's display name (372..403), after its NUL
+    EXPECT_NE(edited(400, 1).find("display has bytes after its terminating NUL"), std::string::npos)
+        << edited(400, 1);
     EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"), std::string::npos);
     EXPECT_NE(edited(344 + 4, 0).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos)
         << edited(344 + 4, 0);  // the high word of 37.25: 0 makes a tiny fov
@@ -711,11 +713,11 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     put32(noCamera, 264, 5);  // a height without a camera
     test::fixExtensionCrc(noCamera);
     EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"), std::string::npos);
-    // Version 5 with version 4's header size, and a file that ends inside the extension.
+    // Version 6 with version 4's header size, and a file that ends inside the extension.
     b = good;
     put32(b, 12, 256);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("bad header size 256 (version 5 has 512)"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("bad header size 256 (version 6 has 512)"), std::string::npos) << parseError(b);
     const std::vector<std::byte> cut(good.begin(), good.begin() + 300);
     EXPECT_NE(parseError(cut).find("truncated"), std::string::npos) << parseError(cut);
     // The writer refuses a camera that the reader would refuse.

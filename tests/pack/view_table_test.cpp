@@ -75,7 +75,7 @@ TEST(VersionOne, FixturesDecodeLikeTheSameLightFieldInTheCurrentVersion) {
     }
     const LightFieldFile rgba8Now = parseLightFieldFile(serializeLightFieldFile(encodeLightField(matte(), Codec::Rgba8)), "v3");
     const LightFieldFile bc1Now = parseLightFieldFile(serializeLightFieldFile(matteBc1WithDepth()), "v3");
-    EXPECT_EQ(rgba8Now.formatVersion, 5u);
+    EXPECT_EQ(rgba8Now.formatVersion, kLightFieldFileVersion);
     EXPECT_EQ(rgba8Now.storedViews(), 88);  // the matte scene at N = 2 has 32 empty views
     EXPECT_EQ(bc1Now.storedViews(), 88);
     expectSamePixels(decodeLightField(rgba8), decodeLightField(rgba8Now));

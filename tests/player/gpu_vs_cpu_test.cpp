@@ -192,7 +192,10 @@ void forEachLayoutAndMode(const LightFieldFile& file, const Camera& camera, std:
                           const Check& check) {
     const LightField decoded = decodeLightField(file);
     for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
-        if (layout == GpuLayout::Volume && isBlockCodec(file.codec)) continue;
+        if (layout == GpuLayout::Volume &&
+            (isBlockCodec(file.codec) || file.colourEncoding == ColourEncoding::Log2)) {
+            continue;  // the atlas only (GpuLightField)
+        }
         const GpuLightField gpuLf(file, layout);
         LightFieldRenderer renderer;
         OffscreenTarget target(camera.width, camera.height);
@@ -221,6 +224,48 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
                         std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
                         std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
             expectPasses(r, mode, std::string(codecName(codec)));
+        });
+    }
+}
+
+// Log2 codes (docs/format.md, version 6) of a light field 8 times as bright, highlights up to
+// about 10: the shader decodes every texel before the bilinear weights, as the CPU decode does.
+// rgba8 agrees to float rounding (llvmpipe: 1.1e-4 of the value). BC1's palette thirds are the
+// GPU decoder's own rounding (llvmpipe truncates, the CPU rounds to nearest): one code apart,
+// 2^(12/255) - 1 = 3.3 % of the value (llvmpipe: 3.2e-2).
+TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
+    const auto scene = makeAnalyticScene("glossy");
+    LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
+    for (int g = 0; g < viewCount(lf.resolution()); ++g) {
+        for (glm::vec4& p : lf.view(viewOfGlobalIndex(g, lf.resolution()))) p = glm::vec4(glm::vec3(p) * 8.0f, p.a);
+    }
+    const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
+    const Interp modes[] = {Interp::NNI, Interp::BLI, Interp::CBSI, Interp::DBLI, Interp::EBLI};
+    for (Codec codec : {Codec::Rgba8, Codec::Bc1}) {
+        const LightFieldFile file =
+            encodeLightField(lf, codec, 0, DepthCodec::Bc4, ColourEncoding::Log2, log2RangeForWhite(16.0f));
+        forEachLayoutAndMode(file, camera, modes, [&](GpuLayout, Interp mode, const Image& gpu,
+                                                      const Rendering& cpu) {
+            // relative: the error of a code grows with its value
+            Image g = gpu, c = cpu.image;
+            float brightest = 0.0f;
+            for (std::size_t k = 0; k < g.pixels.size(); ++k) {
+                for (int ch = 0; ch < 3; ++ch) {
+                    brightest = std::max(brightest, c.pixels[k][ch]);
+                    const float scale = 1.0f / std::max(1.0f, c.pixels[k][ch]);
+                    g.pixels[k][ch] *= scale;
+                    c.pixels[k][ch] *= scale;
+                }
+            }
+            const double oneCode = std::exp2(12.0 / 255.0) - 1.0;
+            const Comparison r =
+                compare(g, c, camera, lf.box(), kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0));
+            std::printf("log2 %-6s %-5s compared %5d px, brightest %.2f, max relative error %.2e, "
+                        "%d over tolerance\n", std::string(codecName(codec)).c_str(),
+                        std::string(interpName(mode)).c_str(), r.compared, brightest, r.maxError,
+                        r.overTolerance);
+            EXPECT_GT(brightest, 4.0f);
+            expectPasses(r, mode, "log2 " + std::string(codecName(codec)));
         });
     }
 }

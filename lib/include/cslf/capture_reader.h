@@ -19,6 +19,7 @@
 
 #include "cslf/box.h"
 #include "cslf/camera.h"
+#include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/light_field_file.h"
@@ -51,6 +52,10 @@ struct Capture {
     int environmentWidth = 0;
     // "scene.camera": the scene's active camera when the capture ran, or none.
     std::optional<Camera> sceneCamera;
+    // "render.colour_management": how Blender showed the scene (view transform, look, exposure,
+    // gamma, display) and the OpenColorIO config it came from; none in captures without it.
+    std::optional<ColourSettings> colour;
+    std::filesystem::path ocioConfig;
     std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
                                      // a pair not captured has an empty file name
     // How to repair a damaged or missing view: the capture command with --verify, from the

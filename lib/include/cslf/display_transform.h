@@ -56,6 +56,10 @@ public:
     DisplayTransform with(const ColourSettings& settings) const;
 
     float exposureScale() const;  // 2^exposure
+    // The smallest scene-linear grey the transform shows as display white (every channel at
+    // least 0.999), exposure included, searched over [2^-8, 2^12]: what the log2 colour
+    // encoding's range must reach (1 for Standard, about 16 for Filmic and AgX).
+    float sceneWhite() const;
 
 private:
     struct State;

@@ -21,6 +21,8 @@
 #include "cslf/block_codec.h"
 #include "cslf/box.h"
 #include "cslf/camera.h"
+#include "cslf/colour_encoding.h"
+#include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/sample_grid.h"
@@ -37,7 +39,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 5;  // versions 1 to 4 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 6;  // versions 1 to 5 are still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -114,7 +116,14 @@ struct LightFieldFile {
     // The scene's active camera when it was captured, for players to start from (version 5;
     // none in older files and captures without a perspective scene camera).
     std::optional<Camera> sceneCamera;
+    // How rgba8 / bc1 codes map to colour (version 6; sRGB in older files and rgba16f).
+    ColourEncoding colourEncoding = ColourEncoding::Srgb;
+    Log2Range log2Range;  // ColourEncoding::Log2
+    // The scene's colour management as Blender showed its render (version 6; none in older
+    // files and captures without it: shown as Standard).
+    std::optional<ColourSettings> colour;
 
+    TexelCurve texelCurve() const;  // of rgba8 / bc1 codes
     int environmentHeight() const { return environmentWidth / 2; }
     int layerSize() const { return tilesPerSide * res.spatial; }  // texels per layer side
     int views() const { return viewCount(res); }
@@ -147,6 +156,9 @@ struct EncodeOptions {
     // Whether view g was captured; a view it says no to is stored as missing and its source
     // never asked. Unset: every view was captured.
     std::function<bool(int g)> captured;
+    // rgba8 / bc1 colour codes (colour_encoding.h); Log2 is refused for rgba16f.
+    ColourEncoding colourEncoding = ColourEncoding::Srgb;
+    Log2Range log2Range;
 };
 
 // Fills one view g: rgba gets W*W pixels, row-major, row 0 at t smallest, premultiplied
@@ -155,18 +167,20 @@ struct EncodeOptions {
 using ViewSource = std::function<void(int g, std::span<glm::vec4> rgba, std::span<float> depth)>;
 
 // Packs views into the atlas; the layout comes from chooseAtlasLayout for the stored views.
-// Values are clamped to the codec's range (negative to 0; rgba8/bc1 to [0, 1]; rgba16f to
-// +-65504); a NaN is stored as 0. A view whose every value is 0 after that clamp and whose
+// Values are clamped to the codec's range (negative to 0; rgba8/bc1 to [0, 1], or to the
+// log2 range's white; rgba16f to +-65504); a NaN is stored as 0. A view whose every value is 0 after that clamp and whose
 // depth is +inf everywhere is empty: not stored. Throws Error for a resolution the layout or
 // codec cannot hold.
 LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
                            const ViewSource& source);
 // Missing views of lf stay missing.
 LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads = 0,
-                                DepthCodec depthCodec = DepthCodec::Half);
+                                DepthCodec depthCodec = DepthCodec::Half,
+                                ColourEncoding colourEncoding = ColourEncoding::Srgb,
+                                Log2Range log2Range = {});
 
-// CPU decode: linear premultiplied RGBA (sRGB-decoded for rgba8 and bc1), what a GL sampler
-// returns for each texel; empty and missing views are zeros and carry their ViewState.
+// CPU decode: linear premultiplied RGBA (rgba8 and bc1 codes through the file's curve), what
+// the shader decodes from each texel before it interpolates; empty and missing views are zeros and carry their ViewState.
 LightField decodeLightField(const LightFieldFile& file, int threads = 0);
 // Depth as floats for every view, view g at g * depthResolution^2 (+inf for empty and missing
 // views); empty without depth. BC4 depth decodes to q times the texel's ray length (metres).
