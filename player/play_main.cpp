@@ -31,6 +31,7 @@
 #include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/ocio_config.h"
+#include "colour_flags.h"
 #include "display_pass.h"
 #include "key_presses.h"
 #include "light_field_renderer.h"
@@ -54,28 +55,21 @@ struct Options {
     bool overlay = true;  // F1 toggles it; --no-overlay starts without (clean screenshots)
     std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
-    // The view transform: off (the plain sRGB curve) unless one of these is given.
-    std::string viewTransform, look = "None", display = "sRGB";
-    float exposure = 0.0f, gamma = 1.0f;
-    std::filesystem::path ocioConfig;
-    bool colourGiven = false;
+    ColourFlags colour;
 };
 
 // The colour the overlay switches: the config (Blender's, found as cslf-render finds it), the
-// views it offers, and the pass when a view transform is on.
+// views it offers, and the pass when a view transform is on (colour_choice.h).
 struct Colour {
     DisplayTransform base;
     std::unique_ptr<DisplayPass> pass;  // null: off
     std::string error;                  // the last switch that failed, and why
 
-    explicit Colour(const Options& o)
-        : base(DisplayTransform::load(
-              {o.display, o.viewTransform.empty() ? "Standard" : o.viewTransform, o.look,
-               o.exposure, o.gamma},
-              o.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{o.ocioConfig},
-              o.colourGiven && (!o.ocioConfig.empty() || !o.viewTransform.empty()))) {
-        for (const std::string& n : base.notes()) std::fprintf(stderr, "cslf-play: note: %s\n", n.c_str());
-        if (o.colourGiven) pass = std::make_unique<DisplayPass>(base);
+    Colour(const Options& o, const LightFieldFile* file)
+        : Colour(chooseDisplayTransform(o.colour, file, "cslf-play")) {}
+    explicit Colour(std::optional<DisplayTransform> chosen)
+        : base(chosen ? *chosen : DisplayTransform::load({}, blenderConfigCandidates({}), false)) {
+        if (chosen) pass = std::make_unique<DisplayPass>(base);
     }
     // Another view (and look: kept where the config has it for that view, else None).
     void switchTo(const std::string& view, const std::string& look, float exposure) {
@@ -224,8 +218,8 @@ int run(const Options& o) {
         std::unique_ptr<Loaded> loaded = load(o, o.scene);
         glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
         LightFieldRenderer renderer;
-        Colour colour(o);
-        float exposure = o.exposure;
+        auto colour = std::make_unique<Colour>(o, loaded->source.file ? &*loaded->source.file : nullptr);
+        float exposure = colour->base.settings().exposure;
         GpuTimer timer;
         PathPlayer path;
         if (!o.path.empty()) path.views = loadCameras(o.path);
@@ -283,6 +277,9 @@ int run(const Options& o) {
             if (events.dropped) {  // a .cslf dropped on the window replaces the light field
                 try {
                     loaded = load(o, *events.dropped);
+                    // the new file's recorded view transform, the flags still overriding it
+                    colour = std::make_unique<Colour>(o, loaded->source.file ? &*loaded->source.file : nullptr);
+                    exposure = colour->base.settings().exposure;
                     glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
                     path = PathPlayer{};
                     nav = startView(*loaded);
@@ -362,11 +359,11 @@ int run(const Options& o) {
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
             timer.begin();
             bool drawn = false;
-            if (colour.pass) {  // scene-linear frame, then the view transform into the window
-                colour.pass->setExposure(exposure);
-                colour.pass->bindScene(fbWidth, fbHeight);
+            if (colour->pass) {  // scene-linear frame, then the view transform into the window
+                colour->pass->setExposure(exposure);
+                colour->pass->bindScene(fbWidth, fbHeight);
                 drawn = renderer.draw(lf, camera, mode, loaded->background);
-                colour.pass->resolve(0);
+                colour->pass->resolve(0);
             } else {
                 glBindFramebuffer(GL_FRAMEBUFFER, 0);
                 glEnable(GL_FRAMEBUFFER_SRGB);
@@ -403,7 +400,7 @@ int run(const Options& o) {
                     ImGui::TextDisabled("depth-corrected: this light field has no depth");
                 }
                 if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
-                colourControls(colour, exposure);
+                colourControls(*colour, exposure);
                 ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                             fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
                 if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
@@ -458,18 +455,8 @@ int main(int argc, char** argv) {
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
     app.add_flag("!--no-overlay", o.overlay, "start with the overlay hidden (F1 shows it)");
-    const std::vector<std::string> colourFlags{"--view-transform", "--look", "--exposure", "--gamma",
-                                               "--display", "--ocio-config"};
-    app.add_option("--view-transform", o.viewTransform,
-                   "start with this Blender view transform (Standard, Filmic, AgX, False Color, ...)");
-    app.add_option("--look", o.look, "the view transform's look (default None)");
-    app.add_option("--exposure", o.exposure, "exposure in stops")->check(CLI::Range(-10.0f, 10.0f));
-    app.add_option("--gamma", o.gamma, "display gamma")->check(CLI::Range(0.01f, 100.0f));
-    app.add_option("--display", o.display, "display device (default sRGB)");
-    app.add_option("--ocio-config", o.ocioConfig, "OpenColorIO config (default: Blender's own)")
-        ->check(CLI::ExistingFile);
+    addColourFlags(app, o.colour);
     CLI11_PARSE(app, argc, argv);
-    for (const std::string& flag : colourFlags) o.colourGiven |= app.count(flag) > 0;
     if (o.mode != "auto" && !parseInterp(o.mode)) {
         std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());
         return 1;

@@ -18,8 +18,9 @@
 #include "cslf/display_transform.h"
 #include "cslf/metrics.h"
 #include "cslf/error.h"
-#include "cslf/ocio_config.h"
 #include "cslf/reference_renderer.h"
+#include "colour_choice.h"
+#include "colour_flags.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
@@ -42,30 +43,8 @@ struct Options {
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
-    // The view transform: none (PNG through the plain sRGB curve) unless one of these is given.
-    std::string viewTransform, look = "None", display = "sRGB";
-    float exposure = 0.0f, gamma = 1.0f;
-    std::filesystem::path ocioConfig;  // else Blender's config found on this machine
-    bool colourGiven = false;
+    cslf::ColourFlags colour;
 };
-
-// The view transform the options ask for; notes (configs skipped, a fallback) on stderr.
-std::optional<cslf::DisplayTransform> displayTransform(const Options& o) {
-    using namespace cslf;
-    if (!o.colourGiven) return std::nullopt;
-    const ColourSettings wanted{o.display, o.viewTransform.empty() ? "Standard" : o.viewTransform,
-                                o.look, o.exposure, o.gamma};
-    const std::vector<std::filesystem::path> configs =
-        o.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{o.ocioConfig};
-    DisplayTransform t = DisplayTransform::load(wanted, configs, !o.ocioConfig.empty() ||
-                                                                     !o.viewTransform.empty());
-    for (const std::string& n : t.notes()) std::fprintf(stderr, "cslf-render: note: %s\n", n.c_str());
-    std::printf("view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s)\n",
-                t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
-                t.settings().gamma, t.settings().display.c_str(),
-                t.config().empty() ? "built-in sRGB, no config" : t.config().c_str());
-    return t;
-}
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
 // Cycles render (premultiplied RGBA) composited the way the light field's pixels are.
@@ -137,7 +116,8 @@ int run(const Options& o) {
                                       ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
                                   : source.file ? Background(source.file->background)
                                                 : Background(glm::vec3(0.0f));
-    const std::optional<DisplayTransform> transform = displayTransform(o);
+    const std::optional<DisplayTransform> transform =
+        chooseDisplayTransform(o.colour, source.file ? &*source.file : nullptr, "cslf-render");
     std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
@@ -322,22 +302,8 @@ int main(int argc, char** argv) {
     app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
     app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
-    const std::vector<std::string> colourFlags{"--view-transform", "--look", "--exposure", "--gamma",
-                                               "--display", "--ocio-config"};
-    app.add_option("--view-transform", o.viewTransform,
-                   "Blender view transform after shading: Standard, Filmic, AgX, False Color, ... "
-                   "(the OpenColorIO config's names); PNGs come out through it");
-    app.add_option("--look", o.look, "the view transform's look, e.g. 'AgX - Punchy' (default None)");
-    app.add_option("--exposure", o.exposure, "exposure in stops, before the view transform")
-        ->check(CLI::Range(-32.0f, 32.0f));
-    app.add_option("--gamma", o.gamma, "display gamma after it (Blender's Gamma)")
-        ->check(CLI::Range(0.01f, 100.0f));
-    app.add_option("--display", o.display, "display device (default sRGB)");
-    app.add_option("--ocio-config", o.ocioConfig,
-                   "OpenColorIO config (default: Blender's own found on this machine)")
-        ->check(CLI::ExistingFile);
+    cslf::addColourFlags(app, o.colour);
     CLI11_PARSE(app, argc, argv);
-    for (const std::string& flag : colourFlags) o.colourGiven |= app.count(flag) > 0;
     try {
         return run(o);
     } catch (const std::exception& e) {

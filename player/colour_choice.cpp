@@ -1,0 +1,36 @@
+#include "colour_choice.h"
+
+#include <cstdio>
+
+#include "cslf/ocio_config.h"
+
+namespace cslf {
+
+std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
+                                                       const LightFieldFile* file,
+                                                       const std::string& program) {
+    const bool recorded = file && file->colour;
+    const bool asked = flags.view || flags.look || flags.display || flags.exposure || flags.gamma ||
+                       !flags.ocioConfig.empty();
+    if ((!recorded && !asked) || flags.view == "none") return std::nullopt;
+    ColourSettings s = recorded ? *file->colour : ColourSettings{};
+    if (flags.view) s.view = *flags.view;
+    if (flags.look) s.look = *flags.look;
+    if (flags.display) s.display = *flags.display;
+    if (flags.exposure) s.exposure = *flags.exposure;
+    if (flags.gamma) s.gamma = *flags.gamma;
+    const std::vector<std::filesystem::path> configs =
+        flags.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{flags.ocioConfig};
+    DisplayTransform t = DisplayTransform::load(s, configs, flags.view || !flags.ocioConfig.empty());
+    for (const std::string& n : t.notes()) {
+        std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
+    }
+    std::printf("view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
+                t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
+                t.settings().gamma, t.settings().display.c_str(),
+                t.config().empty() ? "built-in sRGB, no config" : t.config().c_str(),
+                recorded ? ", as the file records it" : "");
+    return t;
+}
+
+}  // namespace cslf
