@@ -7,6 +7,8 @@
 // line also gives the error over the objects' pixels, over the edge band of the reference's
 // depth and the share of background pixels where the image draws something (phantoms);
 // --error-pictures DIR writes DIR/<image>_error.png: reference | image | 4 x |difference|.
+// With a view transform (--view-transform, ..., docs/conventions.md "View transforms") each line
+// also gives display_psnr_db: the PSNR of both images through it, what the artist sees.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cslf/colour_choice.h"
+#include "cslf/colour_flags.h"
 #include "cslf/image.h"
 #include "cslf/error.h"
 #include "cslf/metrics.h"
@@ -43,8 +47,12 @@ int main(int argc, char** argv) {
     app.add_option("--covered-in", coveredIn, "count only the pixels this render covers")->check(CLI::ExistingFile);
     app.add_option("--error-pictures", errorPictures,
                    "write FOLDER/<image>_error.png: reference | image | 4 x |difference| (sRGB)");
+    cslf::ColourFlags colour;
+    cslf::addColourFlags(app, colour);
     CLI11_PARSE(app, argc, argv);
     try {
+        const std::optional<cslf::DisplayTransform> transform =
+            cslf::chooseDisplayTransform(colour, nullptr, "cslf-compare", stderr);
         const auto composite = [&](cslf::Image im) {
             for (glm::vec4& p : im.pixels) {
                 p = glm::vec4(glm::vec3(p) + (1.0f - p.a) * glm::vec3(background[0], background[1], background[2]), p.a);
@@ -52,6 +60,8 @@ int main(int argc, char** argv) {
             return im;
         };
         const cslf::Image ref = composite(cslf::readImage(reference));
+        const std::optional<cslf::Image> refShown =
+            transform ? std::optional(transform->apply(ref)) : std::nullopt;
         const bool depth = cslf::hasChannel(reference, "Z");
         const std::vector<float> refDepth = depth ? cslf::readChannel(reference, "Z") : std::vector<float>{};
         std::vector<bool> include(ref.pixels.size(), true);
@@ -66,6 +76,9 @@ int main(int argc, char** argv) {
             if (im.width != ref.width || im.height != ref.height) throw cslf::Error(file + ": size differs from the reference's");
             std::string line = "{\"image\": \"" + file + "\", \"psnr_db\": " + number(cslf::psnr(im, ref, include)) +
                                ", \"ssim\": " + number(cslf::ssim(im, ref), "%.5f");
+            if (refShown) {
+                line += ", \"display_psnr_db\": " + number(cslf::displayPsnr(transform->apply(im), *refShown));
+            }
             if (depth) {
                 const cslf::ImageErrors e = cslf::measureErrors(im, ref, refDepth);
                 line += ", \"object_psnr_db\": " + number(e.objectPsnr) + ", \"edge_psnr_db\": " + number(e.edgePsnr) +

@@ -5,6 +5,7 @@ add_library(cslf
   src/atomic_file.cpp
   src/block_codec.cpp
   src/capture_reader.cpp
+  src/colour_choice.cpp
   src/colour_encoding.cpp
   src/depth_correction.cpp
   src/display_transform.cpp

@@ -25,7 +25,6 @@ add_custom_command(
   VERBATIM)
 
 add_library(cslf_gl STATIC
-  colour_choice.cpp
   display_pass.cpp
   egl_context.cpp
   gl_program.cpp

@@ -31,7 +31,7 @@
 #include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/ocio_config.h"
-#include "colour_flags.h"
+#include "cslf/colour_flags.h"
 #include "display_pass.h"
 #include "key_presses.h"
 #include "light_field_renderer.h"

@@ -3,6 +3,7 @@
 // files without it unless a flag asks, or with --view-transform none.
 #pragma once
 
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,9 +20,11 @@ struct ColourFlags {
 };
 
 // The transform, or none; notes (configs skipped, a fallback to Standard) go to stderr as
-// "PROGRAM: note: ...". Throws Error when a view asked for by flag has no config.
+// "PROGRAM: note: ...", the one line saying which transform to `summary`. Throws Error when a
+// view asked for by flag has no config.
 std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
                                                        const LightFieldFile* file,
-                                                       const std::string& program);
+                                                       const std::string& program,
+                                                       std::FILE* summary = stdout);
 
 }  // namespace cslf

@@ -1,4 +1,4 @@
-#include "colour_choice.h"
+#include "cslf/colour_choice.h"
 
 #include <cstdio>
 
@@ -8,7 +8,8 @@ namespace cslf {
 
 std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
                                                        const LightFieldFile* file,
-                                                       const std::string& program) {
+                                                       const std::string& program,
+                                                       std::FILE* summary) {
     const bool recorded = file && file->colour;
     const bool asked = flags.view || flags.look || flags.display || flags.exposure || flags.gamma ||
                        !flags.ocioConfig.empty();
@@ -25,7 +26,7 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
     for (const std::string& n : t.notes()) {
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
     }
-    std::printf("view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
+    std::fprintf(summary, "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
                 t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
                 t.settings().gamma, t.settings().display.c_str(),
                 t.config().empty() ? "built-in sRGB, no config" : t.config().c_str(),

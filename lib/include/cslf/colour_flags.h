@@ -1,4 +1,4 @@
-// The colour flags of cslf-render and cslf-play (docs/cli.md): each overrides one part of the
+// The colour flags of cslf-render, cslf-play and cslf-compare (docs/cli.md): each overrides one part of the
 // file's recorded colour management (colour_choice.h).
 #pragma once
 
@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "colour_choice.h"
+#include "cslf/colour_choice.h"
 
 namespace cslf {
 
