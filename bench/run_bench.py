@@ -161,8 +161,10 @@ def pack(capture_dir, codec, depth=DEPTH):
     text = run([os.path.join(BIN, "cslf-pack"), "pack", capture_dir, "-o", out, "--codec", codec,
                 "--depth", depth])
     mpix = re.search(r"([0-9.]+) Mpixel/s", text)
+    # log2 colour codes (a capture shown through Filmic or AgX, docs/format.md): atlas only
     return out, {"codec": codec, "file_bytes": os.path.getsize(out),
-                 "mpixel_per_s": float(mpix.group(1)) if mpix else None}
+                 "mpixel_per_s": float(mpix.group(1)) if mpix else None,
+                 "log2_codes": "colour encoding: log2" in text}
 
 
 def truth(scene_file, views, out, samples):
@@ -461,17 +463,20 @@ def report(results, outdir):
              "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s." %
              (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
              "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
-             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box. Frame time: "
+             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box; display dB: "
+             "PSNR through the scene's view transform (Filmic, AgX; the sRGB figure for Standard, "
+             "docs/conventions.md). Frame time: "
              "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where cslf-render trusts it, is "
              "gpu_timer_ms in results.json; llvmpipe's is not)." %
              (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
              "## Error against speed", "",
-             "| N | W | codec | layout | mode | frame ms | PSNR dB | SSIM | GPU MiB | Pareto |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM | GPU MiB | Pareto |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, p in sorted(enumerate(r["configurations"]), key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"], MODES.index(ip[1]["mode"]))):
-        lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.4f | %.1f | %s |" %
+        lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.2f | %.4f | %.1f | %s |" %
                      (p["N"], p["W"], p["codec"], p["layout"], p["mode"], p["frame_ms"], p["psnr_db"],
-                      p["ssim"], p["gpu_bytes"] / 2 ** 20, "yes" if i in r["pareto"] else ""))
+                      p.get("display_psnr_db", p["psnr_db"]), p["ssim"], p["gpu_bytes"] / 2 ** 20,
+                      "yes" if i in r["pareto"] else ""))
     lines += ["", "![error against speed](error_vs_speed.png)", "", "## Against path tracing", "",
               "| Cycles spp | s per frame | PSNR dB | SSIM |", "|---|---|---|---|"]
     for c in r["cycles_curve"]:
@@ -583,7 +588,7 @@ def main():
         for codec in plan["codecs"]:
             packed, info = pack(cap_dir, codec)
             cap["packs"].append(info)
-            layouts = ["atlas"] if codec == "bc1" else ["atlas", "volume"]
+            layouts = ["atlas"] if codec == "bc1" or info["log2_codes"] else ["atlas", "volume"]
             by_layout = {}
             for layout in layouts:
                 out = os.path.join(outdir, "renders", "N%d_W%d_%s_%s" % (n, w, codec, layout))
@@ -597,6 +602,8 @@ def main():
                          "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs])
                          if all("gpu_timer_ms" in x for x in rs) else None,
                          "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
+                         # through the file's view transform; without one it is the sRGB figure
+                         "display_psnr_db": mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
                          "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)
                     by_layout.setdefault(mode, {})[layout] = p

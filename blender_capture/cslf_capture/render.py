@@ -211,32 +211,22 @@ def to_ray_depth(planar, factor):
     return z.astype(np.float32)
 
 
-def srgb_encode(x):
-    x = np.clip(x, 0.0, 1.0)
-    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1.0 / 2.4) - 0.055)
-
-
-def png_bytes(img):
-    """An 8-bit RGB PNG of img (HxWx3 uint8), written with zlib (OpenImageIO's PNG writer
-    clashes with Blender's own libpng inside Blender)."""
-    import struct
-    import zlib
-    h, w = img.shape[:2]
-
-    def chunk(tag, data):
-        return (struct.pack(">I", len(data)) + tag + data
-                + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff))
-    raw = b"".join(b"\x00" + img[y].tobytes() for y in range(h))
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
-
-
-def write_png(path, rgba):
-    rgb = srgb_encode(rgba[:, :, :3].astype(np.float64))  # premultiplied over black
-    img = np.ascontiguousarray(np.clip(np.round(rgb * 255.0), 0, 255).astype(np.uint8))
+def write_display_png(scene, path):
+    """The render as Blender shows it, through the scene's view transform, look, exposure and
+    gamma: an 8-bit RGB PNG written by Blender itself (docs/conventions.md, "View transforms")."""
+    s = scene.render.image_settings
+    # 5.0 lists formats under a media type: the multilayer EXR of the renders is not an IMAGE
+    keys = (["media_type"] if hasattr(s, "media_type") else []) + ["file_format", "color_mode",
+                                                                     "color_depth"]
+    saved = [getattr(s, k) for k in keys]
     tmp = path[:-4] + ".tmp%d.png" % os.getpid()
-    with open(tmp, "wb") as f:
-        f.write(png_bytes(img))
+    try:
+        for k, v in zip(keys, (["IMAGE"] if keys[0] == "media_type" else []) + ["PNG", "RGB", "8"]):
+            setattr(s, k, v)
+        bpy.data.images["Render Result"].save_render(tmp, scene=scene)
+    finally:
+        for k, v in zip(keys, saved):
+            setattr(s, k, v)
     os.replace(tmp, path)
 
 
@@ -1039,7 +1029,7 @@ def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=No
         attrs = dict(meta)
         attrs["cslf.depth"] = "ray distance from the eye"
         write_view_exr(os.path.join(outdir, name + ".exr"), rgba, depth, "float", attrs)
-        write_png(os.path.join(outdir, name + ".png"), rgba)
+        write_display_png(scene, os.path.join(outdir, name + ".png"))
         t2 = time.time()
         rec = {"index": k, "name": name, "exr": name + ".exr", "png": name + ".png",
                "view": view, "render_s": round(t1 - t0, 4), "total_s": round(t2 - t0, 4),
@@ -1059,7 +1049,8 @@ def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=No
             "cycles": blender_scene.cycles_settings(scene),
             "denoising": denoising,
             "channels": ["R", "G", "B", "A", "Z"],
-            "png": "sRGB-encoded premultiplied RGB over black, 8 bit",
+            "png": "8-bit RGB through the scene's view transform, written by Blender",
+            "colour_management": blender_scene.colour_settings(scene),
             "total_s": round(time.time() - t_all, 3), "views": out}
     manifest.write_atomic(os.path.join(outdir, "truth.json"), info)
     log("cslf truth: %d views in %.1f s -> %s" % (len(views), time.time() - t_all, outdir))

@@ -14,6 +14,8 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
     const bool asked = flags.view || flags.look || flags.display || flags.exposure || flags.gamma ||
                        !flags.ocioConfig.empty();
     if ((!recorded && !asked) || flags.view == "none") return std::nullopt;
+    // a recorded plain Standard is the sRGB curve itself (within 1e-5): no pass to pay for
+    if (!asked && *file->colour == ColourSettings{}) return std::nullopt;
     ColourSettings s = recorded ? *file->colour : ColourSettings{};
     if (flags.view) s.view = *flags.view;
     if (flags.look) s.look = *flags.look;

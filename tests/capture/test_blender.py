@@ -757,6 +757,44 @@ class Truth(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+    def test_truth_pngs_come_out_through_the_scenes_view_transform(self):
+        # Standard at exposure 0 and +1: each PNG is Blender's sRGB view of its EXR, the second
+        # of twice the light (the old writer ignored the scene's colour management)
+        tmp = tempfile.mkdtemp(prefix="cslf_truth_cm_")
+        try:
+            blend = os.path.join(tmp, "marker.blend")
+            build_scene("marker", blend)
+            vp = os.path.join(tmp, "views.json")
+            with open(vp, "w") as f:
+                json.dump({"views": [{"eye": [0.3, -4.0, 0.1], "target": list(MARKER),
+                                      "up": [0, 0, 1], "fov_deg": 4, "width": 32,
+                                      "height": 24}]}, f)  # the marker fills the frame
+            for stops in (0, 1):
+                graded = os.path.join(tmp, "graded%d.blend" % stops)
+                run([BLENDER, "-b", "--factory-startup", blend, "--python-exit-code", "1",
+                     "--python-expr", "import bpy; s = bpy.context.scene; "
+                     "s.view_settings.view_transform = 'Standard'; s.view_settings.look = 'None'; "
+                     "s.view_settings.exposure = %d; bpy.ops.wm.save_as_mainfile(filepath=%r)"
+                     % (stops, graded)])
+                out = os.path.join(tmp, "truth%d" % stops)
+                run([BLENDER, "-b", "--factory-startup", graded, "--python-exit-code", "1",
+                     "--python", CLI, "--", "truth", "--views", vp, "-o", out, "--samples", "3"])
+                px, _ = read_exr(os.path.join(out, "view_000.exr"))
+                png = oiio.ImageBuf(os.path.join(out, "view_000.png")).get_pixels(oiio.FLOAT)
+                lin = np.clip(px[:, :, :3] * 2.0 ** stops, 0.0, 1.0)
+                want = np.where(lin <= 0.0031308, 12.92 * lin, 1.055 * lin ** (1 / 2.4) - 0.055)
+                # where the marker is lit and covered: Blender's sRGB within 2 codes
+                sel = (px[:, :, 3] > 0.999) & (px[:, :, :3].max(axis=2) > 0.02)
+                self.assertGreater(int(sel.sum()), 10)
+                err = np.abs(png[:, :, :3] - want)[sel].max()
+                self.assertLess(err, 2.0 / 255, stops)
+                with open(os.path.join(out, "truth.json")) as f:
+                    cm = json.load(f)["colour_management"]
+                self.assertEqual((cm["view_transform"], cm["exposure"]), ("Standard", stops))
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class Examples(unittest.TestCase):
     """The example builders build; the box fit encloses what camera rays see; the novel views
     lie outside the box."""

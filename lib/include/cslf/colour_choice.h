@@ -1,6 +1,7 @@
 // Which view transform the player and cslf-render apply: the file's recorded colour management
 // (version 6), each part overridden by its flag; none (the plain sRGB curve, clipped at 1) for
-// files without it unless a flag asks, or with --view-transform none.
+// files without it or with plain Standard (no look, exposure 0, gamma 1) unless a flag asks,
+// or with --view-transform none.
 #pragma once
 
 #include <cstdio>
