@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
             std::string line = "{\"image\": \"" + file + "\", \"psnr_db\": " + number(cslf::psnr(im, ref, include)) +
                                ", \"ssim\": " + number(cslf::ssim(im, ref), "%.5f");
             if (refShown) {
-                line += ", \"display_psnr_db\": " + number(cslf::displayPsnr(transform->apply(im), *refShown));
+                const double d = cslf::displayPsnr(transform->apply(im), *refShown);
+                line += ", \"display_psnr_db\": " + number(d);
             }
             if (depth) {
                 const cslf::ImageErrors e = cslf::measureErrors(im, ref, refDepth);

@@ -463,14 +463,16 @@ def report(results, outdir):
              "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s." %
              (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
              "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
-             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box; display dB: "
+             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box; "
+             "display dB: "
              "PSNR through the scene's view transform (Filmic, AgX; the sRGB figure for Standard, "
              "docs/conventions.md). Frame time: "
              "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where cslf-render trusts it, is "
              "gpu_timer_ms in results.json; llvmpipe's is not)." %
              (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
              "## Error against speed", "",
-             "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM | GPU MiB | Pareto |",
+             "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM | GPU MiB "
+             "| Pareto |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, p in sorted(enumerate(r["configurations"]), key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"], MODES.index(ip[1]["mode"]))):
         lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.2f | %.4f | %.1f | %s |" %
@@ -603,7 +605,8 @@ def main():
                          if all("gpu_timer_ms" in x for x in rs) else None,
                          "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
                          # through the file's view transform; without one it is the sRGB figure
-                         "display_psnr_db": mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
+                         "display_psnr_db":
+                             mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
                          "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)
                     by_layout.setdefault(mode, {})[layout] = p

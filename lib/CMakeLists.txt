@@ -34,7 +34,8 @@ pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
 target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES} Threads::Threads cslf_warnings)
+  PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES}
+          Threads::Threads cslf_warnings)
 # Where the checkout's official Blender builds (.venv/bpy-X.Y) keep their colour configs.
 set_source_files_properties(src/ocio_config.cpp PROPERTIES
                             COMPILE_DEFINITIONS "CSLF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

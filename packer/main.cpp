@@ -107,15 +107,17 @@ std::string colourText(const LightFieldFile& f) {
     else if (f.colourEncoding == ColourEncoding::Srgb) t += "sRGB codes of [0, 1]";
     else {
         char b[96];
-        std::snprintf(b, sizeof b, "log2 codes over [%.9g, %.9g] stops (white %.6g)", f.log2Range.low,
-                      f.log2Range.high, std::exp2(f.log2Range.high) - std::exp2(f.log2Range.low));
+        std::snprintf(b, sizeof b, "log2 codes over [%.9g, %.9g] stops (white %.6g)",
+                      f.log2Range.low, f.log2Range.high,
+                      std::exp2(f.log2Range.high) - std::exp2(f.log2Range.low));
         t += b;
     }
     if (!f.colour) return t + ", no view transform recorded (shown as Standard)";
     char b[256];
-    std::snprintf(b, sizeof b, ", view transform %s, look %s, exposure %+.3g EV, gamma %.3g, display %s",
-                  f.colour->view.c_str(), f.colour->look.c_str(), f.colour->exposure, f.colour->gamma,
-                  f.colour->display.c_str());
+    std::snprintf(b, sizeof b,
+                  ", view transform %s, look %s, exposure %+.3g EV, gamma %.3g, display %s",
+                  f.colour->view.c_str(), f.colour->look.c_str(), f.colour->exposure,
+                  f.colour->gamma, f.colour->display.c_str());
     return t + b;
 }
 
@@ -124,9 +126,9 @@ std::string colourText(const LightFieldFile& f) {
 // is where that transform reaches display white (docs/format.md, "Colour encodings").
 void chooseColourEncoding(const PackArgs& a, const Capture& cap, EncodeOptions& opt) {
     const auto encoding = parseColourEncoding(a.colourEncoding);
-    const bool log2 = a.colourEncoding == "auto"
-                          ? opt.codec != Codec::Rgba16f && cap.colour && cap.colour->view != "Standard"
-                          : encoding == ColourEncoding::Log2;
+    const bool shownThroughAView = cap.colour && cap.colour->view != "Standard";
+    const bool log2 = a.colourEncoding == "auto" ? opt.codec != Codec::Rgba16f && shownThroughAView
+                                                 : encoding == ColourEncoding::Log2;
     if (!log2) return;
     if (opt.codec == Codec::Rgba16f) {
         throw Error("--colour-encoding log2 is for rgba8 and bc1; rgba16f stays linear");

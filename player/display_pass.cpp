@@ -45,8 +45,8 @@ GLuint uploadLut(const DisplayLut& lut) {
 DisplayPass::DisplayPass(const DisplayTransform& transform)
     : transform_(transform), exposureScale_(transform.exposureScale()) {
     const DisplayShader shader = transform.gpuShader("cslfDisplay");
-    program_ = std::make_unique<GlProgram>(backgroundVertexSource(),
-                                           displayFragmentSource(shader.glsl));
+    program_ =
+        std::make_unique<GlProgram>(backgroundVertexSource(), displayFragmentSource(shader.glsl));
     program_->use();
     glUniform1i(program_->uniform("uScene"), 0);
     for (std::size_t k = 0; k < shader.luts.size(); ++k) {
@@ -72,7 +72,8 @@ void DisplayPass::bindScene(int width, int height) {
         glTextureStorage2D(scene_, 1, GL_RGBA32F, width, height);
         glCreateFramebuffers(1, &framebuffer_);
         glNamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, scene_, 0);
-        if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) !=
+            GL_FRAMEBUFFER_COMPLETE) {
             throw Error("cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
                         " float frame for the view transform");
         }
@@ -93,7 +94,9 @@ void DisplayPass::resolve(GLuint target) const {
     program_->use();
     glUniform1f(program_->uniform("uExposureScale"), exposureScale_);
     glBindTextureUnit(0, scene_);
-    for (std::size_t k = 0; k < luts_.size(); ++k) glBindTextureUnit(GLuint(lutUnits_[k]), luts_[k]);
+    for (std::size_t k = 0; k < luts_.size(); ++k) {
+        glBindTextureUnit(GLuint(lutUnits_[k]), luts_[k]);
+    }
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindTextureUnit(0, 0);  // the next frame renders into it: no texture bound and attached

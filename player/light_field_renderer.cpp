@@ -30,7 +30,8 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false, false);  // a shader that does not compile fails here
+    // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false, false);
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -51,8 +52,8 @@ const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool
                  [bc4Depth ? 1 : 0][log2Codes ? 1 : 0];
     if (!p) {
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid,
-                                                                 bc4Depth, log2Codes));
+                                        lightFieldFragmentSource(m, volume, sparse, environment,
+                                                                 uniformGrid, bc4Depth, log2Codes));
     }
     return *p;
 }

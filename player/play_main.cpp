@@ -95,7 +95,8 @@ void colourControls(Colour& colour, float& exposure) {
         for (const std::string& v : colour.base.views()) {
             if (ImGui::Selectable(v.c_str(), colour.pass && v == current)) {
                 // the look where the new view's config has it, else none
-                const std::string look = colour.pass ? colour.pass->transform().settings().look : "None";
+                const std::string look =
+                    colour.pass ? colour.pass->transform().settings().look : "None";
                 colour.switchTo(v, look, exposure);
                 if (!colour.error.empty()) colour.switchTo(v, "None", exposure);
             }
@@ -105,11 +106,14 @@ void colourControls(Colour& colour, float& exposure) {
     if (colour.pass) {
         ImGui::SliderFloat("exposure (EV)", &exposure, -10.0f, 10.0f, "%+.2f");
         const DisplayTransform& t = colour.pass->transform();
-        ImGui::TextDisabled("look %s, gamma %.2f, %s", t.settings().look.c_str(), t.settings().gamma,
+        ImGui::TextDisabled("look %s, gamma %.2f, %s", t.settings().look.c_str(),
+                            t.settings().gamma,
                             t.config().empty() ? "built-in sRGB (no Blender config found)"
                                                : t.config().c_str());
     }
-    if (!colour.error.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());
+    if (!colour.error.empty()) {
+        ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());
+    }
 }
 
 // GPU frame time without stalls: a ring of timer queries, read a few frames late.
@@ -218,7 +222,10 @@ int run(const Options& o) {
         std::unique_ptr<Loaded> loaded = load(o, o.scene);
         glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
         LightFieldRenderer renderer;
-        auto colour = std::make_unique<Colour>(o, loaded->source.file ? &*loaded->source.file : nullptr);
+        const auto fileOf = [](const Loaded& l) {
+            return l.source.file ? &*l.source.file : nullptr;
+        };
+        auto colour = std::make_unique<Colour>(o, fileOf(*loaded));
         float exposure = colour->base.settings().exposure;
         GpuTimer timer;
         PathPlayer path;
@@ -278,7 +285,7 @@ int run(const Options& o) {
                 try {
                     loaded = load(o, *events.dropped);
                     // the new file's recorded view transform, the flags still overriding it
-                    colour = std::make_unique<Colour>(o, loaded->source.file ? &*loaded->source.file : nullptr);
+                    colour = std::make_unique<Colour>(o, fileOf(*loaded));
                     exposure = colour->base.settings().exposure;
                     glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
                     path = PathPlayer{};

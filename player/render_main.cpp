@@ -167,8 +167,9 @@ int run(const Options& o) {
             std::vector<double> wall, gpu;
             if (renderer) {
                 // Timed on the display format a window uses; saved from a float target.
-                OffscreenTarget display(c.width, c.height,
-                                        displayPass ? TargetFormat::Encoded : TargetFormat::Display);
+                const TargetFormat shownAs =
+                    displayPass ? TargetFormat::Encoded : TargetFormat::Display;
+                OffscreenTarget display(c.width, c.height, shownAs);
                 display.bind();
                 const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
                                                            : GpuBackground(background.colour);

@@ -83,7 +83,8 @@ uint viewSlot(int pair, int i, int j) {
 // the bilinear weights, as GL decodes sRGB codes and as the CPU reference reads every codec.
 uniform vec2 uLog2Range;  // low, high stops
 vec4 decodeCodes(vec4 c) {
-    return vec4(exp2(uLog2Range.x + c.rgb * (uLog2Range.y - uLog2Range.x)) - exp2(uLog2Range.x), c.a);
+    vec3 stops = uLog2Range.x + c.rgb * (uLog2Range.y - uLog2Range.x);
+    return vec4(exp2(stops) - exp2(uLog2Range.x), c.a);
 }
 vec4 atlasTexel(ivec2 tile, int layer, ivec2 xy) {
     xy = clamp(xy, ivec2(0), ivec2(uSpatial - 1));
@@ -110,8 +111,10 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     vec2 p = tileTexel(st) - 0.5;  // texel centres at integers, clamped to the view's edge
     ivec2 base = ivec2(floor(p));
     vec2 f = p - vec2(base);
-    vec4 below = mix(atlasTexel(tile, layer, base), atlasTexel(tile, layer, base + ivec2(1, 0)), f.x);
-    vec4 above = mix(atlasTexel(tile, layer, base + ivec2(0, 1)), atlasTexel(tile, layer, base + ivec2(1, 1)), f.x);
+    vec4 below = mix(atlasTexel(tile, layer, base), atlasTexel(tile, layer, base + ivec2(1, 0)),
+                     f.x);
+    vec4 above = mix(atlasTexel(tile, layer, base + ivec2(0, 1)),
+                     atlasTexel(tile, layer, base + ivec2(1, 1)), f.x);
     return mix(below, above, f.y);
 #else
     vec2 tc = (vec2(tile * uSpatial) + tileTexel(st)) / vec2(uTiles * uSpatial);

@@ -184,8 +184,8 @@ void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
         const auto it = cm.find(key);
         if (it == cm.end() || it->is_null()) return otherwise;
         if (!it->is_string()) {
-            fail(mf, std::string("\"render.colour_management.") + key + "\" must be a string, got " +
-                         typeName(*it));
+            fail(mf, std::string("\"render.colour_management.") + key +
+                         "\" must be a string, got " + typeName(*it));
         }
         return it->get<std::string>();
     };
@@ -331,9 +331,8 @@ Capture openCapture(const fs::path& dirIn) {
         }
     }
     if (const auto render = man.find("render"); render != man.end() && render->is_object()) {
-        if (const auto it = render->find("colour_management"); it != render->end() && it->is_object()) {
-            readColourManagement(mf, *it, cap);
-        }
+        const auto it = render->find("colour_management");
+        if (it != render->end() && it->is_object()) readColourManagement(mf, *it, cap);
     }
     if (const auto it = man.find("environment"); it != man.end() && !it->is_null()) {
         if (!it->is_object()) fail(mf, "\"environment\" must be null or an object, got " + typeName(*it));

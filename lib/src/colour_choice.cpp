@@ -24,15 +24,17 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
     if (flags.gamma) s.gamma = *flags.gamma;
     const std::vector<std::filesystem::path> configs =
         flags.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{flags.ocioConfig};
-    DisplayTransform t = DisplayTransform::load(s, configs, flags.view || !flags.ocioConfig.empty());
+    DisplayTransform t =
+        DisplayTransform::load(s, configs, flags.view || !flags.ocioConfig.empty());
     for (const std::string& n : t.notes()) {
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
     }
-    std::fprintf(summary, "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
-                t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
-                t.settings().gamma, t.settings().display.c_str(),
-                t.config().empty() ? "built-in sRGB, no config" : t.config().c_str(),
-                recorded ? ", as the file records it" : "");
+    std::fprintf(summary,
+                 "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
+                 t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
+                 t.settings().gamma, t.settings().display.c_str(),
+                 t.config().empty() ? "built-in sRGB, no config" : t.config().c_str(),
+                 recorded ? ", as the file records it" : "");
     return t;
 }
 

@@ -130,8 +130,8 @@ DisplayTransform DisplayTransform::load(const ColourSettings& wanted,
                         "': no OpenColorIO config can show it" + tried);
         }
         if (wanted.view != "Standard" || hasLook(wanted.look) || wanted.display != "sRGB") {
-            state->notes.push_back("no config shows view transform '" + wanted.view +
-                                   "', look '" + wanted.look + "': showing Standard (sRGB)");
+            state->notes.push_back("no config shows view transform '" + wanted.view + "', look '" +
+                                   wanted.look + "': showing Standard (sRGB)");
         }
         state->settings.display = "sRGB";
         state->settings.view = "Standard";
@@ -144,9 +144,10 @@ DisplayTransform DisplayTransform::load(const ColourSettings& wanted,
 }
 
 DisplayTransform DisplayTransform::with(const ColourSettings& settings) const {
-    DisplayTransform t = load(settings, state_->path.empty() ? std::vector<std::filesystem::path>{}
-                                                             : std::vector{state_->path},
-                              !state_->path.empty());
+    DisplayTransform t = load(
+        settings,
+        state_->path.empty() ? std::vector<std::filesystem::path>{} : std::vector{state_->path},
+        !state_->path.empty());
     return t;
 }
 
@@ -216,9 +217,13 @@ DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const
         OCIO::GpuShaderDesc::TextureType channel{};
         OCIO::Interpolation interpolation{};
         desc->getTexture(i, texture, sampler, width, height, channel, interpolation);
-        DisplayLut lut{sampler, height > 1 ? 2 : 1, int(width), int(height), 1,
-                       channel == OCIO::GpuShaderDesc::TEXTURE_RED_CHANNEL ? 1 : 3,
-                       interpolation != OCIO::INTERP_NEAREST, {}};
+        DisplayLut lut;
+        lut.sampler = sampler;
+        lut.dimensions = height > 1 ? 2 : 1;
+        lut.width = int(width);
+        lut.height = int(height);
+        lut.channels = channel == OCIO::GpuShaderDesc::TEXTURE_RED_CHANNEL ? 1 : 3;
+        lut.linear = interpolation != OCIO::INTERP_NEAREST;
         const float* values = nullptr;
         desc->getTextureValues(i, values);
         lut.values.assign(values, values + std::size_t(width) * height * std::size_t(lut.channels));
@@ -231,9 +236,12 @@ DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const
         desc->get3DTexture(i, texture, sampler, edge, interpolation);
         // tetrahedral interpolation is OCIO's shader code over fetches at texel centres:
         // the sampler's own filtering would read 8 texels for each one it uses
-        DisplayLut lut{sampler, 3, int(edge), int(edge), int(edge), 3,
-                       interpolation != OCIO::INTERP_NEAREST &&
-                           interpolation != OCIO::INTERP_TETRAHEDRAL, {}};
+        DisplayLut lut;
+        lut.sampler = sampler;
+        lut.dimensions = 3;
+        lut.width = lut.height = lut.depth = int(edge);
+        lut.linear = interpolation != OCIO::INTERP_NEAREST &&
+                     interpolation != OCIO::INTERP_TETRAHEDRAL;
         const float* values = nullptr;
         desc->get3DTextureValues(i, values);
         lut.values.assign(values, values + std::size_t(edge) * edge * edge * 3);

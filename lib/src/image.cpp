@@ -62,7 +62,8 @@ void writePng(const std::filesystem::path& file, const Image& image) {
 
 void writeDisplayPng(const std::filesystem::path& file, const Image& image) {
     // NaN (a transform's output never is) would round to an unspecified code: 0
-    writeRgb8(file, image, [](float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); });
+    writeRgb8(file, image,
+              [](float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); });
 }
 
 Image readImage(const std::filesystem::path& file) {

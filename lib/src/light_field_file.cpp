@@ -929,7 +929,8 @@ void decodeTile(Codec codec, int w, const std::byte* in, const TexelCurve& curve
         case Codec::Rgba8:
             for (std::size_t p = 0; p < out.size(); ++p) {
                 const std::byte* t = in + 4 * p;
-                out[p] = glm::vec4(curve.decode8(std::uint8_t(t[0])), curve.decode8(std::uint8_t(t[1])),
+                out[p] = glm::vec4(curve.decode8(std::uint8_t(t[0])),
+                                   curve.decode8(std::uint8_t(t[1])),
                                    curve.decode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
             }
             break;
@@ -949,8 +950,8 @@ void decodeTile(Codec codec, int w, const std::byte* in, const TexelCurve& curve
                         for (int c = 0; c < 4; ++c) {
                             const std::uint8_t* p = rgba + 4 * (4 * r + c);
                             out[std::size_t(4 * by + r) * std::size_t(w) + std::size_t(4 * bx + c)] =
-                                glm::vec4(curve.decode8(p[0]), curve.decode8(p[1]), curve.decode8(p[2]),
-                                          float(p[3]) / 255.0f);
+                                glm::vec4(curve.decode8(p[0]), curve.decode8(p[1]),
+                                          curve.decode8(p[2]), float(p[3]) / 255.0f);
                         }
                     }
                 }
@@ -1163,8 +1164,9 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     return f;
 }
 
-LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, DepthCodec depthCodec,
-                                ColourEncoding colourEncoding, Log2Range log2Range) {
+LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads,
+                                DepthCodec depthCodec, ColourEncoding colourEncoding,
+                                Log2Range log2Range) {
     EncodeOptions options;
     options.codec = codec;
     options.colourEncoding = colourEncoding;
@@ -1193,7 +1195,8 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads, 
 }
 
 TexelCurve LightFieldFile::texelCurve() const {
-    return colourEncoding == ColourEncoding::Log2 ? TexelCurve::log2(log2Range) : TexelCurve::srgb();
+    return colourEncoding == ColourEncoding::Log2 ? TexelCurve::log2(log2Range)
+                                                  : TexelCurve::srgb();
 }
 
 void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {

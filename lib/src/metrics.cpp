@@ -27,9 +27,9 @@ double meanSquaredError(const Image& a, const Image& b, const std::vector<bool>*
         if (include && !(*include)[k]) continue;
         ++count;
         for (int c = 0; c < 3; ++c) {
-            const double d = encode ? double(srgbEncode(a.pixels[k][c])) - srgbEncode(b.pixels[k][c])
-                                    : double(std::clamp(a.pixels[k][c], 0.0f, 1.0f)) -
-                                          std::clamp(b.pixels[k][c], 0.0f, 1.0f);
+            const float x = a.pixels[k][c], y = b.pixels[k][c];
+            const double d = encode ? double(srgbEncode(x)) - srgbEncode(y)
+                                    : double(std::clamp(x, 0.0f, 1.0f)) - std::clamp(y, 0.0f, 1.0f);
             sum += d * d;
         }
     }

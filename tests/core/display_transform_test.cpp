@@ -15,7 +15,8 @@
 namespace cslf {
 namespace {
 
-const std::filesystem::path kDebianConfig = "/usr/share/blender/datafiles/colormanagement/config.ocio";
+const std::filesystem::path kDebianConfig =
+    "/usr/share/blender/datafiles/colormanagement/config.ocio";
 
 // The candidate config of Blender X.Y (the bpy module's), or empty.
 std::filesystem::path officialConfig(const std::string& version) {
@@ -25,8 +26,8 @@ std::filesystem::path officialConfig(const std::string& version) {
     return {};
 }
 
-ColourSettings view(const std::string& name, const std::string& look = "None", float exposure = 0.0f,
-                    float gamma = 1.0f) {
+ColourSettings view(const std::string& name, const std::string& look = "None",
+                    float exposure = 0.0f, float gamma = 1.0f) {
     return {"sRGB", name, look, exposure, gamma};
 }
 
@@ -42,10 +43,13 @@ TEST(DisplayTransform, StandardWithoutConfigIsTheSrgbCurveClipped) {
 
 TEST(DisplayTransform, ExposureScalesBeforeAndGammaIsAPowerAfter) {
     const DisplayTransform plain = DisplayTransform::load(view("Standard"), {}, false);
-    const DisplayTransform bright = DisplayTransform::load(view("Standard", "None", 1.5f), {}, false);
-    const DisplayTransform gamma = DisplayTransform::load(view("Standard", "None", 0.0f, 2.0f), {}, false);
+    const DisplayTransform bright =
+        DisplayTransform::load(view("Standard", "None", 1.5f), {}, false);
+    const DisplayTransform gamma =
+        DisplayTransform::load(view("Standard", "None", 0.0f, 2.0f), {}, false);
     for (float x : {0.01f, 0.1f, 0.3f}) {
-        EXPECT_NEAR(bright.apply(glm::vec3(x)).g, plain.apply(glm::vec3(x * std::exp2(1.5f))).g, 1e-6);
+        EXPECT_NEAR(bright.apply(glm::vec3(x)).g, plain.apply(glm::vec3(x * std::exp2(1.5f))).g,
+                    1e-6);
         EXPECT_NEAR(gamma.apply(glm::vec3(x)).b, std::sqrt(srgbEncode(x)), 1e-5);
     }
 }
@@ -54,13 +58,15 @@ TEST(DisplayTransform, AViewNoConfigHasFallsBackToStandardSayingSoOrIsAnError) {
     const DisplayTransform t = DisplayTransform::load(view("AgX"), {}, false);
     EXPECT_EQ(t.settings().view, "Standard");
     ASSERT_EQ(t.notes().size(), 1u);
-    EXPECT_EQ(t.notes()[0], "no config shows view transform 'AgX', look 'None': showing Standard (sRGB)");
+    EXPECT_EQ(t.notes()[0],
+              "no config shows view transform 'AgX', look 'None': showing Standard (sRGB)");
     try {
         DisplayTransform::load(view("AgX"), {}, true);
         FAIL() << "no error";
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "view transform 'AgX' on display 'sRGB': no OpenColorIO config can "
-                               "show it (no Blender config.ocio found on this machine)");
+        EXPECT_STREQ(e.what(),
+                     "view transform 'AgX' on display 'sRGB': no OpenColorIO config can "
+                     "show it (no Blender config.ocio found on this machine)");
     }
 }
 
@@ -76,8 +82,8 @@ TEST(DisplayTransform, FilmicOfBlender34) {
     EXPECT_GT(highlight, white + 0.1);
     EXPECT_LT(highlight, 0.99);
     EXPECT_GT(t.apply(glm::vec3(16.0f)).r, 0.999);
-    EXPECT_EQ(t.views(), (std::vector<std::string>{"Standard", "Filmic", "Filmic Log", "Raw",
-                                                   "False Color"}));
+    EXPECT_EQ(t.views(),
+              (std::vector<std::string>{"Standard", "Filmic", "Filmic Log", "Raw", "False Color"}));
     // a look changes the picture
     const DisplayTransform contrast =
         DisplayTransform::load(view("Filmic", "Medium High Contrast"), {kDebianConfig}, true);
@@ -90,8 +96,9 @@ TEST(DisplayTransform, AgXOfBlender45AndItsErrors) {
     const DisplayTransform t = DisplayTransform::load(view("AgX"), {kDebianConfig, config}, true);
     EXPECT_EQ(t.config(), config);  // 3.4's config has no AgX: skipped, and said why
     ASSERT_EQ(t.notes().size(), 1u);
-    EXPECT_EQ(t.notes()[0], kDebianConfig.string() + ": no view transform 'AgX' (it has Standard, "
-                                                      "Filmic, Filmic Log, Raw, False Color)");
+    EXPECT_EQ(t.notes()[0], kDebianConfig.string() +
+                                ": no view transform 'AgX' (it has Standard, "
+                                "Filmic, Filmic Log, Raw, False Color)");
     // AgX keeps middle grey where sRGB has it and rolls highlights off up to white near 16
     EXPECT_NEAR(t.apply(glm::vec3(0.18f)).r, srgbEncode(0.18f), 0.005);
     EXPECT_NEAR(t.apply(glm::vec3(1.2f)).r, 0.794, 0.01);
@@ -101,8 +108,10 @@ TEST(DisplayTransform, AgXOfBlender45AndItsErrors) {
         DisplayTransform::load(view("AgX", "Nope"), {config}, true);
         FAIL() << "no error";
     } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "view transform 'AgX' on display 'sRGB': no OpenColorIO "
-                                         "config can show it\n  " + config.string() + ": no look 'Nope'");
+        EXPECT_EQ(std::string(e.what()),
+                  "view transform 'AgX' on display 'sRGB': no OpenColorIO "
+                  "config can show it\n  " +
+                      config.string() + ": no look 'Nope'");
     }
 }
 

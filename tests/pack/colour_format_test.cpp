@@ -68,7 +68,8 @@ TEST(ColourEncoding, Log2KeepsHighlightsThatSrgbClips) {
         }
         EXPECT_EQ(srgbMax, 1.0f) << codecName(codec);
         // BC1's 5-bit endpoints: about a quarter stop per step in red
-        EXPECT_NEAR(logMax, 12.0f, codec == Codec::Bc1 ? 0.2 * 12.0 : 0.017 * 12.0) << codecName(codec);
+        EXPECT_NEAR(logMax, 12.0f, codec == Codec::Bc1 ? 0.2 * 12.0 : 0.017 * 12.0)
+            << codecName(codec);
     }
 }
 
@@ -77,8 +78,8 @@ TEST(ColourEncoding, FieldsRoundTripInVersion6) {
     f.colour = ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.75f, 1.25f};
     const std::vector<std::byte> bytes = serializeLightFieldFile(f);
     EXPECT_EQ(test::get32(bytes, 8), 6u);
-    EXPECT_EQ(test::get32(bytes, 352), 1u);                                     // colour_encoding
-    EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 360)), 4.25f);            // log2 high
+    EXPECT_EQ(test::get32(bytes, 352), 1u);                           // colour_encoding
+    EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 360)), 4.25f);  // log2 high
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(bytes.data() + 404)), "AgX");  // view
     const LightFieldFile back = parseLightFieldFile(bytes, "agx.cslf");
     EXPECT_EQ(back.colourEncoding, ColourEncoding::Log2);
@@ -87,7 +88,8 @@ TEST(ColourEncoding, FieldsRoundTripInVersion6) {
     EXPECT_EQ(*back.colour, *f.colour);
 
     // Nothing recorded: all colour bytes zero, read as none (shown as Standard).
-    const std::vector<std::byte> plain = serializeLightFieldFile(rampFile(Codec::Rgba8, ColourEncoding::Srgb, {}, 1.0f));
+    const std::vector<std::byte> plain =
+        serializeLightFieldFile(rampFile(Codec::Rgba8, ColourEncoding::Srgb, {}, 1.0f));
     for (std::size_t at = 352; at < 508; ++at) ASSERT_EQ(plain[at], std::byte{0}) << at;
     EXPECT_FALSE(parseLightFieldFile(plain, "plain.cslf").colour.has_value());
 
@@ -103,7 +105,8 @@ TEST(ColourEncoding, FieldsRoundTripInVersion6) {
     put32(v5bad, 8, 5);
     fixHeaderCrc(v5bad);
     EXPECT_NE(parseError(v5bad).find("scene.cslf: header extension bytes 96..251 are not zero"),
-              std::string::npos) << parseError(v5bad);
+              std::string::npos)
+        << parseError(v5bad);
 
     // The writer refuses names the reader could not read back, and log2 for rgba16f.
     f.colour->look = std::string(56, 'x');
@@ -130,11 +133,15 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
     };
     const auto f32 = [](float v) { return std::bit_cast<std::uint32_t>(v); };
     EXPECT_EQ(edited(352, 7), "scene.cslf: unknown colour encoding 7");
-    EXPECT_NE(edited(356, f32(5.0f)).find("log2 colour range [5.000000, 4.000000] is not low < high"),
-              std::string::npos) << edited(356, f32(5.0f));
-    EXPECT_NE(edited(360, f32(std::nanf(""))).find("is not low < high within [-24, 24]"), std::string::npos);
+    EXPECT_NE(
+        edited(356, f32(5.0f)).find("log2 colour range [5.000000, 4.000000] is not low < high"),
+        std::string::npos)
+        << edited(356, f32(5.0f));
+    EXPECT_NE(edited(360, f32(std::nanf(""))).find("is not low < high within [-24, 24]"),
+              std::string::npos);
     EXPECT_NE(edited(364, f32(40.0f)).find("exposure 40.000000 or gamma 1.000000 out of range"),
-              std::string::npos) << edited(364, f32(40.0f));
+              std::string::npos)
+        << edited(364, f32(40.0f));
     EXPECT_NE(edited(368, f32(0.0f)).find("out of range"), std::string::npos);
     const auto named = [&](const std::string& view) {  // the 48 bytes of the view's name
         auto e = good;
@@ -148,7 +155,7 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
               "scene.cslf: view transform has bytes after its terminating NUL");
     EXPECT_EQ(named("F\xff"), "scene.cslf: view transform is not UTF-8");
     EXPECT_EQ(named("\xc0\xaf"), "scene.cslf: view transform is not UTF-8");  // overlong '/'
-    EXPECT_EQ(named("F\xc3\xa9"), "");  // "Fé"
+    EXPECT_EQ(named("F\xc3\xa9"), "");                                        // "Fé"
     // a range without log2, and colour fields without a view transform
     auto srgb = serializeLightFieldFile(rampFile(Codec::Bc1, ColourEncoding::Srgb, {}, 1.0f));
     put32(srgb, 360, f32(4.0f));
@@ -157,14 +164,16 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
     put32(srgb, 360, 0);
     put32(srgb, 372, 0x42475273u);  // "sRGB" without a view
     fixExtensionCrc(srgb);
-    EXPECT_EQ(parseError(srgb), "scene.cslf: colour management fields given without a view transform");
+    EXPECT_EQ(parseError(srgb),
+              "scene.cslf: colour management fields given without a view transform");
     // log2 in an rgba16f file
     auto half = serializeLightFieldFile(rampFile(Codec::Rgba16f, ColourEncoding::Srgb, {}, 1.0f));
     put32(half, 352, 1);
     put32(half, 356, f32(-8.0f));
     put32(half, 360, f32(4.0f));
     fixExtensionCrc(half);
-    EXPECT_EQ(parseError(half), "scene.cslf: the log2 colour encoding is for rgba8 and bc1, not rgba16f (linear)");
+    EXPECT_EQ(parseError(half),
+              "scene.cslf: the log2 colour encoding is for rgba8 and bc1, not rgba16f (linear)");
 }
 
 }  // namespace

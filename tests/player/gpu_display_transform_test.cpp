@@ -41,7 +41,8 @@ Camera insideFrame() {
     return c;
 }
 
-void expectAgreement(const ColourSettings& wanted, const std::vector<std::filesystem::path>& configs) {
+void expectAgreement(const ColourSettings& wanted,
+                     const std::vector<std::filesystem::path>& configs) {
     const DisplayTransform transform = DisplayTransform::load(wanted, configs, !configs.empty());
     const auto scene = makeAnalyticScene("glossy");
     const LightField lf = captureAnalytic(*scene, scene->box(), {6, 24});
@@ -66,7 +67,8 @@ void expectAgreement(const ColourSettings& wanted, const std::vector<std::filesy
         double maxError = 0.0, brightest = 0.0, sum = 0.0;
         for (std::size_t k = 0; k < gpu.pixels.size(); ++k) {
             for (int ch = 0; ch < 3; ++ch) {
-                maxError = std::max(maxError, double(std::abs(gpu.pixels[k][ch] - cpu.pixels[k][ch])));
+                maxError =
+                    std::max(maxError, double(std::abs(gpu.pixels[k][ch] - cpu.pixels[k][ch])));
                 brightest = std::max(brightest, double(linear.pixels[k][ch]) * std::exp2(exposure));
                 sum += cpu.pixels[k][ch];
             }
@@ -89,9 +91,12 @@ std::filesystem::path officialConfig(const std::string& version) {
     return {};
 }
 
-const std::filesystem::path kDebianConfig = "/usr/share/blender/datafiles/colormanagement/config.ocio";
+const std::filesystem::path kDebianConfig =
+    "/usr/share/blender/datafiles/colormanagement/config.ocio";
 
-TEST_F(GpuVsCpuViewTransform, StandardBuiltIn) { expectAgreement({"sRGB", "Standard", "None", 0, 1}, {}); }
+TEST_F(GpuVsCpuViewTransform, StandardBuiltIn) {
+    expectAgreement({"sRGB", "Standard", "None", 0, 1}, {});
+}
 
 TEST_F(GpuVsCpuViewTransform, FilmicOfBlender34WithALookAndGamma) {
     if (!std::filesystem::exists(kDebianConfig)) GTEST_SKIP() << "no " << kDebianConfig;

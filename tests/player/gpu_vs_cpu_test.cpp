@@ -237,13 +237,16 @@ TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
     const auto scene = makeAnalyticScene("glossy");
     LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
-        for (glm::vec4& p : lf.view(viewOfGlobalIndex(g, lf.resolution()))) p = glm::vec4(glm::vec3(p) * 8.0f, p.a);
+        for (glm::vec4& p : lf.view(viewOfGlobalIndex(g, lf.resolution()))) {
+            p = glm::vec4(glm::vec3(p) * 8.0f, p.a);
+        }
     }
     const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
     const Interp modes[] = {Interp::NNI, Interp::BLI, Interp::CBSI, Interp::DBLI, Interp::EBLI};
     for (Codec codec : {Codec::Rgba8, Codec::Bc1}) {
         const LightFieldFile file =
-            encodeLightField(lf, codec, 0, DepthCodec::Bc4, ColourEncoding::Log2, log2RangeForWhite(16.0f));
+            encodeLightField(lf, codec, 0, DepthCodec::Bc4, ColourEncoding::Log2,
+                             log2RangeForWhite(16.0f));
         forEachLayoutAndMode(file, camera, modes, [&](GpuLayout, Interp mode, const Image& gpu,
                                                       const Rendering& cpu) {
             // relative: the error of a code grows with its value
@@ -259,7 +262,8 @@ TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
             }
             const double oneCode = std::exp2(12.0 / 255.0) - 1.0;
             const Comparison r =
-                compare(g, c, camera, lf.box(), kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0));
+                compare(g, c, camera, lf.box(),
+                        kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0));
             std::printf("log2 %-6s %-5s compared %5d px, brightest %.2f, max relative error %.2e, "
                         "%d over tolerance\n", std::string(codecName(codec)).c_str(),
                         std::string(interpName(mode)).c_str(), r.compared, brightest, r.maxError,

@@ -19,8 +19,11 @@ xvfb-run -a -s "-screen 0 1024x768x24" "$play" --analytic matte --frames 4 \
   --view-transform Standard --exposure 2 \
   --screenshot "$out/bright.png" --width 640 --height 400 >"$out/log" 2>&1 || {
   cat "$out/log"; echo "FAIL: cslf-play --view-transform Standard exited non-zero"; exit 1; }
-floor() { oiiotool "$1" --cut 32x16+304+256 --printstats 2>&1 | awk '/Stats Avg/ {print $3 + $4 + $5; exit}'; }
+floor() {
+  oiiotool "$1" --cut 32x16+304+256 --printstats 2>&1 | awk '/Stats Avg/ {print $3 + $4 + $5; exit}'
+}
 plain=$(floor "$out/shot.png") bright=$(floor "$out/bright.png")
 echo "floor patch $plain, at +2 EV through Standard $bright"
-awk -v p="$plain" -v b="$bright" 'BEGIN { exit !(b > p + 0.3) }' || { echo "FAIL: +2 EV is not brighter"; exit 1; }
+awk -v p="$plain" -v b="$bright" 'BEGIN { exit !(b > p + 0.3) }' ||
+  { echo "FAIL: +2 EV is not brighter"; exit 1; }
 echo "PASS"

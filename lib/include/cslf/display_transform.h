@@ -20,8 +20,8 @@ struct DisplayLut {
     std::string sampler;  // the GLSL sampler uniform's name
     int dimensions = 1;   // 1 (width values), 2 (a 1D table wrapped into width x height), 3
     int width = 0, height = 1, depth = 1;
-    int channels = 3;     // 1 (red) or 3 (RGB) floats per texel
-    bool linear = true;   // GL_LINEAR, else GL_NEAREST
+    int channels = 3;    // 1 (red) or 3 (RGB) floats per texel
+    bool linear = true;  // GL_LINEAR, else GL_NEAREST
     std::vector<float> values;
 };
 
@@ -43,7 +43,7 @@ public:
     const ColourSettings& settings() const;
     const std::filesystem::path& config() const;  // empty: the built-in Standard fallback
     const std::vector<std::string>& notes() const;
-    std::vector<std::string> views() const;       // the views of the display, config order
+    std::vector<std::string> views() const;  // the views of the display, config order
 
     // The transform of one scene-linear colour (exposure included).
     glm::vec3 apply(glm::vec3 linear) const;

@@ -168,7 +168,8 @@ using ViewSource = std::function<void(int g, std::span<glm::vec4> rgba, std::spa
 
 // Packs views into the atlas; the layout comes from chooseAtlasLayout for the stored views.
 // Values are clamped to the codec's range (negative to 0; rgba8/bc1 to [0, 1], or to the
-// log2 range's white; rgba16f to +-65504); a NaN is stored as 0. A view whose every value is 0 after that clamp and whose
+// log2 range's white; rgba16f to +-65504); a NaN is stored as 0.
+// A view whose every value is 0 after that clamp and whose
 // depth is +inf everywhere is empty: not stored. Throws Error for a resolution the layout or
 // codec cannot hold.
 LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& options,
@@ -180,7 +181,8 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads =
                                 Log2Range log2Range = {});
 
 // CPU decode: linear premultiplied RGBA (rgba8 and bc1 codes through the file's curve), what
-// the shader decodes from each texel before it interpolates; empty and missing views are zeros and carry their ViewState.
+// the shader decodes from each texel before it interpolates;
+// empty and missing views are zeros and carry their ViewState.
 LightField decodeLightField(const LightFieldFile& file, int threads = 0);
 // Depth as floats for every view, view g at g * depthResolution^2 (+inf for empty and missing
 // views); empty without depth. BC4 depth decodes to q times the texel's ray length (metres).
