@@ -354,6 +354,14 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
                             {"codec", std::string(codecName(f.codec))},
                             {"world_colour", {f.background.r, f.background.g, f.background.b}}};
     if (f.sceneCamera) extra["scene"] = {{"camera", cameraToJson(*f.sceneCamera)}};
+    if (f.colour) {  // a repack takes them again (the config's path is not in the file)
+        extra["render"] = {{"colour_management",
+                            {{"display_device", f.colour->display},
+                             {"view_transform", f.colour->view},
+                             {"look", f.colour->look},
+                             {"exposure", f.colour->exposure},
+                             {"gamma", f.colour->gamma}}}};
+    }
     if (f.environmentWidth > 0) {
         extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},
                                 {"height", f.environmentHeight()}};

@@ -205,6 +205,54 @@ TEST(Cli, SceneCameraIsPackedShownAndUnpacked) {
                     (cap / "manifest.json").string(), "\"scene.camera\": fov_deg must be in (0, 180)");
 }
 
+// The colour management: from the manifest's "render.colour_management" into the file
+// (version 6) with log2 codes for a view transform other than Standard, shown by info, written
+// back by unpack; --colour-encoding srgb keeps the old codes; a bad field names the manifest.
+TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    Result r = runPack(q(cap) + " -o " + q(dir / "none.cslf"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "colour"),
+              "sRGB codes of [0, 1], no view transform recorded (shown as Standard)");
+    json man;
+    std::ifstream(cap / "manifest.json") >> man;
+    man["render"] = {{"colour_management",
+                      {{"display_device", "sRGB"}, {"view_transform", "Filmic"},
+                       {"look", "Medium High Contrast"}, {"exposure", 0.5}, {"gamma", 1.0},
+                       {"ocio_config", "/nowhere/config.ocio"}}}};
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    const fs::path out = dir / "filmic.cslf";
+    r = runPack(q(cap) + " -o " + q(out) + " --log2-white 16");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string shown = "log2 codes over [-8, 4.00035238] stops (white 16), view transform "
+                              "Filmic, look Medium High Contrast, exposure +0.5 EV, gamma 1, "
+                              "display sRGB";
+    EXPECT_EQ(infoField(r.output, "colour"), shown) << r.output;
+    EXPECT_EQ(infoField(runPack("info " + q(out)).output, "colour"), shown);
+    ASSERT_EQ(runPack("unpack " + q(out) + " -o " + q(dir / "unpacked")).status, 0);
+    json back;
+    std::ifstream(dir / "unpacked" / "manifest.json") >> back;
+    EXPECT_EQ(back["render"]["colour_management"]["view_transform"], "Filmic") << back.dump(1);
+    r = runPack(q(dir / "unpacked") + " -o " + q(dir / "again.cslf") + " --log2-white 16");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "colour"), shown);
+    r = runPack(q(cap) + " -o " + q(dir / "srgb.cslf") + " --colour-encoding srgb");
+    EXPECT_EQ(infoField(r.output, "colour").rfind("sRGB codes of [0, 1], view transform Filmic", 0),
+              0u) << r.output;
+    r = runPack(q(cap) + " -o " + q(dir / "half.cslf") + " --codec rgba16f --colour-encoding log2");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("--colour-encoding log2 is for rgba8 and bc1; rgba16f stays linear"),
+              std::string::npos) << r.output;
+
+    man["render"]["colour_management"]["exposure"] = "bright";
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    expectPackFails(q(cap) + " -o " + q(dir / "bad" / "bad.cslf"), dir / "bad",
+                    (cap / "manifest.json").string(),
+                    "\"render.colour_management.exposure\" must be a finite number, got "
+                    "string \"bright\"");
+}
+
 // Progress: --verbose prints a line per view read; on a pipe (as here) without it, no
 // progress at all, only the summary (a terminal gets one line that updates in place).
 TEST(Cli, ProgressIsALinePerViewWithVerboseAndSilentOnAPipe) {

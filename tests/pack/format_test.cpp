@@ -456,8 +456,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 6);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 6 (this program reads 1 to 5)"),
+    put32(b, kVersion, 7);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 7 (this program reads 1 to 6)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
