@@ -22,14 +22,16 @@ constexpr std::size_t kCameraTarget = 40;  // f64[3]
 constexpr std::size_t kCameraUp = 64;      // f64[3]
 constexpr std::size_t kCameraFov = 88;     // f64, vertical, degrees
 constexpr std::size_t kCameraEnd = 96;     // bytes 96..251 are zero in version 5
-// Version 6: colour.
-constexpr std::size_t kColourEncoding = 96;  // u32: ColourEncoding
-constexpr std::size_t kLog2Range = 100;      // f32[2]: low, high stops (log2 only)
-constexpr std::size_t kExposure = 108;       // f32
-constexpr std::size_t kGamma = 112;          // f32
+// Version 6: colour, after bytes 96..111 (main's version 5 puts the camera's lens shift there;
+// zero here).
+constexpr std::size_t kColourStart = 112;
+constexpr std::size_t kColourEncoding = 112;  // u32: ColourEncoding
+constexpr std::size_t kLog2Range = 116;       // f32[2]: low, high stops (log2 only)
+constexpr std::size_t kExposure = 124;        // f32
+constexpr std::size_t kGamma = 128;           // f32
 // Names: UTF-8, NUL-padded, at least one NUL; an empty view transform: none recorded.
-constexpr std::size_t kDisplay = 116, kDisplaySize = 32;
-constexpr std::size_t kView = 148, kViewSize = 48;
+constexpr std::size_t kDisplay = 132, kDisplaySize = 24;
+constexpr std::size_t kView = 156, kViewSize = 40;
 constexpr std::size_t kLook = 196, kLookSize = 56;
 constexpr std::size_t kCrc = 252;          // u32: CRC-32 of bytes 0..251
 static_assert(kLook + kLookSize == kCrc);
@@ -172,6 +174,9 @@ HeaderExtension decodeHeaderExtension(std::span<const std::byte, kHeaderExtensio
     };
     HeaderExtension e;
     if (version >= 6) {
+        if (!zero(kCameraEnd, kColourStart)) {
+            throw Error(name + ": header extension bytes 96..111 are not zero");
+        }
         decodeColour(in, name, e);
     } else if (!zero(kCameraEnd, kCrc)) {
         throw Error(name + ": header extension bytes 96..251 are not zero");

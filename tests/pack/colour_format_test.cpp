@@ -78,9 +78,9 @@ TEST(ColourEncoding, FieldsRoundTripInVersion6) {
     f.colour = ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.75f, 1.25f};
     const std::vector<std::byte> bytes = serializeLightFieldFile(f);
     EXPECT_EQ(test::get32(bytes, 8), 6u);
-    EXPECT_EQ(test::get32(bytes, 352), 1u);                           // colour_encoding
-    EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 360)), 4.25f);  // log2 high
-    EXPECT_EQ(std::string(reinterpret_cast<const char*>(bytes.data() + 404)), "AgX");  // view
+    EXPECT_EQ(test::get32(bytes, 368), 1u);                           // colour_encoding
+    EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 376)), 4.25f);  // log2 high
+    EXPECT_EQ(std::string(reinterpret_cast<const char*>(bytes.data() + 412)), "AgX");  // view
     const LightFieldFile back = parseLightFieldFile(bytes, "agx.cslf");
     EXPECT_EQ(back.colourEncoding, ColourEncoding::Log2);
     EXPECT_EQ(back.log2Range, (Log2Range{-8.0f, 4.25f}));
@@ -132,25 +132,26 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
         return parseError(e);
     };
     const auto f32 = [](float v) { return std::bit_cast<std::uint32_t>(v); };
-    EXPECT_EQ(edited(352, 7), "scene.cslf: unknown colour encoding 7");
+    EXPECT_EQ(edited(368, 7), "scene.cslf: unknown colour encoding 7");
+    EXPECT_EQ(edited(352, 1), "scene.cslf: header extension bytes 96..111 are not zero");
     EXPECT_NE(
-        edited(356, f32(5.0f)).find("log2 colour range [5.000000, 4.000000] is not low < high"),
+        edited(372, f32(5.0f)).find("log2 colour range [5.000000, 4.000000] is not low < high"),
         std::string::npos)
-        << edited(356, f32(5.0f));
-    EXPECT_NE(edited(360, f32(std::nanf(""))).find("is not low < high within [-24, 24]"),
+        << edited(372, f32(5.0f));
+    EXPECT_NE(edited(376, f32(std::nanf(""))).find("is not low < high within [-24, 24]"),
               std::string::npos);
-    EXPECT_NE(edited(364, f32(40.0f)).find("exposure 40.000000 or gamma 1.000000 out of range"),
+    EXPECT_NE(edited(380, f32(40.0f)).find("exposure 40.000000 or gamma 1.000000 out of range"),
               std::string::npos)
-        << edited(364, f32(40.0f));
-    EXPECT_NE(edited(368, f32(0.0f)).find("out of range"), std::string::npos);
-    const auto named = [&](const std::string& view) {  // the 48 bytes of the view's name
+        << edited(380, f32(40.0f));
+    EXPECT_NE(edited(384, f32(0.0f)).find("out of range"), std::string::npos);
+    const auto named = [&](const std::string& view) {  // the 40 bytes of the view's name
         auto e = good;
-        std::fill(e.begin() + 404, e.begin() + 452, std::byte{0});
-        std::memcpy(e.data() + 404, view.data(), view.size());
+        std::fill(e.begin() + 412, e.begin() + 452, std::byte{0});
+        std::memcpy(e.data() + 412, view.data(), view.size());
         fixExtensionCrc(e);
         return parseError(e);
     };
-    EXPECT_EQ(named(std::string(48, 'A')), "scene.cslf: view transform is not NUL-terminated");
+    EXPECT_EQ(named(std::string(40, 'A')), "scene.cslf: view transform is not NUL-terminated");
     EXPECT_EQ(named(std::string("AgX\0X", 5)),
               "scene.cslf: view transform has bytes after its terminating NUL");
     EXPECT_EQ(named("F\xff"), "scene.cslf: view transform is not UTF-8");
@@ -158,19 +159,19 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
     EXPECT_EQ(named("F\xc3\xa9"), "");                                        // "Fé"
     // a range without log2, and colour fields without a view transform
     auto srgb = serializeLightFieldFile(rampFile(Codec::Bc1, ColourEncoding::Srgb, {}, 1.0f));
-    put32(srgb, 360, f32(4.0f));
+    put32(srgb, 376, f32(4.0f));
     fixExtensionCrc(srgb);
     EXPECT_EQ(parseError(srgb), "scene.cslf: log2 colour range given without the log2 encoding");
-    put32(srgb, 360, 0);
-    put32(srgb, 372, 0x42475273u);  // "sRGB" without a view
+    put32(srgb, 376, 0);
+    put32(srgb, 388, 0x42475273u);  // "sRGB" without a view
     fixExtensionCrc(srgb);
     EXPECT_EQ(parseError(srgb),
               "scene.cslf: colour management fields given without a view transform");
     // log2 in an rgba16f file
     auto half = serializeLightFieldFile(rampFile(Codec::Rgba16f, ColourEncoding::Srgb, {}, 1.0f));
-    put32(half, 352, 1);
-    put32(half, 356, f32(-8.0f));
-    put32(half, 360, f32(4.0f));
+    put32(half, 368, 1);
+    put32(half, 372, f32(-8.0f));
+    put32(half, 376, f32(4.0f));
     fixExtensionCrc(half);
     EXPECT_EQ(parseError(half),
               "scene.cslf: the log2 colour encoding is for rgba8 and bc1, not rgba16f (linear)");

@@ -699,7 +699,7 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     b[300] ^= std::byte{0x01};
     EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"), std::string::npos) << parseError(b);
     EXPECT_NE(edited(256, 7).find("unknown scene camera kind 7"), std::string::npos);
-    // byte 400 is inside version 6's display name (372..403), after its NUL
+    // byte 400 is inside version 6's display name (388..411), after its NUL
     EXPECT_NE(edited(400, 1).find("display has bytes after its terminating NUL"), std::string::npos)
         << edited(400, 1);
     EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"), std::string::npos);
