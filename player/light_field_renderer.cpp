@@ -34,7 +34,8 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 }
 
 LightFieldRenderer::LightFieldRenderer() {
-    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false);  // a shader that does not compile fails here
+    // a shader that does not compile fails here
+    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false, false);
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -45,15 +46,18 @@ LightFieldRenderer::~LightFieldRenderer() {
 }
 
 const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
-                                            bool environment, bool uniformGrid, bool bc4Depth) {
+                                            bool environment, bool uniformGrid, bool bc4Depth,
+                                            bool log2Codes) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
     bc4Depth = bc4Depth && needsDepth(mode);  // the other modes do not read depth: one program
     std::unique_ptr<GlProgram>& p =
-        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0][bc4Depth ? 1 : 0];
+        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0]
+                 [bc4Depth ? 1 : 0][log2Codes ? 1 : 0];
     if (!p) {
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment, uniformGrid, bc4Depth));
+                                        lightFieldFragmentSource(m, volume, sparse, environment,
+                                                                 uniformGrid, bc4Depth, log2Codes));
     }
     return *p;
 }
@@ -122,7 +126,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr,
-                                    lf.resolution().uniform(), lf.bc4Depth());
+                                    lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes());
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
@@ -152,6 +156,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
         glUniform3fv(prog.uniform("uBackground"), 1, &world.colour[0]);
     }
     glUniform1i(prog.uniform("uAtlas"), 0);
+    if (lf.log2Codes()) glUniform2fv(prog.uniform("uLog2Range"), 1, &lf.log2Range()[0]);
     glUniform1i(prog.uniform("uVolume"), 1);
     glUniform1i(prog.uniform("uViewTable"), 2);
     if (needsDepth(mode)) {
@@ -174,15 +179,20 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
 }
 
 FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
-                                        Interp mode, const GpuBackground& world, bool* eyeInside) {
+                                        Interp mode, const GpuBackground& world, bool* eyeInside,
+                                        DisplayPass* display) {
+    GLint target = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     // Compiled on first use: not part of a frame.
     program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
-            lf.bc4Depth());
+            lf.bc4Depth(), lf.log2Codes());
     if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
+    if (display) display->bindScene(camera.width, camera.height);
     const bool drawn = draw(lf, camera, mode, world);
+    if (display) display->resolve(GLuint(target));
     glEndQuery(GL_TIME_ELAPSED);
     glFinish();
     const auto end = std::chrono::steady_clock::now();
@@ -195,13 +205,15 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
 OffscreenTarget::OffscreenTarget(int width, int height, TargetFormat format)
     : width_(width), height_(height), format_(format) {
     glCreateRenderbuffers(1, &colour_);
-    glNamedRenderbufferStorage(colour_, format == TargetFormat::Float ? GL_RGBA32F : GL_SRGB8_ALPHA8,
-                               width, height);
+    const GLenum internal = format == TargetFormat::Float     ? GL_RGBA32F
+                            : format == TargetFormat::Display ? GL_SRGB8_ALPHA8
+                                                              : GL_RGBA8;
+    glNamedRenderbufferStorage(colour_, internal, width, height);
     glCreateFramebuffers(1, &framebuffer_);
     glNamedFramebufferRenderbuffer(framebuffer_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
     if (glCheckNamedFramebufferStatus(framebuffer_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         throw Error("cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
-                    " float framebuffer");
+                    " off-screen framebuffer");
     }
 }
 

@@ -10,6 +10,7 @@
 #include "cslf/camera.h"
 #include "cslf/image.h"
 #include "cslf/interpolation.h"
+#include "display_pass.h"
 #include "gl_program.h"
 #include "gpu_environment.h"
 #include "gpu_light_field.h"
@@ -35,18 +36,20 @@ public:
     // light field without depth.
     bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world,
               glm::ivec2 origin = glm::ivec2(0));
-    // draw() with glFinish and a timer query around it.
+    // draw() with glFinish and a timer query around it; with `display`, draws into its
+    // scene-linear frame and resolves through the view transform into the bound framebuffer.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
-                        const GpuBackground& world, bool* eyeInside = nullptr);
+                        const GpuBackground& world, bool* eyeInside = nullptr,
+                        DisplayPass* display = nullptr);
 
 private:
-    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth), compiled on
-    // first use.
+    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth, log2
+    // codes), compiled on first use.
     const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
-                             bool bc4Depth);
+                             bool bc4Depth, bool log2Codes);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
     void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2];
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2][2];
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
@@ -54,8 +57,9 @@ private:
 
 // An off-screen framebuffer to render into and read back: 32-bit float RGBA keeps the
 // scene-linear values for EXR files and tests; Display is 8-bit sRGB, as a window shows it,
-// and is what frame times are measured on.
-enum class TargetFormat { Float, Display };
+// and is what frame times are measured on; Encoded is 8-bit taking values as they come, the
+// view transform's display-referred output (DisplayPass).
+enum class TargetFormat { Float, Display, Encoded };
 
 class OffscreenTarget {
 public:
@@ -65,6 +69,7 @@ public:
     OffscreenTarget& operator=(const OffscreenTarget&) = delete;
 
     void bind() const;
+    GLuint framebuffer() const { return framebuffer_; }
     Image read() const;  // row 0 on top, as Image holds it
 
 private:

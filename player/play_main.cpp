@@ -10,6 +10,7 @@
 //   L: depth of field on/off (left click focuses on the surface under the cursor)
 //   F12: screenshot     Esc: quit
 //   drop a .cslf file on the window to open it
+//   the overlay's colour section: the Blender view transform (OpenColorIO) and exposure
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -28,9 +29,13 @@
 #include <imgui.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/display_transform.h"
 #include "cslf/error.h"
 #include "cslf/focus_pick.h"
 #include "cslf/image.h"
+#include "cslf/ocio_config.h"
+#include "cslf/colour_flags.h"
+#include "display_pass.h"
 #include "key_presses.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
@@ -61,7 +66,66 @@ struct Options {
     bool overlay = true;  // F1 toggles it; --no-overlay starts without (clean screenshots)
     std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
+    ColourFlags colour;
 };
+
+// The colour the overlay switches: the config (Blender's, found as cslf-render finds it), the
+// views it offers, and the pass when a view transform is on (colour_choice.h).
+struct Colour {
+    DisplayTransform base;
+    std::unique_ptr<DisplayPass> pass;  // null: off
+    std::string error;                  // the last switch that failed, and why
+
+    Colour(const Options& o, const LightFieldFile* file)
+        : Colour(chooseDisplayTransform(o.colour, file, "cslf-play")) {}
+    explicit Colour(std::optional<DisplayTransform> chosen)
+        : base(chosen ? *chosen : DisplayTransform::load({}, blenderConfigCandidates({}), false)) {
+        if (chosen) pass = std::make_unique<DisplayPass>(base);
+    }
+    // Another view (and look: kept where the config has it for that view, else None).
+    void switchTo(const std::string& view, const std::string& look, float exposure) {
+        ColourSettings s = base.settings();
+        s.view = view;
+        s.look = look;
+        s.exposure = exposure;
+        try {
+            pass = std::make_unique<DisplayPass>(base.with(s));
+            error.clear();
+        } catch (const std::exception& e) {
+            error = e.what();
+        }
+    }
+};
+
+// Blender's Color Management panel in the overlay: the view transform (or off: the plain sRGB
+// curve, clipped at 1), the exposure slider, and what the transform came from.
+void colourControls(Colour& colour, float& exposure) {
+    const std::string current = colour.pass ? colour.pass->transform().settings().view : "Off";
+    if (ImGui::BeginCombo("view transform", current.c_str())) {
+        if (ImGui::Selectable("Off (sRGB curve)", !colour.pass)) colour.pass.reset();
+        for (const std::string& v : colour.base.views()) {
+            if (ImGui::Selectable(v.c_str(), colour.pass && v == current)) {
+                // the look where the new view's config has it, else none
+                const std::string look =
+                    colour.pass ? colour.pass->transform().settings().look : "None";
+                colour.switchTo(v, look, exposure);
+                if (!colour.error.empty()) colour.switchTo(v, "None", exposure);
+            }
+        }
+        ImGui::EndCombo();
+    }
+    if (colour.pass) {
+        ImGui::SliderFloat("exposure (EV)", &exposure, -10.0f, 10.0f, "%+.2f");
+        const DisplayTransform& t = colour.pass->transform();
+        ImGui::TextDisabled("look %s, gamma %.2f, %s", t.settings().look.c_str(),
+                            t.settings().gamma,
+                            t.config().empty() ? "built-in sRGB (no Blender config found)"
+                                               : t.config().c_str());
+    }
+    if (!colour.error.empty()) {
+        ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());
+    }
+}
 
 // GPU frame time without stalls: a ring of timer queries, read a few frames late.
 class GpuTimer {
@@ -170,6 +234,11 @@ int run(const Options& o) {
         std::unique_ptr<Loaded> loaded = load(o, o.scene);
         glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
         LightFieldRenderer renderer;
+        const auto fileOf = [](const Loaded& l) {
+            return l.source.file ? &*l.source.file : nullptr;
+        };
+        auto colour = std::make_unique<Colour>(o, fileOf(*loaded));
+        float exposure = colour->base.settings().exposure;
         GpuTimer timer;
         PathPlayer path;
         if (!o.path.empty()) {
@@ -240,6 +309,9 @@ int run(const Options& o) {
             if (events.dropped) {  // a .cslf dropped on the window replaces the light field
                 try {
                     loaded = load(o, *events.dropped);
+                    // the new file's recorded view transform, the flags still overriding it
+                    colour = std::make_unique<Colour>(o, fileOf(*loaded));
+                    exposure = colour->base.settings().exposure;
                     glfwSetWindowTitle(window, windowTitle(*loaded).c_str());
                     path = PathPlayer{};
                     nav = startView(*loaded);
@@ -342,18 +414,28 @@ int run(const Options& o) {
                 }
                 focusNote = note;
             }
-            glBindFramebuffer(GL_FRAMEBUFFER, 0);
-            glEnable(GL_FRAMEBUFFER_SRGB);
             timer.begin();
             bool drawn = false;
+            GLuint frameTarget = 0;  // the window, or the view transform's scene-linear frame
+            if (colour->pass) {
+                colour->pass->setExposure(exposure);
+                colour->pass->bindScene(fbWidth, fbHeight);
+                GLint bound = 0;
+                glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+                frameTarget = GLuint(bound);
+            } else {
+                glBindFramebuffer(GL_FRAMEBUFFER, 0);
+                glEnable(GL_FRAMEBUFFER_SRGB);
+            }
             if (dof && !stereoLayout && lens.apertureRadius > 0.0) {
-                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background, 0);
+                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background, frameTarget);
             } else if (stereoLayout) {
                 stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
             } else {
                 drawn = renderer.draw(lf, camera, mode, loaded->background);
             }
+            if (colour->pass) colour->pass->resolve(0);
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 
@@ -385,6 +467,7 @@ int run(const Options& o) {
                     ImGui::TextDisabled("depth-corrected: this light field has no depth");
                 }
                 if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+                colourControls(*colour, exposure);
                 ImGui::Checkbox("depth of field (L; click to focus)", &dof);
                 if (dof) {
                     const float size = float(glm::length(box.halfExtents));
@@ -481,6 +564,7 @@ int main(int argc, char** argv) {
     app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
     app.add_flag("!--no-overlay", o.overlay, "start with the overlay hidden (F1 shows it)");
+    addColourFlags(app, o.colour);
     CLI11_PARSE(app, argc, argv);
     if (o.mode != "auto" && !parseInterp(o.mode)) {
         std::fprintf(stderr, "cslf-play: unknown interpolation mode '%s'\n", o.mode.c_str());

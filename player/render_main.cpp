@@ -1,6 +1,8 @@
 // cslf-render: renders camera views of a light field headless, on the GPU through EGL or on
-// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB), printing frame times; or
-// a camera path (a turntable orbit, or any views) to an H.264 video; mono or stereo.
+// the CPU reference renderer, to EXR (scene-linear) and PNG (sRGB, or through a Blender view
+// transform with --view-transform: OpenColorIO on the GPU and CPU alike), printing frame times;
+// or a camera path (a turntable orbit, or any views) to an H.264 video; mono or stereo, with
+// depth of field or without.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,12 +19,15 @@
 #include "cslf/analytic_scene.h"
 #include "cslf/atomic_file.h"
 #include "cslf/camera_path.h"
+#include "cslf/display_transform.h"
 #include "cslf/metrics.h"
 #include "cslf/error.h"
 #include "cslf/progress_line.h"
 #include "cslf/reference_renderer.h"
 #include "cslf/stereo.h"
 #include "cslf/thin_lens.h"
+#include "cslf/colour_choice.h"
+#include "cslf/colour_flags.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
 #include "light_field_source.h"
@@ -47,6 +52,7 @@ struct Options {
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
     std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
+    cslf::ColourFlags colour;
     // --orbit K: a turntable path instead of --views
     cslf::OrbitSettings orbit{0};
     // --stereo LAYOUT: two eyes per view
@@ -61,9 +67,10 @@ struct Options {
     int lensSamples = 16;
 };
 
-// One rendering of one camera: its image and frame times.
+// One rendering of one camera: its image (scene-linear, and through the view transform when
+// there is one) and frame times.
 struct Shot {
-    cslf::Image image;
+    cslf::Image image, shown;
     bool eyeInside = false;
     std::vector<double> wall, gpu;  // per timed frame, ms
 };
@@ -149,18 +156,22 @@ int run(const Options& o) {
                                       ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
                                   : source.file ? Background(source.file->background)
                                                 : Background(glm::vec3(0.0f));
+    const std::optional<DisplayTransform> transform =
+        chooseDisplayTransform(o.colour, source.file ? &*source.file : nullptr, "cslf-render");
     if (!o.outDir.empty()) std::filesystem::create_directories(o.outDir);
 
     std::unique_ptr<EglContext> context;
     std::unique_ptr<GpuLightField> gpuLf;
     std::unique_ptr<LightFieldRenderer> renderer;
     std::unique_ptr<GpuEnvironment> gpuEnvironment;
+    std::unique_ptr<DisplayPass> displayPass;
     std::optional<LightField> cpuLf;
     if (o.backend == "gpu") {
         context = std::make_unique<EglContext>();
         gpuLf = upload(source, resolveLayout(*parseLayoutChoice(o.layout), source));
         renderer = std::make_unique<LightFieldRenderer>();
         if (useEnvironment) gpuEnvironment = std::make_unique<GpuEnvironment>(*source.file);
+        if (transform) displayPass = std::make_unique<DisplayPass>(*transform);
         std::printf("renderer: %s\nlight field: %s, N=%d W=%d, %s layout, %.1f MiB on the GPU\n",
                     context->description().c_str(), source.description.c_str(),
                     gpuLf->resolution().angular, gpuLf->resolution().spatial,
@@ -181,12 +192,13 @@ int run(const Options& o) {
     const auto renderPinhole = [&](const Camera& c, Interp mode) {
         Shot shot;
         if (renderer) {
-            OffscreenTarget display(c.width, c.height, TargetFormat::Display);
+            // timed through the view transform's pass when there is one
+            OffscreenTarget display(c.width, c.height, displayPass ? TargetFormat::Encoded : TargetFormat::Display);
             display.bind();
             const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
                                                        : GpuBackground(background.colour);
             for (int f = 0; f < o.frames; ++f) {
-                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside);
+                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside, displayPass.get());
                 shot.wall.push_back(t.wallMs);
                 shot.gpu.push_back(t.gpuMs);
             }
@@ -194,10 +206,18 @@ int run(const Options& o) {
             linear.bind();
             renderer->draw(*gpuLf, c, mode, world);
             shot.image = linear.read();
+            if (displayPass) {  // the transform's float output, before 8-bit rounding
+                OffscreenTarget encoded(c.width, c.height, TargetFormat::Float);
+                displayPass->bindScene(c.width, c.height);
+                renderer->draw(*gpuLf, c, mode, world);
+                displayPass->resolve(encoded.framebuffer());
+                shot.shown = encoded.read();
+            }
         } else {
             for (int f = 0; f < o.frames; ++f) {
                 const auto start = std::chrono::steady_clock::now();
                 Rendering r = renderReference(*cpuLf, c, mode, background);
+                if (transform) shot.shown = transform->apply(r.image);
                 shot.wall.push_back(std::chrono::duration<double, std::milli>(
                                         std::chrono::steady_clock::now() - start).count());
                 shot.gpu.push_back(0.0);
@@ -229,6 +249,8 @@ int run(const Options& o) {
         }
         shot.wall = {wall};
         shot.gpu = {gpu};
+        // the mean through the transform (OCIO's CPU processor, which the GPU pass agrees with)
+        if (transform) shot.shown = transform->apply(shot.image);
         return shot;
     };
     std::optional<StereoLayout> stereo;
@@ -272,6 +294,8 @@ int run(const Options& o) {
         const Camera& c = cameras[k];
         const std::optional<Image> truth =
             o.truth.empty() ? std::nullopt : std::optional<Image>(truthImage(o, k, c, background));
+        const std::optional<Image> truthShown =
+            truth && transform ? std::optional<Image>(transform->apply(*truth)) : std::nullopt;
         if (o.truth == "analytic") {  // the exact image beside the renders, to look at
             char name[64];
             std::snprintf(name, sizeof name, "view_%03zu_truth", k);
@@ -285,6 +309,7 @@ int run(const Options& o) {
                 const auto [leftEye, rightEye] = stereoEyes(c, stereoSettings);
                 Shot left = render(leftEye, mode), right = render(rightEye, mode);
                 shot.image = composeStereo(*stereo, left.image, right.image);
+                if (transform) shot.shown = composeStereo(*stereo, left.shown, right.shown);
                 shot.eyeInside = left.eyeInside || right.eyeInside;
                 shot.wall = {median(left.wall) + median(right.wall)};
                 shot.gpu = {median(left.gpu) + median(right.gpu)};
@@ -292,21 +317,27 @@ int run(const Options& o) {
                 shot = render(c, mode);
             }
             const Image& image = shot.image;
+            const Image& shown = shot.shown;
             const bool eyeInside = shot.eyeInside;
             const std::vector<double>& wall = shot.wall;
             const std::vector<double>& gpu = shot.gpu;
             if (!videos.empty()) {  // a frame of the video; no files, lines or errors per view
-                videos[mi]->write(displayed(image));
+                videos[mi]->write(transform ? shown : displayed(image));
                 progress->step(std::to_string(k));
                 continue;
             }
             char name[64];
             std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
-            writePng(o.outDir / (std::string(name) + ".png"), image);
-            std::printf("%s %dx%d%s %s: %.2f ms wall (median of %d%s)", name, image.width,
+            if (transform) {
+                writeDisplayPng(o.outDir / (std::string(name) + ".png"), shown);
+            } else {
+                writePng(o.outDir / (std::string(name) + ".png"), image);
+            }
+            std::printf("%s %dx%d%s %s%s: %.2f ms wall (median of %d%s)", name, image.width,
                         image.height, stereo ? (" " + std::string(stereoLayoutName(*stereo))).c_str() : "",
-                        o.backend.c_str(), median(wall), o.frames, stereo ? ", both eyes" : "");
+                        o.backend.c_str(), transform ? " + view transform" : "", median(wall), o.frames,
+                        stereo ? ", both eyes" : "");
             nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", image.width},
                                 {"height", image.height}, {"backend", o.backend},
                                 {"wall_ms", median(wall)}, {"frames", o.frames},
@@ -330,6 +361,11 @@ int run(const Options& o) {
                 std::printf(", PSNR %.2f dB, SSIM %.4f", p, q);
                 r["psnr_db"] = p;
                 r["ssim"] = q;
+                if (truthShown) {  // what the artist sees, through the same transform
+                    const double d = displayPsnr(shown, *truthShown);
+                    std::printf(", display-referred PSNR %.2f dB", d);
+                    r["display_psnr_db"] = d;
+                }
             }
             // Rays the light field does not cover (docs/conventions.md): how many, and the
             // error where it does.
@@ -435,6 +471,7 @@ int main(int argc, char** argv) {
     app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
     app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
+    cslf::addColourFlags(app, o.colour);
     CLI11_PARSE(app, argc, argv);
     if (o.outDir.empty() && o.video.empty()) {
         std::fprintf(stderr, "cslf-render: -o DIR is required (unless --video FILE)\n");

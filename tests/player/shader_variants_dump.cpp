@@ -1,5 +1,6 @@
 // Writes every program the renderer can build (each interpolation mode with each layout,
-// view-table, world, grid and depth-encoding choice, and the full-screen passes) as GLSL
+// view-table, world, grid, depth-encoding and colour-encoding choice, and the full-screen
+// passes but the view transform's, which OpenColorIO writes at run time) as GLSL
 // files into a folder, for tests/player/compile_shaders.sh to compile with glslangValidator:
 // GLSL breakage shows without a GL context.
 #include <cstdio>
@@ -27,11 +28,11 @@ int main(int argc, char** argv) {
     write("background.frag", cslf::backgroundFragmentSource());
     write("lens_average.frag", cslf::lensAverageFragmentSource());
     for (int mode = 0; mode < cslf::kInterpCount; ++mode) {
-        for (int flags = 0; flags < 32; ++flags) {
+        for (int flags = 0; flags < 64; ++flags) {
             const bool volume = flags & 1, sparse = flags & 2, environment = flags & 4, uniform = flags & 8,
-                       bc4 = flags & 16;
+                       bc4 = flags & 16, log2 = flags & 32;
             write("light_field_m" + std::to_string(mode) + "_f" + std::to_string(flags) + ".frag",
-                  cslf::lightFieldFragmentSource(mode, volume, sparse, environment, uniform, bc4));
+                  cslf::lightFieldFragmentSource(mode, volume, sparse, environment, uniform, bc4, log2));
         }
     }
     std::printf("%d shaders in %s\n", written, dir.c_str());
