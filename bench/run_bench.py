@@ -109,6 +109,20 @@ def sized_views(views_file, count, size, out):
     return out
 
 
+def plan_folders(a, plan_name):
+    """A plan's scene, its camera path, its name, its cache (made) and its results folder
+    (made empty): what every plan's main starts from."""
+    scene_file, views_file = scene_paths(a.scene)
+    name = os.path.splitext(os.path.basename(a.scene))[0]
+    cache = a.cache or os.path.join(ROOT, "bench", "cache", blender_build(), name)
+    outdir = a.out or os.path.join(ROOT, "bench", "results", name + "-" + plan_name)
+    os.makedirs(cache, exist_ok=True)
+    if os.path.isdir(outdir):
+        shutil.rmtree(outdir)
+    os.makedirs(outdir)
+    return scene_file, views_file, name, cache, outdir
+
+
 def machine():
     cpu = "unknown CPU"
     try:

@@ -26,13 +26,7 @@ import time
 
 def effects_main(rb, a, plan, plan_name):
     start = time.time()
-    scene_file, views_file = rb.scene_paths(a.scene)
-    name = os.path.splitext(os.path.basename(a.scene))[0]
-    cache = a.cache or os.path.join(rb.ROOT, "bench", "cache", rb.blender_build(), name)
-    outdir = a.out or os.path.join(rb.ROOT, "bench", "results", name + "-" + plan_name)
-    os.makedirs(cache, exist_ok=True)
-    if os.path.isdir(outdir):
-        shutil.rmtree(outdir)
+    scene_file, views_file, name, cache, outdir = rb.plan_folders(a, plan_name)
     pictures = os.path.join(outdir, "pictures")
     os.makedirs(pictures)
     if a.light_field:

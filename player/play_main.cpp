@@ -43,6 +43,7 @@
 #include "lens_accumulator.h"
 #include "path_recorder.h"
 #include "stereo_draw.h"
+#include "view_effect_flags.h"
 
 namespace {
 
@@ -55,10 +56,8 @@ struct Options {
     int spatial = 32;
     std::filesystem::path path;  // camera path JSON
     std::filesystem::path recordPath;  // where the walk is written on exit
-    std::string stereo;                // start in stereo: sbs, ou, anaglyph (V cycles)
-    std::string convergence = "offaxis";
-    StereoSettings stereoSettings;
-    double fStop = 0.0, apertureRadius = 0.0, focusDistance = 0.0;  // start with depth of field
+    StereoFlags stereo;  // start in stereo (V cycles)
+    LensFlags lens;      // start with depth of field (L toggles)
     int width = 1280;
     int height = 800;
     int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
@@ -270,10 +269,10 @@ int run(const Options& o) {
         };
         sayStart(*loaded);
         bool overlay = o.overlay;
-        StereoSettings stereo = o.stereoSettings;
-        stereo.convergence = *parseStereoConvergence(o.convergence);
+        StereoSettings stereo = o.stereo.settings;
+        stereo.convergence = *parseStereoConvergence(o.stereo.convergence);
         std::optional<StereoLayout> stereoLayout;
-        if (!o.stereo.empty()) stereoLayout = parseStereoLayout(o.stereo);
+        if (!o.stereo.layout.empty()) stereoLayout = parseStereoLayout(o.stereo.layout);
         Interp mode = o.mode == "auto" ? (loaded->gpu->hasDepth() ? Interp::DBLI : Interp::BLI)
                                        : *parseInterp(o.mode);
         bool fly = false;
@@ -281,8 +280,8 @@ int run(const Options& o) {
         std::string loadError;  // the last dropped file that could not be opened, and why
         // Depth of field: L toggles it, a click focuses on the surface under the cursor.
         LensAccumulator accumulator;
-        bool dof = o.fStop > 0.0 || o.apertureRadius > 0.0;
-        ThinLens lens{o.apertureRadius, o.focusDistance > 0.0 ? o.focusDistance : 3.5 * glm::length(loaded->gpu->box().halfExtents)};
+        bool dof = o.lens.fStop > 0.0 || o.lens.apertureRadius > 0.0;
+        ThinLens lens{o.lens.apertureRadius, o.lens.focusDistance > 0.0 ? o.lens.focusDistance : 3.5 * glm::length(loaded->gpu->box().halfExtents)};
         std::string focusNote;
 
         // Installed before ImGui's callbacks, which call them after their own.
@@ -400,7 +399,7 @@ int run(const Options& o) {
 
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
             if (!o.recordPath.empty()) recorder.add(camera, frame == 0 ? 0.0 : dt);
-            if (o.fStop > 0.0 && frame == 0) lens.apertureRadius = apertureRadiusForFStop(camera, o.fStop);
+            if (o.lens.fStop > 0.0 && frame == 0) lens.apertureRadius = apertureRadiusForFStop(camera, o.lens.fStop);
             if (clicked) {  // the cursor in framebuffer pixels (HiDPI windows differ)
                 const glm::dvec2 pixel = mouse * glm::dvec2(double(fbWidth) / windowWidth, double(fbHeight) / windowHeight);
                 const std::optional<double> at =
@@ -539,21 +538,8 @@ int main(int argc, char** argv) {
     app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
     app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
-    app.add_option("--stereo", o.stereo, "start in stereo: sbs, ou (left on top), anaglyph (red-cyan); V cycles")
-        ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
-    app.add_option("--interocular", o.stereoSettings.interocularDistance, "stereo: eye distance (default 0.065, Blender's)")
-        ->check(CLI::Range(0.0, 1e6));
-    app.add_option("--convergence-distance", o.stereoSettings.convergenceDistance, "stereo: convergence plane distance (default 1.95)")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--convergence", o.convergence, "stereo: offaxis (default), parallel, toe-in")
-        ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
-    auto* fStop = app.add_option("--fstop", o.fStop, "start with depth of field: Blender's f-stop (as cslf-render)")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--aperture", o.apertureRadius, "start with depth of field: lens radius in scene units")
-        ->check(CLI::NonNegativeNumber)
-        ->excludes(fStop);
-    app.add_option("--focus-distance", o.focusDistance, "depth of field: focus distance (default 3.5 box half-diagonals)")
-        ->check(CLI::PositiveNumber);
+    addStereoFlags(app, o.stereo);  // the player starts in stereo with it; V cycles
+    addLensFlags(app, o.lens);      // the player starts with depth of field with it; L toggles
     app.add_option("--record-path", o.recordPath, "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));

@@ -32,6 +32,7 @@
 #include "light_field_renderer.h"
 #include "light_field_source.h"
 #include "video_writer.h"
+#include "view_effect_flags.h"
 
 namespace {
 
@@ -55,15 +56,11 @@ struct Options {
     cslf::ColourFlags colour;
     // --orbit K: a turntable path instead of --views
     cslf::OrbitSettings orbit{0};
-    // --stereo LAYOUT: two eyes per view
-    std::string stereo;
-    std::string convergence = "offaxis";
-    cslf::StereoSettings stereoSettings;
+    cslf::StereoFlags stereo;  // --stereo LAYOUT: two eyes per view
     // --video FILE: the views as the frames of one H.264 video (per mode)
     std::filesystem::path video;
     double fps = 30.0;
-    // depth of field: --fstop or --aperture, --focus-distance, --lens-samples
-    double fStop = 0.0, apertureRadius = 0.0, focusDistance = 0.0;
+    cslf::LensFlags lens;  // depth of field
     int lensSamples = 16;
 };
 
@@ -229,15 +226,15 @@ int run(const Options& o) {
     };
     // With depth of field: the mean of the lens points' pinhole images; the frame time is
     // all of theirs (one pass each).
-    if ((o.fStop > 0.0 || o.apertureRadius > 0.0) && !(o.focusDistance > 0.0)) {
+    if ((o.lens.fStop > 0.0 || o.lens.apertureRadius > 0.0) && !(o.lens.focusDistance > 0.0)) {
         throw Error("depth of field needs --focus-distance");
     }
     const auto render = [&](const Camera& c, Interp mode) {
-        const double radius = o.fStop > 0.0 ? apertureRadiusForFStop(c, o.fStop) : o.apertureRadius;
+        const double radius = o.lens.fStop > 0.0 ? apertureRadiusForFStop(c, o.lens.fStop) : o.lens.apertureRadius;
         if (!(radius > 0.0)) return renderPinhole(c, mode);
         Shot shot;
         double wall = 0.0, gpu = 0.0;
-        for (const Camera& lensPoint : lensSampleCameras(c, {radius, o.focusDistance}, o.lensSamples)) {
+        for (const Camera& lensPoint : lensSampleCameras(c, {radius, o.lens.focusDistance}, o.lensSamples)) {
             Shot pass = renderPinhole(lensPoint, mode);
             if (shot.image.pixels.empty()) shot.image = Image(pass.image.width, pass.image.height);
             for (std::size_t p = 0; p < pass.image.pixels.size(); ++p) {
@@ -254,11 +251,11 @@ int run(const Options& o) {
         return shot;
     };
     std::optional<StereoLayout> stereo;
-    StereoSettings stereoSettings = o.stereoSettings;
-    if (!o.stereo.empty()) {
-        stereo = parseStereoLayout(o.stereo);
+    StereoSettings stereoSettings = o.stereo.settings;
+    if (!o.stereo.layout.empty()) {
+        stereo = parseStereoLayout(o.stereo.layout);
         stereoSettings.layout = *stereo;
-        stereoSettings.convergence = *parseStereoConvergence(o.convergence);
+        stereoSettings.convergence = *parseStereoConvergence(o.stereo.convergence);
         if (!o.truth.empty()) throw Error("--truth compares mono views: leave out --stereo");
     }
     // --video: one file per mode (FILE, or FILE's name with _MODE before .mp4 for several)
@@ -445,21 +442,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 16384));
     app.add_option("--height", o.height, "every view's height (alone: the width follows); orbit: default 480")
         ->check(CLI::Range(1, 16384));
-    app.add_option("--stereo", o.stereo, "two eyes per view: sbs (side by side), ou (over-under, left on top), anaglyph (red-cyan)")
-        ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
-    app.add_option("--interocular", o.stereoSettings.interocularDistance, "stereo: distance between the eyes, scene units (default 0.065, Blender's)")
-        ->check(CLI::Range(0.0, 1e6));
-    app.add_option("--convergence-distance", o.stereoSettings.convergenceDistance, "stereo: distance of the convergence plane (default 1.95, Blender's)")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--convergence", o.convergence, "stereo: offaxis (Blender's default), parallel or toe-in")
-        ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
-    auto* fStop = app.add_option("--fstop", o.fStop, "depth of field: Blender's aperture f-stop (36 mm sensor fitted to the wider side)")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--aperture", o.apertureRadius, "depth of field: the lens radius in scene units, instead of --fstop (0: a pinhole)")
-        ->check(CLI::NonNegativeNumber)
-        ->excludes(fStop);
-    app.add_option("--focus-distance", o.focusDistance, "depth of field: distance along the view to the plane in focus")
-        ->check(CLI::PositiveNumber);
+    addStereoFlags(app, o.stereo);
+    addLensFlags(app, o.lens);
     app.add_option("--lens-samples", o.lensSamples, "depth of field: lens points per pixel (default 16)")->check(CLI::Range(1, 4096));
     app.add_option("--video", o.video, "write the views as the frames of an H.264 MP4 video (per mode) instead of images");
     app.add_option("--fps", o.fps, "video frame rate (default 30)")->check(CLI::Range(1.0, 240.0));

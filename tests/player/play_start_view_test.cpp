@@ -41,19 +41,32 @@ Image playFirstFrame(const fs::path& file, const fs::path& shot, const std::stri
     return readImage(shot);
 }
 
-TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
-    const fs::path dir = test::scratchDir();
-    LightFieldFile f = encodeLightField(test::analyticLightField({4, 32}), Codec::Rgba8);
-    writeLightFieldFile(dir / "plain.cslf", f);
-    Camera c;  // off every axis, not the player's default view of the box
+// The scene camera of these tests: off every axis, not the player's default view of the box,
+// the size of the players' windows here.
+Camera sceneCamera() {
+    Camera c;
     c.eye = {1.9, -2.6, 1.3};
     c.target = {0.1, 0.0, -0.2};
     c.up = {0.0, 0.0, 1.0};
     c.fovDeg = 50.0;
     c.width = 320;
     c.height = 240;
-    f.sceneCamera = c;
+    return c;
+}
+
+// An analytic light field (rgba8, N = 4) recording sceneCamera(), written to dir/camera.cslf.
+LightFieldFile writeCameraFile(const fs::path& dir, int spatial) {
+    LightFieldFile f = encodeLightField(test::analyticLightField({4, spatial}), Codec::Rgba8);
+    f.sceneCamera = sceneCamera();
     writeLightFieldFile(dir / "camera.cslf", f);
+    return f;
+}
+
+TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
+    const fs::path dir = test::scratchDir();
+    LightFieldFile f = writeCameraFile(dir, 32);
+    f.sceneCamera.reset();
+    writeLightFieldFile(dir / "plain.cslf", f);
 
     const test::CommandResult r = test::runCommand(
         CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI -o " + q(dir / "render"));
@@ -79,15 +92,8 @@ TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
 // moment (here the scene camera: nothing moves it), which cslf-render renders again bigger.
 TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
     const fs::path dir = test::scratchDir();
-    LightFieldFile f = encodeLightField(test::analyticLightField({4, 16}), Codec::Rgba8);
-    Camera c;
-    c.eye = {1.9, -2.6, 1.3};
-    c.target = {0.1, 0.0, -0.2};
-    c.fovDeg = 50.0;
-    c.width = 320;
-    c.height = 240;
-    f.sceneCamera = c;
-    writeLightFieldFile(dir / "camera.cslf", f);
+    writeCameraFile(dir, 16);
+    const Camera c = sceneCamera();
     const test::CommandResult r = test::runCommand(
         "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
                         " --frames 12 --width 320 --height 240 --record-path " + q(dir / "walk.json"));
@@ -115,15 +121,8 @@ TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
 // side each eye is half the window (its own aspect), anaglyph both are the whole window.
 TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
     const fs::path dir = test::scratchDir();
-    LightFieldFile f = encodeLightField(test::analyticLightField({4, 32}), Codec::Rgba8);
-    Camera c;
-    c.eye = {1.9, -2.6, 1.3};
-    c.target = {0.1, 0.0, -0.2};
-    c.fovDeg = 50.0;
-    c.width = 320;
-    c.height = 240;
-    f.sceneCamera = c;
-    writeLightFieldFile(dir / "camera.cslf", f);
+    writeCameraFile(dir, 32);
+    const Camera c = sceneCamera();
     for (const std::string layout : {"sbs", "anaglyph"}) {
         Camera eye = c;
         if (layout == "sbs") eye.width = 160;
@@ -149,15 +148,7 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
 // K is cslf-render's image with K lens samples (the same progressive sequence).
 TEST(Player, DepthOfFieldConvergesToCslfRendersKSampleImage) {
     const fs::path dir = test::scratchDir();
-    LightFieldFile f = encodeLightField(test::analyticLightField({4, 32}), Codec::Rgba8);
-    Camera c;
-    c.eye = {1.9, -2.6, 1.3};
-    c.target = {0.1, 0.0, -0.2};
-    c.fovDeg = 50.0;
-    c.width = 320;
-    c.height = 240;
-    f.sceneCamera = c;
-    writeLightFieldFile(dir / "camera.cslf", f);
+    writeCameraFile(dir, 32);
     const std::string lens = " --aperture 0.2 --focus-distance 1.5";
     const test::CommandResult r = test::runCommand(
         CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --lens-samples 8" + lens + " -o " +
