@@ -39,7 +39,13 @@ int main(int argc, char** argv) {
             if (div == 2) {  // a scene camera (version 5's header extension)
                 cslf::Camera camera;
                 camera.eye = {0.5, -3.0, 0.25};
+                camera.shift = {0.25, -0.125};
                 f.sceneCamera = camera;
+            }
+            if (div == 4 && c != cslf::Codec::Rgba16f) {  // version 6's colour fields
+                f.colour = cslf::ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.5f, 1.0f};
+                f.colourEncoding = cslf::ColourEncoding::Log2;
+                f.log2Range = {-8.0f, 4.0f};
             }
             cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
         }
