@@ -6,11 +6,6 @@ namespace cslf {
 
 namespace {
 
-bool sameCamera(const Camera& a, const Camera& b) {
-    return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDeg == b.fovDeg &&
-           a.width == b.width && a.height == b.height && a.shift == b.shift;
-}
-
 void makeTarget(int width, int height, GLuint& texture, GLuint& framebuffer) {
     glCreateTextures(GL_TEXTURE_2D, 1, &texture);
     glTextureStorage2D(texture, 1, GL_RGBA32F, width, height);
@@ -47,7 +42,7 @@ void LensAccumulator::resize(int width, int height) {
 bool LensAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera,
                            const ThinLens& lens, Interp mode, const GpuBackground& world, GLuint target) {
     if (camera.width != width_ || camera.height != height_) resize(camera.width, camera.height);
-    if (!sameCamera(camera, camera_) || lens.apertureRadius != lens_.apertureRadius ||
+    if (camera != camera_ || lens.apertureRadius != lens_.apertureRadius ||
         lens.focusDistance != lens_.focusDistance || mode != mode_ || &lf != lightField_) {
         passes_ = 0;
         camera_ = camera;

@@ -25,6 +25,8 @@ struct Camera {
     // are shifted cameras; the scene camera keeps the artist's shift.
     glm::dvec2 shift{0.0};
 
+    bool operator==(const Camera&) const = default;
+
     // Direction (not normalised) of the ray through the centre of pixel (x, y), row 0 on top.
     glm::dvec3 rayDirection(double x, double y) const;
     // Checks the camera is usable; throws Error naming `what` otherwise.
