@@ -37,7 +37,8 @@ pkg_check_modules(libsquish REQUIRED libsquish)
 # OpenColorIO (Blender's colour management) builds the view transforms; Debian ships no CMake
 # config for it, only a pkg-config file.
 pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
-target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# shaders/shared/ holds the math written once for the CPU and the GPU (its README).
+target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES}

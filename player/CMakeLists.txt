@@ -4,22 +4,15 @@ pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
 find_package(glfw3 3.3 CONFIG REQUIRED)
 pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 
-set(shader_files
-  ${PROJECT_SOURCE_DIR}/shaders/common_box.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/interpolation.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/environment.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/background.vert
-  ${PROJECT_SOURCE_DIR}/shaders/background.frag
-  ${PROJECT_SOURCE_DIR}/shaders/light_field.vert
-  ${PROJECT_SOURCE_DIR}/shaders/light_field.frag
-  ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl
-  ${PROJECT_SOURCE_DIR}/shaders/lens_average.frag
-  ${PROJECT_SOURCE_DIR}/shaders/display_transform.frag)
-set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
+# Every file of shaders/ is embedded; programs name theirs by #include (shader_sources.cpp).
+file(GLOB shader_files CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.vert
+  ${PROJECT_SOURCE_DIR}/shaders/*.frag ${PROJECT_SOURCE_DIR}/shaders/shared/*.glsl)
+set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_files.cpp)
 add_custom_command(
   OUTPUT ${shader_cpp}
-  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${shader_files}" -DOUTPUT=${shader_cpp}
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${shader_files}" -DBASE=${PROJECT_SOURCE_DIR}/shaders
+          -DOUTPUT=${shader_cpp}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
   DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
   COMMENT "Embedding shaders"
@@ -34,6 +27,7 @@ add_library(cslf_gl STATIC
   light_field_renderer.cpp
   light_field_source.cpp
   navigation.cpp
+  shader_sources.cpp
   ${shader_cpp})
 target_include_directories(cslf_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_warnings)

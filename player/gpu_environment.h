@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "cslf/light_field_file.h"
+#include "cslf/shader_interface.h"
 
 namespace cslf {
 
@@ -20,8 +21,7 @@ public:
     GpuEnvironment(const GpuEnvironment&) = delete;
     GpuEnvironment& operator=(const GpuEnvironment&) = delete;
 
-    static constexpr int kTextureUnit = 4;
-    void bind() const { glBindTextureUnit(kTextureUnit, texture_); }
+    void bind() const { glBindTextureUnit(kEnvironmentUnit, texture_); }
     std::size_t gpuBytes() const { return bytes_; }
 
 private:

@@ -107,9 +107,9 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
 
 void GpuLightField::uploadViewTable(const std::vector<std::uint32_t>& viewSlots) {
     for (std::size_t g = 0; g < viewSlots.size(); ++g) sparse_ |= viewSlots[g] != std::uint32_t(g);
-    constexpr int kWidth = 4096;  // the shader's g % 4096, g / 4096
     const int count = int(viewSlots.size());
-    const int width = std::min(count, kWidth), height = (count + kWidth - 1) / kWidth;
+    const int width = std::min(count, kViewTableWidth);
+    const int height = (count + kViewTableWidth - 1) / kViewTableWidth;
     std::vector<std::uint32_t> texels(std::size_t(width) * std::size_t(height), kMissingView);
     std::copy(viewSlots.begin(), viewSlots.end(), texels.begin());
     glCreateTextures(GL_TEXTURE_2D, 1, &viewTable_);
@@ -260,9 +260,9 @@ GpuLightField::~GpuLightField() {
 }
 
 void GpuLightField::bind() const {
-    glBindTextureUnit(layout_ == GpuLayout::Volume ? 1 : 0, texture_);
-    glBindTextureUnit(2, viewTable_);
-    if (depthTexture_ != 0) glBindTextureUnit(3, depthTexture_);
+    glBindTextureUnit(layout_ == GpuLayout::Volume ? kVolumeUnit : kAtlasUnit, texture_);
+    glBindTextureUnit(kViewTableUnit, viewTable_);
+    if (depthTexture_ != 0) glBindTextureUnit(kDepthUnit, depthTexture_);
 }
 
 }  // namespace cslf

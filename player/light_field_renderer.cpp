@@ -35,7 +35,7 @@ glm::mat4 boxLocalViewProjection(const Camera& camera, const Box& box) {
 
 LightFieldRenderer::LightFieldRenderer() {
     // a shader that does not compile fails here
-    program(Interp::BLI, GpuLayout::Atlas, true, false, false, false, false);
+    program(LightFieldVariant{.mode = Interp::BLI, .sparse = true});
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
 }
@@ -45,20 +45,19 @@ LightFieldRenderer::~LightFieldRenderer() {
     glDeleteVertexArrays(1, &vertexArray_);
 }
 
-const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
-                                            bool environment, bool uniformGrid, bool bc4Depth,
-                                            bool log2Codes) {
-    const int m = static_cast<int>(mode);
-    const bool volume = layout == GpuLayout::Volume;
-    bc4Depth = bc4Depth && needsDepth(mode);  // the other modes do not read depth: one program
-    std::unique_ptr<GlProgram>& p =
-        programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0]
-                 [bc4Depth ? 1 : 0][log2Codes ? 1 : 0];
-    if (!p) {
-        p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment,
-                                                                 uniformGrid, bc4Depth, log2Codes));
-    }
+namespace {
+
+LightFieldVariant variantFor(const GpuLightField& lf, Interp mode, const GpuBackground& world) {
+    return {mode, lf.layout() == GpuLayout::Volume, lf.sparse(), world.environment != nullptr,
+            lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes()};
+}
+
+}  // namespace
+
+const GlProgram& LightFieldRenderer::program(LightFieldVariant variant) {
+    variant.bc4Depth = variant.bc4Depth && needsDepth(variant.mode);  // others read no depth
+    std::unique_ptr<GlProgram>& p = programs_[variant];
+    if (!p) p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(variant));
     return *p;
 }
 
@@ -92,7 +91,6 @@ void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironm
     const GlProgram& prog = backgroundProgram();
     prog.use();
     setRayUniforms(prog, camera, origin);
-    glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
     environment.bind();
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
@@ -125,8 +123,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr,
-                                    lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes());
+    const GlProgram& prog = program(variantFor(lf, mode, world));
     prog.use();
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
@@ -150,23 +147,16 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
     glUniform2iv(prog.uniform("uTiles"), 1, &lf.tiles()[0]);
     if (world.environment) {
-        glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
         world.environment->bind();
     } else {
         glUniform3fv(prog.uniform("uBackground"), 1, &world.colour[0]);
     }
-    glUniform1i(prog.uniform("uAtlas"), 0);
     if (lf.log2Codes()) glUniform2fv(prog.uniform("uLog2Range"), 1, &lf.log2Range()[0]);
-    glUniform1i(prog.uniform("uVolume"), 1);
-    glUniform1i(prog.uniform("uViewTable"), 2);
     if (needsDepth(mode)) {
-        const glm::dvec3 h = lf.box().halfExtents;
-        const double faceSize = 2.0 * std::max(h.x, std::max(h.y, h.z));
-        glUniform1i(prog.uniform("uDepth"), 3);
         glUniform1i(prog.uniform("uDepthResolution"), lf.depthResolution());
         glUniform1i(prog.uniform("uDepthTiles"), lf.depthTiles());
         glUniform1f(prog.uniform("uDepthTolerance"),
-                    float(kDepthTolerance * faceSize / lf.depthResolution()));
+                    float(depthTolerance(lf.box(), lf.depthResolution())));
         if (lf.bc4Depth()) {
             const glm::vec2 range = lf.depthRange();  // q = low + (code - 1) step
             glUniform2f(prog.uniform("uDepthRange"), range.x, float((double(range.y) - range.x) / 254.0));
@@ -184,8 +174,7 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
     GLint target = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     // Compiled on first use: not part of a frame.
-    program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
-            lf.bc4Depth(), lf.log2Codes());
+    program(variantFor(lf, mode, world));
     if (world.environment) backgroundProgram();
     glFinish();
     const auto start = std::chrono::steady_clock::now();

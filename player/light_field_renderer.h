@@ -2,6 +2,7 @@
 // rasterised and every fragment looks its ray up (shaders/light_field.frag).
 #pragma once
 
+#include <map>
 #include <memory>
 
 #include <epoxy/gl.h>
@@ -14,6 +15,7 @@
 #include "gl_program.h"
 #include "gpu_environment.h"
 #include "gpu_light_field.h"
+#include "shader_sources.h"
 
 namespace cslf {
 
@@ -43,13 +45,11 @@ public:
                         DisplayPass* display = nullptr);
 
 private:
-    // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth, log2
-    // codes), compiled on first use.
-    const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
-                             bool bc4Depth, bool log2Codes);
+    // One program per variant, compiled on first use.
+    const GlProgram& program(LightFieldVariant variant);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
     void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2][2];
+    std::map<LightFieldVariant, std::unique_ptr<GlProgram>> programs_;
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;

@@ -1,19 +1,32 @@
-// The GLSL sources of shaders/, embedded into the binary at build time (embed_shaders.cmake),
-// assembled into complete programs.
+// Complete GLSL programs assembled from the embedded files of shaders/ (shader_files.h):
+// a #version line, the variant's defines, and every #include resolved.
 #pragma once
 
+#include <compare>
 #include <string>
+#include <vector>
+
+#include "cslf/interpolation.h"
 
 namespace cslf {
 
+// What the light-field fragment shader is specialised for: each choice is a compile-time
+// constant there (light_field.frag), so each program runs only its own code.
+struct LightFieldVariant {
+    Interp mode = Interp::BLI;
+    bool volumeLayout = false;  // the volume layout, else the atlas
+    bool sparse = false;        // views go through the view table, else slot g is view g
+    bool environment = false;   // the world is an environment map, else one colour
+    bool uniformGrid = false;   // every face has N x N samples
+    bool bc4Depth = false;      // the depth texture holds BC4 blocks (docs/format.md)
+    bool log2Codes = false;     // the atlas holds rgba8 / bc1 log2 codes (docs/format.md)
+    auto operator<=>(const LightFieldVariant&) const = default;
+};
+// Every variant the renderer can build.
+std::vector<LightFieldVariant> allLightFieldVariants();
+
 std::string lightFieldVertexSource();
-// The fragment shader specialised for an interpolation mode (0..10, Interp's order), a layout,
-// whether views go through the view table (sparse) or slot g is view g (dense), whether the
-// world is an environment map or one colour, and whether every face has N x N samples.
-// bc4Depth: the depth texture holds BC4 blocks (docs/format.md, decoded in the shader);
-// log2Codes: the atlas holds rgba8 / bc1 log2 codes, decoded in the shader.
-std::string lightFieldFragmentSource(int mode, bool volumeLayout, bool sparse, bool environment,
-                                     bool uniformGrid, bool bc4Depth, bool log2Codes);
+std::string lightFieldFragmentSource(const LightFieldVariant& variant);
 // The background pass: the environment map behind the box (shaders/background.frag).
 std::string backgroundVertexSource();
 std::string backgroundFragmentSource();
@@ -23,5 +36,9 @@ std::string lensAverageFragmentSource();
 // The view transform pass (shaders/display_transform.frag) over OpenColorIO's GLSL, which
 // defines `vec4 cslfDisplay(vec4)` and its LUT samplers.
 std::string displayFragmentSource(const std::string& ocioFunctions);
+
+// A file of shaders/ with its #include "NAME" lines (NAME under shaders/) replaced by those
+// files, each once. Throws Error naming an unknown file.
+std::string resolveShaderIncludes(std::string_view name);
 
 }  // namespace cslf

@@ -1,5 +1,8 @@
 // The world behind the box: each pixel's ray direction from the camera basis, as
 // light_field.frag has it, looked up in the environment (shaders/environment.glsl); alpha 0.
+#include "shared/interface.glsl"
+#include "environment.glsl"
+
 uniform vec3 uForward;
 uniform vec3 uRight;
 uniform vec3 uUp;

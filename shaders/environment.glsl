@@ -12,7 +12,7 @@ vec2 equirectUv(vec3 d) {
 }
 
 #if CSLF_ENVIRONMENT
-uniform sampler2D uEnvironment;
+layout(binding = kEnvironmentUnit) uniform sampler2D uEnvironment;
 vec3 backgroundRadiance(vec3 d) { return textureLod(uEnvironment, equirectUv(d), 0.0).rgb; }
 #else
 uniform vec3 uBackground;

@@ -11,21 +11,28 @@
 // Both evaluate the same taps1D weights as the CPU reference.
 //
 // The depth-corrected modes (CSLF_MODE 5..9) read every angular tap on its own ray through
-// the surface point (shaders/depth_correction.glsl, appended after this source); EBLI
-// (CSLF_MODE 10) is the edge-aware BLI of shaders/edge_aware.glsl, appended after that.
+// the surface point (shared/depth_correction.glsl, over depth_fetch.glsl); EBLI (CSLF_MODE
+// 10) is the edge-aware BLI of shared/edge_aware.glsl.
 //
 // The mode, the layout, sparseness, the environment and uniform sample grids are compile-time
 // constants (CSLF_MODE, CSLF_VOLUME, CSLF_SPARSE, CSLF_ENVIRONMENT, CSLF_UNIFORM_GRID, defined
 // by the renderer before this source): one program per combination, so
 // each runs only its own code.
 // llvmpipe, for one, executes both sides of a branch on a uniform.
+#include "glsl_subset.glsl"
+#include "shared/interface.glsl"
+#include "shared/box.glsl"
+#include "shared/interpolation.glsl"
+#include "environment.glsl"
+
 const int kMode = CSLF_MODE;  // Interp's order: the paper's five, the same depth-corrected, EBLI
-const bool kEdgeAware = kMode == 10;
-const bool kDepthCorrected = kMode >= 5 && kMode <= 9;
-const int kKernels = kEdgeAware ? 2 : (kDepthCorrected ? kMode - 5 : kMode);  // the paper's mode it filters like
+const bool kEdgeAware = kMode == kEBLI;
+const bool kDepthCorrected = kMode >= kDNNI && kMode <= kDCBSI;
+// the paper's mode it filters like
+const int kKernels = kEdgeAware ? kBLI : (kDepthCorrected ? kMode - kDNNI : kMode);
 const bool kVolumeLayout = CSLF_VOLUME != 0;
-uniform sampler2DArray uAtlas;
-uniform sampler3D uVolume;
+layout(binding = kAtlasUnit) uniform sampler2DArray uAtlas;
+layout(binding = kVolumeUnit) uniform sampler3D uVolume;
 uniform vec3 uHalfExtents;
 uniform vec3 uForward;          // camera basis: forward, and right and up scaled so that
 uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
@@ -35,7 +42,7 @@ uniform vec2 uViewportOrigin;    // the viewport's corner in the framebuffer
 uniform int uAngular;           // N: the largest per-face count (the volume's slices)
 // Per-face grids (docs/conventions.md, "Sample grids"), read only when CSLF_UNIFORM_GRID is 0:
 // with N x N on every face the same numbers are arithmetic, which llvmpipe runs far faster
-// than per-pixel reads of uniform arrays (Cornell CBSI at 1024^2: 104 against 228 ms).
+// than per-pixel reads of uniform arrays.
 uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid
 uniform int uPairSamplesU[30];  // Nu of each pair's entry face (no division by 5 per tap)
 uniform int uPairViewBase[30];  // global view index of each pair's first view
@@ -47,7 +54,8 @@ int pairViewBase(int pair) { return kUniformGrid ? pair * uAngular * uAngular : 
 int pairRowBase(int pair) { return kUniformGrid ? pair * uAngular : uPairRowBase[pair]; }
 uniform int uSpatial;           // W
 uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
-uniform usampler2D uViewTable;  // view g at texel (g % 4096, g / 4096): slot, empty or missing
+// view g at texel (g % kViewTableWidth, g / kViewTableWidth): slot, empty or missing
+layout(binding = kViewTableUnit) uniform usampler2D uViewTable;
 
 in vec3 vBoxPoint;
 flat in int vFace;
@@ -68,15 +76,15 @@ vec2 divMod(float a, float b) {
     return vec2(q, a - q * b);
 }
 
-// The view table (docs/format.md): the atlas slot of view (pair, i, j), or one of these.
-const uint kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
-const uint kMissingView = 0xFFFFFFFEu;  // not captured: the ray is uncovered
-// A dense light field (every view stored, CSLF_SPARSE 0) skips the table: slot g is view g,
-// and one fetch per tap is saved (60 % of CBSI's time in the atlas on llvmpipe).
+// The view table (docs/format.md): the atlas slot of view (pair, i, j), or kEmptyView or
+// kMissingView (shared/interface.glsl). A dense light field (every view stored, CSLF_SPARSE
+// 0) skips the table: slot g is view g, and one fetch per tap is saved.
 const bool kSparse = CSLF_SPARSE != 0;
 uint viewSlot(int pair, int i, int j) {
     int g = pairViewBase(pair) + j * pairSamplesU(pair) + i;
-    return kSparse ? texelFetch(uViewTable, ivec2(g & 4095, g >> 12), 0).r : uint(g);
+    return kSparse ? texelFetch(uViewTable,
+                               ivec2(g & (kViewTableWidth - 1), g >> kViewTableWidthLog2), 0).r
+                   : uint(g);
 }
 
 #if CSLF_LOG2_CODES
@@ -155,8 +163,9 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
            w.w * fetchVolume(pair, j, float(tu.index[3]), st, false);
 }
 
-vec4 depthCorrectedSample(RayCoords c, Taps1D tu, Taps1D tv, vec3 halfExtents);
-vec4 edgeAwareSample(RayCoords c, vec3 halfExtents);
+#include "depth_fetch.glsl"
+#include "shared/depth_correction.glsl"
+#include "shared/edge_aware.glsl"
 
 void main() {
     // The ray's direction comes from the camera basis: vBoxPoint - eye would cancel
@@ -187,7 +196,7 @@ void main() {
         return;
     }
     if (kDepthCorrected) {
-        vec4 corrected = depthCorrectedSample(c, tu, tv, uHalfExtents);
+        vec4 corrected = depthCorrectedSample(c, uHalfExtents);
         fragColour = vec4(corrected.rgb + (1.0 - corrected.a) * backgroundRadiance(d), corrected.a);
         return;
     }

@@ -120,13 +120,13 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
         const int j = rows[std::size_t(job)].y;
         const glm::ivec2 n = res.samples(fp.m);
         for (int i = 0; i < n.x; ++i) {
-            const glm::dvec3 from = box.center + facePoint<double>(
+            const glm::dvec3 from = box.center + facePoint(
                 fp.m, {cellCentre(i, n.x), cellCentre(j, n.y)}, box.halfExtents);
             auto pixels = lf.view({fp.m, i, j, fp.n});
             auto depth = lf.viewDepth({fp.m, i, j, fp.n});
             for (int y = 0; y < w; ++y) {
                 for (int x = 0; x < w; ++x) {
-                    const glm::dvec3 to = box.center + facePoint<double>(
+                    const glm::dvec3 to = box.center + facePoint(
                         fp.n, {cellCentre(x, w), cellCentre(y, w)}, box.halfExtents);
                     const auto hit = scene.trace(from, glm::normalize(to - from));
                     const std::size_t k = static_cast<std::size_t>(y) * w + x;

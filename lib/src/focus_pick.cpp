@@ -14,9 +14,9 @@ std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& 
     if (depthSide == 0) return std::nullopt;
     const glm::dvec3 half = file.box.halfExtents;
     const glm::dvec3 eye = camera.eye - file.box.center;
-    const ClassifiedRay<double> ray = classifyRay(eye, camera.rayDirection(x, y), half);
+    const ClassifiedRay ray = classifyRay(eye, camera.rayDirection(x, y), half);
     if (ray.kind != RayClass::Hit) return std::nullopt;
-    const RayCoords<double>& c = ray.coords;
+    const RayCoords& c = ray.coords;
     const glm::ivec2 samples = file.res.samples(c.m);
     const auto nearest = [](double uv, int count) {
         return std::clamp(int(std::lround(gridCoordinate(uv, count))), 0, count - 1);
@@ -27,8 +27,8 @@ std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& 
     const auto texel = [&](double st) { return std::clamp(int(st * depthSide), 0, depthSide - 1); };
     const float distance = depth[std::size_t(texel(c.st.y)) * std::size_t(depthSide) + std::size_t(texel(c.st.x))];
     if (!std::isfinite(distance)) return std::nullopt;
-    const glm::dvec3 sample = facePoint<double>(c.m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
-    const glm::dvec3 exit = facePoint<double>(c.n, c.st, half);
+    const glm::dvec3 sample = facePoint(c.m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
+    const glm::dvec3 exit = facePoint(c.n, c.st, half);
     const glm::dvec3 surface = sample + double(distance) * glm::normalize(exit - sample);
     return glm::dot(surface - eye, glm::normalize(camera.target - camera.eye));
 }

@@ -47,7 +47,7 @@ void LightField::setViewState(const ViewId& v, ViewState s) {
     }
 }
 
-bool LightField::covers(const RayCoords<double>& c) const {
+bool LightField::covers(const RayCoords& c) const {
     const glm::ivec2 n = res_.samples(c.m);
     const int i = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.x, n.x), n.x).index[0];
     const int j = taps1D(Kernel1D::Nearest, gridCoordinate(c.uv.y, n.y), n.y).index[0];
@@ -110,7 +110,7 @@ glm::dvec4 LightField::sampleView(int pair, int i, int j, const glm::dvec2& st,
     return sum;
 }
 
-glm::vec4 LightField::sample(const RayCoords<double>& c, Interp mode) const {
+glm::vec4 LightField::sample(const RayCoords& c, Interp mode) const {
     if (isDepthCorrected(mode)) return sampleDepthCorrected(*this, c, mode);
     if (isEdgeAware(mode)) return sampleEdgeAware(*this, c);
     const int pair = facePairIndex(c.m, c.n);

@@ -124,8 +124,8 @@ std::string_view depthCodecName(DepthCodec c) {
 
 double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d) {
     const glm::ivec2 n = res.samples(v.m);
-    const glm::dvec3 p = facePoint<double>(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
-    const glm::dvec3 b = facePoint<double>(v.n, {(x + 0.5) / d, (y + 0.5) / d}, box.halfExtents);
+    const glm::dvec3 p = facePoint(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
+    const glm::dvec3 b = facePoint(v.n, {(x + 0.5) / d, (y + 0.5) / d}, box.halfExtents);
     return glm::length(b - p);
 }
 

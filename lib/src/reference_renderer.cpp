@@ -20,7 +20,7 @@ Rendering renderReference(const LightField& lf, const Camera& camera, Interp mod
             const glm::vec3 background = world.radiance(direction);
             r.image.at(x, y) = glm::vec4(background, 0.0f);
             if (r.eyeInside) continue;
-            const ClassifiedRay<double> ray = classifyRay(eye, direction, half);
+            const ClassifiedRay ray = classifyRay(eye, direction, half);
             if (ray.kind != RayClass::Hit) continue;
             if (!lf.covers(ray.coords)) {
                 r.image.at(x, y) = glm::vec4(background, kUncoveredAlpha);

@@ -30,7 +30,7 @@ std::array<glm::ivec2, kFaceCount> proportionalFaceSamples(const Box& box, int a
     };
     std::array<glm::ivec2, kFaceCount> out{};
     for (int f = 0; f < kFaceCount; ++f) {
-        out[std::size_t(f)] = {count(kFaceFrames[std::size_t(f)].u.axis), count(kFaceFrames[std::size_t(f)].v.axis)};
+        out[std::size_t(f)] = {count(axisOf(faceU(f))), count(axisOf(faceV(f)))};
     }
     return out;
 }

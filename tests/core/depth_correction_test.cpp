@@ -32,7 +32,7 @@ TEST(DepthCorrection, WhereNothingIsHitItIsThePapersInterpolation) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (int k = 0; k < 300; ++k) {
         const FacePair fp = facePairOf(k % kFacePairCount);
-        const RayCoords<double> c{fp.m, {u(rng), u(rng)}, fp.n, {u(rng), u(rng)}};
+        const RayCoords c{fp.m, {u(rng), u(rng)}, fp.n, {u(rng), u(rng)}};
         for (Interp mode : kAllInterps) {
             const glm::vec4 paper = lf.sample(c, mode), corrected = lf.sample(c, depthCorrected(mode));
             for (int ch = 0; ch < 4; ++ch) {
@@ -50,7 +50,7 @@ TEST(DepthCorrection, CapturedRaysReproduceTheirColourUnderTheInterpolatingModes
         const FacePair fp = facePairOf(p);
         for (int k = 0; k < 10; ++k) {
             const int i = (k * 3 + p) % n, j = (k + 2 * p) % n, x = (k * 5 + p) % w, y = (k * 7 + 3 * p) % w;
-            const RayCoords<double> c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
+            const RayCoords c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
                                       {cellCentre(x, w), cellCentre(y, w)}};
             const glm::vec4 stored = lf.texel(p, i, j, x, y);
             for (Interp mode : {Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI}) {
@@ -67,7 +67,7 @@ TEST(DepthCorrection, CapturedRaysReproduceTheirColourUnderTheInterpolatingModes
 
 TEST(DepthCorrection, WithoutDepthItSaysWhatIsMissing) {
     const LightField lf(Box{}, {2, 4});
-    const RayCoords<double> c{PosX, {0.5, 0.5}, NegX, {0.5, 0.5}};
+    const RayCoords c{PosX, {0.5, 0.5}, NegX, {0.5, 0.5}};
     try {
         lf.sample(c, Interp::DBLI);
         FAIL() << "no error";

@@ -72,10 +72,10 @@ LightField randomLightField(Resolution res) {
 }
 
 // The coordinates of the captured ray (m, i, j, n, x, y), found by casting it as a novel ray.
-RayCoords<double> castSampleRay(const LightField& lf, int pair, int i, int j, int x, int y) {
+RayCoords castSampleRay(const LightField& lf, int pair, int i, int j, int x, int y) {
     const FacePair fp = facePairOf(pair);
     const int n = lf.angular(), w = lf.spatial();
-    const RayCoords<double> c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
+    const RayCoords c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
                               {cellCentre(x, w), cellCentre(y, w)}};
     const auto seg = segmentOf(c, lf.box().halfExtents);
     const auto r = classifyRay(seg.from - (seg.to - seg.from), seg.to - seg.from,
@@ -89,7 +89,7 @@ TEST(LightFieldSample, SampledRaysReproduceTheirColourUnderEveryInterpolatingMod
     for (int p = 0; p < kFacePairCount; ++p) {
         for (int k = 0; k < 12; ++k) {
             const int i = (k * 3 + p) % 5, j = (k + 2 * p) % 5, x = (k * 5) % 7, y = (k + p) % 7;
-            const RayCoords<double> c = castSampleRay(lf, p, i, j, x, y);
+            const RayCoords c = castSampleRay(lf, p, i, j, x, y);
             const glm::vec4 stored = lf.texel(p, i, j, x, y);
             for (Interp mode : {Interp::NNI, Interp::LI, Interp::BLI, Interp::BCI}) {
                 const glm::vec4 got = lf.sample(c, mode);
@@ -106,7 +106,7 @@ TEST(LightFieldSample, CbsiAtASampleIsTheOneFourOneBlendOfItsNeighbours) {
     const LightField lf = randomLightField({5, 7});
     const int pair = facePairIndex(NegY, PosZ);
     for (auto [i, j] : {std::pair{2, 3}, std::pair{0, 4}, std::pair{4, 0}}) {
-        const RayCoords<double> c = castSampleRay(lf, pair, i, j, 3, 5);
+        const RayCoords c = castSampleRay(lf, pair, i, j, 3, 5);
         const double w[3] = {1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0};
         glm::dvec4 expected(0.0);
         for (int b = -1; b <= 1; ++b) {
@@ -124,7 +124,7 @@ TEST(LightFieldSample, BilinearHalfwayIsTheMeanAndBordersClamp) {
     const LightField lf = randomLightField({4, 4});
     const int pair = facePairIndex(PosZ, NegX);
     // Halfway between samples 1 and 2 in u, on sample row 0 in v, at pixel (2, 1).
-    RayCoords<double> c{PosZ, {0.5, cellCentre(0, 4)}, NegX, {cellCentre(2, 4), cellCentre(1, 4)}};
+    RayCoords c{PosZ, {0.5, cellCentre(0, 4)}, NegX, {cellCentre(2, 4), cellCentre(1, 4)}};
     const glm::vec4 mid = 0.5f * (lf.texel(pair, 1, 0, 2, 1) + lf.texel(pair, 2, 0, 2, 1));
     const glm::vec4 got = lf.sample(c, Interp::BLI);
     for (int ch = 0; ch < 4; ++ch) EXPECT_NEAR(got[ch], mid[ch], 1e-6);

@@ -16,7 +16,7 @@ const glm::dvec3 kUnit(1.0);
 
 TEST(RayBox, AxisAlignedRayEntersAndLeavesFaceCentres) {
     for (double zero : {0.0, -0.0}) {
-        const auto h = intersectBox<double>({-5, 0, 0}, {1, zero, zero}, kUnit);
+        const auto h = intersectBox({-5, 0, 0}, {1, zero, zero}, kUnit);
         ASSERT_TRUE(h.hit);
         EXPECT_EQ(h.entryFace, NegX);
         EXPECT_EQ(h.exitFace, PosX);
@@ -29,24 +29,24 @@ TEST(RayBox, AxisAlignedRayEntersAndLeavesFaceCentres) {
 
 TEST(RayBox, ZeroComponentOnTheSlabBoundaryGrazesTheFace) {
     // Travels exactly in the plane y = 1 of face +Y: inside the closed slab, so it hits.
-    const auto h = intersectBox<double>({-5, 1, 0}, {1, 0, -0.0}, kUnit);
+    const auto h = intersectBox({-5, 1, 0}, {1, 0, -0.0}, kUnit);
     ASSERT_TRUE(h.hit);
     EXPECT_EQ(h.entryFace, NegX);
     EXPECT_EQ(h.exitFace, PosX);
     EXPECT_EQ(faceUV(h.entryFace, h.entry, kUnit).x, 0.0);  // -X's u runs along -Y
     EXPECT_EQ(faceUV(h.exitFace, h.exit, kUnit).x, 1.0);
     // One ulp outside the slab: no hit, and no NaN from 0 * inf on the way.
-    EXPECT_FALSE(intersectBox<double>({-5, std::nextafter(1.0, 2.0), 0}, {1, 0, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({-5, std::nextafter(1.0, 2.0), 0}, {1, 0, 0}, kUnit).hit);
 }
 
 TEST(RayBox, EdgeAndCornerTiesGoToTheLowestAxis) {
-    const auto edge = intersectBox<double>({5, 5, 0.25}, {-1, -1, 0}, kUnit);
+    const auto edge = intersectBox({5, 5, 0.25}, {-1, -1, 0}, kUnit);
     ASSERT_TRUE(edge.hit);
     EXPECT_EQ(edge.entryFace, PosX);  // tie between +X and +Y
     EXPECT_EQ(edge.exitFace, NegX);   // tie between -X and -Y
     EXPECT_EQ(edge.entry, glm::dvec3(1, 1, 0.25));
     EXPECT_EQ(edge.exit, glm::dvec3(-1, -1, 0.25));
-    const auto corner = intersectBox<double>({-3, 3, -3}, {1, -1, 1}, kUnit);
+    const auto corner = intersectBox({-3, 3, -3}, {1, -1, 1}, kUnit);
     ASSERT_TRUE(corner.hit);
     EXPECT_EQ(corner.entryFace, NegX);
     EXPECT_EQ(corner.exitFace, PosX);
@@ -56,18 +56,18 @@ TEST(RayBox, EdgeAndCornerTiesGoToTheLowestAxis) {
 
 TEST(RayBox, RayTouchingOnlyAnEdgeMisses) {
     // x = 2 - t, y = t meets the box only at its edge (1, 1, z).
-    EXPECT_FALSE(intersectBox<double>({2, 0, 0.5}, {-1, 1, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({2, 0, 0.5}, {-1, 1, 0}, kUnit).hit);
 }
 
 TEST(RayBox, GrazingRayNearlyParallelToAFace) {
     const double tiny = 1e-12;
-    const auto h = intersectBox<double>({-5, 1 - 1e-9, 0}, {1, tiny, 0}, kUnit);
+    const auto h = intersectBox({-5, 1 - 1e-9, 0}, {1, tiny, 0}, kUnit);
     ASSERT_TRUE(h.hit);
     EXPECT_EQ(h.entryFace, NegX);
     EXPECT_EQ(h.exitFace, PosX);
     EXPECT_NEAR(h.exit.y, 1 - 1e-9 + 6 * tiny, 1e-15);
     // Steeper: leaves through +Y, and the exit point lies exactly on it.
-    const auto up = intersectBox<double>({-5, 1 - 1e-9, 0}, {1, 2e-10, 0}, kUnit);
+    const auto up = intersectBox({-5, 1 - 1e-9, 0}, {1, 2e-10, 0}, kUnit);
     ASSERT_TRUE(up.hit);
     EXPECT_EQ(up.exitFace, PosY);
     EXPECT_EQ(up.exit.y, 1.0);
@@ -76,10 +76,10 @@ TEST(RayBox, GrazingRayNearlyParallelToAFace) {
 TEST(RayBox, NonFiniteOrZeroDirectionMisses) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
-    EXPECT_FALSE(intersectBox<double>({-5, 0, 0}, {nan, 0, 0}, kUnit).hit);
-    EXPECT_FALSE(intersectBox<double>({-5, 0, 0}, {inf, 0, 0}, kUnit).hit);
-    EXPECT_FALSE(intersectBox<double>({nan, 0, 0}, {1, 0, 0}, kUnit).hit);
-    EXPECT_FALSE(intersectBox<double>({0.5, 0, 0}, {0, 0, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({-5, 0, 0}, {nan, 0, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({-5, 0, 0}, {inf, 0, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({nan, 0, 0}, {1, 0, 0}, kUnit).hit);
+    EXPECT_FALSE(intersectBox({0.5, 0, 0}, {0, 0, 0}, kUnit).hit);
 }
 
 TEST(RayBox, FarEyeKeepsTheEntryPointExact) {
@@ -105,16 +105,17 @@ TEST(RayBox, NearEyeJustOutsideTheBox) {
 }
 
 TEST(RayBox, EyeInsideOrOnTheBoxIsReported) {
-    EXPECT_EQ(classifyRay<double>({0.2, 0.1, 0}, {1, 0, 0}, kUnit).kind, RayClass::EyeInside);
-    EXPECT_EQ(classifyRay<double>({1, 0.1, 0}, {-1, 0, 0}, kUnit).kind, RayClass::EyeInside);
-    EXPECT_TRUE(insideClosedBox<double>({1, -1, 1}, kUnit));
-    EXPECT_FALSE(insideClosedBox<double>({1 + 1e-12, 0, 0}, kUnit));
+    EXPECT_EQ(classifyRay({0.2, 0.1, 0}, {1, 0, 0}, kUnit).kind, RayClass::EyeInside);
+    EXPECT_EQ(classifyRay({1, 0.1, 0}, {-1, 0, 0}, kUnit).kind, RayClass::EyeInside);
+    EXPECT_TRUE(insideClosedBox({1, -1, 1}, kUnit));
+    EXPECT_FALSE(insideClosedBox({1 + 1e-12, 0, 0}, kUnit));
     // Pointing away from the box: a miss, not an answer.
-    EXPECT_EQ(classifyRay<double>({3, 0, 0}, {1, 0, 0}, kUnit).kind, RayClass::Miss);
+    EXPECT_EQ(classifyRay({3, 0, 0}, {1, 0, 0}, kUnit).kind, RayClass::Miss);
 }
 
-TEST(RayBox, SinglePrecisionStableStepAgreesWithDouble) {
-    // The GPU's path: float origin on the box and float direction from a far eye.
+TEST(RayBox, FloatRoundedInputsOfTheStableStepAgreeWithDouble) {
+    // The GPU's inputs: the entry point on the box and the direction from a far eye, rounded
+    // to float (the float arithmetic itself is the shader's: GpuVsCpu.FarEye).
     const glm::dvec3 half(1.0, 1.0, 1.0);
     int compared = 0;
     for (int k = 0; k < 2000; ++k) {
@@ -124,7 +125,7 @@ TEST(RayBox, SinglePrecisionStableStepAgreesWithDouble) {
         const glm::dvec3 aim(0.9 * std::sin(1.3 * k), 0.9 * std::cos(0.7 * k), 0.9 * std::sin(k));
         const auto d = classifyRay(eye, aim - eye, half);
         if (d.kind != RayClass::Hit) continue;
-        const BoxHit<double> fromEye = intersectBox(eye, aim - eye, half);
+        const BoxHit fromEye = intersectBox(eye, aim - eye, half);
         const auto f = rayCoordsFromBoxPoint(glm::vec3(fromEye.entry), glm::vec3(aim - eye),
                                              glm::vec3(half));
         ASSERT_TRUE(f.has_value());

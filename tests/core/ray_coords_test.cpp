@@ -10,10 +10,19 @@ namespace {
 
 TEST(Faces, EveryFrameIsRightHandedSeenFromOutside) {
     for (int f = 0; f < kFaceCount; ++f) {
-        const auto& fr = kFaceFrames[f];
-        EXPECT_EQ(glm::cross(unitVector<double>(fr.u), unitVector<double>(fr.v)),
-                  unitVector<double>(fr.normal))
-            << kFaceNames[f];
+        EXPECT_EQ(glm::cross(faceU(f), faceV(f)), faceNormal(f)) << kFaceNames[f];
+    }
+}
+
+TEST(Faces, FramesAreTheDocumentedOnes) {
+    // docs/conventions.md, "Faces": normal, u, v.
+    const glm::dvec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+    const glm::dvec3 frames[kFaceCount][3] = {{x, y, z},  {-x, -y, z}, {y, -x, z},
+                                              {-y, x, z}, {z, x, y},   {-z, x, -y}};
+    for (int f = 0; f < kFaceCount; ++f) {
+        EXPECT_EQ(faceNormal(f), frames[f][0]) << kFaceNames[f];
+        EXPECT_EQ(faceU(f), frames[f][1]) << kFaceNames[f];
+        EXPECT_EQ(faceV(f), frames[f][2]) << kFaceNames[f];
     }
 }
 
@@ -36,11 +45,11 @@ TEST(Faces, FaceUVAndFacePointAreInverse) {
         const glm::dvec2 back = faceUV(f, p, half);
         EXPECT_NEAR(back.x, uv.x, 1e-15);
         EXPECT_NEAR(back.y, uv.y, 1e-15);
-        const SignedAxis n = kFaceFrames[f].normal;
-        EXPECT_EQ(p[n.axis], n.sign * half[n.axis]);
+        const int axis = axisOf(faceNormal(f));
+        EXPECT_EQ(p[axis], faceNormal(f)[axis] * half[axis]);
     }
     // +X's (u, v) = (0, 0) is its corner at -Y, -Z.
-    EXPECT_EQ(facePoint<double>(PosX, {0, 0}, half), glm::dvec3(2.0, -0.5, -1.25));
+    EXPECT_EQ(facePoint(PosX, {0, 0}, half), glm::dvec3(2.0, -0.5, -1.25));
 }
 
 TEST(RayCoords, RoundTripThroughARayOnARectangularOffOriginBox) {
@@ -49,8 +58,8 @@ TEST(RayCoords, RoundTripThroughARayOnARectangularOffOriginBox) {
     std::uniform_real_distribution<double> unit(0.001, 0.999);
     for (int k = 0; k < 5000; ++k) {
         const FacePair fp = facePairOf(k % kFacePairCount);
-        const RayCoords<double> c{fp.m, {unit(rng), unit(rng)}, fp.n, {unit(rng), unit(rng)}};
-        const BoxSegment<double> seg = segmentOf(c, box.halfExtents);
+        const RayCoords c{fp.m, {unit(rng), unit(rng)}, fp.n, {unit(rng), unit(rng)}};
+        const BoxSegment seg = segmentOf(c, box.halfExtents);
         const glm::dvec3 d = seg.to - seg.from;
         // A world-space eye behind the entry point, then back into box-local coordinates.
         const glm::dvec3 eyeWorld = box.center + seg.from - 0.5 * d;

@@ -205,7 +205,7 @@ TEST(ReferenceRenderer, RaysOfMissingViewsAreUncoveredAndCounted) {
     int uncovered = 0;
     for (int y = 0; y < c.height; ++y) {
         for (int x = 0; x < c.width; ++x) {
-            const ClassifiedRay<double> ray =
+            const ClassifiedRay ray =
                 classifyRay(c.eye - full.box().center, c.rayDirection(x, y), full.box().halfExtents);
             const bool expectUncovered = ray.kind == RayClass::Hit && !sparse.covers(ray.coords);
             const bool nearestMissing = ray.kind == RayClass::Hit && ray.coords.m == 3 && ray.coords.n == 2 &&

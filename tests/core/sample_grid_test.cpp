@@ -78,7 +78,7 @@ TEST(SampleGrids, CapturedRaysComeBackExactlyOnPerFaceGrids) {
         ASSERT_LT(v.i, n.x);
         ASSERT_LT(v.j, n.y);
         for (const glm::ivec2 xy : {glm::ivec2(1, 2), glm::ivec2(6, 5), glm::ivec2(3, 3)}) {
-            RayCoords<double> c{v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, v.n,
+            RayCoords c{v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, v.n,
                                 {cellCentre(xy.x, 8), cellCentre(xy.y, 8)}};
             const glm::vec4 texel = lf.view(v)[std::size_t(xy.y * 8 + xy.x)];
             for (Interp mode : {Interp::NNI, Interp::LI, Interp::BLI, Interp::BCI, Interp::DNNI,

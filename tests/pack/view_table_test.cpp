@@ -181,7 +181,7 @@ TEST(MissingViews, AreMarkedAndNeverAskedFor) {
     EXPECT_EQ(d.viewState({3, 1, 0, 2}), ViewState::Missing);
     EXPECT_TRUE(allZero(d.view({3, 1, 0, 2})));
     // The ray's nearest angular sample decides coverage: (u, v) = (0.3, 0.8) is sample (0, 1).
-    RayCoords<double> c;
+    RayCoords c;
     c.m = 3;
     c.n = 2;
     c.uv = {0.3, 0.8};

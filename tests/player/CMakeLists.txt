@@ -3,9 +3,9 @@ target_link_libraries(cslf_gpu_tests PRIVATE cslf_gl GTest::gtest_main cslf_warn
 # GPU tests share the one GL device: run them one at a time.
 gtest_discover_tests(cslf_gpu_tests PROPERTIES LABELS gpu RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
 
-add_executable(cslf_navigation_tests navigation_test.cpp key_presses_test.cpp)
-target_link_libraries(cslf_navigation_tests PRIVATE cslf_gl GTest::gtest_main cslf_warnings)
-gtest_discover_tests(cslf_navigation_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(cslf_player_unit_tests navigation_test.cpp key_presses_test.cpp shader_sources_test.cpp)
+target_link_libraries(cslf_player_unit_tests PRIVATE cslf_gl GTest::gtest_main cslf_warnings)
+gtest_discover_tests(cslf_player_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_test(NAME player.window_smoke_under_xvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/play_smoke_test.sh $<TARGET_FILE:cslf-play>)

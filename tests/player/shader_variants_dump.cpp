@@ -8,7 +8,6 @@
 #include <fstream>
 #include <string>
 
-#include "cslf/interpolation.h"
 #include "shader_sources.h"
 
 int main(int argc, char** argv) {
@@ -27,13 +26,8 @@ int main(int argc, char** argv) {
     write("background.vert", cslf::backgroundVertexSource());
     write("background.frag", cslf::backgroundFragmentSource());
     write("lens_average.frag", cslf::lensAverageFragmentSource());
-    for (int mode = 0; mode < cslf::kInterpCount; ++mode) {
-        for (int flags = 0; flags < 64; ++flags) {
-            const bool volume = flags & 1, sparse = flags & 2, environment = flags & 4, uniform = flags & 8,
-                       bc4 = flags & 16, log2 = flags & 32;
-            write("light_field_m" + std::to_string(mode) + "_f" + std::to_string(flags) + ".frag",
-                  cslf::lightFieldFragmentSource(mode, volume, sparse, environment, uniform, bc4, log2));
-        }
+    for (const cslf::LightFieldVariant& v : cslf::allLightFieldVariants()) {
+        write("light_field_" + std::to_string(written) + ".frag", cslf::lightFieldFragmentSource(v));
     }
     std::printf("%d shaders in %s\n", written, dir.c_str());
     return 0;

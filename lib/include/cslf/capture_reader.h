@@ -123,7 +123,7 @@ std::string viewName(const ViewId& v);  // m{m}_i{i}_j{j}_n{n}
 // ({"scene", "blender", "options"}; null or absent: the general form).
 std::string captureRepairCommand(const std::filesystem::path& dir, const nlohmann::json& command);
 // Global view index g of a view (sample_grid.h): base(pair) + j Nu + i.
-constexpr int globalIndex(const ViewId& v, const Resolution& res) {
+inline int globalIndex(const ViewId& v, const Resolution& res) {
     return globalViewIndex(res, facePairIndex(v.m, v.n), v.i, v.j);
 }
 

@@ -27,8 +27,8 @@
 //    of both surfaces) nor torn (holes where the views disagree), and Keys' negative lobes
 //    cannot amplify a colour there.
 //
-// shaders/depth_correction.glsl is the same procedure in float, line for line
-// (tests/player/gpu_vs_cpu_test.cpp holds them to each other).
+// The procedure is written once (shaders/shared/depth_correction.glsl) and compiled into this
+// library and the shaders; tests/player/gpu_vs_cpu_test.cpp holds the two compilations together.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -40,14 +40,15 @@ namespace cslf {
 
 class LightField;
 
-// Measured on the analytic glossy scene and the Cornell box (docs/conventions.md): two
-// refinements beat one by 0.2 dB and more gain nothing; a tolerance of half a depth texel beat
-// 1, 2 and 4 texels, and any relative term, by 0.1 to 1.5 dB.
-inline constexpr int kDepthIterations = 2;
-inline constexpr double kDepthTolerance = 0.5;
+// kDepthIterations and kDepthTolerance are shaders/shared/interface.glsl's; the procedure is
+// shaders/shared/depth_correction.glsl, compiled here in double precision.
+
+// kDepthTolerance in distance units: depth texels of a depth map of D x D over the box's
+// longest side.
+double depthTolerance(const Box& box, int depthResolution);
 
 // The colour of the ray c under a depth-corrected mode (isDepthCorrected(mode)). Throws Error
 // if the light field has no depth.
-glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords<double>& c, Interp mode);
+glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords& c, Interp mode);
 
 }  // namespace cslf

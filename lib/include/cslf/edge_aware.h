@@ -37,7 +37,9 @@
 //    kSpreadRatio times the aligned one, the pixel is plain BLI: on a mirror or through
 //    glass what the views show does not sit at the surface's depth.
 //
-// shaders/edge_aware.glsl is the same procedure in float (tests/player/gpu_vs_cpu_test.cpp).
+// The procedure and its constants are written once (shaders/shared/edge_aware.glsl) and
+// compiled into this library and the shaders; tests/player/gpu_vs_cpu_test.cpp holds the two
+// compilations together.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -48,19 +50,7 @@ namespace cslf {
 
 class LightField;
 
-inline constexpr int kEdgeRefinements = 2;
-// Consistent within tol + kRelativeTolerance e_k, free past e_k + kFreeMargin tol +
-// kFreeRelative e_k (the relative parts for grazing surfaces). On the Cornell box (N = 8,
-// W = 64, BC4 depth at W/2) 0.1 and 0.2 gave 28.20 dB, 0.05 and 0.1 27.88 dB, 0.05 and 0.2
-// 27.96 dB; the grazing-top hard case 16.1, 28.2 and 28.2 dB (DBLI 22.4).
-inline constexpr double kFreeMargin = 2.0;
-inline constexpr double kRelativeTolerance = 0.05;
-inline constexpr double kFreeRelative = 0.2;
-inline constexpr double kCovered = 0.5;          // colour alpha under which a tap sees past X
-inline constexpr double kSpreadFloor = 1e-4;     // aligned rgb variance below which no check runs
-inline constexpr double kSpreadRatio = 0.5;      // unaligned variance under this x aligned: BLI
-
 // The colour of the ray c under EBLI. Throws Error if the light field has no depth.
-glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords<double>& c);
+glm::vec4 sampleEdgeAware(const LightField& lf, const RayCoords& c);
 
 }  // namespace cslf

@@ -43,7 +43,7 @@ public:
 
     // Colour of the ray with coordinates c under an interpolation mode. Depth-corrected modes
     // need depth (throws Error without it).
-    glm::vec4 sample(const RayCoords<double>& c, Interp mode) const;
+    glm::vec4 sample(const RayCoords& c, Interp mode) const;
     // One view's colour at (s, t) under a spatial kernel (nearest or bilinear), clamped to
     // the view's edge.
     glm::dvec4 sampleView(int pair, int i, int j, const glm::dvec2& st, Kernel1D spatial) const;
@@ -53,7 +53,7 @@ public:
     void setViewState(const ViewId& v, ViewState s);
     // False when the view of the ray's nearest angular sample (nearest i, j of its pair) is
     // Missing: the light field cannot answer that ray.
-    bool covers(const RayCoords<double>& c) const;
+    bool covers(const RayCoords& c) const;
 
     std::size_t texelCount() const { return texels_.size(); }
 

@@ -26,6 +26,7 @@
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/sample_grid.h"
+#include "cslf/shader_interface.h"
 
 namespace cslf {
 
@@ -47,9 +48,8 @@ inline constexpr std::size_t kPayloadAlignment = 4096;
 
 // View indices and counts: sample_grid.h.
 
-// View table entries that are not slots (docs/format.md).
-inline constexpr std::uint32_t kEmptyView = 0xFFFFFFFFu;    // nothing hit: transparent black
-inline constexpr std::uint32_t kMissingView = 0xFFFFFFFEu;  // not captured: rays are uncovered
+// View table entries that are not slots (docs/format.md): kEmptyView and kMissingView of
+// cslf/shader_interface.h.
 
 // Encodings of the depth section; the numbers are the values stored in the file.
 enum class DepthCodec : std::uint32_t {

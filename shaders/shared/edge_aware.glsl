@@ -1,13 +1,18 @@
-// EBLI, the edge-aware BLI of lib/include/cslf/edge_aware.h (where the method and its
-// reasons are written up), line for line in float. Appended after depth_correction.glsl,
-// whose depth and view fetches it uses; main() in light_field.frag calls edgeAwareSample.
-const int kEdgeRefinements = 2;
-const float kFreeMargin = 2.0;
-const float kRelativeTolerance = 0.05;
-const float kFreeRelative = 0.2;
-const float kCovered = 0.5;
-const float kSpreadFloor = 1e-4;
-const float kSpreadRatio = 0.5;
+// EBLI, the edge-aware BLI: lib/include/cslf/edge_aware.h writes up the method and its
+// reasons. Common subset of C++ and GLSL (shaders/shared/README.md), after
+// depth_correction.glsl, whose host functions, reprojection and sample points it uses; its
+// host also provides uHalfExtents, the box's half-extents.
+
+const int kEdgeRefinements = 2;  // refinements of each candidate from its tap
+// Consistent within tol + kRelativeTolerance e_k, free past e_k + kFreeMargin tol +
+// kFreeRelative e_k: the relative parts are for grazing surfaces, whose depth changes fast
+// across a depth texel. Chosen by the bench on the Cornell box and the hard cases.
+const real kFreeMargin = 2.0;
+const real kRelativeTolerance = 0.05;
+const real kFreeRelative = 0.2;
+const real kCovered = 0.5;       // colour alpha under which a tap sees past X
+const real kSpreadFloor = 1e-4;  // aligned rgb variance below which no check runs
+const real kSpreadRatio = 0.5;   // unaligned variance under this times the aligned one: BLI
 
 // The ray, its four taps (k = 0..3: (i0, j0), (i1, j0), (i0, j1), (i1, j1)) and the
 // tolerance: what every step reads.
@@ -15,7 +20,7 @@ struct EdgeRay {
     int m, n, pairN;
     vec2 st;
     vec3 a, b, dir;
-    float len;
+    real len;
     ivec4 ti, tj;
     vec4 tw;
     vec3 tp[4];
@@ -23,7 +28,7 @@ struct EdgeRay {
 
 // Step 2's verdicts of the four taps on one candidate.
 struct Verdicts {
-    float consistent, free_;  // C and F
+    real consistent, free_;  // C and F
     bool empty;               // a tap sees nothing through X, or its depth holds X, its colour not
     vec4 w;                   // w_k of the consistent taps, 0 elsewhere
     vec4 col[4];              // their colours where their rays through X leave
@@ -31,21 +36,21 @@ struct Verdicts {
     bvec4 past;               // the taps that see a surface past X
 };
 
-float weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, float total) {
-    vec3 mean = (w.x * c0.rgb + w.y * c1.rgb + w.z * c2.rgb + w.w * c3.rgb) / total;
-    vec3 d0 = c0.rgb - mean, d1 = c1.rgb - mean, d2 = c2.rgb - mean, d3 = c3.rgb - mean;
+real weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, real total) {
+    vec3 mean = (w.x * vec3(c0) + w.y * vec3(c1) + w.z * vec3(c2) + w.w * vec3(c3)) / total;
+    vec3 d0 = vec3(c0) - mean, d1 = vec3(c1) - mean, d2 = vec3(c2) - mean, d3 = vec3(c3) - mean;
     return (w.x * dot(d0, d0) + w.y * dot(d1, d1) + w.z * dot(d2, d2) + w.w * dot(d3, d3)) / total;
 }
 
-float onRay(EdgeRay r, vec3 seen) { return clamp(dot(seen - r.a, r.dir), 1e-3 * r.len, r.len); }
+real onRay(EdgeRay r, vec3 seen) { return clamp(dot(seen - r.a, r.dir), 1e-3 * r.len, r.len); }
 
 // kEdgeRefinements times: the surface tap k sees towards the ray's point z, back on the ray.
-float refineFrom(EdgeRay r, int k, float z) {
+real refineFrom(EdgeRay r, int k, real z) {
     for (int it = 0; it < kEdgeRefinements; ++it) {
         vec3 x = r.a + z * r.dir;
         Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
         if (!q.ok) break;
-        float d = depthAt(facePairIndex(r.m, q.n), r.ti[k], r.tj[k], q.st);
+        real d = depthAt(facePairIndex(r.m, q.n), r.ti[k], r.tj[k], q.st);
         if (!isFiniteDepth(d)) break;
         z = onRay(r, r.tp[k] + d * normalize(x - r.tp[k]));
     }
@@ -54,7 +59,7 @@ float refineFrom(EdgeRay r, int k, float z) {
 
 // Step 2. relative: whether the tolerance grows with the distance (off at an edge between an
 // object and nothing, where the ray itself must meet the object).
-Verdicts judge(EdgeRay r, float z, bool relative) {
+Verdicts judge(EdgeRay r, real z, bool relative) {
     vec3 x = r.a + z * r.dir;
     Verdicts v;
     v.consistent = 0.0;
@@ -68,10 +73,10 @@ Verdicts judge(EdgeRay r, float z, bool relative) {
         Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
         int pair = facePairIndex(r.m, q.ok ? q.n : r.n);
         vec2 st = q.ok ? q.st : r.st;
-        float d = depthAt(pair, r.ti[k], r.tj[k], st);
-        float e = length(x - r.tp[k]);
-        float tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
-        float past = kFreeMargin * uDepthTolerance + (relative ? kFreeRelative * e : 0.0);
+        real d = depthAt(pair, r.ti[k], r.tj[k], st);
+        real e = length(x - r.tp[k]);
+        real tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
+        real past = kFreeMargin * uDepthTolerance + (relative ? kFreeRelative * e : 0.0);
         if (abs(d - e) <= tol) {
             vec4 colour = sampleView(pair, r.ti[k], r.tj[k], st);
             if (colour.a < kCovered) {
@@ -102,7 +107,7 @@ vec4 blend(Verdicts v) {
 // and only where the paper rays see this surface too (onSurface).
 vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     vec4 aligned = blend(v);
-    float spread = weightedSpread(v.col[0], v.col[1], v.col[2], v.col[3], v.w, v.consistent);
+    real spread = weightedSpread(v.col[0], v.col[1], v.col[2], v.col[3], v.w, v.consistent);
     if (!onSurface || !(spread > kSpreadFloor)) return aligned;
     vec4 p0 = sampleView(r.pairN, r.ti[0], r.tj[0], r.st);
     vec4 p1 = sampleView(r.pairN, r.ti[1], r.tj[1], r.st);
@@ -128,8 +133,8 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     r.dir = (r.b - r.a) / r.len;
     r.pairN = facePairIndex(c.m, c.n);
     ivec2 samples = faceSamples(c.m);
-    Taps1D tu = taps1D(kLinear, c.uv.x * float(samples.x) - 0.5, samples.x);
-    Taps1D tv = taps1D(kLinear, c.uv.y * float(samples.y) - 0.5, samples.y);
+    Taps1D tu = taps1D(kLinear, c.uv.x * real(samples.x) - 0.5, samples.x);
+    Taps1D tv = taps1D(kLinear, c.uv.y * real(samples.y) - 0.5, samples.y);
     r.ti = ivec4(tu.index[0], tu.index[1], tu.index[0], tu.index[1]);
     r.tj = ivec4(tv.index[0], tv.index[0], tv.index[1], tv.index[1]);
     r.tw = vec4(tu.weight[0] * tv.weight[0], tu.weight[1] * tv.weight[0],
@@ -137,7 +142,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     for (int k = 0; k < 4; ++k) r.tp[k] = samplePoint(c.m, r.ti[k], r.tj[k], halfExtents);
 
     // 1. The paper rays' surfaces on the ray; none: nothing is there for any tap.
-    float z[5];
+    real z[5];
     bool has[5];
     int nearest = 0, seeing = 0;
     for (int k = 1; k < 4; ++k) nearest = r.tw[k] > r.tw[nearest] ? k : nearest;
@@ -145,7 +150,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     for (int k = 0; k < 4; ++k) {
         has[k] = false;
         z[k] = 0.0;
-        float d = depthAt(r.pairN, r.ti[k], r.tj[k], c.st);
+        real d = depthAt(r.pairN, r.ti[k], r.tj[k], c.st);
         if (!isFiniteDepth(d)) continue;
         has[k] = true;
         z[k] = onRay(r, r.tp[k] + d * normalize(r.b - r.tp[k]));
@@ -164,7 +169,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         bool onSurface = !mixed;
         vec3 x = r.a + z[4] * r.dir;
         for (int k = 0; k < 4; ++k) {
-            float past = kFreeMargin * uDepthTolerance + kFreeRelative * length(x - r.tp[k]);
+            real past = kFreeMargin * uDepthTolerance + kFreeRelative * length(x - r.tp[k]);
             onSurface = onSurface && (r.tw[k] == 0.0 || abs(z[k] - z[4]) <= past);
         }
         return viewDependent(r, first, onSurface);
@@ -195,7 +200,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         order[rank] = k;
     }
     bool nothing = mixed || first.empty;
-    float judged = -1.0;  // the last candidate that failed: one within tol after it fails too
+    real judged = -1.0;  // the last candidate that failed: one within tol after it fails too
     for (int o = 0; o < candidates; ++o) {
         int kc = order[o];
         if (kc != 4 && z[kc] - judged <= uDepthTolerance) continue;
@@ -214,7 +219,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // ray meets nothing; where taps see a surface past DBLI's point (through a gap no
     // candidate of theirs is seen in), what they see through it; else BLI.
     if (nothing) return vec4(0.0);
-    float behind = 0.0;
+    real behind = 0.0;
     vec4 through = vec4(0.0);
     vec3 x = r.a + z[4] * r.dir;
     for (int k = 0; k < 4; ++k) {
