@@ -2,24 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "cslf/glsl_subset.h"
 
 namespace cslf {
 
-glm::dvec2 equirectUv(const glm::dvec3& d) {
-    const double horizontal = std::hypot(d.x, d.y);
-    const double longitude = horizontal > 0.0 ? std::atan2(d.y, d.x) : 0.0;
-    // atan2 of the height over the horizontal length: exact to the poles, unlike asin(d.z / |d|).
-    const double latitude = std::atan2(d.z, horizontal);
-    return {0.5 - longitude / (2.0 * std::numbers::pi), 0.5 + latitude / std::numbers::pi};
-}
+namespace glsl {
+struct Equirect {
+#include "shared/equirect.glsl"
+};
+}  // namespace glsl
 
-glm::dvec3 equirectDirection(const glm::dvec2& uv) {
-    const double longitude = (0.5 - uv.x) * 2.0 * std::numbers::pi;
-    const double latitude = (uv.y - 0.5) * std::numbers::pi;
-    return {std::cos(latitude) * std::cos(longitude), std::cos(latitude) * std::sin(longitude),
-            std::sin(latitude)};
-}
+glm::dvec2 equirectUv(const glm::dvec3& d) { return glsl::Equirect().equirectUv(d); }
+
+glm::dvec3 equirectDirection(const glm::dvec2& uv) { return glsl::Equirect().equirectDirection(uv); }
 
 glm::vec3 EnvironmentMap::radiance(const glm::dvec3& direction) const {
     const glm::dvec2 uv = equirectUv(direction);
