@@ -38,9 +38,12 @@ LightFieldRenderer::LightFieldRenderer() {
     program(LightFieldVariant{.mode = Interp::BLI, .sparse = true});
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
+    glCreateBuffers(1, &uniformBuffer_);
+    glNamedBufferStorage(uniformBuffer_, sizeof(LightFieldUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
 }
 
 LightFieldRenderer::~LightFieldRenderer() {
+    glDeleteBuffers(1, &uniformBuffer_);
     glDeleteQueries(1, &timerQuery_);
     glDeleteVertexArrays(1, &vertexArray_);
 }
@@ -63,18 +66,40 @@ const GlProgram& LightFieldRenderer::program(LightFieldVariant variant) {
 
 namespace {
 
-// Sets the camera basis of a program's per-pixel rays (docs/conventions.md), for a viewport
-// at `origin` (gl_FragCoord counts from the framebuffer's corner).
-void setRayUniforms(const GlProgram& prog, const Camera& camera, glm::ivec2 origin) {
+// Everything both passes read (shaders/shared/light_field_uniforms.glsl): the camera basis of
+// the per-pixel rays (docs/conventions.md) for a viewport at `origin` (gl_FragCoord counts
+// from the framebuffer's corner), the box, the grids and the codecs' ranges.
+LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& camera,
+                                      const GpuBackground& world, glm::ivec2 origin) {
+    LightFieldUniforms u{};
+    u.uViewProjection = boxLocalViewProjection(camera, lf.box());
+    u.uHalfExtents = glm::vec3(lf.box().halfExtents);
     const CameraBasis basis = cameraBasis(camera);
-    const glm::vec3 forward(basis.forward), right(basis.right), up(basis.up);
-    const glm::vec2 viewport(camera.width, camera.height);
-    glUniform3fv(prog.uniform("uForward"), 1, &forward[0]);
-    glUniform3fv(prog.uniform("uRight"), 1, &right[0]);
-    glUniform3fv(prog.uniform("uUp"), 1, &up[0]);
-    glUniform2fv(prog.uniform("uViewportSize"), 1, &viewport[0]);
-    const glm::vec2 corner(origin);
-    glUniform2fv(prog.uniform("uViewportOrigin"), 1, &corner[0]);
+    u.uForward = glm::vec3(basis.forward);
+    u.uRight = glm::vec3(basis.right);
+    u.uUp = glm::vec3(basis.up);
+    u.uViewportSize = glm::vec2(camera.width, camera.height);
+    u.uViewportOrigin = glm::vec2(origin);
+    u.uBackground = world.colour;
+    const Resolution& res = lf.resolution();
+    u.uAngular = res.angular;
+    u.uSpatial = res.spatial;
+    u.uTiles = lf.tiles();
+    for (int f = 0; f < kFaceCount; ++f) u.uFaceSamples[f] = glm::ivec4(res.samples(f), 0, 0);
+    for (int p = 0; p < kFacePairCount; ++p) {
+        u.uPairs[p] = {res.samples(facePairOf(p).m).x, pairViewBase(res, p), volumeRowBase(res, p), 0};
+    }
+    if (lf.log2Codes()) u.uLog2Range = lf.log2Range();
+    if (lf.hasDepth()) {
+        u.uDepthResolution = lf.depthResolution();
+        u.uDepthTiles = lf.depthTiles();
+        u.uDepthTolerance = float(depthTolerance(lf.box(), lf.depthResolution()));
+        if (lf.bc4Depth()) {
+            const glm::vec2 range = lf.depthRange();  // q = low + (code - 1) step
+            u.uDepthRange = {range.x, float((double(range.y) - range.x) / 254.0)};
+        }
+    }
+    return u;
 }
 
 }  // namespace
@@ -86,11 +111,8 @@ const GlProgram& LightFieldRenderer::backgroundProgram() {
     return *backgroundProgram_;
 }
 
-void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironment& environment,
-                                         glm::ivec2 origin) {
-    const GlProgram& prog = backgroundProgram();
-    prog.use();
-    setRayUniforms(prog, camera, origin);
+void LightFieldRenderer::drawEnvironment(const GpuEnvironment& environment) {
+    backgroundProgram().use();
     environment.bind();
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
@@ -102,8 +124,12 @@ void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironm
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
                               const GpuBackground& world, glm::ivec2 origin) {
     glViewport(origin.x, origin.y, camera.width, camera.height);
+    // the world pass reads the camera basis from them, the light field all of them
+    const LightFieldUniforms uniforms = lightFieldUniforms(lf, camera, world, origin);
+    glNamedBufferSubData(uniformBuffer_, 0, sizeof(uniforms), &uniforms);
+    glBindBufferBase(GL_UNIFORM_BUFFER, kLightFieldUniformsBinding, uniformBuffer_);
     if (world.environment) {
-        drawEnvironment(camera, *world.environment, origin);
+        drawEnvironment(*world.environment);
     } else {  // the clear kept to the viewport: the other eye may be beside it
         glScissor(origin.x, origin.y, camera.width, camera.height);
         glEnable(GL_SCISSOR_TEST);
@@ -123,45 +149,8 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    const GlProgram& prog = program(variantFor(lf, mode, world));
-    prog.use();
-    const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
-    glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
-    const glm::vec3 half(lf.box().halfExtents);
-    glUniform3fv(prog.uniform("uHalfExtents"), 1, &half[0]);
-    setRayUniforms(prog, camera, origin);
-    const Resolution& res = lf.resolution();
-    glUniform1i(prog.uniform("uAngular"), res.angular);
-    std::array<glm::ivec2, kFaceCount> faceSamples{};
-    for (int f = 0; f < kFaceCount; ++f) faceSamples[std::size_t(f)] = res.samples(f);
-    std::array<GLint, kFacePairCount> samplesU{}, viewBase{}, rowBase{};
-    for (int p = 0; p < kFacePairCount; ++p) {
-        samplesU[std::size_t(p)] = res.samples(facePairOf(p).m).x;
-        viewBase[std::size_t(p)] = pairViewBase(res, p);
-        rowBase[std::size_t(p)] = volumeRowBase(res, p);
-    }
-    glUniform2iv(prog.uniform("uFaceSamples"), kFaceCount, &faceSamples[0][0]);
-    glUniform1iv(prog.uniform("uPairSamplesU"), kFacePairCount, samplesU.data());
-    glUniform1iv(prog.uniform("uPairViewBase"), kFacePairCount, viewBase.data());
-    glUniform1iv(prog.uniform("uPairRowBase"), kFacePairCount, rowBase.data());
-    glUniform1i(prog.uniform("uSpatial"), lf.resolution().spatial);
-    glUniform2iv(prog.uniform("uTiles"), 1, &lf.tiles()[0]);
-    if (world.environment) {
-        world.environment->bind();
-    } else {
-        glUniform3fv(prog.uniform("uBackground"), 1, &world.colour[0]);
-    }
-    if (lf.log2Codes()) glUniform2fv(prog.uniform("uLog2Range"), 1, &lf.log2Range()[0]);
-    if (needsDepth(mode)) {
-        glUniform1i(prog.uniform("uDepthResolution"), lf.depthResolution());
-        glUniform1i(prog.uniform("uDepthTiles"), lf.depthTiles());
-        glUniform1f(prog.uniform("uDepthTolerance"),
-                    float(depthTolerance(lf.box(), lf.depthResolution())));
-        if (lf.bc4Depth()) {
-            const glm::vec2 range = lf.depthRange();  // q = low + (code - 1) step
-            glUniform2f(prog.uniform("uDepthRange"), range.x, float((double(range.y) - range.x) / 254.0));
-        }
-    }
+    program(variantFor(lf, mode, world)).use();
+    if (world.environment) world.environment->bind();
     lf.bind();
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 36);

@@ -15,6 +15,7 @@
 #include "gl_program.h"
 #include "gpu_environment.h"
 #include "gpu_light_field.h"
+#include "light_field_uniforms.h"
 #include "shader_sources.h"
 
 namespace cslf {
@@ -48,11 +49,12 @@ private:
     // One program per variant, compiled on first use.
     const GlProgram& program(LightFieldVariant variant);
     const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
-    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin);
+    void drawEnvironment(const GpuEnvironment& environment);
     std::map<LightFieldVariant, std::unique_ptr<GlProgram>> programs_;
     std::unique_ptr<GlProgram> backgroundProgram_;
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
+    GLuint uniformBuffer_ = 0;  // LightFieldUniforms, for both passes
 };
 
 // An off-screen framebuffer to render into and read back: 32-bit float RGBA keeps the

@@ -1,13 +1,10 @@
 // The world behind the box: each pixel's ray direction from the camera basis, as
 // light_field.frag has it, looked up in the environment (shaders/environment.glsl); alpha 0.
+#include "glsl_subset.glsl"
 #include "shared/interface.glsl"
+#include "shared/light_field_uniforms.glsl"
 #include "environment.glsl"
 
-uniform vec3 uForward;
-uniform vec3 uRight;
-uniform vec3 uUp;
-uniform vec2 uViewportSize;
-uniform vec2 uViewportOrigin;  // the viewport's corner in the framebuffer
 out vec4 fragColour;
 
 void main() {

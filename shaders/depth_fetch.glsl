@@ -3,14 +3,10 @@
 #if CSLF_DEPTH_BC4
 // per stored view (D/4)^2 BC4 blocks, one RG32UI texel each
 layout(binding = kDepthUnit) uniform usampler2DArray uDepth;
-uniform vec2 uDepthRange;       // BC4 fractions: low, and (high - low) / 254
 #else
 // per stored view D x D distances, in the atlas's slot order
 layout(binding = kDepthUnit) uniform sampler2DArray uDepth;
 #endif
-uniform int uDepthResolution;   // D
-uniform int uDepthTiles;        // T: tiles per depth layer side
-uniform float uDepthTolerance;  // kDepthTolerance depth texels of the box's longest side
 
 vec3 samplePoint(int m, int i, int j, vec3 halfExtents);  // shared/depth_correction.glsl
 

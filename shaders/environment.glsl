@@ -3,12 +3,12 @@
 // in u across the -X seam, GL_CLAMP_TO_EDGE in v, no mipmaps), else one colour.
 #include "glsl_subset.glsl"
 #include "shared/interface.glsl"
+#include "shared/light_field_uniforms.glsl"
 #include "shared/equirect.glsl"
 
 #if CSLF_ENVIRONMENT
 layout(binding = kEnvironmentUnit) uniform sampler2D uEnvironment;
 vec3 backgroundRadiance(vec3 d) { return textureLod(uEnvironment, equirectUv(d), 0.0).rgb; }
 #else
-uniform vec3 uBackground;
 vec3 backgroundRadiance(vec3 d) { return uBackground; }
 #endif

@@ -21,6 +21,7 @@
 // llvmpipe, for one, executes both sides of a branch on a uniform.
 #include "glsl_subset.glsl"
 #include "shared/interface.glsl"
+#include "shared/light_field_uniforms.glsl"
 #include "shared/box.glsl"
 #include "shared/interpolation.glsl"
 #include "environment.glsl"
@@ -33,27 +34,14 @@ const int kKernels = kEdgeAware ? kBLI : (kDepthCorrected ? kMode - kDNNI : kMod
 const bool kVolumeLayout = CSLF_VOLUME != 0;
 layout(binding = kAtlasUnit) uniform sampler2DArray uAtlas;
 layout(binding = kVolumeUnit) uniform sampler3D uVolume;
-uniform vec3 uHalfExtents;
-uniform vec3 uForward;          // camera basis: forward, and right and up scaled so that
-uniform vec3 uRight;            // the pixel at NDC (x, y) looks along
-uniform vec3 uUp;               // uForward + x uRight + y uUp (docs/conventions.md)
-uniform vec2 uViewportSize;
-uniform vec2 uViewportOrigin;    // the viewport's corner in the framebuffer
-uniform int uAngular;           // N: the largest per-face count (the volume's slices)
-// Per-face grids (docs/conventions.md, "Sample grids"), read only when CSLF_UNIFORM_GRID is 0:
-// with N x N on every face the same numbers are arithmetic, which llvmpipe runs far faster
-// than per-pixel reads of uniform arrays.
-uniform ivec2 uFaceSamples[6];  // face f's Nu x Nv sample grid
-uniform int uPairSamplesU[30];  // Nu of each pair's entry face (no division by 5 per tap)
-uniform int uPairViewBase[30];  // global view index of each pair's first view
-uniform int uPairRowBase[30];   // volume: the tile of each pair's row j = 0
+// With N x N on every face the per-face grids are arithmetic, which llvmpipe runs far faster
+// than per-pixel reads of the uniform arrays.
 const bool kUniformGrid = CSLF_UNIFORM_GRID != 0;
-ivec2 faceSamples(int m) { return kUniformGrid ? ivec2(uAngular) : uFaceSamples[m]; }
-int pairSamplesU(int pair) { return kUniformGrid ? uAngular : uPairSamplesU[pair]; }
-int pairViewBase(int pair) { return kUniformGrid ? pair * uAngular * uAngular : uPairViewBase[pair]; }
-int pairRowBase(int pair) { return kUniformGrid ? pair * uAngular : uPairRowBase[pair]; }
-uniform int uSpatial;           // W
-uniform ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
+ivec2 faceSamples(int m) { return kUniformGrid ? ivec2(uAngular) : ivec2(uFaceSamples[m]); }
+// Nu of a pair's entry face (no division by 5 per tap)
+int pairSamplesU(int pair) { return kUniformGrid ? uAngular : uPairs[pair].x; }
+int pairViewBase(int pair) { return kUniformGrid ? pair * uAngular * uAngular : uPairs[pair].y; }
+int pairRowBase(int pair) { return kUniformGrid ? pair * uAngular : uPairs[pair].z; }
 // view g at texel (g % kViewTableWidth, g / kViewTableWidth): slot, empty or missing
 layout(binding = kViewTableUnit) uniform usampler2D uViewTable;
 
@@ -90,7 +78,6 @@ uint viewSlot(int pair, int i, int j) {
 #if CSLF_LOG2_CODES
 // rgba8 / bc1 log2 codes (docs/format.md, "Colour encodings"), decoded texel by texel before
 // the bilinear weights, as GL decodes sRGB codes and as the CPU reference reads every codec.
-uniform vec2 uLog2Range;  // low, high stops
 vec4 decodeCodes(vec4 c) {
     vec3 stops = uLog2Range.x + c.rgb * (uLog2Range.y - uLog2Range.x);
     return vec4(exp2(stops) - exp2(uLog2Range.x), c.a);

@@ -1,7 +1,8 @@
 // The box as proxy geometry: 36 vertices of 12 triangles from gl_VertexID, no buffers.
 // Positions are box-local, so the rasteriser interpolates exact entry points at box scale.
-uniform mat4 uViewProjection;  // box-local to clip space
-uniform vec3 uHalfExtents;
+#include "glsl_subset.glsl"
+#include "shared/interface.glsl"
+#include "shared/light_field_uniforms.glsl"
 
 out vec3 vBoxPoint;
 flat out int vFace;

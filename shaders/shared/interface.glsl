@@ -30,3 +30,6 @@ const int kVolumeUnit = 1;
 const int kViewTableUnit = 2;
 const int kDepthUnit = 3;
 const int kEnvironmentUnit = 4;
+
+// The binding point of the LightFieldUniforms block (shared/light_field_uniforms.glsl).
+const int kLightFieldUniformsBinding = 0;
