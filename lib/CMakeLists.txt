@@ -3,22 +3,30 @@
 add_library(cslf
   src/analytic_hard_cases.cpp
   src/analytic_scene.cpp
+  src/atlas_layout.cpp
   src/atomic_file.cpp
   src/block_codec.cpp
   src/capture_reader.cpp
   src/colour_choice.cpp
   src/colour_encoding.cpp
+  src/depth_codecs.cpp
   src/depth_correction.cpp
   src/display_transform.cpp
   src/edge_aware.cpp
   src/environment_map.cpp
+  src/file_header.cpp
+  src/file_io.cpp
+  src/file_sections.cpp
+  src/file_validation.cpp
   src/focus_pick.cpp
   src/header_extension.cpp
   src/camera.cpp
   src/image.cpp
   src/interpolation.cpp
   src/light_field.cpp
-  src/light_field_file.cpp
+  src/light_field_decoder.cpp
+  src/light_field_encoder.cpp
+  src/memory_policy.cpp
   src/metrics.cpp
   src/ocio_config.cpp
   src/parallel.cpp
@@ -26,6 +34,7 @@ add_library(cslf
   src/reference_renderer.cpp
   src/sample_grid.cpp
   src/stereo.cpp
+  src/texel_codecs.cpp
   src/thin_lens.cpp
   src/camera_path.cpp
 )

@@ -23,6 +23,12 @@ public:
     }
     void f64(std::size_t at, double v) { u64(at, std::bit_cast<std::uint64_t>(v)); }
     void f32(std::size_t at, float v) { u32(at, std::bit_cast<std::uint32_t>(v)); }
+    // By the field's type (file_header.h's field table).
+    void put(std::size_t at, std::uint16_t v) { u16(at, v); }
+    void put(std::size_t at, std::uint32_t v) { u32(at, v); }
+    void put(std::size_t at, std::uint64_t v) { u64(at, v); }
+    void put(std::size_t at, double v) { f64(at, v); }
+    void put(std::size_t at, float v) { f32(at, v); }
 
 private:
     std::byte* p_;
@@ -46,6 +52,11 @@ public:
     }
     double f64(std::size_t at) const { return std::bit_cast<double>(u64(at)); }
     float f32(std::size_t at) const { return std::bit_cast<float>(u32(at)); }
+    void get(std::size_t at, std::uint16_t& v) const { v = u16(at); }
+    void get(std::size_t at, std::uint32_t& v) const { v = u32(at); }
+    void get(std::size_t at, std::uint64_t& v) const { v = u64(at); }
+    void get(std::size_t at, double& v) const { v = f64(at); }
+    void get(std::size_t at, float& v) const { v = f32(at); }
 
 private:
     const std::byte* p_;

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the .cslf reader fuzzer with clang (libFuzzer + ASan + UBSan) and runs it for a
 # bounded time. The main build never uses clang; this script compiles only what the reader
-# needs (block_codec.cpp, light_field_file.cpp, atomic_file.cpp, light_field.cpp and the
-# depth_correction.cpp and edge_aware.cpp it calls, interpolation.cpp, parallel.cpp, sample_grid.cpp,
-# header_extension.cpp, camera.cpp and colour_encoding.cpp) and links
-# libsquish (the seed writer encodes BC1).
+# needs (the .cslf format's files, LIGHT_FIELD_FILE below, with block_codec.cpp, atomic_file.cpp,
+# light_field.cpp and the depth_correction.cpp and edge_aware.cpp it calls, interpolation.cpp,
+# parallel.cpp, sample_grid.cpp, header_extension.cpp, camera.cpp and colour_encoding.cpp) and
+# links libsquish (the seed writer encodes BC1).
 #   tests/pack/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)]
 # Seeds: small valid files of each codec with and without depth, an environment map and
 # per-face sample grids, with stored, empty and missing views (fuzz_seeds.cpp), and the version-1 fixtures (tests/pack/fixtures). The fuzz
@@ -19,7 +19,10 @@ mkdir -p "$OUT/corpus" "$OUT/seeds" "$OUT/crashes"
 FLAGS=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -I"$ROOT/lib/include")
 [ "${MODE:-nocrc}" = crc ] || FLAGS+=(-DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
-SRC=("$ROOT/lib/src/block_codec.cpp" "$ROOT/lib/src/light_field_file.cpp"
+LIGHT_FIELD_FILE=("$ROOT"/lib/src/{atlas_layout,depth_codecs,file_header,file_io,file_sections}.cpp
+                  "$ROOT"/lib/src/{file_validation,light_field_decoder,light_field_encoder}.cpp
+                  "$ROOT"/lib/src/{memory_policy,texel_codecs}.cpp)
+SRC=("$ROOT/lib/src/block_codec.cpp" "${LIGHT_FIELD_FILE[@]}"
      "$ROOT/lib/src/atomic_file.cpp" "$ROOT/lib/src/light_field.cpp"
      "$ROOT/lib/src/depth_correction.cpp" "$ROOT/lib/src/edge_aware.cpp" "$ROOT/lib/src/interpolation.cpp"
      "$ROOT/lib/src/parallel.cpp" "$ROOT/lib/src/sample_grid.cpp"
