@@ -6,7 +6,10 @@ add_library(cslf
   src/atlas_layout.cpp
   src/atomic_file.cpp
   src/block_codec.cpp
-  src/capture_reader.cpp
+  src/capture_exr.cpp
+  src/capture_manifest.cpp
+  src/capture_views.cpp
+  src/capture_writer.cpp
   src/colour_choice.cpp
   src/colour_encoding.cpp
   src/depth_codecs.cpp
