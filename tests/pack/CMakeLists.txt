@@ -4,7 +4,10 @@
 add_executable(cslf_pack_tests
   codec_test.cpp
   colour_format_test.cpp
-  format_test.cpp
+  format_corrupt_test.cpp
+  format_layout_test.cpp
+  format_round_trip_test.cpp
+  format_versions_test.cpp
   capture_reader_test.cpp
   cli_test.cpp
   focus_pick_test.cpp
