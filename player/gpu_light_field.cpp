@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cslf/check.h"
 #include "cslf/error.h"
 
 namespace cslf {
@@ -137,6 +138,7 @@ void GpuLightField::uploadDepth(AtlasLayout atlas, int slots, int resolution, GL
                     " does not fit in GPU memory (GL error " + std::to_string(e) + ")");
     }
     const int perLayer = atlas.tilesPerSide * atlas.tilesPerSide;
+    CSLF_CHECK_LE(slots, perLayer * atlas.layers);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (int s = 0; s < slots; ++s) {
         const int k = s % perLayer;
@@ -183,6 +185,7 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     const int perLayer = atlas.tilesPerSide * atlas.tilesPerSide;
     for (int g = 0; g < viewCount(res_); ++g) {
         const int k = g % perLayer;
+        CSLF_CHECK_EQ(viewOf(g).size(), std::size_t(w) * std::size_t(w));  // what GL reads
         glTextureSubImage3D(texture_, 0, (k % atlas.tilesPerSide) * w, (k / atlas.tilesPerSide) * w,
                             g / perLayer, w, w, 1, GL_RGBA, GL_FLOAT, viewOf(g).data());
     }
@@ -243,6 +246,8 @@ GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
     allocate(internalFormat, {side, side, file.layers});
     for (int l = 0; l < file.layers; ++l) {
         const auto bytes = file.layer(l);
+        // GL reads a whole layer of the codec's bytes.
+        CSLF_CHECK_EQ(bytes.size(), layerByteSize(file.codec, std::uint64_t(side)));
         if (isBlockCodec(file.codec)) {
             glCompressedTextureSubImage3D(texture_, 0, 0, 0, l, side, side, 1, internalFormat,
                                           GLsizei(bytes.size()), bytes.data());
