@@ -2,7 +2,7 @@
 # `unit` (fast, no GPU or Blender: also run under sanitizers), `gpu` (EGL/llvmpipe), `blender`.
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
-foreach(dir core pack player capture bench)
+foreach(dir support core pack player capture bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

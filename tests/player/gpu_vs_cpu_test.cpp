@@ -16,6 +16,7 @@
 #include "cslf/reference_renderer.h"
 #include "egl_context.h"
 #include "gpu_environment.h"
+#include "image_compare.h"
 #include "light_field_renderer.h"
 
 namespace cslf {
@@ -42,62 +43,48 @@ bool onBoxOutline(const Camera& c, const Box& box, int x, int y) {
     return hits(x - 1, y) != h || hits(x + 1, y) != h || hits(x, y - 1) != h || hits(x, y + 1) != h;
 }
 
-struct Comparison {
-    int compared = 0;
-    int overTolerance = 0;
-    int overCrackError = 0;
-    double maxError = 0.0;
-    int nonFinite = 0;
-};
+using test::ImageComparison;
+using test::ImageTolerance;
 
-// Per-pixel error tolerance: the GPU's bilinear (s, t) weights carry 8 fractional bits on
-// common hardware (NVIDIA; llvmpipe is finer), an error up to 1/512 of the difference of
-// neighbouring texels; with float shader math beside double, 4e-3 holds for all but pixels
-// where a nearest-neighbour choice flips at an exact half (NNI, LI) within float rounding.
 constexpr double kPixelTolerance = 4e-3;
 constexpr double kFlippedShare = 0.005;  // of pixels allowed over the tolerance
 constexpr double kCrackError = 0.1;      // no pixel off the outline may be off by this (a crack)
 // The depth-corrected modes make discrete choices per tap (which depth texel, which side of
 // the depth tolerance, which side of the weighted majority). At an exact tie float and double
-// may choose differently, and the pixel then shows another surface's colour: on llvmpipe 1 to
-// 4 pixels of 8296 with an axis-aligned eye, none elsewhere. This bounds how many may.
+// may choose differently, and the pixel then shows another surface's colour: a handful of
+// pixels with an axis-aligned eye, where ties are common. This bounds how many may.
 constexpr double kDepthChoiceShare = 0.001;
 
-// Whether r passes for a mode: within tolerance but for rare flips, and no cracks (for the
-// depth-corrected modes: rare flips of a choice, counted by kDepthChoiceShare).
-void expectPasses(const Comparison& r, Interp mode, const std::string& what) {
-    EXPECT_EQ(r.nonFinite, 0) << what << " " << interpName(mode);
-    EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << what << " " << interpName(mode);
-    if (needsDepth(mode)) {
-        EXPECT_LE(r.overCrackError, kDepthChoiceShare * r.compared) << what << " " << interpName(mode);
-    } else {
-        EXPECT_LT(r.maxError, kCrackError) << what << " " << interpName(mode);
-    }
+// Within the threshold but for rare flips, no pixel over it by a crack's error.
+ImageTolerance flipsOnly(double threshold) {
+    ImageTolerance t;
+    t.failThreshold = threshold;
+    t.failShare = kFlippedShare;
+    return t;
 }
 
-Comparison compare(const Image& gpu, const Image& cpu, const Camera& c, const Box& box,
-                   double tolerance = kPixelTolerance) {
-    Comparison r;
-    for (int y = 1; y < c.height - 1; ++y) {
-        for (int x = 1; x < c.width - 1; ++x) {
-            const glm::vec4 g = gpu.at(x, y), e = cpu.at(x, y);
-            if (!(std::isfinite(g.r) && std::isfinite(g.g) && std::isfinite(g.b) &&
-                  std::isfinite(g.a))) {
-                ++r.nonFinite;
-                continue;
-            }
-            if (onBoxOutline(c, box, x, y)) continue;
-            const glm::vec4 d = glm::abs(g - e);
-            const double err = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
-            r.maxError = std::max(r.maxError, err);
-            r.overTolerance += err > tolerance;
-            r.overCrackError += err >= kCrackError;
+// What a mode must meet: flipsOnly and no cracks (for the depth-corrected modes: rare flips of
+// a choice, counted by kDepthChoiceShare).
+ImageTolerance modeTolerance(Interp mode, double threshold = kPixelTolerance) {
+    ImageTolerance t = flipsOnly(threshold);
+    t.hardFail = kCrackError;
+    t.hardFailShare = needsDepth(mode) ? kDepthChoiceShare : 0.0;
+    return t;
+}
 
-            ++r.compared;
-        }
-    }
+// The GPU's image against the CPU reference's, the image border and the box's outline left
+// out; a failure leaves both images and their difference in the test artifacts.
+ImageComparison expectAgrees(const std::string& what, const Image& gpu, const Image& cpu,
+                             const Camera& c, const Box& box, const ImageTolerance& t) {
+    const auto borderOrOutline = [&](int x, int y) {
+        return x == 0 || y == 0 || x == c.width - 1 || y == c.height - 1 || onBoxOutline(c, box, x, y);
+    };
+    ImageComparison r;
+    EXPECT_TRUE(test::imagesMatch(what, cpu, gpu, t, borderOrOutline, &r));
     return r;
 }
+
+std::string layoutName(GpuLayout layout) { return layout == GpuLayout::Atlas ? "atlas" : "volume"; }
 
 void expectAgreement(const std::string& sceneName, Resolution res, const Camera& camera,
                      const std::string& label) {
@@ -113,13 +100,13 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
         ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
         const Image gpu = target.read();
         const Image cpu = renderReference(lf, camera, mode, kBackground).image;
-        const Comparison r = compare(gpu, cpu, camera, lf.box());
+        const ImageComparison r = expectAgrees(what + "_" + std::string(interpName(mode)), gpu, cpu,
+                                               camera, lf.box(), modeTolerance(mode));
         std::printf("%-14s %-5s compared %5d px, max error %.2e, %d over %.0e, %d non-finite, "
                     "%d at or over %.0e\n",
                     what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                    r.overTolerance, kPixelTolerance, r.nonFinite, r.overCrackError, kCrackError);
+                    r.failed, kPixelTolerance, r.nonFinite, r.hardFailed, kCrackError);
         EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
-        expectPasses(r, mode, what);
     }
     }
 }
@@ -177,8 +164,9 @@ TEST_F(GpuVsCpu, ShiftedCameraIsTheMatchingHalfOfAWiderOne) {
         // outline of each frustum on its own, so its outline pixels may differ.
         EXPECT_LT(cpuMax, 1e-5) << shift.x;
         EXPECT_LT(gpuMax, kPixelTolerance) << shift.x;
-        const Comparison outline = compare(gpuHalf, cpuHalf, half, lf.box());
-        expectPasses(outline, Interp::BLI, "shifted");
+        const ImageComparison outline =
+            expectAgrees(shift.x > 0 ? "shifted_right" : "shifted_left", gpuHalf, cpuHalf, half,
+                         lf.box(), modeTolerance(Interp::BLI));
         EXPECT_GT(outline.compared, half.width * half.height / 10);
         std::printf("shift %+.0f: CPU half against wide max %.2e, GPU %.2e; GPU against CPU max %.2e\n",
                     shift.x, cpuMax, gpuMax, outline.maxError);
@@ -255,8 +243,8 @@ void forEachLayoutAndMode(const LightFieldFile& file, const Camera& camera, std:
 
 // A packed light field: the GPU samples the payload as stored (BC1 decoded by the GPU), the
 // CPU reference renders the packer's own decode of it. They differ by how each rounds BC1's
-// palette and the sRGB decode (the GPU may filter before or after it): on llvmpipe up to
-// 9.1e-3 (bc1) and 1.4e-3 (rgba8) in linear units, so 2/255 more than the filter tolerance.
+// palette and the sRGB decode (the GPU may filter before or after it), by up to about two
+// 8-bit codes in linear units: 2/255 more than the filter tolerance.
 TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
     const auto scene = makeAnalyticScene("glossy");
     const LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
@@ -265,20 +253,21 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
         const LightFieldFile file = encodeLightField(lf, codec);
         forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
                                                              const Rendering& cpu) {
-            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            const ImageComparison r = expectAgrees(
+                std::string(codecName(codec)) + "_" + layoutName(layout) + "_" + std::string(interpName(mode)),
+                gpu, cpu.image, camera, lf.box(), modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
             std::printf("%-8s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
-                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
-                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance);
-            expectPasses(r, mode, std::string(codecName(codec)));
+                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
+                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.failed);
         });
     }
 }
 
 // Log2 codes (docs/format.md, version 6) of a light field 8 times as bright, highlights up to
 // about 10: the shader decodes every texel before the bilinear weights, as the CPU decode does.
-// rgba8 agrees to float rounding (llvmpipe: 1.1e-4 of the value). BC1's palette thirds are the
-// GPU decoder's own rounding (llvmpipe truncates, the CPU rounds to nearest): one code apart,
-// 2^(12/255) - 1 = 3.3 % of the value (llvmpipe: 3.2e-2).
+// rgba8 agrees to float rounding. BC1's palette thirds are the GPU decoder's own rounding (a
+// GPU may truncate where the CPU rounds to nearest): one code apart, 2^(12/255) - 1 of the
+// value.
 TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
     const auto scene = makeAnalyticScene("glossy");
     LightField lf = captureAnalytic(*scene, scene->box(), {5, 20});
@@ -307,15 +296,14 @@ TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
                 }
             }
             const double oneCode = std::exp2(12.0 / 255.0) - 1.0;
-            const Comparison r =
-                compare(g, c, camera, lf.box(),
-                        kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0));
+            const ImageComparison r = expectAgrees(
+                "log2_" + std::string(codecName(codec)) + "_" + std::string(interpName(mode)), g, c,
+                camera, lf.box(), modeTolerance(mode, kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0)));
             std::printf("log2 %-6s %-5s compared %5d px, brightest %.2f, max relative error %.2e, "
                         "%d over tolerance\n", std::string(codecName(codec)).c_str(),
                         std::string(interpName(mode)).c_str(), r.compared, brightest, r.maxError,
-                        r.overTolerance);
+                        r.failed);
             EXPECT_GT(brightest, 4.0f);
-            expectPasses(r, mode, "log2 " + std::string(codecName(codec)));
         });
     }
 }
@@ -332,12 +320,14 @@ TEST_F(GpuVsCpu, Bc4DepthAgreesWithItsCpuDecode) {
         ASSERT_EQ(file.depthCodec, DepthCodec::Bc4);
         forEachLayoutAndMode(file, camera, modes, [&](GpuLayout layout, Interp mode, const Image& gpu,
                                                       const Rendering& cpu) {
-            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            const ImageComparison r = expectAgrees(
+                "bc4_depth_" + std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
+                    std::string(interpName(mode)),
+                gpu, cpu.image, camera, lf.box(), modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
             std::printf("bc4 depth %-6s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, %d cracks\n",
-                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
-                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.overTolerance,
-                        r.overCrackError);
-            expectPasses(r, mode, "bc4 depth " + std::string(codecName(codec)));
+                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
+                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.failed,
+                        r.hardFailed);
         });
     }
 }
@@ -354,14 +344,15 @@ TEST_F(GpuVsCpu, EdgeAwareHardCases) {
         const Camera camera = hardCaseCamera(name, 96);
         const auto check = [&](GpuLayout layout, Interp mode, const Image& gpu,
                                const Rendering& cpu) {
-            const Comparison r = compare(gpu, cpu.image, camera, scene->box(),
-                                         kPixelTolerance + 2.0 / 255.0);
+            const ImageComparison r =
+                expectAgrees(name + "_" + layoutName(layout) + "_" + std::string(interpName(mode)), gpu,
+                             cpu.image, camera, scene->box(),
+                             modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
             std::printf("%-11s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, "
                         "%d cracks\n",
-                        name.c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        name.c_str(), layoutName(layout).c_str(),
                         std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                        r.overTolerance, r.overCrackError);
-            expectPasses(r, mode, name);
+                        r.failed, r.hardFailed);
         };
         forEachLayoutAndMode(file, camera, modes, check);
     }
@@ -377,11 +368,12 @@ TEST_F(GpuVsCpu, PackedFilesOnPerFaceGrids) {
     const Camera camera = lookingAt({-2.9, -4.1, 2.0}, {0, 0, -0.2}, 60);
     forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
                                                          const Rendering& cpu) {
-        const Comparison r = compare(gpu, cpu.image, camera, file.box, kPixelTolerance + 2.0 / 255.0);
+        const ImageComparison r =
+            expectAgrees("grids_rgba8_" + layoutName(layout) + "_" + std::string(interpName(mode)), gpu,
+                         cpu.image, camera, file.box, modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
         std::printf("grids rgba8 %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
-                    layout == GpuLayout::Atlas ? "atlas" : "volume", std::string(interpName(mode)).c_str(),
-                    r.compared, r.maxError, r.overTolerance);
-        expectPasses(r, mode, "grids rgba8");
+                    layoutName(layout).c_str(), std::string(interpName(mode)).c_str(),
+                    r.compared, r.maxError, r.failed);
     });
 }
 
@@ -417,16 +409,17 @@ TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
                                                             const Rendering& cpu) {
             int gpuUncovered = 0;
             for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
-            const Comparison r = compare(gpu, cpu.image, camera, lf.box(), kPixelTolerance + 2.0 / 255.0);
+            const ImageComparison r = expectAgrees(
+                "sparse_" + std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
+                    std::string(interpName(mode)),
+                gpu, cpu.image, camera, lf.box(), flipsOnly(kPixelTolerance + 2.0 / 255.0));
             std::printf("sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
                         "max error %.2e, %d over tolerance\n",
-                        std::string(codecName(codec)).c_str(), layout == GpuLayout::Atlas ? "atlas" : "volume",
+                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
                         std::string(interpName(mode)).c_str(), file.storedViews(), empty,
-                        cpu.uncoveredPixels, gpuUncovered, r.maxError, r.overTolerance);
+                        cpu.uncoveredPixels, gpuUncovered, r.maxError, r.failed);
             EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
             EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
-            EXPECT_EQ(r.nonFinite, 0);
-            EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << codecName(codec) << " " << interpName(mode);
         });
     }
 }
@@ -447,9 +440,11 @@ TEST_F(GpuVsCpu, InMemoryMissingViewsAreUncoveredToo) {
             target.bind();
             ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
             const Rendering cpu = renderReference(lf, camera, mode, kBackground);
-            const Comparison r = compare(target.read(), cpu.image, camera, lf.box());
+            ImageTolerance t = flipsOnly(kPixelTolerance);
+            t.allowNonFinite = true;
+            expectAgrees(layoutName(layout) + "_" + std::string(interpName(mode)), target.read(),
+                         cpu.image, camera, lf.box(), t);
             EXPECT_GT(cpu.uncoveredPixels, 0);
-            EXPECT_LE(r.overTolerance, kFlippedShare * r.compared) << interpName(mode);
         }
     }
 }
@@ -498,13 +493,13 @@ TEST_F(GpuVsCpu, EnvironmentMapBehindAndThroughTheBox) {
             ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, GpuBackground(gpuSky)));
             const Image gpu = target.read();
             const Image cpu = renderReference(decoded, camera, mode, Background(sky)).image;
-            const Comparison r = compare(gpu, cpu, camera, lf.box());
+            const ImageComparison r = expectAgrees(std::string(name) + "_" + std::string(interpName(mode)),
+                                                   gpu, cpu, camera, lf.box(), modeTolerance(mode));
             int skyPixels = 0;
             for (const glm::vec4& p : cpu.pixels) skyPixels += p.a == 0.0f;
             std::printf("%-7s %-5s compared %5d px (%d sky), max error %.2e, %d over tolerance\n", name,
-                        std::string(interpName(mode)).c_str(), r.compared, skyPixels, r.maxError, r.overTolerance);
+                        std::string(interpName(mode)).c_str(), r.compared, skyPixels, r.maxError, r.failed);
             EXPECT_GT(skyPixels, camera.width * camera.height / 10) << name;
-            expectPasses(r, mode, name);
         }
     }
     // From inside the box: only the sky.
@@ -512,9 +507,11 @@ TEST_F(GpuVsCpu, EnvironmentMapBehindAndThroughTheBox) {
     OffscreenTarget target(inside.width, inside.height);
     target.bind();
     EXPECT_FALSE(renderer.draw(gpuLf, inside, Interp::BLI, GpuBackground(gpuSky)));
-    const Comparison r = compare(target.read(), renderReference(decoded, inside, Interp::BLI, Background(sky)).image,
-                                 inside, lf.box());
-    EXPECT_EQ(r.overTolerance, 0);
+    ImageTolerance none;  // no pixel over the threshold
+    none.failThreshold = kPixelTolerance;
+    none.allowNonFinite = true;
+    expectAgrees("inside", target.read(),
+                 renderReference(decoded, inside, Interp::BLI, Background(sky)).image, inside, lf.box(), none);
 }
 
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {
