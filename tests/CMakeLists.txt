@@ -7,3 +7,7 @@ foreach(dir support core pack player capture bench)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The C++ sources as .clang-format formats them; skipped where clang-format is not installed.
+add_test(NAME unit.format_check COMMAND ${PROJECT_SOURCE_DIR}/cslf format --check)
+set_tests_properties(unit.format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
