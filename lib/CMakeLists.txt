@@ -38,6 +38,10 @@ pkg_check_modules(libsquish REQUIRED libsquish)
 # config for it, only a pkg-config file.
 pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
 target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# cslf/limits.h, generated from limits.json (the limits the capture's Python reads too)
+include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
+cslf_generate_limits_header(${CMAKE_CURRENT_SOURCE_DIR}/limits.json ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES}

@@ -23,12 +23,10 @@
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
 #include "cslf/light_field_file.h"
+#include "cslf/limits.h"
 #include "cslf/sample_grid.h"
 
 namespace cslf {
-
-inline constexpr int kMaxCaptureAngular = 1024;
-inline constexpr int kMaxCaptureSpatial = 8192;
 
 struct CaptureView {
     ViewId id;

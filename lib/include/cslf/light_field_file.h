@@ -25,6 +25,7 @@
 #include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
+#include "cslf/limits.h"
 #include "cslf/sample_grid.h"
 
 namespace cslf {
@@ -40,9 +41,6 @@ std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgb
 bool isBlockCodec(Codec c);
 
 inline constexpr std::uint32_t kLightFieldFileVersion = 6;  // versions 1 to 5 are still read
-inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
-inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
-inline constexpr int kMaxAngular = 1024;     // N
 inline constexpr std::size_t kPayloadAlignment = 4096;
 
 // View indices and counts: sample_grid.h.
@@ -196,10 +194,9 @@ double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int 
 // (empty when it has none).
 EnvironmentMap decodeEnvironment(const LightFieldFile& file);
 // Stores an environment map in the file (binary16; negative and NaN as 0, above 65504 as
-// 65504). Throws Error unless its width is even, 4..8192, and its height half the width.
+// 65504). Throws Error unless its width is even, kMinEnvironmentWidth..kMaxEnvironmentWidth
+// (cslf/limits.h), and its height half the width.
 void setEnvironment(LightFieldFile& file, const EnvironmentMap& map);
-inline constexpr int kMinEnvironmentWidth = 4;
-inline constexpr int kMaxEnvironmentWidth = 8192;
 
 // Decodes one view (W*W pixels) into out; zeros for an empty or missing view.
 void decodeView(const LightFieldFile& file, int g, std::span<glm::vec4> out);
