@@ -23,7 +23,9 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from cslf_capture.manifest import DENOISE_MODES  # noqa: E402 - bpy-free, so --help works anywhere
+# bpy-free, so --help works anywhere
+from cslf_capture import limits  # noqa: E402
+from cslf_capture.manifest import DENOISE_MODES  # noqa: E402
 
 DENOISE_HELP = ("off (default): no denoising, whatever the scene says; oidn: OpenImageDenoise "
                 "with albedo and normal passes (official builds; an error where the Blender "
@@ -75,8 +77,9 @@ def parse(argv):
                         "(environment.exr): auto (default) only when the world is not one "
                         "uniform colour (an HDRI, a sky, a texture), always, never")
     c.add_argument("--environment-size", type=int, default=1024, metavar="W",
-                   help="the environment map's width in pixels (even, >= 4; height W/2; "
-                        "default 1024)")
+                   help="the environment map's width in pixels (even, %d..%d; height W/2; "
+                        "default 1024)" % (limits.MIN_ENVIRONMENT_WIDTH,
+                                           limits.MAX_ENVIRONMENT_WIDTH))
     c.add_argument("--budget", default=None, metavar="SIZE",
                    help="choose the faces' sample grids and W from a quick pilot capture "
                         "(DIR/pilot/) so that the packed light field (bc1, half-resolution "
@@ -146,19 +149,20 @@ OUTPUT = [None]  # the capture's Output, so that an error starts on a line of it
 def check_budget_options(a):
     """--budget's exclusions; returns the budget in bytes (None without --budget)."""
     from cslf_capture import budget
+    from cslf_capture.errors import CaptureError
     if a.budget is None:
         for given, name in ((a.pilot_samples is not None, "--pilot-samples"),
                             (a.pilot_only, "--pilot-only")):
             if given:
-                raise ValueError("%s needs --budget" % name)
+                raise CaptureError("%s needs --budget" % name)
         return None
     clash = [name for given, name in ((a.angular is not None, "--angular"),
                                       (a.spatial is not None, "--spatial"),
                                       (a.face_samples is not None, "--face-samples"),
                                       (a.pairs is not None, "--pairs")) if given]
     if clash:
-        raise ValueError("--budget chooses the sample grids and W itself: it cannot be given "
-                         "with %s" % " or ".join(clash))
+        raise CaptureError("--budget chooses the sample grids and W itself: it cannot be given "
+                           "with %s" % " or ".join(clash))
     return budget.check_budget(budget.parse_size(a.budget))
 
 
@@ -188,52 +192,49 @@ def recorded_command(argv):
             "blender": os.environ.get("CSLF_BLENDER_SPEC") or None, "options": opts}
 
 
+def capture_settings(a):
+    """The CaptureSettings of `capture`'s options (checked: a CaptureError names the option)."""
+    from cslf_capture import budget, manifest
+    from cslf_capture.settings import CaptureSettings
+    budget_bytes = check_budget_options(a)
+    return CaptureSettings(
+        angular=8 if a.angular is None else a.angular,
+        spatial=64 if a.spatial is None else a.spatial,
+        samples=a.samples, box_mode=a.box, face_samples=a.face_samples, margin=a.margin,
+        depth_type=a.depth, denoise=a.denoise, seed=a.seed,
+        shard=manifest.parse_shard(a.shard) if a.shard else None, max_views=a.max_views,
+        pairs=tuple(manifest.parse_pairs(a.pairs)) if a.pairs else None,
+        environment=a.environment, environment_size=a.environment_size,
+        camera_path=a.camera_path, verify=a.verify, quiet=not a.verbose,
+        budget_bytes=budget_bytes, pilot_only=a.pilot_only,
+        pilot_samples=budget.PILOT_SAMPLES if a.pilot_samples is None else a.pilot_samples)
+
+
 def main(argv):
     a = parse(argv)
     if a.cmd == "merge":
         from cslf_capture import manifest
         manifest.merge(a.dirs, a.output, move=a.move)
         return 0
-    budget_bytes = check_budget_options(a) if a.cmd == "capture" else None
+    settings = capture_settings(a) if a.cmd == "capture" else None
     try:
         import bpy
     except ImportError:
         raise RuntimeError("'%s' must run inside Blender: blender -b SCENE.blend --python "
                            "capture_cli.py -- %s ..." % (a.cmd, a.cmd))
-    from cslf_capture import render, manifest
-    denoise = a.denoise
     scene = bpy.context.scene
     if a.cmd == "truth":
-        render.render_truth(scene, a.views, a.output, a.samples, denoise, a.seed,
-                            quiet=not a.verbose, aperture=a.aperture,
-                            focus_distance=a.focus_distance)
+        from cslf_capture import truth
+        truth.render_truth(scene, a.views, a.output, a.samples, a.denoise, a.seed,
+                           quiet=not a.verbose, aperture=a.aperture,
+                           focus_distance=a.focus_distance)
         return 0
-    shard = None
-    if a.shard:
-        k, m = manifest.parse_shard(a.shard)
-        shard = {"k": k, "m": m}
-    pairs = manifest.parse_pairs(a.pairs) if a.pairs else None
+    from cslf_capture.budget_session import BudgetCapture
+    from cslf_capture.capture_session import Capture
     out = OUTPUT[0] = Output(a.verbose)
-    if budget_bytes is not None:
-        cap = render.BudgetCapture(
-            scene, a.output, budget_bytes,
-            a.pilot_samples if a.pilot_samples is not None else render.budget.PILOT_SAMPLES,
-            a.pilot_only, a.samples, a.box, a.margin, a.depth, shard, denoise, a.seed,
-            a.max_views, quiet=not a.verbose, environment=a.environment,
-            environment_size=a.environment_size, camera_path=a.camera_path, log=out.log,
-            progress=out.progress, verify=a.verify)
-        cap.command = recorded_command(argv)
-        cap.prepare()
-        cap.run()
-        return 0
-    cap = render.Capture(scene, a.output, 8 if a.angular is None else a.angular,
-                         64 if a.spatial is None else a.spatial, a.samples, a.box, a.margin,
-                         a.depth, shard, denoise, a.seed, a.max_views, quiet=not a.verbose,
-                         pairs=pairs, environment=a.environment,
-                         environment_size=a.environment_size, face_samples=a.face_samples,
-                         camera_path=a.camera_path, log=out.log, progress=out.progress,
-                         verify=a.verify)
-    cap.command = recorded_command(argv)
+    session = BudgetCapture if settings.budget_bytes is not None else Capture
+    cap = session(scene, a.output, settings, log=out.log, progress=out.progress,
+                  command=recorded_command(argv))
     cap.prepare()
     cap.run()
     return 0

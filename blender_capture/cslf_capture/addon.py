@@ -17,7 +17,11 @@ import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
                        StringProperty)
 
-from . import blender_scene, budget, geometry, programs, render
+from . import blender_scene, budget, geometry, limits, programs
+from .budget_session import BudgetCapture
+from .capture_session import Capture
+from .errors import CaptureError
+from .settings import CaptureSettings
 
 UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operator
 
@@ -25,10 +29,12 @@ UI_BUDGET_S = 0.25  # rendering time between two UI updates of the modal operato
 class CSLFCaptureSettings(bpy.types.PropertyGroup):
     output_dir: StringProperty(name="Output", subtype="DIR_PATH", default="//cslf_capture/",
                                description="Capture directory (manifest.json and views/)")
-    angular: IntProperty(name="Angular N", default=8, min=1, max=256,
+    angular: IntProperty(name="Angular N", default=8,
+                         min=limits.MIN_ANGULAR, max=limits.MAX_ANGULAR,
                          description="N x N sample points per face (uniform); N along the "
                                      "box's longest side (proportional)")
-    spatial: IntProperty(name="Spatial W", default=64, min=1, max=4096,
+    spatial: IntProperty(name="Spatial W", default=64,
+                         min=limits.MIN_SPATIAL, max=limits.MAX_SPATIAL,
                          description="W x W pixels per view")
     samples: IntProperty(name="Samples", default=0, min=0,
                          description="Cycles samples per pixel (0: the scene's setting)")
@@ -62,7 +68,9 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
         default="auto",
         description="Also render the world alone as an equirectangular environment map "
                     "(environment.exr) for the player to show behind the light field")
-    environment_size: IntProperty(name="Environment Width", default=1024, min=4, max=8192,
+    environment_size: IntProperty(name="Environment Width", default=1024,
+                                  min=limits.MIN_ENVIRONMENT_WIDTH,
+                                  max=limits.MAX_ENVIRONMENT_WIDTH,
                                   step=2, description="Width of the environment map in pixels "
                                   "(even; the height is half of it)")
     budget: StringProperty(
@@ -116,29 +124,29 @@ def _start_player(op, context, packed):
     return proc
 
 
+def capture_settings(st):
+    """The CaptureSettings of the panel's settings st (checked: a CaptureError says what is
+    wrong, named as on the command line)."""
+    if st.shard_m > 1 and st.shard_k > st.shard_m:
+        raise CaptureError("shard %d of %d does not exist" % (st.shard_k, st.shard_m))
+    budget_bytes = budget.check_budget(budget.parse_size(st.budget)) if st.budget.strip() else None
+    return CaptureSettings(
+        angular=st.angular, spatial=st.spatial, samples=st.samples or None,
+        box_mode=st.box_mode, face_samples=None if st.face_samples == "auto" else st.face_samples,
+        margin=st.margin, depth_type=st.depth_type, denoise=st.denoise,
+        shard=(st.shard_k, st.shard_m) if st.shard_m > 1 else None,
+        environment=st.environment, environment_size=st.environment_size, quiet=False,
+        budget_bytes=budget_bytes)
+
+
 def _make_capture(context):
     st = context.scene.cslf_capture
     out = bpy.path.abspath(st.output_dir)
     if not out:
-        raise blender_scene.CaptureError("set an output directory")
-    shard = None
-    if st.shard_m > 1:
-        if st.shard_k > st.shard_m:
-            raise blender_scene.CaptureError("shard %d of %d does not exist" % (st.shard_k, st.shard_m))
-        shard = {"k": st.shard_k, "m": st.shard_m}
-    if st.budget.strip():
-        cap = render.BudgetCapture(
-            context.scene, out, budget.check_budget(budget.parse_size(st.budget)),
-            samples=st.samples or None, box_mode=st.box_mode, margin=st.margin,
-            depth_type=st.depth_type, shard=shard, denoise=st.denoise, quiet=False,
-            environment=st.environment, environment_size=st.environment_size)
-        cap.prepare()
-        return cap
-    cap = render.Capture(context.scene, out, st.angular, st.spatial, st.samples or None,
-                         st.box_mode, st.margin, st.depth_type, shard, st.denoise,
-                         quiet=False, environment=st.environment,
-                         environment_size=st.environment_size,
-                         face_samples=None if st.face_samples == "auto" else st.face_samples)
+        raise CaptureError("set an output directory")
+    settings = capture_settings(st)
+    session = BudgetCapture if settings.budget_bytes is not None else Capture
+    cap = session(context.scene, out, settings)
     cap.prepare()
     return cap
 

@@ -10,13 +10,10 @@ import numpy as np
 
 from . import geometry
 from . import manifest
+from .errors import CaptureError
 from .manifest import DENOISE_MODES
 
 GEOMETRY_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME"}
-
-
-class CaptureError(Exception):
-    pass
 
 
 def _camera_visible(obj):

@@ -17,6 +17,7 @@ import math
 import re
 
 from . import geometry
+from .errors import CaptureError
 
 PILOT_DIR = "pilot"        # the pilot capture: OUT/pilot/, a capture directory of its own
 PLAN_FILE = "plan.json"    # OUT/pilot/plan.json: the measurements and the last plan
@@ -32,7 +33,7 @@ NOT_COUNTED = ("the environment map (environment.exr, packed as its own section 
                "width x height x 6 bytes), the 256-byte header and the 4-byte-per-view table")
 
 
-class BudgetError(ValueError):
+class BudgetError(CaptureError):
     pass
 
 
@@ -75,7 +76,7 @@ def format_size(n):
 def view_count(grids):
     """V: the views of all 30 face pairs, 5 * sum over faces of Nu * Nv."""
     return EXITS * sum(nu * nv for nu, nv in (geometry.face_grid(grids, f)
-                                               for f in range(geometry.NUM_FACES)))
+                                              for f in range(geometry.NUM_FACES)))
 
 
 def view_bytes(W):

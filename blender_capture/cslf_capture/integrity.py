@@ -16,11 +16,9 @@ import os
 import shutil
 import zlib
 
-try:
-    import numpy as np
-    import OpenImageIO as oiio
-except ImportError:  # pragma: no cover - the merge on a Python without them
-    np = oiio = None
+from . import exr
+from .errors import CaptureError
+from .exr import np
 
 
 def file_record(path, bufsize=1 << 20):
@@ -79,27 +77,19 @@ def content_problem(path, width, channels, height=None):
     """None when the EXR reads back whole with these channels, width x height pixels (height
     None: width), finite colour and depth that is not NaN or negative (+inf: nothing hit),
     else what is wrong. Without OpenImageIO: None (not checked)."""
-    if oiio is None:
+    if exr.oiio is None:
         return None
     height = width if height is None else height
-    inp = oiio.ImageInput.open(path)
-    if inp is None:
-        return "cannot read it (%s)" % oiio.geterror().replace("\n", " ").strip()
     try:
-        spec = inp.spec()
-        if (spec.width, spec.height) != (width, height):
-            return "it is %d x %d pixels, the manifest says %d x %d" % (
-                spec.width, spec.height, width, height)
-        names = list(spec.channelnames)
-        lacking = [c for c in channels if c not in names]
-        if lacking:
-            return "it lacks the channel(s) %s (it has %s)" % (",".join(lacking), ",".join(names))
-        px = inp.read_image(oiio.FLOAT)
-        if px is None:
-            return "cannot read its pixels (%s)" % inp.geterror().replace("\n", " ").strip()
-    finally:
-        inp.close()
-    px = np.asarray(px).reshape(height, width, len(names))
+        names, px, _ = exr.read_image(path)
+    except CaptureError as e:
+        return str(e)
+    if px.shape[:2] != (height, width):
+        return "it is %d x %d pixels, the manifest says %d x %d" % (
+            px.shape[1], px.shape[0], width, height)
+    lacking = [c for c in channels if c not in names]
+    if lacking:
+        return "it lacks the channel(s) %s (it has %s)" % (",".join(lacking), ",".join(names))
     for c in channels:
         x = px[:, :, names.index(c)]
         bad = np.isnan(x) | (x < 0) if c == "Z" else ~np.isfinite(x)

@@ -10,7 +10,8 @@ import json
 import os
 import shutil
 
-from . import geometry, integrity
+from . import geometry, integrity, limits
+from .errors import CaptureError
 
 FORMAT = "cslf-capture"
 VERSION = 1
@@ -21,7 +22,7 @@ ENVIRONMENT_MODES = ("auto", "always", "never")
 DENOISE_MODES = ("off", "oidn", "scene")
 
 
-class ManifestError(Exception):
+class ManifestError(CaptureError):
     pass
 
 
@@ -157,18 +158,12 @@ def image_info(W, depth_type):
     }
 
 
-MAX_ENVIRONMENT_WIDTH = 8192  # the .cslf format's (kMaxEnvironmentWidth, GL_MAX_TEXTURE_SIZE)
-
-
 def environment_info(width):
     """The manifest's "environment" member for an environment map of width W (height W/2),
     or None (not captured) for width None."""
     if width is None:
         return None
-    width = int(width)
-    if width < 4 or width > MAX_ENVIRONMENT_WIDTH or width % 2:
-        raise ManifestError("the environment map's width must be even, 4..%d (the packer's limit), "
-                            "not %d" % (MAX_ENVIRONMENT_WIDTH, width))
+    width = limits.check_environment_width(width, "the environment map's width")
     return {"file": ENVIRONMENT, "width": width, "height": width // 2}
 
 
@@ -336,7 +331,19 @@ def read(path):
         raise ManifestError("%s is not a cslf-capture manifest" % path)
     if man.get("version") != VERSION:
         raise ManifestError("%s: unsupported manifest version %r" % (path, man.get("version")))
+    check_limits(man, path)
     return man
+
+
+def check_limits(man, path):
+    """N, W and the environment map's width within the limits the packer reads (limits.py)."""
+    if man.get("angular_resolution") is not None:
+        limits.check_angular(man["angular_resolution"], "%s: angular_resolution" % path)
+    if man.get("spatial_resolution") is not None:
+        limits.check_spatial(man["spatial_resolution"], "%s: spatial_resolution" % path)
+    env = man.get("environment")
+    if isinstance(env, dict) and env.get("width") is not None:
+        limits.check_environment_width(env["width"], "%s: environment.width" % path)
 
 
 def mark_done_from_files(man, outdir):

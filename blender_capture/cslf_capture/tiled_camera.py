@@ -30,11 +30,11 @@ import tempfile
 
 import numpy as np
 
-from . import geometry
+from . import exr, geometry
+from .depth import NO_HIT
 
 NAME = "cslf_tiled_camera"
 MAX_IMAGE_WIDTH = 8192  # pixels of one render's strip (Blender allows 65536)
-NO_HIT = 1e9            # the Depth pass holds 1e10 where sample 0 hit nothing
 
 # The OSL shader: one render = `count` views of the face pair (m, n), tile k the view with
 # the linear sample index L = first + k * stride of face m's grid (i = L % nu, j = L / nu).
@@ -174,8 +174,7 @@ def split_tiles(rgba, hit_depth, position, box, grids, W, gap, views):
 def read_blender_exr(path):
     """(rgba H x W x 4, Depth pass H x W, Position pass H x W x 3, metadata) of the batch's
     multilayer EXR written by Blender (float32, rows top to bottom)."""
-    from . import blender_exr
-    p, meta = blender_exr.read_passes(path, {"Combined": "RGBA", "Depth": "Z", "Position": "XYZ"})
+    p, meta = exr.read_passes(path, {"Combined": "RGBA", "Depth": "Z", "Position": "XYZ"})
     return p["Combined"], p["Depth"], p["Position"], meta
 
 

@@ -2,7 +2,8 @@
 folder that holds cslf_capture, or as the installed extension), run its operator headless,
 check the capture, disable it.
 
-  BLENDER_USER_SCRIPTS=DIR blender -b --factory-startup SCENE.blend --python blender_addon_check.py -- OUTDIR
+  BLENDER_USER_SCRIPTS=DIR blender -b --factory-startup SCENE.blend \
+      --python blender_addon_check.py -- OUTDIR
   BLENDER_USER_EXTENSIONS=DIR blender ... -- OUTDIR bl_ext.user_default.cslf_capture
 """
 import json
@@ -81,6 +82,22 @@ def check_pack_and_play(st, out):
         assert "no capture in " + out + "_none" in str(e), e
 
 
+LIMITS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "lib",
+                      "limits.json")
+
+
+def check_limits(st):
+    """The panel's N, W and environment width allow what lib/limits.json does, no more."""
+    with open(LIMITS) as f:
+        limits = json.load(f)
+    props = st.bl_rna.properties
+    for prop, key in (("angular", "angular"), ("spatial", "spatial"),
+                      ("environment_size", "environment_width")):
+        got = (props[prop].hard_min, props[prop].hard_max)
+        want = (limits[key]["min"], limits[key]["max"])
+        assert got == want, "%s: min/max %r, limits.json %r" % (prop, got, want)
+
+
 def main():
     args = sys.argv[sys.argv.index("--") + 1:]
     out = args[0]
@@ -92,6 +109,7 @@ def main():
     assert hasattr(bpy.types, "CSLF_PT_capture"), "panel missing"
     assert bpy.types.CSLF_PT_capture.bl_context == "render"
     st = bpy.context.scene.cslf_capture
+    check_limits(st)
     st.output_dir = out
     # the panel draws (with a stand-in layout that records what it is given)
     for env in ("auto", "always", "never"):

@@ -17,7 +17,8 @@ import bpy
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "blender_capture"))
-from cslf_capture import render  # noqa: E402
+from cslf_capture.capture_session import Capture  # noqa: E402
+from cslf_capture.settings import CaptureSettings  # noqa: E402
 
 
 def state(sc):
@@ -41,8 +42,8 @@ def main():
     bpy.context.active_object.name = "already_hidden"
     bpy.context.active_object.visible_camera = False
     original = state(sc)
-    cap = render.Capture(sc, out, 1, 4, 1, environment="always", environment_size=16,
-                         pairs=[0])
+    cap = Capture(sc, out, CaptureSettings(angular=1, spatial=4, samples=1, environment="always",
+                                           environment_size=16, pairs=(0,)))
     cap.prepare()
     before = state(sc)
     assert before["visible_camera"]["marker"] and not before["visible_camera"]["already_hidden"]
@@ -57,7 +58,8 @@ def main():
     # ... and the finished capture leaves the scene as it was before the capture began
     final = state(sc)
     for k in original:
-        assert final[k] == original[k], "%s: %r before the capture, %r after it" % (k, original[k], final[k])
+        assert final[k] == original[k], "%s: %r before the capture, %r after it" % (
+            k, original[k], final[k])
     print("ENVIRONMENT CHECK OK")
 
 
