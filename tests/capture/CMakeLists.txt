@@ -13,7 +13,8 @@ set(_env "PYTHONDONTWRITEBYTECODE=1")
 
 if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.geometry_manifest
-           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_geometry
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_geometry test_face_samples
+                   test_manifest test_integrity test_depth
            WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.budget
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
@@ -21,30 +22,37 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.tiled
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
            WORKING_DIRECTORY ${_dir})
+  # the capture's bpy-free modules import without Blender; CaptureSettings' and the limits'
+  # checks
+  add_test(NAME capture.unit.bpy_free
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_bpy_free test_settings
+           WORKING_DIRECTORY ${_dir})
+  file(GLOB _python_sources CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/blender_capture/*.py ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/*.py
+       ${CMAKE_SOURCE_DIR}/examples/*.py)
   add_test(NAME capture.unit.compile
            COMMAND ${CSLF_CAPTURE_PYTHON} -c
                    "import sys; [compile(open(f).read(), f, 'exec') for f in sys.argv[1:]]"
-                   ${CMAKE_SOURCE_DIR}/blender_capture/capture_cli.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/__init__.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/geometry.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/manifest.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/budget.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/tiled_camera.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_exr.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/addon.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/programs.py
-                   ${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py
-                   ${CMAKE_SOURCE_DIR}/examples/blender_compat.py
-                   ${CMAKE_SOURCE_DIR}/examples/cornell_box.py
-                   ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py
-                   ${CMAKE_SOURCE_DIR}/examples/open_scene.py)
+                   ${_python_sources})
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
-                       capture.unit.compile
+                       capture.unit.bpy_free capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
+  # the Python geometry against the C++'s (golden file written by cslf_geometry_golden)
+  add_test(NAME capture.unit.geometry_golden_write
+           COMMAND cslf_geometry_golden ${CMAKE_CURRENT_BINARY_DIR}/geometry_golden.json)
+  set_tests_properties(capture.unit.geometry_golden_write PROPERTIES
+                       LABELS unit TIMEOUT 60 FIXTURES_SETUP capture_geometry_golden)
+  add_test(NAME capture.unit.geometry_golden
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_geometry_golden
+           WORKING_DIRECTORY ${_dir})
+  set_tests_properties(capture.unit.geometry_golden PROPERTIES
+                       LABELS unit TIMEOUT 60 FIXTURES_REQUIRED capture_geometry_golden
+                       ENVIRONMENT "${_env};CSLF_GEOMETRY_GOLDEN=${CMAKE_CURRENT_BINARY_DIR}/geometry_golden.json")
 endif()
+
+add_executable(cslf_geometry_golden geometry_golden.cpp)
+target_link_libraries(cslf_geometry_golden PRIVATE cslf::cslf cslf_warnings)
 
 # The Flamenco job type's tasks and command lines, compiled with node in a stand-in for the
 # Manager (Flamenco itself cannot be installed here: the Go module proxy refuses it).
@@ -71,12 +79,18 @@ foreach(version 4.5 5.0)
   list(APPEND _engines bpy-${version})
   set(_engine_bpy-${version} "${_bpy_home}/bpy-${version}/bin/blender")
 endforeach()
-set(_groups Marker NearEdge TightBox Reliability Pairs Environment Budget Truth Examples Builds
-            Driver Addon Extension AddonGui TiledCamera CameraPath)
+# MODULE.Group: the test file (one per concept) and its group; ctest names the test after the
+# group (capture.debian.marker, ...).
+set(_groups test_capture_views.Marker test_capture_views.NearEdge test_capture_views.TightBox
+            test_reliability.Reliability test_capture_views.Pairs test_environment.Environment
+            test_budget_capture.Budget test_truth.Truth test_examples.Examples
+            test_builds.Builds test_driver.Driver test_addon.Addon test_addon.Extension
+            test_addon.AddonGui test_tiled_capture.TiledCamera test_tiled_capture.CameraPath)
 if(CSLF_CAPTURE_PYTHON)
   foreach(engine ${_engines})
     set(_exe "${_engine_${engine}}")
-    foreach(group ${_groups})
+    foreach(module_group ${_groups})
+      string(REGEX REPLACE "^.*\\." "" group ${module_group})
       # the add-on's panel needs Blender's user interface, which the bpy module has not
       if(group STREQUAL "AddonGui" AND NOT engine STREQUAL "debian")
         continue()
@@ -84,7 +98,7 @@ if(CSLF_CAPTURE_PYTHON)
       string(TOLOWER ${group} _name)
       add_test(NAME capture.${engine}.${_name}
                COMMAND sh ${_dir}/run_blender_group.sh "${_exe}" ${CSLF_CAPTURE_PYTHON}
-                       test_blender.${group}
+                       ${module_group}
                WORKING_DIRECTORY ${_dir})
       set_tests_properties(capture.${engine}.${_name} PROPERTIES
                            LABELS "blender;blender-${engine}" TIMEOUT 480 SKIP_RETURN_CODE 77

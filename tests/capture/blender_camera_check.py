@@ -80,7 +80,7 @@ try:
     main()
 except SystemExit:
     raise
-except Exception as e:
+except Exception:
     import traceback
     traceback.print_exc()
     sys.exit(1)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# run_blender_group.sh BLENDER PYTHON test_blender.GROUP: one group of the Blender tests with
+# run_blender_group.sh BLENDER PYTHON MODULE.GROUP: one group of the Blender tests with
 # $BLENDER; exits 77 (ctest: skipped) when that Blender is not installed.
 blender=$1 python=$2 group=$3
 if [ -z "$blender" ] || [ ! -x "$blender" ]; then

@@ -41,8 +41,9 @@ RADIUS_TIGHT = 0.04
 RADIUS_LONG = 0.05
 GRADIENT = (0.1, -0.05, 0.05)
 GRADIENT_RADIUS = 0.75
-QUAD_EDGE = 0.2      # side of a square marker parallel to the +Z face, 0.025 below it: seen
-                     # without perspective distortion by the near-edge views toward +Z
+# the side of a square marker parallel to the +Z face, 0.025 below it: seen without
+# perspective distortion by the near-edge views toward +Z
+QUAD_EDGE = 0.2
 
 
 def clear():
@@ -184,7 +185,8 @@ def lit_scene():
         bpy.ops.mesh.primitive_plane_add(size=1.8, location=(0, 0, z))
         bpy.context.active_object.data.materials.append(grey)
     bpy.context.active_object.visible_camera = False  # the views from +Z see the floor
-    bpy.ops.object.light_add(type="AREA", location=(0.3, 0.2, 0.0), rotation=(3.141592653589793, 0, 0))
+    bpy.ops.object.light_add(type="AREA", location=(0.3, 0.2, 0.0),
+                             rotation=(3.141592653589793, 0, 0))
     light = bpy.context.active_object.data
     light.size = 0.2
     light.energy = 200.0

@@ -237,7 +237,8 @@ class Planner(unittest.TestCase):
         for f in range(6):
             hu, hv = g.face_extent_uv(half, f)
             lu, lv = 2 * hu, 2 * hv
-            want_a += lu * lv * (m["g_u"][f] * lu / grids[f][0] + m["g_v"][f] * lv / grids[f][1]) / 2
+            want_a += lu * lv * (m["g_u"][f] * lu / grids[f][0]
+                                 + m["g_v"][f] * lv / grids[f][1]) / 2
             want_s += lu * lv * m["d"][f] * (lu + lv) / (2 * 32) / 2
         self.assertAlmostEqual(b.angular_error(half, m, grids), want_a, places=12)
         self.assertAlmostEqual(b.spatial_error(half, m, 32), want_s, places=12)
