@@ -27,6 +27,8 @@ import shutil
 import sys
 import time
 
+from bench_common import DEPTH_MODES
+
 METRICS = ("psnr_db", "ssim", "object_psnr_db", "edge_psnr_db", "phantom_share")
 
 
@@ -169,7 +171,7 @@ def budget_main(rb, a, plan, plan_name):
         render_dir = os.path.join(outdir, "renders", tag)
         vm = all_modes if label == "base" else modes
         if set(change) == {"depth"}:  # the paper's modes do not read depth: their rows are the base's
-            vm = [m for m in vm if m in rb.DEPTH_MODES]
+            vm = [m for m in vm if m in DEPTH_MODES]
             if not vm:
                 continue
         rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm)
@@ -263,8 +265,9 @@ def report(results, outdir):
         ok = [x for x in others if x["novel"]["phantom_share"] is not None and base["phantom_share"] is not None]
         if ok:
             best = min(ok, key=lambda x: x["novel"]["phantom_share"])
-            parts.append("phantoms %s (%.2f%% to %.2f%%)" % (best["factor"], 100 * base["phantom_share"],
-                                                            100 * best["novel"]["phantom_share"]))
+            parts.append("phantoms %s (%.2f%% to %.2f%%)"
+                         % (best["factor"], 100 * base["phantom_share"],
+                            100 * best["novel"]["phantom_share"]))
         lines.append("Largest gain for %s: %s." % (m, "; ".join(parts)))
     lines += ["", "![gain of each factor](error_budget.png)", "",
               "## The reconstruction: every mode on the base light field", "",
@@ -314,8 +317,8 @@ def report(results, outdir):
         key = (c["N"], c["W"], c["samples"])
         if key not in seen:
             seen.add(key)
-            lines.append("| %d | %d | %d | %d | %.0f |" % (c["N"], c["W"], c["samples"], x["views_captured"],
-                                                          x["capture_s"]))
+            lines.append("| %d | %d | %d | %d | %.0f |"
+                         % (c["N"], c["W"], c["samples"], x["views_captured"], x["capture_s"]))
     lines.append("")
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(lines))
