@@ -7,3 +7,17 @@ foreach(dir core pack player capture bench)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The Python's style (.flake8: pyflakes and pycodestyle, 100 columns) over the capture, its
+# tests, the bench and the examples.
+find_program(CSLF_FLAKE8 flake8)
+if(CSLF_FLAKE8)
+  add_test(NAME unit.python_lint
+           COMMAND ${CSLF_FLAKE8} --config ${CMAKE_SOURCE_DIR}/.flake8
+                   blender_capture tests/capture bench examples
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+else()
+  add_test(NAME unit.python_lint
+           COMMAND sh -c "echo 'skipped: flake8 is not installed (apt-get install flake8)'; exit 77")
+endif()
+set_tests_properties(unit.python_lint PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
