@@ -67,18 +67,22 @@ def build():
     bpy.ops.object.transform_apply(location=False, rotation=False, scale=True)
     table.data.materials.append(checker_material())
 
-    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.3, location=(-0.75, 0.15, 0.3), segments=48, ring_count=24)
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.3, location=(-0.75, 0.15, 0.3), segments=48,
+                                         ring_count=24)
     o = bpy.context.active_object
     o.name = "mirror_sphere"
     bpy.ops.object.shade_smooth()
     o.data.materials.append(principled("mirror", (0.9, 0.9, 0.92), metallic=1.0, roughness=0.03))
 
-    bpy.ops.mesh.primitive_cube_add(size=0.4, location=(0.1, -0.25, 0.2), rotation=(0.0, 0.0, math.radians(25.0)))
+    bpy.ops.mesh.primitive_cube_add(size=0.4, location=(0.1, -0.25, 0.2),
+                                    rotation=(0.0, 0.0, math.radians(25.0)))
     o = bpy.context.active_object
     o.name = "glass_cube"
-    o.data.materials.append(principled("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.45))
+    o.data.materials.append(principled("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0,
+                                       ior=1.45))
 
-    bpy.ops.mesh.primitive_cylinder_add(radius=0.18, depth=0.6, location=(0.85, 0.3, 0.3), vertices=48)
+    bpy.ops.mesh.primitive_cylinder_add(radius=0.18, depth=0.6, location=(0.85, 0.3, 0.3),
+                                        vertices=48)
     o = bpy.context.active_object
     o.name = "red_cylinder"
     o.data.materials.append(principled("red", (0.7, 0.06, 0.04), roughness=0.35))
