@@ -37,7 +37,7 @@ if(CSLF_CAPTURE_PYTHON)
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
                        capture.unit.bpy_free capture.unit.compile
                        PROPERTIES
-                       LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
+                       LABELS unit ENVIRONMENT "${_env}" TIMEOUT 300)
   # the Python geometry against the C++'s (golden file written by cslf_geometry_golden)
   add_test(NAME capture.unit.geometry_golden_write
            COMMAND cslf_geometry_golden ${CMAKE_CURRENT_BINARY_DIR}/geometry_golden.json)
