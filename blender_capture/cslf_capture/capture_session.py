@@ -14,7 +14,8 @@ import time
 
 import bpy
 
-from . import blender_scene, exr, exr_writer, geometry, integrity, manifest, render, tiled_camera
+from . import (blender_scene, exr, exr_writer, geometry, integrity, manifest, render, tiled_camera,
+               tiled_views)
 from .depth import ray_factor_grid, to_ray_depth
 from .errors import CaptureError, DiskFullError
 from .timing import format_eta, parse_blender_time
@@ -275,8 +276,8 @@ class Capture:
                 self.render_view(v)
                 yield v
             return
-        for batch in tiled_camera.views_in_batches(self.todo, self.grids, self.W,
-                                                   self.tiled.gap):
+        for batch in tiled_views.views_in_batches(self.todo, self.grids, self.W,
+                                                  self.tiled.gap):
             if self._stop():
                 return
             if self.settings.max_views is not None:
@@ -303,18 +304,18 @@ class Capture:
                                      self.clip_start, self.clip_end)
         self.log("cslf capture: camera path: tiled (an OSL custom camera renders up to %d "
                  "views of a face pair side by side, %d px apart, in one render)"
-                 % (max(1, (tiled_camera.MAX_IMAGE_WIDTH + t.gap) // (self.W + t.gap)), t.gap))
+                 % (max(1, (tiled_views.MAX_IMAGE_WIDTH + t.gap) // (self.W + t.gap)), t.gap))
         return t
 
     def render_batch(self, views):
-        """One render of views (tiled_camera.views_in_batches), then each view's EXR; yields
+        """One render of views (tiled_views.views_in_batches), then each view's EXR; yields
         each view once its file is written."""
         sc = self.scene
         self.tiled.set_batch(views)
         t0 = time.time()
         render.render_to_exr(sc, self.tmp_blender, self.settings.quiet)
         t1 = time.time()
-        rgba, hit, position, meta = tiled_camera.read_blender_exr(self.tmp_blender)
+        rgba, hit, position, meta = tiled_views.read_blender_exr(self.tmp_blender)
         tiles = self.tiled.split(rgba, hit, position, views)
         k = len(views)
         cr = parse_blender_time(meta.get("cycles.ViewLayer.render_time"))

@@ -13,11 +13,11 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "blender_capture"))
 
 from cslf_capture import geometry as g  # noqa: E402
 from cslf_capture import manifest as mf  # noqa: E402
-from cslf_capture import tiled_camera as tc  # noqa: E402
+from cslf_capture import tiled_views as tc  # noqa: E402
 
 
 def shader_ray(p, rx, ry):
-    """tiled_camera.SHADER in Python: (origin, unit direction), box-local, of the raster
+    """tiled_views.SHADER in Python: (origin, unit direction), box-local, of the raster
     position (rx, ry) in [0, 1] (y up)."""
     pitch = p["tile"] + p["gap"]
     x = rx * (p["count"] * pitch - p["gap"])
