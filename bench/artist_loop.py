@@ -31,7 +31,8 @@ STEPS = {}  # step -> seconds since the button was pressed, when it was first se
 
 def finish(code, msg):
     print(msg)
-    print("ARTIST LOOP " + json.dumps({"N": N, "W": W, "samples": SAMPLES, "blender": bpy.app.version_string,
+    print("ARTIST LOOP " + json.dumps({"N": N, "W": W, "samples": SAMPLES,
+                                       "blender": bpy.app.version_string,
                                        "seconds": STEPS}))
     sys.stdout.flush()
     os._exit(code)

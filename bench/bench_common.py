@@ -8,7 +8,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(os.environ.get("CSLF_BUILD", os.path.join(ROOT, "build")), "bin")
 PAPER_MODES = ["NNI", "LI", "BLI", "BCI", "CBSI"]
-DEPTH_MODES = ["D" + m for m in PAPER_MODES]  # depth-corrected (lib/include/cslf/depth_correction.h)
+DEPTH_MODES = ["D" + m
+               for m in PAPER_MODES]  # depth-corrected (lib/include/cslf/depth_correction.h)
 EDGE_MODES = ["EBLI"]  # edge-aware (lib/include/cslf/edge_aware.h)
 MODES = PAPER_MODES + DEPTH_MODES + EDGE_MODES
 # Depth is packed as BC4 at W/2 (--depth bc4-half, cslf-pack's default): 1/8 byte per colour

@@ -10,20 +10,24 @@ def tight_box_section(t):
         return []
     h = t["box"]["half_extents"]
     lines = ["", "## Tight box against the cube", "",
-             "N=%d, W=%d, bc1, the same views: the box fitted per axis (half extents %.2f x %.2f x %.2f m, "
-             "captured in %.0f s) against the cube around the scene."
+             "N=%d, W=%d, bc1, the same views: the box fitted per axis (half extents %.2f x %.2f x "
+             "%.2f m, captured in %.0f s) against the cube around the scene."
              % (t["N"], t["W"], h[0], h[1], h[2], t["render_wall_s"]), "",
              "Sample grids: N x N on every face (uniform), proportional to the box's sides with N "
-             "along the longest (docs/conventions.md), or chosen with W by `capture --budget` from a "
-             "pilot capture within the GPU bytes of the cube's DBLI row (docs/capture.md, \"Budget\"; "
-             "N is then its largest count). GPU MiB is what each mode reads (depth only for DBLI).", "",
-             "| grids | N | W | views | captured s | mode | cube dB | tight dB | gain | GPU MiB tight / cube |",
+             "along the longest (docs/conventions.md), or chosen with W by `capture --budget` from "
+             "a pilot capture within the GPU bytes of the cube's DBLI row (docs/capture.md, "
+             "\"Budget\"; "
+             "N is then its largest count). GPU MiB is what each mode reads (depth only for DBLI).",
+             "",
+             "| grids | N | W | views | captured s | mode | cube dB | tight dB | gain | GPU MiB "
+             "tight / cube |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for x in t["rows"]:
         lines.append("| %s | %d | %d | %d | %.0f | %s | %.2f | %.2f | %+.2f | %.2f / %.2f |" % (
             x.get("grids", "uniform"), x.get("N", t["N"]), x.get("W", t["W"]), x.get("views", 0),
             x.get("render_wall_s", 0.0),
-            x["mode"], x["cube_psnr_db"], x["tight_psnr_db"], x["tight_psnr_db"] - x["cube_psnr_db"],
+            x["mode"], x["cube_psnr_db"], x["tight_psnr_db"],
+            x["tight_psnr_db"] - x["cube_psnr_db"],
             x["tight_gpu_bytes"] / 2 ** 20, x["cube_gpu_bytes"] / 2 ** 20))
     return lines
 
@@ -70,7 +74,8 @@ def plots(results, outdir):
             ax.scatter([p["frame_ms"] for p in sel], [p["psnr_db"] for p in sel], marker=marker,
                        label="light field, " + codec, alpha=0.8)
     front = sorted((pts[i] for i in results["pareto"]), key=lambda p: p["frame_ms"])
-    ax.plot([p["frame_ms"] for p in front], [p["psnr_db"] for p in front], "k--", lw=1, label="Pareto front")
+    ax.plot([p["frame_ms"] for p in front], [p["psnr_db"] for p in front], "k--", lw=1,
+            label="Pareto front")
     cyc = results["cycles_curve"]
     if cyc:
         ax.plot([1e3 * c["seconds_per_frame"] for c in cyc], [c["psnr_db"] for c in cyc], "r-o",
@@ -89,9 +94,11 @@ def plots(results, outdir):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for config, style in zip(sorted({r["config"] for r in results["scaling"]}), ("-o", "--s")):
             for mode in MODES:
-                s = sorted((r for r in results["scaling"] if r["mode"] == mode and r["config"] == config),
+                s = sorted((r for r in results["scaling"] if r["mode"] == mode
+                            and r["config"] == config),
                            key=lambda r: r["size"])
-                ax.plot([r["size"] for r in s], [r["frame_ms"] for r in s], style, label="%s %s" % (config, mode))
+                ax.plot([r["size"] for r in s], [r["frame_ms"] for r in s], style, label="%s %s"
+                        % (config, mode))
         ax.set_xscale("log", base=2)
         ax.set_yscale("log")
         ax.set_xlabel("render size (pixels square)")
@@ -107,20 +114,24 @@ def depth_correction_section(r):
     memory each needs (depth included), and their frame time at 1024 beside CBSI's."""
     cfg = r["configurations"]
     lines = ["## Depth-corrected interpolation against the paper's CBSI", "",
-             "Memory is what the mode reads on the GPU: the colour payload, plus for the depth-corrected "
-             "modes the depth texture (W/4 per side, half floats).", "",
-             "| N | W | codec | layout | CBSI MiB | CBSI dB | DBLI MiB | DBLI dB | DBLI - CBSI | DCBSI dB | DCBSI - CBSI |",
+             "Memory is what the mode reads on the GPU: the colour payload, plus for the "
+             "depth-corrected modes the depth texture (W/4 per side, half floats).", "",
+             "| N | W | codec | layout | CBSI MiB | CBSI dB | DBLI MiB | DBLI dB | DBLI - CBSI | "
+             "DCBSI dB | DCBSI - CBSI |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def find(p, mode):
-        return next((q for q in cfg if q["mode"] == mode and all(q[k] == p[k] for k in ("N", "W", "codec", "layout"))), None)
-    for p in sorted((q for q in cfg if q["mode"] == "CBSI"), key=lambda q: (q["N"], q["W"], q["codec"], q["layout"])):
+        return next((q for q in cfg if q["mode"] == mode
+                     and all(q[k] == p[k] for k in ("N", "W", "codec", "layout"))), None)
+    for p in sorted((q for q in cfg if q["mode"] == "CBSI"),
+                    key=lambda q: (q["N"], q["W"], q["codec"], q["layout"])):
         dbli, dcbsi = find(p, "DBLI"), find(p, "DCBSI")
         if not dbli or not dcbsi:
             continue
         lines.append("| %d | %d | %s | %s | %.1f | %.2f | %.1f | %.2f | %+.2f | %.2f | %+.2f |" % (
             p["N"], p["W"], p["codec"], p["layout"], p["gpu_bytes"] / 2 ** 20, p["psnr_db"],
-            dbli["gpu_bytes"] / 2 ** 20, dbli["psnr_db"], dbli["psnr_db"] - p["psnr_db"], dcbsi["psnr_db"],
+            dbli["gpu_bytes"] / 2 ** 20, dbli["psnr_db"], dbli["psnr_db"] - p["psnr_db"],
+            dcbsi["psnr_db"],
             dcbsi["psnr_db"] - p["psnr_db"]))
     cbsi = [q for q in cfg if q["mode"] == "CBSI"]
     depth = [q for q in cfg if q["mode"] in DEPTH_MODES]
@@ -128,12 +139,16 @@ def depth_correction_section(r):
         best = max(cbsi, key=lambda q: q["psnr_db"])
         reach = [q for q in depth if q["psnr_db"] >= best["psnr_db"]]
         lines += ["", "Best uniform CBSI at any memory: %.2f dB (N=%d W=%d %s %s, %.1f MiB)." % (
-            best["psnr_db"], best["N"], best["W"], best["codec"], best["layout"], best["gpu_bytes"] / 2 ** 20)]
+            best["psnr_db"], best["N"], best["W"], best["codec"], best["layout"],
+            best["gpu_bytes"] / 2 ** 20)]
         if reach:
             small = min(reach, key=lambda q: q["gpu_bytes"])
-            lines.append("Smallest depth-corrected configuration at or above it: %s N=%d W=%d %s %s, %.2f dB in "
-                         "%.1f MiB (%.2fx the memory)." % (small["mode"], small["N"], small["W"], small["codec"],
-                                                           small["layout"], small["psnr_db"], small["gpu_bytes"] / 2 ** 20,
+            lines.append("Smallest depth-corrected configuration at or above it: %s N=%d W=%d %s "
+                         "%s, %.2f dB in "
+                         "%.1f MiB (%.2fx the memory)." % (small["mode"], small["N"], small["W"],
+                                                           small["codec"],
+                                                           small["layout"], small["psnr_db"],
+                                                           small["gpu_bytes"] / 2 ** 20,
                                                            small["gpu_bytes"] / best["gpu_bytes"]))
     at1024 = {(x["config"], x["mode"]): x["frame_ms"] for x in r["scaling"] if x["size"] == 1024}
     for config in sorted({c for c, _ in at1024}):
@@ -150,13 +165,18 @@ def two_plane_section(t, views):
     """Paper, Table 1: the light slab's coverage failures and its error where it answers."""
     c = t["cube"]
     lines = ["", "## Against 2PP (the paper's Table 1)", "",
-             "A two-parallel-plane light field of the same box: only face pair %s, N'=%d, W=%d (%d views, "
-             "captured in %.0f s), bc1, rendered by the same code: %s MiB on the GPU against the cube's "
-             "(N=%d, W=%d, bc1) %s MiB. A ray is uncovered when it does not pass through both planes. "
+             "A two-parallel-plane light field of the same box: only face pair %s, N'=%d, W=%d (%d "
+             "views, "
+             "captured in %.0f s), bc1, rendered by the same code: %s MiB on the GPU against the "
+             "cube's "
+             "(N=%d, W=%d, bc1) %s MiB. A ray is uncovered when it does not pass through both "
+             "planes. "
              "PSNR where covered is over the 2PP's covered pixels only, for both light fields." % (
                  t["pairs"], t["N"], t["W"], t["views_captured"], t["render_wall_s"],
-                 " / ".join("%.1f (%s)" % (t["gpu_bytes"][m] / 2 ** 20, m) for m in TWO_PLANE_MODES),
-                 c["N"], c["W"], " / ".join("%.1f" % (c["gpu_bytes"][m] / 2 ** 20) for m in TWO_PLANE_MODES)), "",
+                 " / ".join("%.1f (%s)" % (t["gpu_bytes"][m] / 2 ** 20, m)
+                            for m in TWO_PLANE_MODES),
+                 c["N"], c["W"], " / ".join("%.1f" % (c["gpu_bytes"][m] / 2 ** 20)
+                                            for m in TWO_PLANE_MODES)), "",
              "| view | mode | uncovered | 2PP PSNR where covered | cube PSNR, same pixels |",
              "|---|---|---|---|---|"]
 
@@ -166,15 +186,19 @@ def two_plane_section(t, views):
         if x["uncovered_share"] >= 1.0:
             x["covered_psnr_db"] = x["cube_psnr_same_pixels_db"] = None
     for x in sorted(t["rows"], key=lambda x: (x["mode"], x["view"])):
-        lines.append("| %d | %s | %.1f%% | %s | %s |" % (x["view"], x["mode"], 100 * x["uncovered_share"],
-                                                         db(x["covered_psnr_db"]), db(x["cube_psnr_same_pixels_db"])))
+        lines.append("| %d | %s | %.1f%% | %s | %s |"
+                     % (x["view"], x["mode"], 100 * x["uncovered_share"],
+                        db(x["covered_psnr_db"]), db(x["cube_psnr_same_pixels_db"])))
     for m in TWO_PLANE_MODES:
         xs = [x for x in t["rows"] if x["mode"] == m]
         lines.append("| mean | %s | %.1f%% | %s | %s |" % (
-            m, 100 * mean([x["uncovered_share"] for x in xs]), db(mean([x["covered_psnr_db"] for x in xs])),
+            m, 100 * mean([x["uncovered_share"] for x in xs]), db(mean([x["covered_psnr_db"]
+                                                                        for x in xs])),
             db(mean([x["cube_psnr_same_pixels_db"] for x in xs]))))
-    full = sum(1 for x in t["rows"] if x["mode"] == TWO_PLANE_MODES[0] and x["uncovered_share"] == 0.0)
-    lines += ["", "%d of %d novel views are fully covered by the 2PP; the cube covers all of them." % (full, views)]
+    full = sum(1 for x in t["rows"] if x["mode"] == TWO_PLANE_MODES[0]
+               and x["uncovered_share"] == 0.0)
+    lines += ["", "%d of %d novel views are fully covered by the 2PP; the cube covers all of them."
+              % (full, views)]
     return lines
 
 
@@ -182,37 +206,44 @@ def report(results, outdir):
     r = results
     lines = ["# cslf benchmark: %s (%s run)" % (r["scene"], r["plan"]), "",
              "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s." %
-             (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
-             "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
-             "at %d samples per pixel, mean over %d novel views of %dx%d outside the box; "
+             (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"],
+              r["elapsed_s"]), "",
+             "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against "
+             "Cycles at %d samples per pixel, mean over %d novel views of %dx%d outside the box; "
              "display dB: "
              "PSNR through the scene's view transform (Filmic, AgX; the sRGB figure for Standard, "
              "docs/conventions.md). Frame time: "
-             "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where cslf-render trusts it, is "
-             "gpu_timer_ms in results.json; llvmpipe's is not)." %
+             "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where "
+             "cslf-render trusts it, is gpu_timer_ms in results.json; llvmpipe's is not)." %
              (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
              "## Error against speed", "",
              "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM | GPU MiB "
              "| Pareto |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for i, p in sorted(enumerate(r["configurations"]), key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"], MODES.index(ip[1]["mode"]))):
+    for i, p in sorted(enumerate(r["configurations"]),
+                       key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"],
+                                       MODES.index(ip[1]["mode"]))):
         lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.2f | %.4f | %.1f | %s |" %
-                     (p["N"], p["W"], p["codec"], p["layout"], p["mode"], p["frame_ms"], p["psnr_db"],
+                     (p["N"], p["W"], p["codec"], p["layout"], p["mode"], p["frame_ms"],
+                      p["psnr_db"],
                       p.get("display_psnr_db", p["psnr_db"]), p["ssim"], p["gpu_bytes"] / 2 ** 20,
                       "yes" if i in r["pareto"] else ""))
     lines += ["", "![error against speed](error_vs_speed.png)", "", "## Against path tracing", "",
               "| Cycles spp | s per frame | PSNR dB | SSIM |", "|---|---|---|---|"]
     for c in r["cycles_curve"]:
-        lines.append("| %d | %.2f | %.2f | %.4f |" % (c["samples"], c["seconds_per_frame"], c["psnr_db"], c["ssim"]))
+        lines.append("| %d | %.2f | %.2f | %.4f |" % (c["samples"], c["seconds_per_frame"],
+                                                      c["psnr_db"], c["ssim"]))
     for s in r["speedups"]:
         lines.append("")
         lines.append("Best light field at or above Cycles %d spp's PSNR (%.2f dB): %s, %.2f ms, "
-                     "%.0fx faster than Cycles' %.2f s." % (s["samples"], s["cycles_psnr_db"], s["config"],
-                                                            s["lf_ms"], s["speedup"], s["cycles_s"]))
+                     "%.0fx faster than Cycles' %.2f s."
+                     % (s["samples"], s["cycles_psnr_db"], s["config"], s["lf_ms"], s["speedup"],
+                        s["cycles_s"]))
     if not r["speedups"]:
         lines.append("\nNo light-field configuration reached the PSNR of any Cycles point above.")
     lines += ["", "## Against the paper's way (atlas: every (u, v) tap its own fetch)", "",
-              "| N | W | codec | mode | atlas ms | volume ms | speed-up | PSNR atlas | PSNR volume |",
+              "| N | W | codec | mode | atlas ms | volume ms | speed-up | PSNR atlas | PSNR volume "
+              "|",
               "|---|---|---|---|---|---|---|---|---|"]
     for b in r["baseline"]:
         lines.append("| %d | %d | %s | %s | %.2f | %.2f | %.2fx | %.2f | %.2f |" %
@@ -225,12 +256,16 @@ def report(results, outdir):
               "|---|---|" + "---|" * len(r["scaling_sizes"])]
     for config in sorted({x["config"] for x in r["scaling"]}):
         for mode in MODES:
-            row = [next((x["frame_ms"] for x in r["scaling"] if x["config"] == config and x["mode"] == mode and
+            row = [next((x["frame_ms"] for x in r["scaling"] if x["config"] == config
+                         and x["mode"] == mode and
                          x["size"] == s), None) for s in r["scaling_sizes"]]
-            lines.append("| %s | %s | %s |" % (config, mode, " | ".join("%.1f" % v if v is not None else "-" for v in row)))
-    lines += ["", "Configuration: %s." % r["scaling_config"], "", "![resolution scaling](resolution_scaling.png)", "",
+            lines.append("| %s | %s | %s |" % (config, mode, " | ".join("%.1f" % v if v is not None
+                                                                        else "-" for v in row)))
+    lines += ["", "Configuration: %s." % r["scaling_config"], "",
+              "![resolution scaling](resolution_scaling.png)", "",
               "## Memory, capture and pack cost", "",
-              "| N | W | views | capture s | views/s | overhead ms/view | codec | file MiB | pack Mpixel/s |",
+              "| N | W | views | capture s | views/s | overhead ms/view | codec | file MiB | pack "
+              "Mpixel/s |",
               "|---|---|---|---|---|---|---|---|---|"]
     for c in r["captures"]:
         for p in c["packs"]:
@@ -243,12 +278,16 @@ def report(results, outdir):
     lines += ["", "The paper's Cornell box: 64 x 64 x 256 x 256 in about 384 MB.", ""]
     lines += depth_correction_section(r)
     lines += ["## Numerical stability: the hard cases, GPU against the CPU reference", "",
-              "Analytic light fields (exact float texels), 96x96 views; the CPU reference works in double "
-              "precision. Largest per-pixel error off the box's outline, pixels over the 4e-3 tolerance, "
-              "non-finite pixels, and pixels off by 0.1 or more: for the paper's modes a crack; for the "
-              "depth-corrected ones a per-tap choice (depth texel, tolerance, majority) that float and "
-              "double make differently at an exact tie.", "",
-              "| case | layout | modes | pixels per mode | max error | over tolerance | non-finite | off by >= 0.1 |",
+              "Analytic light fields (exact float texels), 96x96 views; the CPU reference works in "
+              "double "
+              "precision. Largest per-pixel error off the box's outline, pixels over the 4e-3 "
+              "tolerance, "
+              "non-finite pixels, and pixels off by 0.1 or more: for the paper's modes a crack; "
+              "for the "
+              "depth-corrected ones a per-tap choice (depth texel, tolerance, majority) that float "
+              "and double make differently at an exact tie.", "",
+              "| case | layout | modes | pixels per mode | max error | over tolerance | non-finite "
+              "| off by >= 0.1 |",
               "|---|---|---|---|---|---|---|---|"]
     cases = {}
     for h in r["hard_cases"]:

@@ -6,9 +6,10 @@
 
 For each build, the Cornell box is captured at N x N samples per face and W x W pixels per view
 with 16 samples (per view, and tiled where the build has custom cameras), 16 samples denoised
-with OpenImageDenoise (where the build has it) and 64 samples; each capture is packed (bc1, quarter depth) and rendered headless with CBSI and DBLI
-at novel views, against Cycles truth rendered by the same build. Writes report.md and
-results.json. Every capture is cached in --cache, keyed by build and settings.
+with OpenImageDenoise (where the build has it) and 64 samples; each capture is packed (bc1,
+quarter depth) and rendered headless with CBSI and DBLI at novel views, against Cycles truth
+rendered by the same build. Writes report.md and results.json. Every capture is cached in
+--cache, keyed by build and settings.
 """
 import argparse
 import json
@@ -38,14 +39,17 @@ def run(cmd):
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if p.returncode != 0:
         sys.stderr.write(p.stdout[-4000:])
-        raise SystemExit("cslf bench-builds: command failed (exit %d): %s" % (p.returncode, " ".join(cmd)))
+        raise SystemExit("cslf bench-builds: command failed (exit %d): %s" % (p.returncode,
+                                                                              " ".join(cmd)))
     return p.stdout
 
 
 def features(blender):
     """{"oidn": bool, "tiled": bool}: OpenImageDenoise and custom cameras, asked of the build."""
-    exe = subprocess.run(["bash", "-c", ". '%s/blender_capture/blender_engines.sh'; resolve_blender '%s'"
-                          % (ROOT, blender)], stdout=subprocess.PIPE, text=True, check=True).stdout.strip()
+    exe = subprocess.run(["bash", "-c",
+                          ". '%s/blender_capture/blender_engines.sh'; resolve_blender '%s'"
+                          % (ROOT, blender)],
+                         stdout=subprocess.PIPE, text=True, check=True).stdout.strip()
     p = subprocess.run([exe, "-b", "--factory-startup", "--python-expr",
                         "import sys, _cycles; sys.path.insert(0, %r); "
                         "from cslf_capture import tiled_camera; "
@@ -78,24 +82,29 @@ def main():
     rows = []
     for blender in a.blenders.split(","):
         tag = blender.replace("/", "_")
-        truth = os.path.join(a.cache, tag, "truth_%d_s%d_v%d" % (a.view_size, a.truth_samples, a.views))
+        truth = os.path.join(a.cache, tag, "truth_%d_s%d_v%d" % (a.view_size, a.truth_samples,
+                                                                 a.views))
         if not os.path.exists(os.path.join(truth, "truth.json")):
             run([CSLF, "truth", SCENE, "--blender", blender, "--views", views_path, "-o", truth,
                  "--samples", str(a.truth_samples)])
         tj = json.load(open(os.path.join(truth, "truth.json")))
         has = features(blender)
         for samples, denoise, path in CAPTURES:
-            missing = ("this build has no OpenImageDenoise" if denoise == "oidn" and not has["oidn"] else
-                       "this build has no custom cameras" if path == "tiled" and not has["tiled"] else None)
+            missing = ("this build has no OpenImageDenoise" if denoise == "oidn"
+                       and not has["oidn"] else
+                       "this build has no custom cameras" if path == "tiled" and not has["tiled"]
+                       else None)
             if missing:
-                rows.append({"blender": tj["blender_version"], "samples": samples, "denoise": denoise,
+                rows.append({"blender": tj["blender_version"], "samples": samples,
+                             "denoise": denoise,
                              "camera_path": path, "skipped": missing})
                 continue
             cap = os.path.join(a.cache, tag, "cap_N%d_W%d_s%d_%s%s" % (
                 a.angular, a.spatial, samples, denoise, "_tiled" if path == "tiled" else ""))
             man_path = os.path.join(cap, "manifest.json")
             if not (os.path.exists(man_path) and json.load(open(man_path)).get("complete")):
-                run([CSLF, "capture", SCENE, "--blender", blender, "-o", cap, "--angular", str(a.angular),
+                run([CSLF, "capture", SCENE, "--blender", blender, "-o", cap, "--angular",
+                     str(a.angular),
                      "--spatial", str(a.spatial), "--samples", str(samples), "--denoise", denoise,
                      "--camera-path", path])
             man = json.load(open(man_path))
@@ -109,7 +118,8 @@ def main():
                  "--truth", truth, "--json", os.path.join(out, "render.json")])
             rj = json.load(open(os.path.join(out, "render.json")))
             ls = man["timing"].get("last_session") or {}
-            row = {"blender": man["render"]["blender_version"], "samples": samples, "denoise": denoise,
+            row = {"blender": man["render"]["blender_version"], "samples": samples,
+                   "denoise": denoise,
                    "camera_path": man["render"].get("camera_path", "per-view"),
                    "views": man["total_views"], "capture_wall_s": man["timing"]["render_wall_s"],
                    "views_per_s": ls.get("views_per_s"),
@@ -120,7 +130,8 @@ def main():
                 row["psnr_" + m] = sum(ps) / len(ps)
             rows.append(row)
             log(json.dumps(row))
-    result = {"machine": "%s, %d cores (%s)" % (platform.processor() or platform.machine(), os.cpu_count(),
+    result = {"machine": "%s, %d cores (%s)" % (platform.processor() or platform.machine(),
+                                                os.cpu_count(),
                                                 platform.platform()),
               "settings": vars(a), "rows": rows}
     with open(os.path.join(a.out, "results.json"), "w") as f:
@@ -140,8 +151,8 @@ def main():
             continue
         lines.append("| %s | %d | %s | %s | %.1f | %.1f | %.4f | %.4f | %.2f | %.2f |" % (
             r["blender"], r["samples"], r["denoise"], r["camera_path"], r["views_per_s"] or 0,
-            r["capture_wall_s"],
-            r["cycles_render_per_view_s"] or 0, r["wall_per_view_s"] or 0, r["psnr_CBSI"], r["psnr_DBLI"]))
+            r["capture_wall_s"], r["cycles_render_per_view_s"] or 0, r["wall_per_view_s"] or 0,
+            r["psnr_CBSI"], r["psnr_DBLI"]))
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -75,10 +75,12 @@ def bound_views(rb, box, n, views, indices):
         m, q = hit
         u, w = g.face_uv_local(half, m, q)
         i, j = (min(n - 1, max(0, int(math.floor(x * n)))) for x in (u, w))
-        shifted = [(k + 1.0) / n if k + 1 < n else k / n for k in (i, j)]  # a corner between 4 samples
+        shifted = [(k + 1.0) / n if k + 1 < n else k / n for k in (i,
+                                                                   j)]  # a corner between 4 samples
         normal = g.face_normal(m)
         for uv, out in (((i + 0.5) / n, (j + 0.5) / n), at), (tuple(shifted), off):
-            p = g.add(box["center"], g.add(g.face_point_local(half, m, uv[0], uv[1]), g.scale(normal, eps)))
+            p = g.add(box["center"], g.add(g.face_point_local(half, m, uv[0], uv[1]),
+                                           g.scale(normal, eps)))
             out.append(dict(v, eye=list(p), target=list(g.add(p, d)),
                             note="%s at (u, v) = (%.4f, %.4f) of face %s, N = %d" % (
                                 "sample point" if out is at else "half a sample spacing off",
@@ -107,7 +109,8 @@ def measure(rb, ref_dir, render_dir, view_count, modes, errors_dir):
     rows = []
     for k in range(view_count):
         images = [os.path.join(render_dir, "view_%03d_%s.exr" % (k, m)) for m in modes]
-        lines = rb.compare(os.path.join(ref_dir, "view_%03d.exr" % k), images, error_pictures=errors_dir)
+        lines = rb.compare(os.path.join(ref_dir, "view_%03d.exr" % k), images,
+                           error_pictures=errors_dir)
         for m, x in zip(modes, lines):
             x.update(view=k, mode=m)
             rows.append(x)
@@ -156,7 +159,8 @@ def budget_main(rb, a, plan, plan_name):
     at_idx = set(range(len(novel), len(novel) + len(at)))
     off_idx = set(range(len(novel) + len(at), len(views)))
     ref_dir = os.path.join(cache, "truth_budget_v%d_b%s_%d_s%d" % (
-        len(novel), "".join(str(k) for k in plan["bound_from"]), plan["view_size"], plan["truth_samples"]))
+        len(novel), "".join(str(k) for k in plan["bound_from"]), plan["view_size"],
+        plan["truth_samples"]))
     truth_info, views_path = truth_for(rb, scene_file, views, ref_dir, plan["truth_samples"])
     shutil.copy(views_path, os.path.join(outdir, "views.json"))
 
@@ -166,35 +170,42 @@ def budget_main(rb, a, plan, plan_name):
         cfg = dict(base, **change)
         cap_dir, cap = capture_of(cfg)
         packed, info = rb.pack(cap_dir, cfg["codec"], cfg["depth"])
-        tag = "N%d_W%d_s%d%s_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], "_denoised" if cfg.get("denoise")
+        tag = "N%d_W%d_s%d%s_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], "_denoised"
+                                             if cfg.get("denoise")
                                              else "", cfg["codec"], cfg["depth"])
         render_dir = os.path.join(outdir, "renders", tag)
         vm = all_modes if label == "base" else modes
-        if set(change) == {"depth"}:  # the paper's modes do not read depth: their rows are the base's
+        # the paper's modes do not read depth: their rows are the base's
+        if set(change) == {"depth"}:
             vm = [m for m in vm if m in DEPTH_MODES]
             if not vm:
                 continue
         rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm)
         renderer = rj.get("renderer", "")
-        per_view = measure(rb, ref_dir, render_dir, len(views), vm, os.path.join(outdir, "errors", tag))
-        novel_mean, at_mean, off_mean = (summary(per_view, idx) for idx in (novel_idx, at_idx, off_idx))
+        per_view = measure(rb, ref_dir, render_dir, len(views), vm,
+                           os.path.join(outdir, "errors", tag))
+        novel_mean, at_mean, off_mean = (summary(per_view, idx) for idx in (novel_idx, at_idx,
+                                                                            off_idx))
         for m in vm:
             rows.append({"factor": label, "change": change, "config": cfg, "mode": m,
                          "gpu_bytes": rb.gpu_bytes_for(rj, m), "file_bytes": info["file_bytes"],
                          "capture_s": cap["render_wall_s"], "views_captured": cap["views"],
                          "novel": novel_mean[m], "at_sample": at_mean[m], "off_sample": off_mean[m],
                          "per_view": [x for x in per_view if x["mode"] == m]})
-    results = {"scene": name, "plan": plan_name, "machine": rb.machine(), "renderer": renderer, "base": base,
+    results = {"scene": name, "plan": plan_name, "machine": rb.machine(), "renderer": renderer,
+               "base": base,
                "modes": modes,
                "command": "./cslf bench --scene %s --plan %s" % (a.scene, plan_name),
                "views": len(novel), "bound_views": len(at), "view_size": plan["view_size"],
                "truth_samples": plan["truth_samples"], "truth_s": truth_info.get("total_s"),
                "bound": {"at": at, "off": off}, "rows": rows, "elapsed_s": time.time() - start,
                "definitions": {"object": "truth alpha > 0",
-                               "edge_band": "within 2 px (Chebyshev) of a 4-neighbour pair of the truth's Z where "
-                                            "one side hits nothing or |dz| > 5 % of the nearer depth",
-                               "phantom": "truth alpha == 0 and the light field's alpha > 0.05 or any sRGB "
-                                          "channel off by > 0.05",
+                               "edge_band": "within 2 px (Chebyshev) of a 4-neighbour pair of the "
+                                            "truth's Z where "
+                                            "one side hits nothing or |dz| > 5 % of the nearer "
+                                            "depth",
+                               "phantom": "truth alpha == 0 and the light field's alpha > 0.05 or "
+                                          "any sRGB channel off by > 0.05",
                                "error_picture": "truth | light field | 4 x |difference| (sRGB)"}}
     with open(os.path.join(outdir, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
@@ -224,45 +235,60 @@ def report(results, outdir):
     r = results
     b = r["base"]
     lines = ["# cslf error budget: %s" % r["scene"], "",
-             "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s (with the captures and the "
-             "truth it found cached; the captures' own times are below)." % (
-                 r["machine"]["cpu"], r["machine"]["cores"], r.get("renderer") or "?", r["command"], r["elapsed_s"]),
+             "Machine: %s, %d cores; renderer: %s. Command: `%s`. Run took %.0f s (with the "
+             "captures and the truth it found cached; the captures' own times are below)." % (
+                 r["machine"]["cpu"], r["machine"]["cores"], r.get("renderer") or "?", r["command"],
+                 r["elapsed_s"]),
              "",
-             "Base light field: N=%d, W=%d, %d samples per pixel in the capture, %s, depth %s. Each factor below "
-             "changes that alone. Error against Cycles at %d samples per pixel, %d novel views of %dx%d outside the "
+             "Base light field: N=%d, W=%d, %d samples per pixel in the capture, %s, depth %s. "
+             "Each factor below "
+             "changes that alone. Error against Cycles at %d samples per pixel, %d novel views of "
+             "%dx%d outside the "
              "box (means over the views; dB averaged), sRGB values, over black." % (
-                 b["N"], b["W"], b["samples"], b["codec"], b["depth"], r["truth_samples"], r["views"],
+                 b["N"], b["W"], b["samples"], b["codec"], b["depth"], r["truth_samples"],
+                 r["views"],
                  r["view_size"], r["view_size"]), "",
-             "- whole: PSNR and SSIM over the frame; object: PSNR over the truth's object pixels (alpha > 0); "
-             "edge: PSNR over the pixels within 2 px of a depth discontinuity of the truth (one side hits "
-             "nothing, or a step over 5 % of the nearer depth); phantoms: share of the truth's background "
-             "pixels (alpha 0) where the light field's alpha or any sRGB channel is over 0.05 (lib/include/cslf/"
-             "metrics.h).",
-             "- GPU MiB is what the mode reads: colour, plus depth for the depth-corrected modes.", "",
+             "- whole: PSNR and SSIM over the frame; object: PSNR over the truth's object pixels "
+             "(alpha > 0); "
+             "edge: PSNR over the pixels within 2 px of a depth discontinuity of the truth (one "
+             "side hits "
+             "nothing, or a step over 5 % of the nearer depth); phantoms: share of the truth's "
+             "background "
+             "pixels (alpha 0) where the light field's alpha or any sRGB channel is over 0.05 "
+             "(lib/include/cslf/metrics.h).",
+             "- GPU MiB is what the mode reads: colour, plus depth for the depth-corrected modes.",
+             "",
              "## One factor at a time", "",
-             "| factor | mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms | gain whole | gain object "
-             "| gain edge |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| factor | mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms | gain "
+             "whole | gain object | gain edge |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in r["modes"]:
         base = _base_row(r, m)["novel"]
         for x in (x for x in r["rows"] if x["mode"] == m):
             n = x["novel"]
             lines.append("| %s | %s | %.2f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 x["factor"], m, x["gpu_bytes"] / 2 ** 20, _db(n["psnr_db"]),
-                "-" if n["ssim"] is None else "%.4f" % n["ssim"], _db(n["object_psnr_db"]), _db(n["edge_psnr_db"]),
+                "-" if n["ssim"] is None else "%.4f" % n["ssim"], _db(n["object_psnr_db"]),
+                _db(n["edge_psnr_db"]),
                 _pct(n["phantom_share"]),
-                _gain(n["psnr_db"], base["psnr_db"]), _gain(n["object_psnr_db"], base["object_psnr_db"]),
+                _gain(n["psnr_db"], base["psnr_db"]), _gain(n["object_psnr_db"],
+                                                            base["object_psnr_db"]),
                 _gain(n["edge_psnr_db"], base["edge_psnr_db"])))
-    lines += ["", "Depth rows are given for the depth-corrected modes only (the paper's modes do not read depth)."]
+    lines += ["",
+              "Depth rows are given for the depth-corrected modes only (the paper's modes do not "
+              "read depth)."]
     for m in r["modes"]:
         base = _base_row(r, m)["novel"]
         others = [x for x in r["rows"] if x["mode"] == m and x["factor"] != "base"]
         parts = []
-        for key, what in (("psnr_db", "whole frame"), ("object_psnr_db", "objects"), ("edge_psnr_db", "edge band")):
+        for key, what in (("psnr_db", "whole frame"), ("object_psnr_db", "objects"),
+                          ("edge_psnr_db", "edge band")):
             ok = [x for x in others if x["novel"][key] is not None and base[key] is not None]
             if ok:
                 best = max(ok, key=lambda x: x["novel"][key])
-                parts.append("%s %s (%+.2f dB)" % (what, best["factor"], best["novel"][key] - base[key]))
-        ok = [x for x in others if x["novel"]["phantom_share"] is not None and base["phantom_share"] is not None]
+                parts.append("%s %s (%+.2f dB)" % (what, best["factor"],
+                                                   best["novel"][key] - base[key]))
+        ok = [x for x in others if x["novel"]["phantom_share"] is not None
+              and base["phantom_share"] is not None]
         if ok:
             best = min(ok, key=lambda x: x["novel"]["phantom_share"])
             parts.append("phantoms %s (%.2f%% to %.2f%%)"
@@ -271,33 +297,46 @@ def report(results, outdir):
         lines.append("Largest gain for %s: %s." % (m, "; ".join(parts)))
     lines += ["", "![gain of each factor](error_budget.png)", "",
               "## The reconstruction: every mode on the base light field", "",
-              "| mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms |", "|---|---|---|---|---|---|---|"]
+              "| mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms |",
+              "|---|---|---|---|---|---|---|"]
     for x in (x for x in r["rows"] if x["factor"] == "base"):
         n = x["novel"]
         lines.append("| %s | %.2f | %s | %.4f | %s | %s | %s |" % (
-            x["mode"], x["gpu_bytes"] / 2 ** 20, _db(n["psnr_db"]), n["ssim"], _db(n["object_psnr_db"]),
+            x["mode"], x["gpu_bytes"] / 2 ** 20, _db(n["psnr_db"]), n["ssim"],
+            _db(n["object_psnr_db"]),
             _db(n["edge_psnr_db"]), _pct(n["phantom_share"])))
     lines += ["", "## The bound: a camera at a sample point", "",
-              "%d views from the base grid's sample point nearest to where a novel view's central ray enters the "
-              "box, looking the same way (eye 1e-3 box sizes outside the face), and the same views half a sample "
-              "spacing off diagonally. At the sample point only what is stored limits the light field (W, codec, "
-              "capture noise); the difference to the off-sample view is what interpolating between sample points "
-              "costs, plus what the two cameras see differently: with N x2 both stand midway between samples, so "
-              "its row's difference is the content's share alone. The views:" % r["bound_views"], ""]
+              "%d views from the base grid's sample point nearest to where a novel view's central "
+              "ray enters the "
+              "box, looking the same way (eye 1e-3 box sizes outside the face), and the same views "
+              "half a sample "
+              "spacing off diagonally. At the sample point only what is stored limits the light "
+              "field (W, codec, "
+              "capture noise); the difference to the off-sample view is what interpolating between "
+              "sample points "
+              "costs, plus what the two cameras see differently: with N x2 both stand midway "
+              "between samples, so "
+              "its row's difference is the content's share alone. The views:" % r["bound_views"],
+              ""]
     for v in r["bound"]["at"] + r["bound"]["off"]:
-        lines.append("- eye (%.3f, %.3f, %.3f): %s" % (v["eye"][0], v["eye"][1], v["eye"][2], v["note"]))
-    lines += ["", "| factor | mode | at sample: whole / object / edge dB, phantoms | half off: whole / object / edge dB, "
+        lines.append("- eye (%.3f, %.3f, %.3f): %s" % (v["eye"][0], v["eye"][1], v["eye"][2],
+                                                       v["note"]))
+    lines += ["",
+              "| factor | mode | at sample: whole / object / edge dB, phantoms | half off: whole / "
+              "object / edge dB, "
               "phantoms | cost of being off (object dB) |", "|---|---|---|---|---|"]
     for m in r["modes"]:
         for x in (x for x in r["rows"] if x["mode"] == m):
             a_, o_ = x["at_sample"], x["off_sample"]
             lines.append("| %s | %s | %s / %s / %s, %s | %s / %s / %s, %s | %s |" % (
-                x["factor"], m, _db(a_["psnr_db"]), _db(a_["object_psnr_db"]), _db(a_["edge_psnr_db"]),
+                x["factor"], m, _db(a_["psnr_db"]), _db(a_["object_psnr_db"]),
+                _db(a_["edge_psnr_db"]),
                 _pct(a_["phantom_share"]), _db(o_["psnr_db"]), _db(o_["object_psnr_db"]),
                 _db(o_["edge_psnr_db"]), _pct(o_["phantom_share"]),
                 _gain(o_["object_psnr_db"], a_["object_psnr_db"])))
     lines += ["", "## Per view (base)", "",
-              "| view | mode | whole dB | object dB | edge dB | phantoms | object / edge / background px | error picture |",
+              "| view | mode | whole dB | object dB | edge dB | phantoms | object / edge / "
+              "background px | error picture |",
               "|---|---|---|---|---|---|---|---|"]
     for m in r["modes"]:
         for v in _base_row(r, m)["per_view"]:
@@ -306,11 +345,13 @@ def report(results, outdir):
                 v["view"], m, _db(v["psnr_db"]), _db(v["object_psnr_db"]), _db(v["edge_psnr_db"]),
                 _pct(v["phantom_share"]), v.get("object_pixels", 0), v.get("edge_pixels", 0),
                 v.get("background_pixels", 0), pic))
-    lines += ["", "Views %d..%d are the bound's: %d at sample points, then as many half a spacing off." % (
-        r["views"], r["views"] + 2 * r["bound_views"] - 1, r["bound_views"]), "",
-        "Error pictures of every render: `errors/<light field>/view_NNN_MODE_error.png` (truth | light field | "
-        "4 x |difference| of the sRGB values).", "",
-        "## Captures", "", "| N | W | samples | views | captured s |", "|---|---|---|---|---|"]
+    lines += ["",
+              "Views %d..%d are the bound's: %d at sample points, then as many half a spacing off."
+              % (r["views"], r["views"] + 2 * r["bound_views"] - 1, r["bound_views"]), "",
+              "Error pictures of every render: `errors/<light field>/view_NNN_MODE_error.png` "
+              "(truth | light field | 4 x |difference| of the sRGB values).", "",
+              "## Captures", "", "| N | W | samples | views | captured s |",
+              "|---|---|---|---|---|"]
     seen = set()
     for x in r["rows"]:
         c = x["config"]
@@ -341,7 +382,8 @@ def plot(rb, results, outdir):
         width = 0.27
         for k, (key, label) in enumerate((("psnr_db", "whole"), ("object_psnr_db", "object"),
                                           ("edge_psnr_db", "edge band"))):
-            gains = [(rows[f][key] - base[key]) if rows.get(f) and rows[f][key] is not None and base[key] is not None
+            gains = [(rows[f][key] - base[key]) if rows.get(f) and rows[f][key] is not None
+                     and base[key] is not None
                      else 0.0 for f in factors]
             ax.bar([i + (k - 1) * width for i in range(len(factors))], gains, width, label=label)
         ax.axhline(0.0, color="k", lw=0.8)

@@ -23,11 +23,13 @@ from bench_report import gpu_bytes_for, mean, pareto, plots, report
 
 # What each run covers. quick: the CI smoke (under 5 minutes here). full: the report.
 PLANS = {
-    "quick": {"grid": [(4, 32)], "two_plane": (22, 32), "capture_samples": 16, "codecs": ["bc1", "rgba8"],
+    "quick": {"grid": [(4, 32)], "two_plane": (22, 32), "capture_samples": 16,
+              "codecs": ["bc1", "rgba8"],
               "views": 2, "view_size": 128, "truth_samples": 256, "cycles_curve": [1, 4, 16],
               "frames": 5, "scaling_sizes": [256, 512]},
     # lite: for scenes that render slowly (glass, glossy): W = 32 only, 3 views, 512-spp truth.
-    "lite": {"grid": [(4, 32), (8, 32)], "two_plane": (44, 32), "tight_box": True, "capture_samples": 64,
+    "lite": {"grid": [(4, 32), (8, 32)], "two_plane": (44, 32), "tight_box": True,
+             "capture_samples": 64,
              "codecs": ["bc1", "rgba8"], "views": 3, "view_size": 256, "truth_samples": 512,
              "cycles_curve": [1, 4, 16, 64], "frames": 9, "scaling_sizes": [512, 1024]},
     "full": {"grid": [(4, 32), (8, 32), (8, 64)], "two_plane": (44, 64), "capture_samples": 64,
@@ -36,9 +38,12 @@ PLANS = {
              "scaling_sizes": [512, 1024, 2048, 4096]},
     # budget: issue 12's error budget (budget_main): from a base light field, one factor changed
     # at a time; error over the whole frame, the objects, their edges, and phantoms.
-    "budget": {"budget": True, "base": {"N": 8, "W": 32, "samples": 16, "codec": "bc1", "depth": "quarter"},
-               "factors": [("samples x4", {"samples": 64}), ("W x2", {"W": 64}), ("N x2", {"N": 16}),
-                           ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f", {"codec": "rgba16f"}),
+    "budget": {"budget": True, "base": {"N": 8, "W": 32, "samples": 16, "codec": "bc1",
+                                        "depth": "quarter"},
+               "factors": [("samples x4", {"samples": 64}), ("W x2", {"W": 64}),
+                           ("N x2", {"N": 16}),
+                           ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f",
+                                                                 {"codec": "rgba16f"}),
                            ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"})],
                # A factor may set N, W, samples, codec, depth or denoise (True: OpenImageDenoise on
                # the captured views, which Debian's Blender 3.4 lacks, so it is not in this list).
@@ -48,9 +53,11 @@ PLANS = {
                "bound_from": [0, 3],
                "truth_samples": 256, "frames": 1},
     # effects: issue 16's stereo, depth of field and video (bench/view_effects.py)
-    "effects": {"effects": True, "N": 8, "W": 64, "samples": 64, "codec": "bc1", "modes": ["DBLI", "EBLI"],
+    "effects": {"effects": True, "N": 8, "W": 64, "samples": 64, "codec": "bc1",
+                "modes": ["DBLI", "EBLI"],
                 "stereo_size": 1024, "frames": 5, "view_size": 256, "truth_samples": 256,
-                "aperture": 0.12, "focus_distance": 3.5, "focus_far": 4.9, "lens_samples": [1, 4, 8, 16, 32, 64],
+                "aperture": 0.12, "focus_distance": 3.5, "focus_far": 4.9,
+                "lens_samples": [1, 4, 8, 16, 32, 64],
                 # a room: a 100-degree swing across its open front (its walls' backs are black)
                 "video_frames": 120, "video_arc": 100},
 }
@@ -60,7 +67,8 @@ def scene_paths(scene):
     """The scene file and its camera path of novel views."""
     if scene in ("cornell", "glossy", "open"):
         name = {"cornell": "cornell_box", "glossy": "glossy_scene", "open": "open_scene"}[scene]
-        return os.path.join(ROOT, "examples", name + ".py"), os.path.join(ROOT, "examples", name + "_views.json")
+        return os.path.join(ROOT, "examples", name + ".py"), os.path.join(ROOT, "examples", name
+                                                                          + "_views.json")
     views = os.path.splitext(scene)[0] + "_views.json"
     if not os.path.exists(views):
         raise SystemExit("cslf bench: %s needs a camera path %s" % (scene, views))
@@ -106,13 +114,16 @@ def blender_build():
     $BLENDER, else the official LTS), as a folder name: captures and truth are cached per build,
     since builds render differently."""
     exe = os.environ.get("BLENDER") or subprocess.run(
-        ["bash", "-c", ". '%s/blender_capture/blender_engines.sh' && resolve_blender default" % ROOT],
+        ["bash", "-c", ". '%s/blender_capture/blender_engines.sh' && resolve_blender default"
+         % ROOT],
         stdout=subprocess.PIPE, text=True, check=True).stdout.strip()
-    first = subprocess.run([exe, "--version"], stdout=subprocess.PIPE, text=True).stdout.splitlines()[0]
+    first = subprocess.run([exe, "--version"], stdout=subprocess.PIPE,
+                           text=True).stdout.splitlines()[0]
     return "blender-" + re.sub(r"[^A-Za-z0-9.]+", "_", first.replace("Blender ", "")).strip("_")
 
 
-def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform", budget=None,
+def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_samples="uniform",
+            budget=None,
             denoise=False):
     """A cached capture; with `budget` (bytes) the capture chooses its grids and W itself
     (capture --budget, docs/capture.md) and n, w are ignored; `denoise`: Cycles' denoiser on
@@ -130,8 +141,10 @@ def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_sampl
              "--samples", str(samples), "--box", box], live=True)
     else:
         run([os.path.join(ROOT, "cslf"), "capture", scene_file, "-o", out, "--angular", str(n),
-             "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples", face_samples] +
-            (["--pairs=" + pairs] if pairs else []) + ["--denoise", "oidn" if denoise else "off"], live=True)
+             "--spatial", str(w), "--samples", str(samples), "--box", box, "--face-samples",
+             face_samples] +
+            (["--pairs=" + pairs] if pairs else []) + ["--denoise", "oidn" if denoise else "off"],
+            live=True)
     m = json.load(open(manifest))
     if budget:
         n, w = m["angular_resolution"], m["spatial_resolution"]
@@ -139,7 +152,8 @@ def capture(scene_file, cache, n, w, samples, pairs=None, box="cube", face_sampl
     views = len(m.get("views", [])) or 30 * n * n
     wall = t.get("render_wall_s") or 0.0
     cycles = t.get("cycles_render_s") or 0.0
-    return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall, "box": m.get("box"),
+    return out, {"N": n, "W": w, "samples": samples, "views": views, "render_wall_s": wall,
+                 "box": m.get("box"),
                  "cycles_render_s": cycles, "views_per_s": views / wall if wall else None,
                  "overhead_ms_per_view": 1e3 * (wall - cycles) / views if wall and cycles else None}
 
@@ -168,7 +182,8 @@ def truth(scene_file, views, out, samples):
 def compare(reference, images, covered_in=None, error_pictures=None):
     """cslf-compare's lines; against a truth with depth they also hold the object, edge-band and
     phantom errors (bench/compare_main.cpp)."""
-    text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background", BACKGROUND] +
+    text = run([os.path.join(BIN, "cslf-compare"), reference] + images + ["--background",
+                                                                          BACKGROUND] +
                (["--covered-in", covered_in] if covered_in else []) +
                (["--error-pictures", error_pictures] if error_pictures else []))
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
@@ -194,13 +209,16 @@ def two_plane(scene_file, cache, plan, views, ref_dir, outdir, cube_dir):
     cap_dir, cap = capture(scene_file, cache, n, w, plan["capture_samples"], pairs=TWO_PLANE_PAIRS)
     packed, info = pack(cap_dir, "bc1")
     out = os.path.join(outdir, "renders", "2pp_N%d_W%d_bc1_atlas" % (n, w))
-    rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TWO_PLANE_MODES)
+    rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir,
+                modes=TWO_PLANE_MODES)
     rows = []
     for x in rj["results"]:
         name = "view_%03d_%s.exr" % (x["view"], x["mode"])
         truth_view = os.path.join(ref_dir, "view_%03d.exr" % x["view"])
-        cube = compare(truth_view, [os.path.join(cube_dir, name)], covered_in=os.path.join(out, name))[0]
-        rows.append({"view": x["view"], "mode": x["mode"], "uncovered_share": x.get("uncovered_share", 0.0),
+        cube = compare(truth_view, [os.path.join(cube_dir, name)],
+                       covered_in=os.path.join(out, name))[0]
+        rows.append({"view": x["view"], "mode": x["mode"],
+                     "uncovered_share": x.get("uncovered_share", 0.0),
                      "covered_psnr_db": x.get("covered_psnr_db", x.get("psnr_db")),
                      "cube_psnr_same_pixels_db": cube["psnr_db"], "frame_ms": x["wall_ms"]})
     return {"N": n, "W": w, "pairs": TWO_PLANE_PAIRS, "views_captured": cap["views"],
@@ -239,21 +257,27 @@ def tight_box(scene_file, cache, plan, views, ref_dir, outdir, cube):
         variants.append(("proportional", n_equal, eq_dir, eq))
     # The capture's own choice of grids and W within what the cube's light field with depth
     # takes on the GPU (its DBLI row).
-    cube_bytes = next(p["gpu_bytes"] for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1"
+    cube_bytes = next(p["gpu_bytes"] for p in cube if p["N"] == n and p["W"] == w
+                      and p["codec"] == "bc1"
                       and p["mode"] == "DBLI")
-    budget_dir, budget = capture(scene_file, cache, 0, 0, plan["capture_samples"], box="tight", budget=cube_bytes)
+    budget_dir, budget = capture(scene_file, cache, 0, 0, plan["capture_samples"], box="tight",
+                                 budget=cube_bytes)
     variants.append(("budget %s" % mib_text(cube_bytes), budget["N"], budget_dir, budget))
     rows = []
     for grids, vn, vdir, vcap in variants:
         packed, info = pack(vdir, "bc1")
         vw = vcap["W"]
-        out = os.path.join(outdir, "renders", "tight_%s_N%d_W%d_bc1_atlas" % (grids.split()[0], vn, vw))
-        rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir, modes=TIGHT_MODES)
+        out = os.path.join(outdir, "renders", "tight_%s_N%d_W%d_bc1_atlas" % (grids.split()[0], vn,
+                                                                              vw))
+        rj = render(packed, views, out, "atlas", plan["frames"], truth_dir=ref_dir,
+                    modes=TIGHT_MODES)
         for m in TIGHT_MODES:
             rs = [x for x in rj["results"] if x["mode"] == m]
-            c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1" and p["mode"] == m)
+            c = next(p for p in cube if p["N"] == n and p["W"] == w and p["codec"] == "bc1"
+                     and p["mode"] == m)
             rows.append({"grids": grids, "N": vn, "W": vw, "views": vcap["views"], "mode": m,
-                         "tight_psnr_db": mean([x["psnr_db"] for x in rs]), "cube_psnr_db": c["psnr_db"],
+                         "tight_psnr_db": mean([x["psnr_db"] for x in rs]),
+                         "cube_psnr_db": c["psnr_db"],
                          "tight_gpu_bytes": gpu_bytes_for(rj, m), "cube_gpu_bytes": c["gpu_bytes"],
                          "render_wall_s": vcap["render_wall_s"]})
     return {"N": n, "W": w, "box": cap["box"], "render_wall_s": cap["render_wall_s"], "rows": rows}
@@ -263,23 +287,31 @@ def stability():
     """The GPU-vs-CPU hard cases (tests/player/gpu_vs_cpu_test.cpp), as a table."""
     text = run([os.path.join(BIN, "cslf_gpu_tests"), "--gtest_filter=GpuVsCpu.*"])
     rows = []
-    for m in re.finditer(r"^(\S+)/(atlas|volume)\s+(D?(?:NNI|LI|BLI|BCI|CBSI))\s+compared\s+(\d+) px, max error "
-                         r"([0-9.e+-]+), (\d+) over [0-9.e+-]+, (\d+) non-finite, (\d+) at or over", text, re.M):
-        rows.append({"case": m.group(1), "layout": m.group(2), "mode": m.group(3), "pixels": int(m.group(4)),
+    for m in re.finditer(r"^(\S+)/(atlas|volume)\s+(D?(?:NNI|LI|BLI|BCI|CBSI))\s+compared\s+(\d+) "
+                         r"px, max error "
+                         r"([0-9.e+-]+), (\d+) over [0-9.e+-]+, (\d+) non-finite, (\d+) at or over",
+                         text, re.M):
+        rows.append({"case": m.group(1), "layout": m.group(2), "mode": m.group(3),
+                     "pixels": int(m.group(4)),
                      "max_error": float(m.group(5)), "over_tolerance": int(m.group(6)),
                      "non_finite": int(m.group(7)), "large": int(m.group(8))})
     return rows
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="cornell")
-    ap.add_argument("--quick", action="store_true", help="the CI smoke run (small, under 5 minutes)")
+    ap.add_argument("--quick", action="store_true",
+                    help="the CI smoke run (small, under 5 minutes)")
     ap.add_argument("--plan", choices=sorted(PLANS),
-                    help="quick, lite (slow scenes), full (default), or budget (the error budget: one factor at a time)")
+                    help="quick, lite (slow scenes), full (default), or budget (the error budget: "
+                         "one factor at a time)")
     ap.add_argument("--out", help="results folder (default bench/results/<scene>[-quick])")
-    ap.add_argument("--cache", help="captures and ground truth to reuse (default bench/cache/<scene>)")
-    ap.add_argument("--light-field", help="effects plan: measure this .cslf file instead of capturing one")
+    ap.add_argument("--cache",
+                    help="captures and ground truth to reuse (default bench/cache/<scene>)")
+    ap.add_argument("--light-field",
+                    help="effects plan: measure this .cslf file instead of capturing one")
     a = ap.parse_args()
     plan_name = "quick" if a.quick else (a.plan or "full")
     plan = PLANS[plan_name]
@@ -295,12 +327,14 @@ def main():
     scene_file, views_file = scene_paths(a.scene)
     name = os.path.splitext(os.path.basename(a.scene))[0]
     cache = a.cache or os.path.join(ROOT, "bench", "cache", blender_build(), name)
-    outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("" if plan_name == "full" else "-" + plan_name))
+    outdir = a.out or os.path.join(ROOT, "bench", "results", name + ("" if plan_name == "full"
+                                                                     else "-" + plan_name))
     os.makedirs(cache, exist_ok=True)
     if os.path.isdir(outdir):
         shutil.rmtree(outdir)
     os.makedirs(outdir)
-    views = sized_views(views_file, plan["views"], plan["view_size"], os.path.join(outdir, "views.json"))
+    views = sized_views(views_file, plan["views"], plan["view_size"],
+                        os.path.join(outdir, "views.json"))
 
     # Ground truth and Cycles' own speed-error curve on the same views.
     tag = "v%d_%d" % (plan["views"], plan["view_size"])
@@ -310,9 +344,11 @@ def main():
     for spp in plan["cycles_curve"]:
         d = os.path.join(cache, "truth_%s_s%d" % (tag, spp))
         info = truth(scene_file, views, d, spp)
-        per_view = [compare(os.path.join(ref_dir, "view_%03d.exr" % k), [os.path.join(d, "view_%03d.exr" % k)])[0]
+        per_view = [compare(os.path.join(ref_dir, "view_%03d.exr" % k),
+                            [os.path.join(d, "view_%03d.exr" % k)])[0]
                     for k in range(plan["views"])]
-        cycles_curve.append({"samples": spp, "seconds_per_frame": mean([v["render_s"] for v in info["views"]]),
+        cycles_curve.append({"samples": spp, "seconds_per_frame": mean([v["render_s"]
+                                                                        for v in info["views"]]),
                              "psnr_db": mean([p["psnr_db"] for p in per_view]),
                              "ssim": mean([p["ssim"] for p in per_view])})
 
@@ -331,12 +367,14 @@ def main():
                 renderer = rj["renderer"]
                 for mode in MODES:
                     rs = [x for x in rj["results"] if x["mode"] == mode]
-                    p = {"N": n, "W": w, "codec": codec, "layout": rj.get("layout", layout), "mode": mode,
+                    p = {"N": n, "W": w, "codec": codec, "layout": rj.get("layout", layout),
+                         "mode": mode,
                          "frame_ms": mean([x["wall_ms"] for x in rs]),
                          # cslf-render leaves out a timer it cannot trust (llvmpipe's)
                          "gpu_timer_ms": mean([x["gpu_timer_ms"] for x in rs])
                          if all("gpu_timer_ms" in x for x in rs) else None,
-                         "psnr_db": mean([x["psnr_db"] for x in rs]), "ssim": mean([x["ssim"] for x in rs]),
+                         "psnr_db": mean([x["psnr_db"] for x in rs]),
+                         "ssim": mean([x["ssim"] for x in rs]),
                          # through the file's view transform; without one it is the sRGB figure
                          "display_psnr_db":
                              mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
@@ -346,8 +384,10 @@ def main():
             for mode, d in by_layout.items():
                 if "atlas" in d and "volume" in d:
                     baseline.append({"N": n, "W": w, "codec": codec, "mode": mode,
-                                     "atlas_ms": d["atlas"]["frame_ms"], "volume_ms": d["volume"]["frame_ms"],
-                                     "atlas_psnr": d["atlas"]["psnr_db"], "volume_psnr": d["volume"]["psnr_db"]})
+                                     "atlas_ms": d["atlas"]["frame_ms"],
+                                     "volume_ms": d["volume"]["frame_ms"],
+                                     "atlas_psnr": d["atlas"]["psnr_db"],
+                                     "volume_psnr": d["volume"]["psnr_db"]})
         captures.append(cap)
 
     # Against 2PP, beside the largest cube's bc1 atlas renders.
@@ -357,10 +397,13 @@ def main():
     cube_bytes = {m: next(p["gpu_bytes"] for p in configurations if p["N"] == n and p["W"] == w and
                           p["codec"] == "bc1" and p["mode"] == m) for m in TWO_PLANE_MODES}
     two["cube"] = {"N": n, "W": w, "gpu_bytes": cube_bytes,
-                   "psnr_db": {m: next(p["psnr_db"] for p in configurations if p["N"] == n and p["W"] == w and
-                                       p["codec"] == "bc1" and p["mode"] == m) for m in TWO_PLANE_MODES}}
+                   "psnr_db": {m: next(p["psnr_db"] for p in configurations
+                                       if p["N"] == n and p["W"] == w and p["codec"] == "bc1"
+                                       and p["mode"] == m)
+                               for m in TWO_PLANE_MODES}}
 
-    tight = tight_box(scene_file, cache, plan, views, ref_dir, outdir, configurations) if plan.get("tight_box") else None
+    tight = tight_box(scene_file, cache, plan, views, ref_dir, outdir,
+                      configurations) if plan.get("tight_box") else None
 
     # Resolution scaling on the largest capture: bc1 in the atlas, rgba8 in the volume layout.
     cap_dir = os.path.join(cache, "capture_N%d_W%d_s%d" % (n, w, plan["capture_samples"]))
@@ -378,17 +421,24 @@ def main():
     front = pareto(configurations)
     speedups = []
     for c in cycles_curve:
-        ok = [p for p in configurations if p["psnr_db"] is not None and p["psnr_db"] >= c["psnr_db"]]
+        ok = [p for p in configurations if p["psnr_db"] is not None
+              and p["psnr_db"] >= c["psnr_db"]]
         if ok:
             best = min(ok, key=lambda p: p["frame_ms"])
-            speedups.append({"samples": c["samples"], "cycles_psnr_db": c["psnr_db"], "cycles_s": c["seconds_per_frame"],
-                             "config": "N=%d W=%d %s %s %s" % (best["N"], best["W"], best["codec"], best["layout"], best["mode"]),
-                             "lf_ms": best["frame_ms"], "speedup": 1e3 * c["seconds_per_frame"] / best["frame_ms"]})
+            speedups.append({"samples": c["samples"], "cycles_psnr_db": c["psnr_db"],
+                             "cycles_s": c["seconds_per_frame"],
+                             "config": "N=%d W=%d %s %s %s" % (best["N"], best["W"], best["codec"],
+                                                               best["layout"], best["mode"]),
+                             "lf_ms": best["frame_ms"],
+                             "speedup": 1e3 * c["seconds_per_frame"] / best["frame_ms"]})
     results = {"scene": name, "plan": plan_name, "machine": machine(), "renderer": renderer,
-               "command": "./cslf bench --scene %s%s" % (a.scene, "" if plan_name == "full" else " --plan " + plan_name),
+               "command": "./cslf bench --scene %s%s" % (a.scene, "" if plan_name == "full"
+                                                         else " --plan " + plan_name),
                "views": plan["views"], "view_size": plan["view_size"], "frames": plan["frames"],
-               "truth_samples": plan["truth_samples"], "configurations": configurations, "pareto": front,
-               "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline, "captures": captures,
+               "truth_samples": plan["truth_samples"], "configurations": configurations,
+               "pareto": front,
+               "cycles_curve": cycles_curve, "speedups": speedups, "baseline": baseline,
+               "captures": captures,
                "scaling": scaling, "scaling_sizes": plan["scaling_sizes"], "hard_cases": hard_cases,
                "two_plane": two, "tight_box": tight,
                "scaling_config": "N=%d W=%d, one novel view" % (n, w),

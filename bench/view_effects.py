@@ -34,13 +34,15 @@ def effects_main(rb, a, plan, plan_name):
     else:
         cap_dir, _ = rb.capture(scene_file, cache, plan["N"], plan["W"], plan["samples"])
         packed, _ = rb.pack(cap_dir, plan["codec"])
-        source = "N=%d W=%d %d samples, %s, depth %s" % (plan["N"], plan["W"], plan["samples"], plan["codec"], rb.DEPTH)
+        source = "N=%d W=%d %d samples, %s, depth %s" % (plan["N"], plan["W"], plan["samples"],
+                                                         plan["codec"], rb.DEPTH)
     render_exe = os.path.join(rb.BIN, "cslf-render")
     modes = plan["modes"]
 
     def render(args, out):
         os.makedirs(out, exist_ok=True)
-        rb.run([render_exe, packed, "--background", rb.BACKGROUND, "--json", os.path.join(out, "render.json"),
+        rb.run([render_exe, packed, "--background", rb.BACKGROUND, "--json",
+                os.path.join(out, "render.json"),
                 "-o", out] + args)
         return json.load(open(os.path.join(out, "render.json")))
 
@@ -56,7 +58,8 @@ def effects_main(rb, a, plan, plan_name):
         b_ms = next(r["wall_ms"] for r in pair["results"] if r["mode"] == m)
         stereo.append({"mode": m, "mono_ms": a_ms, "stereo_ms": b_ms, "ratio": b_ms / a_ms})
     small = rb.sized_views(views_file, 1, plan["view_size"], os.path.join(outdir, "view.json"))
-    render(["--views", small, "--interp", modes[-1], "--stereo", "sbs"], os.path.join(outdir, "stereo_small"))
+    render(["--views", small, "--interp", modes[-1], "--stereo", "sbs"],
+           os.path.join(outdir, "stereo_small"))
     shutil.copy(os.path.join(outdir, "stereo_small", "view_000_%s.png" % modes[-1]),
                 os.path.join(pictures, "stereo_sbs.png"))
 
@@ -66,18 +69,23 @@ def effects_main(rb, a, plan, plan_name):
     tag = "v1_%d" % plan["view_size"]
     pin_truth = os.path.join(cache, "truth_%s_s%d" % (tag, plan["truth_samples"]))
     rb.truth(scene_file, small, pin_truth, plan["truth_samples"])
-    dof_truth = os.path.join(cache, "truth_%s_s%d_dof_a%g_f%g" % (tag, plan["truth_samples"], ap, focus))
+    dof_truth = os.path.join(cache, "truth_%s_s%d_dof_a%g_f%g" % (tag, plan["truth_samples"], ap,
+                                                                  focus))
     if not os.path.exists(os.path.join(dof_truth, "truth.json")):
-        rb.run([os.path.join(rb.ROOT, "cslf"), "truth", scene_file, "--views", small, "-o", dof_truth,
-                "--samples", str(plan["truth_samples"]), "--aperture", str(ap), "--focus-distance", str(focus)],
+        rb.run([os.path.join(rb.ROOT, "cslf"), "truth", scene_file, "--views", small, "-o",
+                dof_truth,
+                "--samples", str(plan["truth_samples"]), "--aperture", str(ap), "--focus-distance",
+                str(focus)],
                live=True)
     cycles_dof_s = json.load(open(os.path.join(dof_truth, "truth.json")))["views"][0]["render_s"]
     pinhole = render(["--views", small, "--interp", ",".join(modes), "--truth", pin_truth],
                      os.path.join(outdir, "pinhole"))
     dof = []
     for k in plan["lens_samples"]:
-        r = render(["--views", small, "--interp", ",".join(modes), "--truth", dof_truth, "--frames", "3",
-                    "--aperture", str(ap), "--focus-distance", str(focus), "--lens-samples", str(k)],
+        r = render(["--views", small, "--interp", ",".join(modes), "--truth", dof_truth, "--frames",
+                    "3",
+                    "--aperture", str(ap), "--focus-distance", str(focus), "--lens-samples",
+                    str(k)],
                    os.path.join(outdir, "dof_K%d" % k))
         for x in r["results"]:
             dof.append({"mode": x["mode"], "K": k, "psnr_db": x["psnr_db"], "ssim": x["ssim"],
@@ -91,7 +99,8 @@ def effects_main(rb, a, plan, plan_name):
     kmax = max(plan["lens_samples"])
     near_dir = os.path.join(outdir, "dof_K%d" % kmax)
     far = plan["focus_far"]
-    render(["--views", small, "--interp", modes[-1], "--aperture", str(ap), "--focus-distance", str(far),
+    render(["--views", small, "--interp", modes[-1], "--aperture", str(ap), "--focus-distance",
+            str(far),
             "--lens-samples", str(kmax)], os.path.join(outdir, "dof_far"))
     subprocess.run(["oiiotool", os.path.join(near_dir, "view_000_%s.png" % modes[-1]),
                     os.path.join(outdir, "dof_far", "view_000_%s.png" % modes[-1]),
@@ -101,8 +110,10 @@ def effects_main(rb, a, plan, plan_name):
     # -- video: a turntable, rendered and encoded
     t0 = time.time()
     video = os.path.join(outdir, "orbit.mp4")
-    text = rb.run([render_exe, packed, "--background", rb.BACKGROUND, "--orbit", str(plan["video_frames"]),
-                   "--arc", str(plan["video_arc"]), "--width", "640", "--height", "480", "--interp", modes[-1],
+    text = rb.run([render_exe, packed, "--background", rb.BACKGROUND, "--orbit",
+                   str(plan["video_frames"]),
+                   "--arc", str(plan["video_arc"]), "--width", "640", "--height", "480", "--interp",
+                   modes[-1],
                    "--video", video])
     video_s = time.time() - t0
     strip = os.path.join(outdir, "strip")
@@ -113,17 +124,20 @@ def effects_main(rb, a, plan, plan_name):
                     os.path.join(pictures, "orbit_strip.png")], check=True)
     frames_line = re.search(r"rendered and encoded (\d+) frames in ([0-9.]+) s", text)
 
-    results = {"scene": name, "plan": plan_name, "machine": rb.machine(), "renderer": mono["renderer"],
+    results = {"scene": name, "plan": plan_name, "machine": rb.machine(),
+               "renderer": mono["renderer"],
                "light_field": source, "command": "./cslf bench --scene %s --plan %s%s" % (
                    a.scene, plan_name, " --light-field " + a.light_field if a.light_field else ""),
                "view": view, "stereo_size": plan["stereo_size"], "stereo": stereo,
                "aperture": ap, "focus_distance": focus, "cycles_dof_s": cycles_dof_s,
                "truth_samples": plan["truth_samples"],
-               "pinhole": [{"mode": x["mode"], "psnr_db": x["psnr_db"], "ssim": x["ssim"]} for x in pinhole["results"]],
+               "pinhole": [{"mode": x["mode"], "psnr_db": x["psnr_db"], "ssim": x["ssim"]}
+                           for x in pinhole["results"]],
                "dof": dof, "passes_to_converge": converge,
-               "video": {"frames": plan["video_frames"], "arc": plan["video_arc"], "size": "640x480", "seconds": video_s,
-                         "ms_per_frame": 1e3 * float(frames_line.group(2)) / int(frames_line.group(1))
-                         if frames_line else None},
+               "video": {"frames": plan["video_frames"], "arc": plan["video_arc"],
+                         "size": "640x480", "seconds": video_s,
+                         "ms_per_frame": (1e3 * float(frames_line.group(2))
+                                          / int(frames_line.group(1)) if frames_line else None)},
                "elapsed_s": time.time() - start}
     with open(os.path.join(outdir, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
@@ -136,30 +150,37 @@ def report(r, outdir):
     lines = ["# cslf: stereo, depth of field and video (%s)" % r["scene"], "",
              "Machine: %s, %d cores; renderer: %s. Light field: %s. Command: `%s`." % (
                  m["cpu"], m["cores"], r["renderer"], r["light_field"], r["command"]), "",
-             "## Stereo: both eyes against one (%d x %d per eye)" % (r["stereo_size"], r["stereo_size"]), "",
+             "## Stereo: both eyes against one (%d x %d per eye)" % (r["stereo_size"],
+                                                                     r["stereo_size"]), "",
              "| mode | mono ms | side-by-side ms (both eyes) | ratio |", "|---|---:|---:|---:|"]
     for s in r["stereo"]:
-        lines.append("| %s | %.1f | %.1f | %.2f |" % (s["mode"], s["mono_ms"], s["stereo_ms"], s["ratio"]))
+        lines.append("| %s | %.1f | %.1f | %.2f |" % (s["mode"], s["mono_ms"], s["stereo_ms"],
+                                                      s["ratio"]))
     lines += ["", "![side by side](pictures/stereo_sbs.png)", "",
               "## Depth of field against Cycles' own", "",
-              "Aperture radius %g m, focus distance %g m; truth: Cycles at %d samples with the same lens "
-              "(%.1f s), the pinhole truth at the same samples." % (
+              "Aperture radius %g m, focus distance %g m; truth: Cycles at %d samples with the "
+              "same lens (%.1f s), the pinhole truth at the same samples." % (
                   r["aperture"], r["focus_distance"], r["truth_samples"], r["cycles_dof_s"]), "",
-              "| mode | pinhole PSNR (against the pinhole truth) | " + " | ".join(
-                  "K=%d PSNR" % k for k in sorted({d["K"] for d in r["dof"]})) + " | ms per pass | passes to converge |",
+              "| mode | pinhole PSNR (against the pinhole truth) | "
+              + " | ".join("K=%d PSNR" % k for k in sorted({d["K"] for d in r["dof"]}))
+              + " | ms per pass | passes to converge |",
               "|---|---:|" + "---:|" * (len({d["K"] for d in r["dof"]}) + 2)]
     for p in r["pinhole"]:
         rows = sorted((d for d in r["dof"] if d["mode"] == p["mode"]), key=lambda d: d["K"])
         lines.append("| %s | %.2f | %s | %.1f | %d |" % (
             p["mode"], p["psnr_db"], " | ".join("%.2f" % d["psnr_db"] for d in rows),
             sum(d["pass_ms"] for d in rows) / len(rows), r["passes_to_converge"][p["mode"]]))
-    lines += ["", "Left: focused at %g m; middle: focused on the far wall; right: Cycles' depth of field "
-              "(focused at %g m)." % (r["focus_distance"], r["focus_distance"]), "",
+    lines += ["",
+              "Left: focused at %g m; middle: focused on the far wall; right: Cycles' depth of "
+              "field (focused at %g m)." % (r["focus_distance"], r["focus_distance"]), "",
               "![refocused](pictures/refocus.png)", "",
               "## Video", "",
-              "A %g-degree orbit of %d frames at %s, rendered and encoded to H.264: %.1f ms per frame (%.1f s in "
-              "all, with the program's start)." % (r["video"]["arc"], r["video"]["frames"], r["video"]["size"],
-                                                   r["video"]["ms_per_frame"] or 0.0, r["video"]["seconds"]), "",
+              "A %g-degree orbit of %d frames at %s, rendered and encoded to H.264: %.1f ms per "
+              "frame (%.1f s in "
+              "all, with the program's start)." % (r["video"]["arc"], r["video"]["frames"],
+                                                   r["video"]["size"],
+                                                   r["video"]["ms_per_frame"] or 0.0,
+                                                   r["video"]["seconds"]), "",
               "![video frames](pictures/orbit_strip.png)", ""]
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(lines))
