@@ -17,7 +17,7 @@ import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
                        StringProperty)
 
-from . import blender_scene, budget, geometry, limits, programs
+from . import blender_cameras, blender_scene, budget, geometry, limits, programs
 from .budget_session import BudgetCapture
 from .capture_session import Capture
 from .errors import CaptureError
@@ -112,7 +112,7 @@ def _program(context, name):
 
 def _start_player(op, context, packed):
     """Opens the player on packed, from the scene camera's view when there is one."""
-    view = blender_scene.scene_camera_view(context.scene)
+    view = blender_cameras.scene_camera_view(context.scene)
     views_json = None
     if view is not None:
         views_json = os.path.join(os.path.dirname(packed), "scene_camera.json")

@@ -14,8 +14,8 @@ import time
 
 import bpy
 
-from . import (blender_scene, exr, exr_writer, geometry, integrity, manifest, render, tiled_camera,
-               tiled_views)
+from . import (blender_cameras, blender_scene, exr, exr_writer, geometry, integrity, manifest,
+               render, tiled_camera, tiled_views)
 from .depth import ray_factor_grid, to_ray_depth
 from .errors import CaptureError, DiskFullError
 from .timing import format_eta, parse_blender_time
@@ -64,12 +64,12 @@ class Capture:
                                                st.face_samples_mode)
         # the artist's camera and frame, for the player to start from (before the capture's
         # own camera and resolution replace them)
-        scene_camera = blender_scene.scene_camera_view(sc)
+        scene_camera = blender_cameras.scene_camera_view(sc)
         # given back by finish(): a capture from the artist's open file leaves it as it was
         self.saved_settings = blender_scene.snapshot_render_settings(sc)
         denoising = blender_scene.apply_render_settings(sc, self.W, self.W, st.samples,
                                                         st.denoise, st.seed)
-        self.cam = blender_scene.make_camera(sc)
+        self.cam = blender_cameras.make_camera(sc)
         size = 2.0 * max(self.box["half_extents"])
         self.clip_start = max(1e-6, 1e-4 * self.box["margin"])
         self.clip_end = 1e3 * size
@@ -201,7 +201,7 @@ class Capture:
         t0 = time.time()
         tmp = os.path.join(self.outdir, ".blender_env_%d.exr" % os.getpid())
         try:
-            with blender_scene.environment_render(sc, self.box["center"], w):
+            with blender_cameras.environment_render(sc, self.box["center"], w):
                 render.render_to_exr(sc, tmp, self.settings.quiet)
             rgba, _, meta = exr.read_render(tmp, depth=False)
         finally:
@@ -226,7 +226,7 @@ class Capture:
     def render_view(self, v):
         sc = self.scene
         p = geometry.view_camera(self.box, self.grids, v["m"], v["i"], v["j"], v["n"])
-        blender_scene.set_view_camera(sc, self.cam, p, self.clip_start, self.clip_end)
+        blender_cameras.set_view_camera(sc, self.cam, p, self.clip_start, self.clip_end)
         t0 = time.time()
         render.render_to_exr(sc, self.tmp_blender, self.settings.quiet)
         t1 = time.time()
@@ -402,7 +402,7 @@ class Capture:
             self.tiled = None
         if self.cam is not None:
             blender_scene.restore_render_settings(self.scene, self.saved_settings)
-            blender_scene.remove_camera_object(self.cam)
+            blender_cameras.remove_camera_object(self.cam)
             self.cam = None
         # a view file replaced since it was recorded (another process on the same folder
         # rendered it too) is recorded again from the file there, read back whole

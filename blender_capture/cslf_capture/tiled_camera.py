@@ -11,7 +11,7 @@ import tempfile
 import bpy
 import mathutils
 
-from . import blender_scene
+from . import blender_cameras
 from .tiled_views import (INT_PARAMS, NAME, SHADER, VECTOR_PARAMS, batch_params, guard_pixels,
                           split_tiles)
 
@@ -65,7 +65,7 @@ class TiledCamera:
         self.scene, self.box, self.grids, self.W = scene, box, grids, int(W)
         c = scene.cycles
         self.gap = guard_pixels(c.pixel_filter_type, c.filter_width)
-        obj = blender_scene.camera_object(scene, NAME, "CUSTOM")
+        obj = blender_cameras.camera_object(scene, NAME, "CUSTOM")
         cam = obj.data
         cam.clip_start = clip_start
         cam.clip_end = clip_end

@@ -11,7 +11,7 @@ import time
 
 import bpy
 
-from . import blender_scene, exr, exr_writer, manifest, render
+from . import blender_cameras, blender_scene, exr, exr_writer, manifest, render
 from .depth import to_ray_depth, truth_factor_grid
 from .errors import CaptureError
 from .timing import parse_blender_time
@@ -52,13 +52,13 @@ def render_truth(scene, views_path, outdir, samples=None, denoise="off", seed=No
     os.makedirs(outdir, exist_ok=True)
     w0, h0 = int(views[0]["width"]), int(views[0]["height"])
     denoising = blender_scene.apply_render_settings(scene, w0, h0, samples, denoise, seed)
-    cam = blender_scene.make_camera(scene, "cslf_truth_camera")
+    cam = blender_cameras.make_camera(scene, "cslf_truth_camera")
     tmp = os.path.join(outdir, ".blender_%d.exr" % os.getpid())
     out = []
     t_all = time.time()
     for k, view in enumerate(views):
-        w, h = blender_scene.set_truth_camera(scene, cam, view, aperture=aperture,
-                                              focus_distance=focus_distance)
+        w, h = blender_cameras.set_truth_camera(scene, cam, view, aperture=aperture,
+                                                focus_distance=focus_distance)
         if (w, h) != (scene.render.resolution_x, scene.render.resolution_y):
             scene.render.resolution_x, scene.render.resolution_y = w, h
         t0 = time.time()

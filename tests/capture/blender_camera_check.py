@@ -12,12 +12,12 @@ from mathutils import Vector
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "blender_capture"))
-from cslf_capture import blender_scene, geometry as g  # noqa: E402
+from cslf_capture import blender_cameras, geometry as g  # noqa: E402
 
 
 def check(scene, cam, box, N, m, i, j, n, W):
     p = g.view_camera(box, N, m, i, j, n)
-    blender_scene.set_view_camera(scene, cam, p, 1e-6, 1e4)
+    blender_cameras.set_view_camera(scene, cam, p, 1e-6, 1e4)
     dg = bpy.context.evaluated_depsgraph_get()
     dg.update()
     worst = 0.0
@@ -51,7 +51,7 @@ def main():
     scene = bpy.context.scene
     scene.render.resolution_x = scene.render.resolution_y = 16
     scene.render.resolution_percentage = 100
-    cam = blender_scene.make_camera(scene)
+    cam = blender_cameras.make_camera(scene)
     bad = 0
     cases = []
     for box in ({"center": (0.3, -0.1, 0.2), "half_extents": (1.0, 1.0, 1.0)},

@@ -14,8 +14,8 @@ PACKAGE = os.path.join(HERE, "..", "..", "blender_capture", "cslf_capture")
 BPY_FREE = ("budget", "depth", "errors", "exr", "exr_writer", "geometry", "integrity", "limits",
             "manifest", "programs", "settings", "tiled_views", "timing")
 # the Blender part: scene, capture session, budget session, truth renders, the add-on
-BLENDER_PART = ("addon", "blender_scene", "budget_session", "capture_session", "render",
-                "tiled_camera", "truth")
+BLENDER_PART = ("addon", "blender_cameras", "blender_scene", "budget_session", "capture_session",
+                "render", "tiled_camera", "truth")
 
 
 def import_without_bpy(module):
