@@ -1,7 +1,9 @@
 """cslf capture: render the views of a cube surface light field with Cycles.
 
 A Blender add-on (Render properties > cslf Capture) and a library used by
-blender_capture/capture_cli.py. geometry.py and manifest.py never import bpy.
+blender_capture/capture_cli.py. Its bpy-free part (settings, limits, geometry, manifest, EXRs,
+...) and its Blender part (scene, cameras, capture session, truth, add-on) are listed in
+blender_capture/README.md.
 """
 
 bl_info = {
