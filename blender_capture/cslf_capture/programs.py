@@ -10,6 +10,8 @@ import os
 import shutil
 import subprocess
 
+from .errors import CaptureError
+
 PACK = "cslf-pack"
 PLAY = "cslf-play"
 PACKED_NAME = "light_field.cslf"  # the packed file, inside the capture folder
@@ -17,7 +19,7 @@ CODECS = ("bc1", "rgba8", "rgba16f")
 DEPTHS = ("auto", "full", "half", "quarter", "none")
 
 
-class ProgramError(Exception):
+class ProgramError(CaptureError):
     pass
 
 
