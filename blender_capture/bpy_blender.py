@@ -57,6 +57,10 @@ def run_command(args):
 
 
 def main(argv):
+    # Blender puts no script's folder on sys.path; this one's would shadow the add-ons Blender
+    # enables (the checkout's cslf_capture over the one in the add-on folder)
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path[:] = [p for p in sys.path if os.path.abspath(p or os.curdir) != here]
     import bpy
 
     own = argv[:argv.index("--")] if "--" in argv else argv

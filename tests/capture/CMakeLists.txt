@@ -75,9 +75,17 @@ if(DEFINED ENV{CSLF_BPY_HOME})
 endif()
 set(_engines debian)
 set(_engine_debian "${CSLF_BLENDER}")
+# The module's interpreter runs this checkout's bpy_blender.py (not the one the virtual
+# environment's own `blender` wrapper names: several checkouts may share it, CSLF_BPY_HOME).
 foreach(version 4.5 5.0)
   list(APPEND _engines bpy-${version})
-  set(_engine_bpy-${version} "${_bpy_home}/bpy-${version}/bin/blender")
+  set(_engine_bpy-${version} "${CMAKE_CURRENT_BINARY_DIR}/blender-bpy-${version}")
+  file(WRITE "${_engine_bpy-${version}}"
+       "#!/bin/sh\n"
+       "[ -x '${_bpy_home}/bpy-${version}/bin/python' ] || exit 77  # not installed\n"
+       "exec '${_bpy_home}/bpy-${version}/bin/python' '${CMAKE_SOURCE_DIR}/blender_capture/bpy_blender.py' \"$@\"\n")
+  file(CHMOD "${_engine_bpy-${version}}" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+       GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 endforeach()
 # MODULE.Group: the test file (one per concept) and its group; ctest names the test after the
 # group (capture.debian.marker, ...).
