@@ -51,6 +51,10 @@ pkg_check_modules(libsquish REQUIRED libsquish)
 pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO)
 # shaders/shared/ holds the math written once for the CPU and the GPU (its README).
 target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/shaders)
+# cslf/limits.h, generated from limits.json (the limits the capture's Python reads too)
+include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
+cslf_generate_limits_header(${CMAKE_CURRENT_SOURCE_DIR}/limits.json ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_include_directories(cslf PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(cslf
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OpenImageIO PkgConfig::OpenColorIO ${libsquish_LINK_LIBRARIES}
