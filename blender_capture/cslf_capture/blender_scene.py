@@ -10,6 +10,7 @@ import numpy as np
 
 from . import geometry
 from . import manifest
+from . import ocio_identity
 from .manifest import DENOISE_MODES
 
 GEOMETRY_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME"}
@@ -156,6 +157,20 @@ def ocio_config_path():
     return os.path.abspath(os.path.join(datafiles, "colormanagement", "config.ocio"))
 
 
+def _build_hash():
+    h = bpy.app.build_hash
+    return h.decode() if isinstance(h, bytes) else str(h)
+
+
+def _config_identity(config):
+    """The config's name, description and profile version as the manifest keeps them."""
+    if not os.path.isfile(config):
+        return {}
+    ident = ocio_identity.config_identity(config)
+    return {"ocio_config_name": ident["name"], "ocio_config_description": ident["description"],
+            "ocio_profile_version": ident["profile_version"]}
+
+
 def colour_settings(scene):
     """The scene's colour management as Blender shows the render, and which config defines
     its names: the player applies the same view transform (docs/capture.md)."""
@@ -167,7 +182,9 @@ def colour_settings(scene):
             "working_space": working_space(),
             "ocio_config": config,
             "ocio_config_sha256": manifest.sha256_file(config) if os.path.isfile(config) else None,
+            **_config_identity(config),
             "blender_version": bpy.app.version_string,
+            "blender_build": manifest.blender_build(bpy.app.version_string, _build_hash()),
             "note": "EXR views are scene-linear; the view transform is not applied"}
 
 

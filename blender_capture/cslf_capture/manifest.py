@@ -269,7 +269,9 @@ def settings_of(man):
         # setting) fixes the config, and captures older than these fields resume
         cm = s["render"].get("colour_management")
         if isinstance(cm, dict):
-            for k in ("ocio_config", "ocio_config_sha256", "blender_version"):
+            for k in ("ocio_config", "ocio_config_sha256", "ocio_config_name",
+                      "ocio_config_description", "ocio_profile_version", "blender_version",
+                      "blender_build"):
                 cm.pop(k, None)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):

@@ -18,6 +18,9 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.budget
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
            WORKING_DIRECTORY ${_dir})
+  add_test(NAME capture.unit.ocio_identity
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_ocio_identity
+           WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.tiled
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
            WORKING_DIRECTORY ${_dir})
@@ -28,6 +31,7 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/__init__.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/geometry.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/manifest.py
+                   ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/ocio_identity.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/budget.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/blender_scene.py
                    ${CMAKE_SOURCE_DIR}/blender_capture/cslf_capture/render.py
@@ -41,6 +45,7 @@ if(CSLF_CAPTURE_PYTHON)
                    ${CMAKE_SOURCE_DIR}/examples/glossy_scene.py
                    ${CMAKE_SOURCE_DIR}/examples/open_scene.py)
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
+                       capture.unit.ocio_identity
                        capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 60)
