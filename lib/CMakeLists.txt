@@ -9,6 +9,7 @@ add_library(cslf
   src/colour_choice.cpp
   src/colour_encoding.cpp
   src/depth_correction.cpp
+  src/display_lut.cpp
   src/display_transform.cpp
   src/edge_aware.cpp
   src/environment_map.cpp

@@ -15,6 +15,8 @@ set(shader_files
   ${PROJECT_SOURCE_DIR}/shaders/depth_correction.glsl
   ${PROJECT_SOURCE_DIR}/shaders/edge_aware.glsl
   ${PROJECT_SOURCE_DIR}/shaders/lens_average.frag
+  ${PROJECT_SOURCE_DIR}/shaders/display_lut.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/display_ocio.glsl
   ${PROJECT_SOURCE_DIR}/shaders/display_transform.frag)
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 add_custom_command(
@@ -29,6 +31,7 @@ add_library(cslf_gl STATIC
   display_pass.cpp
   egl_context.cpp
   gl_program.cpp
+  gpu_display_lut.cpp
   gpu_environment.cpp
   gpu_light_field.cpp
   light_field_renderer.cpp

@@ -1,6 +1,5 @@
 #include "display_pass.h"
 
-#include <cmath>
 #include <string>
 
 #include "cslf/error.h"
@@ -10,8 +9,9 @@ namespace cslf {
 
 namespace {
 
-// One OCIO table as a GL texture: 1D, a 1D table wrapped into 2D, or a 3D cube; float texels.
-GLuint uploadLut(const DisplayLut& lut) {
+// One OpenColorIO table as a GL texture: 1D, a 1D table wrapped into 2D, or a 3D cube; float
+// texels.
+GLuint uploadLut(const OcioLut& lut) {
     const GLenum target = lut.dimensions == 3   ? GL_TEXTURE_3D
                           : lut.dimensions == 2 ? GL_TEXTURE_2D
                                                 : GL_TEXTURE_1D;
@@ -42,18 +42,22 @@ GLuint uploadLut(const DisplayLut& lut) {
 
 }  // namespace
 
-DisplayPass::DisplayPass(const DisplayTransform& transform)
-    : transform_(transform), exposureScale_(transform.exposureScale()) {
-    const DisplayShader shader = transform.gpuShader("cslfDisplay");
-    program_ =
-        std::make_unique<GlProgram>(backgroundVertexSource(), displayFragmentSource(shader.glsl));
-    program_->use();
-    glUniform1i(program_->uniform("uScene"), 0);
-    for (std::size_t k = 0; k < shader.luts.size(); ++k) {
-        luts_.push_back(uploadLut(shader.luts[k]));
-        lutUnits_.push_back(GLint(k + 1));  // unit 0 is the scene
-        glUniform1i(program_->uniform(shader.luts[k].sampler.c_str()), lutUnits_.back());
+DisplayPass::DisplayPass(const DisplayTransform& transform) : lut_(transform) {
+    if (lut_.inShader()) {
+        program_ = std::make_unique<GlProgram>(backgroundVertexSource(), displayFragmentSource());
+        program_->use();
+    } else {
+        const OcioShader shader = transform.ocioShader("cslfOcio");
+        program_ = std::make_unique<GlProgram>(backgroundVertexSource(),
+                                               displayOcioFragmentSource(shader.glsl));
+        program_->use();
+        for (std::size_t k = 0; k < shader.luts.size(); ++k) {
+            ocioLuts_.push_back(uploadLut(shader.luts[k]));
+            // unit 0 is the scene
+            glUniform1i(program_->uniform(shader.luts[k].sampler.c_str()), GLint(k + 1));
+        }
     }
+    glUniform1i(program_->uniform("uScene"), 0);
     glCreateVertexArrays(1, &vertexArray_);
 }
 
@@ -61,7 +65,7 @@ DisplayPass::~DisplayPass() {
     glDeleteVertexArrays(1, &vertexArray_);
     glDeleteFramebuffers(1, &framebuffer_);
     glDeleteTextures(1, &scene_);
-    glDeleteTextures(GLsizei(luts_.size()), luts_.data());
+    glDeleteTextures(GLsizei(ocioLuts_.size()), ocioLuts_.data());
 }
 
 void DisplayPass::bindScene(int width, int height) {
@@ -92,11 +96,15 @@ void DisplayPass::resolve(GLuint target) const {
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
     program_->use();
-    glUniform1f(program_->uniform("uExposureScale"), exposureScale_);
-    glBindTextureUnit(0, scene_);
-    for (std::size_t k = 0; k < luts_.size(); ++k) {
-        glBindTextureUnit(GLuint(lutUnits_[k]), luts_[k]);
+    if (lut_.inShader()) {
+        lut_.bind(*program_);
+    } else {
+        glUniform1f(program_->uniform("uExposureScale"), lut_.exposureScale());
+        for (std::size_t k = 0; k < ocioLuts_.size(); ++k) {
+            glBindTextureUnit(GLuint(k + 1), ocioLuts_[k]);
+        }
     }
+    glBindTextureUnit(0, scene_);
     glBindVertexArray(vertexArray_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindTextureUnit(0, 0);  // the next frame renders into it: no texture bound and attached

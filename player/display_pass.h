@@ -1,10 +1,14 @@
-// The view transform on the GPU: the light field is drawn into a scene-linear float frame,
-// which one full-screen pass takes through OpenColorIO's shader and LUTs (shaders/
-// display_transform.frag) into the display's framebuffer. Exposure is a uniform: the slider
-// needs no new shader; another view, look or gamma does (a new DisplayPass).
+// The view transform on the GPU (player/gpu_display_lut.h: OpenColorIO's processor baked into
+// one 3D table). A plain frame applies it inside its own shaders (lut(), passed to
+// LightFieldRenderer::draw); a frame that is a mean or composite of scene-linear passes (depth
+// of field, stereo) is drawn into this pass's float frame and resolved by one full-screen pass
+// (shaders/display_transform.frag) into the display's framebuffer, so that the transform comes
+// after the averaging. A transform the table cannot follow (lut().inShader() false: False
+// Color) takes every frame through this pass, with OpenColorIO's own GLSL and LUTs. Exposure is
+// a uniform: the slider needs no new table; another view, look or gamma does (a new
+// DisplayPass).
 #pragma once
 
-#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -12,18 +16,20 @@
 
 #include "cslf/display_transform.h"
 #include "gl_program.h"
+#include "gpu_display_lut.h"
 
 namespace cslf {
 
 class DisplayPass {
 public:
-    explicit DisplayPass(const DisplayTransform& transform);  // compiles, uploads the LUTs
+    explicit DisplayPass(const DisplayTransform& transform);  // bakes, compiles, uploads
     ~DisplayPass();
     DisplayPass(const DisplayPass&) = delete;
     DisplayPass& operator=(const DisplayPass&) = delete;
 
-    const DisplayTransform& transform() const { return transform_; }
-    void setExposure(float stops) { exposureScale_ = std::exp2(stops); }
+    const DisplayTransform& transform() const { return lut_.transform(); }
+    const GpuDisplayLut& lut() const { return lut_; }
+    void setExposure(float stops) { lut_.setExposure(stops); }
 
     // Binds the scene-linear frame, width x height (made or resized here), to draw into.
     void bindScene(int width, int height);
@@ -32,11 +38,9 @@ public:
     void resolve(GLuint target) const;
 
 private:
-    DisplayTransform transform_;
+    GpuDisplayLut lut_;
     std::unique_ptr<GlProgram> program_;
-    std::vector<GLuint> luts_;
-    std::vector<GLint> lutUnits_;
-    float exposureScale_ = 1.0f;
+    std::vector<GLuint> ocioLuts_;  // OpenColorIO's tables, when not lut_.inShader()
     GLuint framebuffer_ = 0, scene_ = 0, vertexArray_ = 0;
     int width_ = 0, height_ = 0;
 };

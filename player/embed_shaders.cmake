@@ -37,8 +37,15 @@ std::string lensAverageFragmentSource() {
     return std::string(\"#version 450 core\\n\") + k_lens_average_frag;
 }
 
-std::string displayFragmentSource(const std::string& ocioFunctions) {
-    return std::string(\"#version 450 core\\n\") + ocioFunctions + k_display_transform_frag;
+std::string displayFragmentSource() {
+    return std::string(\"#version 450 core\\n\") + k_display_lut_glsl + k_display_transform_frag;
+}
+
+std::string displayLutSource() { return k_display_lut_glsl; }
+
+std::string displayOcioFragmentSource(const std::string& ocioFunctions) {
+    return std::string(\"#version 450 core\\n\") + ocioFunctions + k_display_ocio_glsl +
+           k_display_transform_frag;
 }
 
 }  // namespace cslf\n")

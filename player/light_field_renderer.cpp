@@ -47,17 +47,18 @@ LightFieldRenderer::~LightFieldRenderer() {
 
 const GlProgram& LightFieldRenderer::program(Interp mode, GpuLayout layout, bool sparse,
                                             bool environment, bool uniformGrid, bool bc4Depth,
-                                            bool log2Codes) {
+                                            bool log2Codes, bool display) {
     const int m = static_cast<int>(mode);
     const bool volume = layout == GpuLayout::Volume;
     bc4Depth = bc4Depth && needsDepth(mode);  // the other modes do not read depth: one program
     std::unique_ptr<GlProgram>& p =
         programs_[m][volume ? 1 : 0][sparse ? 1 : 0][environment ? 1 : 0][uniformGrid ? 1 : 0]
-                 [bc4Depth ? 1 : 0][log2Codes ? 1 : 0];
+                 [bc4Depth ? 1 : 0][log2Codes ? 1 : 0][display ? 1 : 0];
     if (!p) {
+        const std::string linear = lightFieldFragmentSource(m, volume, sparse, environment,
+                                                            uniformGrid, bc4Depth, log2Codes);
         p = std::make_unique<GlProgram>(lightFieldVertexSource(),
-                                        lightFieldFragmentSource(m, volume, sparse, environment,
-                                                                 uniformGrid, bc4Depth, log2Codes));
+                                        display ? GpuDisplayLut::wrap(linear) : linear);
     }
     return *p;
 }
@@ -80,17 +81,21 @@ void setRayUniforms(const GlProgram& prog, const Camera& camera, glm::ivec2 orig
 
 }  // namespace
 
-const GlProgram& LightFieldRenderer::backgroundProgram() {
-    if (!backgroundProgram_) {
-        backgroundProgram_ = std::make_unique<GlProgram>(backgroundVertexSource(), backgroundFragmentSource());
+const GlProgram& LightFieldRenderer::backgroundProgram(bool display) {
+    std::unique_ptr<GlProgram>& p = backgroundPrograms_[display ? 1 : 0];
+    if (!p) {
+        const std::string linear = backgroundFragmentSource();
+        p = std::make_unique<GlProgram>(backgroundVertexSource(),
+                                        display ? GpuDisplayLut::wrap(linear) : linear);
     }
-    return *backgroundProgram_;
+    return *p;
 }
 
 void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironment& environment,
-                                         glm::ivec2 origin) {
-    const GlProgram& prog = backgroundProgram();
+                                         glm::ivec2 origin, const GpuDisplayLut* display) {
+    const GlProgram& prog = backgroundProgram(display != nullptr);
     prog.use();
+    if (display) display->bind(prog);
     setRayUniforms(prog, camera, origin);
     glUniform1i(prog.uniform("uEnvironment"), GpuEnvironment::kTextureUnit);
     environment.bind();
@@ -102,14 +107,16 @@ void LightFieldRenderer::drawEnvironment(const Camera& camera, const GpuEnvironm
 }
 
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
-                              const GpuBackground& world, glm::ivec2 origin) {
+                              const GpuBackground& world, glm::ivec2 origin,
+                              const GpuDisplayLut* display) {
     glViewport(origin.x, origin.y, camera.width, camera.height);
     if (world.environment) {
-        drawEnvironment(camera, *world.environment, origin);
+        drawEnvironment(camera, *world.environment, origin, display);
     } else {  // the clear kept to the viewport: the other eye may be beside it
         glScissor(origin.x, origin.y, camera.width, camera.height);
         glEnable(GL_SCISSOR_TEST);
-        glClearColor(world.colour.r, world.colour.g, world.colour.b, 0.0f);
+        const glm::vec3 clear = display ? display->shown(world.colour) : world.colour;
+        glClearColor(clear.r, clear.g, clear.b, 0.0f);
         glClear(GL_COLOR_BUFFER_BIT);
         glDisable(GL_SCISSOR_TEST);
     }
@@ -126,8 +133,10 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     const GlProgram& prog = program(mode, lf.layout(), lf.sparse(), world.environment != nullptr,
-                                    lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes());
+                                    lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes(),
+                                    display != nullptr);
     prog.use();
+    if (display) display->bind(prog);
     const glm::mat4 viewProjection = boxLocalViewProjection(camera, lf.box());
     glUniformMatrix4fv(prog.uniform("uViewProjection"), 1, GL_FALSE, &viewProjection[0][0]);
     const glm::vec3 half(lf.box().halfExtents);
@@ -183,16 +192,18 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
                                         DisplayPass* display) {
     GLint target = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+    const GpuDisplayLut* inShader = display && display->lut().inShader() ? &display->lut() : nullptr;
+    DisplayPass* pass = display && !inShader ? display : nullptr;
     // Compiled on first use: not part of a frame.
     program(mode, lf.layout(), lf.sparse(), world.environment != nullptr, lf.resolution().uniform(),
-            lf.bc4Depth(), lf.log2Codes());
-    if (world.environment) backgroundProgram();
+            lf.bc4Depth(), lf.log2Codes(), inShader != nullptr);
+    if (world.environment) backgroundProgram(inShader != nullptr);
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
-    if (display) display->bindScene(camera.width, camera.height);
-    const bool drawn = draw(lf, camera, mode, world);
-    if (display) display->resolve(GLuint(target));
+    if (pass) pass->bindScene(camera.width, camera.height);
+    const bool drawn = draw(lf, camera, mode, world, glm::ivec2(0), inShader);
+    if (pass) pass->resolve(GLuint(target));
     glEndQuery(GL_TIME_ELAPSED);
     glFinish();
     const auto end = std::chrono::steady_clock::now();

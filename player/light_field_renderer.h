@@ -12,6 +12,7 @@
 #include "cslf/interpolation.h"
 #include "display_pass.h"
 #include "gl_program.h"
+#include "gpu_display_lut.h"
 #include "gpu_environment.h"
 #include "gpu_light_field.h"
 
@@ -33,24 +34,27 @@ public:
     // one eye of a stereo pair shares the window with the other): the world first (cleared
     // to its colour, or the environment map drawn), then the box. Returns false, drawing only
     // the world, if the eye is inside the box. Throws Error for a depth-corrected mode on a
-    // light field without depth.
+    // light field without depth. With `display`, every pixel goes through that view transform
+    // in the same shaders (display-referred out); without, scene-linear.
     bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world,
-              glm::ivec2 origin = glm::ivec2(0));
-    // draw() with glFinish and a timer query around it; with `display`, draws into its
-    // scene-linear frame and resolves through the view transform into the bound framebuffer.
+              glm::ivec2 origin = glm::ivec2(0), const GpuDisplayLut* display = nullptr);
+    // draw() with glFinish and a timer query around it; with `display`, through its view
+    // transform: inside the shaders where its table may be used, else through its pass.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
                         const GpuBackground& world, bool* eyeInside = nullptr,
                         DisplayPass* display = nullptr);
 
 private:
     // One program per (mode, layout, sparse, environment, uniform grid, bc4 depth, log2
-    // codes), compiled on first use.
+    // codes, view transform), compiled on first use.
     const GlProgram& program(Interp mode, GpuLayout layout, bool sparse, bool environment, bool uniformGrid,
-                             bool bc4Depth, bool log2Codes);
-    const GlProgram& backgroundProgram();  // the environment pass, compiled on first use
-    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin);
-    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2][2];
-    std::unique_ptr<GlProgram> backgroundProgram_;
+                             bool bc4Depth, bool log2Codes, bool display = false);
+    // the environment pass (scene-linear or through the view transform), compiled on first use
+    const GlProgram& backgroundProgram(bool display = false);
+    void drawEnvironment(const Camera& camera, const GpuEnvironment& environment, glm::ivec2 origin,
+                         const GpuDisplayLut* display);
+    std::unique_ptr<GlProgram> programs_[kInterpCount][2][2][2][2][2][2][2];
+    std::unique_ptr<GlProgram> backgroundPrograms_[2];
     GLuint vertexArray_ = 0;
     GLuint timerQuery_ = 0;
 };
@@ -58,7 +62,7 @@ private:
 // An off-screen framebuffer to render into and read back: 32-bit float RGBA keeps the
 // scene-linear values for EXR files and tests; Display is 8-bit sRGB, as a window shows it,
 // and is what frame times are measured on; Encoded is 8-bit taking values as they come, the
-// view transform's display-referred output (DisplayPass).
+// view transform's display-referred output (GpuDisplayLut, DisplayPass).
 enum class TargetFormat { Float, Display, Encoded };
 
 class OffscreenTarget {

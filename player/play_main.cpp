@@ -416,8 +416,13 @@ int run(const Options& o) {
             timer.begin();
             bool drawn = false;
             GLuint frameTarget = 0;  // the window, or the view transform's scene-linear frame
-            if (colour->pass) {
-                colour->pass->setExposure(exposure);
+            // a mean (depth of field) or a pair of eyes is transformed after it is made, by
+            // the pass (as is every frame of a transform the table cannot follow); a plain
+            // frame inside its own shaders
+            const bool averaged = (dof && !stereoLayout && lens.apertureRadius > 0.0) || stereoLayout ||
+                                  (colour->pass && !colour->pass->lut().inShader());
+            if (colour->pass) colour->pass->setExposure(exposure);
+            if (colour->pass && averaged) {
                 colour->pass->bindScene(fbWidth, fbHeight);
                 GLint bound = 0;
                 glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
@@ -432,9 +437,11 @@ int run(const Options& o) {
                 stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
             } else {
-                drawn = renderer.draw(lf, camera, mode, loaded->background);
+                if (colour->pass) glDisable(GL_FRAMEBUFFER_SRGB);  // display-referred out
+                drawn = renderer.draw(lf, camera, mode, loaded->background, glm::ivec2(0),
+                                      colour->pass && !averaged ? &colour->pass->lut() : nullptr);
             }
-            if (colour->pass) colour->pass->resolve(0);
+            if (colour->pass && averaged) colour->pass->resolve(0);
             timer.end();
             glDisable(GL_FRAMEBUFFER_SRGB);  // ImGui's colours are already display-referred
 

@@ -189,13 +189,15 @@ int run(const Options& o) {
     const auto renderPinhole = [&](const Camera& c, Interp mode) {
         Shot shot;
         if (renderer) {
-            // timed through the view transform's pass when there is one
-            OffscreenTarget display(c.width, c.height, displayPass ? TargetFormat::Encoded : TargetFormat::Display);
+            // timed through the view transform (inside the light field's shaders, or the
+            // pass of a transform its table cannot follow) when there is one
+            DisplayPass* pass = displayPass.get();
+            OffscreenTarget display(c.width, c.height, pass ? TargetFormat::Encoded : TargetFormat::Display);
             display.bind();
             const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
                                                        : GpuBackground(background.colour);
             for (int f = 0; f < o.frames; ++f) {
-                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside, displayPass.get());
+                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside, pass);
                 shot.wall.push_back(t.wallMs);
                 shot.gpu.push_back(t.gpuMs);
             }
@@ -203,11 +205,10 @@ int run(const Options& o) {
             linear.bind();
             renderer->draw(*gpuLf, c, mode, world);
             shot.image = linear.read();
-            if (displayPass) {  // the transform's float output, before 8-bit rounding
+            if (pass) {  // the transform's float output, before 8-bit rounding
                 OffscreenTarget encoded(c.width, c.height, TargetFormat::Float);
-                displayPass->bindScene(c.width, c.height);
-                renderer->draw(*gpuLf, c, mode, world);
-                displayPass->resolve(encoded.framebuffer());
+                encoded.bind();
+                renderer->drawTimed(*gpuLf, c, mode, world, nullptr, pass);
                 shot.shown = encoded.read();
             }
         } else {

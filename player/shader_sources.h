@@ -20,8 +20,12 @@ std::string backgroundFragmentSource();
 // Depth of field in the player: a full-screen copy (shaders/lens_average.frag), drawn with
 // backgroundVertexSource().
 std::string lensAverageFragmentSource();
-// The view transform pass (shaders/display_transform.frag) over OpenColorIO's GLSL, which
-// defines `vec4 cslfDisplay(vec4)` and its LUT samplers.
-std::string displayFragmentSource(const std::string& ocioFunctions);
+// The view transform pass (shaders/display_transform.frag) through the baked table of
+// shaders/display_lut.glsl; that file alone is what a program appends to apply it inside
+// (player/gpu_display_lut.h).
+std::string displayFragmentSource();
+std::string displayLutSource();
+// The same pass over OpenColorIO's GLSL, which defines `vec4 cslfOcio(vec4)` and its samplers.
+std::string displayOcioFragmentSource(const std::string& ocioFunctions);
 
 }  // namespace cslf

@@ -200,7 +200,7 @@ Image DisplayTransform::apply(const Image& linear) const {
     return out;
 }
 
-DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const {
+OcioShader DisplayTransform::ocioShader(const std::string& functionName) const {
     auto desc = OCIO::GpuShaderDesc::CreateShaderDesc();
     desc->setLanguage(OCIO::GPU_LANGUAGE_GLSL_4_0);
     desc->setFunctionName(functionName.c_str());
@@ -210,14 +210,14 @@ DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const
         throw Error("view transform '" + state_->settings.view + "' of " + state_->path.string() +
                     " has dynamic properties, which cslf's shader does not set");
     }
-    DisplayShader shader{desc->getShaderText(), {}};
+    OcioShader shader{desc->getShaderText(), {}};
     for (unsigned i = 0; i < desc->getNumTextures(); ++i) {
         const char *texture = nullptr, *sampler = nullptr;
         unsigned width = 0, height = 0;
         OCIO::GpuShaderDesc::TextureType channel{};
         OCIO::Interpolation interpolation{};
         desc->getTexture(i, texture, sampler, width, height, channel, interpolation);
-        DisplayLut lut;
+        OcioLut lut;
         lut.sampler = sampler;
         lut.dimensions = height > 1 ? 2 : 1;
         lut.width = int(width);
@@ -236,7 +236,7 @@ DisplayShader DisplayTransform::gpuShader(const std::string& functionName) const
         desc->get3DTexture(i, texture, sampler, edge, interpolation);
         // tetrahedral interpolation is OCIO's shader code over fetches at texel centres:
         // the sampler's own filtering would read 8 texels for each one it uses
-        DisplayLut lut;
+        OcioLut lut;
         lut.sampler = sampler;
         lut.dimensions = 3;
         lut.width = lut.height = lut.depth = int(edge);

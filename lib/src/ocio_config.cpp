@@ -38,9 +38,12 @@ std::vector<std::filesystem::path> blenderConfigCandidates(const std::filesystem
     if (!recorded.empty()) all.push_back(recorded);
     if (const char* env = std::getenv("OCIO"); env && *env) all.emplace_back(env);
     all.push_back(std::filesystem::path("/usr/share/blender") / kBlenderConfig);
-    for (const auto& p : venvConfigs(std::filesystem::path(CSLF_SOURCE_DIR) / ".venv")) {
-        all.push_back(p);
-    }
+    // the official builds where ./cslf installs them: $CSLF_BPY_HOME, else the checkout's .venv
+    const char* bpyHome = std::getenv("CSLF_BPY_HOME");
+    const std::filesystem::path venv = bpyHome && *bpyHome
+                                           ? std::filesystem::path(bpyHome)
+                                           : std::filesystem::path(CSLF_SOURCE_DIR) / ".venv";
+    for (const auto& p : venvConfigs(venv)) all.push_back(p);
     std::vector<std::filesystem::path> out;
     std::error_code ec;
     for (const auto& p : all) {

@@ -8,6 +8,7 @@ add_executable(cslf_core_tests
   stereo_test.cpp
   thin_lens_test.cpp
   depth_correction_test.cpp
+  display_lut_test.cpp
   display_transform_test.cpp
   edge_aware_test.cpp
   edge_aware_hard_cases_test.cpp

@@ -1,6 +1,8 @@
-// The view transform's GPU pass (OpenColorIO's GLSL and LUT textures) against its CPU processor
-// on the same scene-linear frame: Standard (built in), Filmic (Blender 3.4's config), AgX and
-// False Color (4.5's), with exposures that take the frame's values past 1 and far below it.
+// The view transform on the GPU (its baked table, inside the light field's shader and as the
+// full-screen pass) against OpenColorIO's CPU processor on the same scene-linear frame:
+// Standard (built in), Filmic (Blender 3.4's config), AgX and False Color (4.5's), with
+// exposures that take the frame's values past 1 and far below it.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -18,10 +20,16 @@
 namespace cslf {
 namespace {
 
-// OCIO's GPU path samples its 1D tables linearly and its 3D cube tetrahedrally in float, as the
-// CPU processor does in its own order: measured at most 4e-4 on llvmpipe, a tenth of a code of
-// an 8-bit display. The bound leaves room for a GPU's coarser texture filtering.
-constexpr double kDisplayTolerance = 2e-3;
+// The table inside the light field's shader, against the exact transform: the table's own
+// tolerance (tests/core/display_lut_test.cpp: 10 codes of an 8-bit display at most, at kinks)
+// and the texture filter's; against the table evaluated on the CPU (DisplayLut::lookup): the
+// filter's alone (half floats, llvmpipe's float weights). OpenColorIO's own GLSL, the pass of
+// a transform the table cannot follow (False Color), samples its 1D tables linearly and its
+// cube tetrahedrally in float, as the CPU processor does in its own order: measured at most
+// 4e-4 (a tenth of a code) on llvmpipe; the bound leaves room for a GPU's coarser filtering.
+constexpr double kExactCodes = 10.5;
+constexpr double kTableCodes = 0.5;
+constexpr double kOcioCodes = 0.5;
 
 class GpuVsCpuViewTransform : public ::testing::Test {
 protected:
@@ -41,6 +49,18 @@ Camera insideFrame() {
     return c;
 }
 
+double maxCodes(const Image& a, const Image& b) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.pixels.size(); ++k) {
+        for (int ch = 0; ch < 3; ++ch) {
+            const float x = std::clamp(a.pixels[k][ch], 0.0f, 1.0f);
+            const float y = std::clamp(b.pixels[k][ch], 0.0f, 1.0f);
+            worst = std::max(worst, 255.0 * std::abs(double(x) - double(y)));
+        }
+    }
+    return worst;
+}
+
 void expectAgreement(const ColourSettings& wanted,
                      const std::vector<std::filesystem::path>& configs) {
     const DisplayTransform transform = DisplayTransform::load(wanted, configs, !configs.empty());
@@ -53,31 +73,44 @@ void expectAgreement(const ColourSettings& wanted,
     const GpuBackground world(glm::vec3(0.05f, 0.1f, 0.2f));
     for (float exposure : {-4.0f, 0.0f, 3.0f, 6.0f}) {
         pass.setExposure(exposure);
-        OffscreenTarget linearTarget(c.width, c.height), shownTarget(c.width, c.height);
+        OffscreenTarget linearTarget(c.width, c.height), inShader(c.width, c.height),
+            resolved(c.width, c.height);
         linearTarget.bind();
         ASSERT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, world));
         const Image linear = linearTarget.read();
+        inShader.bind();
+        ASSERT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, world, glm::ivec2(0), &pass.lut()));
+        const Image gpu = inShader.read();
         pass.bindScene(c.width, c.height);
         ASSERT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, world));
-        pass.resolve(shownTarget.framebuffer());
-        const Image gpu = shownTarget.read();
+        pass.resolve(resolved.framebuffer());
+        const Image gpuPass = resolved.read();
         ColourSettings s = transform.settings();
         s.exposure = exposure;
         const Image cpu = transform.with(s).apply(linear);
-        double maxError = 0.0, brightest = 0.0, sum = 0.0;
-        for (std::size_t k = 0; k < gpu.pixels.size(); ++k) {
-            for (int ch = 0; ch < 3; ++ch) {
-                maxError =
-                    std::max(maxError, double(std::abs(gpu.pixels[k][ch] - cpu.pixels[k][ch])));
-                brightest = std::max(brightest, double(linear.pixels[k][ch]) * std::exp2(exposure));
-                sum += cpu.pixels[k][ch];
-            }
+        Image table = linear;
+        double brightest = 0.0;
+        for (std::size_t k = 0; k < linear.pixels.size(); ++k) {
+            const glm::vec3 v = glm::vec3(linear.pixels[k]) * std::exp2(exposure);
+            table.pixels[k] = glm::vec4(pass.lut().table().lookup(v), linear.pixels[k].a);
+            brightest = std::max(brightest, double(std::max(v.r, std::max(v.g, v.b))));
             EXPECT_EQ(gpu.pixels[k].a, linear.pixels[k].a);
         }
-        std::printf("%-12s %+.0f EV: brightest %.3g, mean shown %.3f, max |GPU - CPU| %.2e\n",
-                    s.view.c_str(), exposure, brightest, sum / (3.0 * double(gpu.pixels.size())),
-                    maxError);
-        EXPECT_LT(maxError, kDisplayTolerance) << s.view << " " << exposure;
+        if (!pass.lut().inShader()) {  // every frame through the pass, OCIO's own code
+            std::printf("%-12s %+.0f EV: brightest %.3g, OpenColorIO's GLSL pass: max |GPU - "
+                        "CPU| %.3f codes\n",
+                        s.view.c_str(), exposure, brightest, maxCodes(gpuPass, cpu));
+            EXPECT_LT(maxCodes(gpuPass, cpu), kOcioCodes) << s.view << " " << exposure;
+            continue;
+        }
+        const double exact = maxCodes(gpu, cpu), baked = maxCodes(gpu, table);
+        std::printf("%-12s %+.0f EV: brightest %.3g, max |GPU - CPU| %.2f codes (exact), %.2f "
+                    "(the table on the CPU), pass against in-shader %.2g\n",
+                    s.view.c_str(), exposure, brightest, exact, baked, maxCodes(gpu, gpuPass));
+        EXPECT_LT(exact, kExactCodes) << s.view << " " << exposure;
+        EXPECT_LT(baked, kTableCodes) << s.view << " " << exposure;
+        // the same function of the same values: the pass and the shader agree to rounding
+        EXPECT_LT(maxCodes(gpu, gpuPass), 1e-3) << s.view << " " << exposure;
         if (exposure == 6.0f) {
             EXPECT_GT(brightest, 16.0) << "the frame should reach Filmic's white";
         }

@@ -1,6 +1,7 @@
 // A Blender view transform as OpenColorIO builds it from a config: scene-linear Rec.709 in,
 // display-referred values out (docs/conventions.md, "Colour"). The CPU applies it through
-// OCIO's CPU processor; the GPU through the GLSL and LUTs this gives (player/display_pass.h).
+// OCIO's CPU processor; the GPU through one table baked from it (cslf/display_lut.h), or,
+// where such a table cannot follow it (False Color's bands), OCIO's own GLSL and LUTs.
 #pragma once
 
 #include <filesystem>
@@ -15,8 +16,8 @@
 
 namespace cslf {
 
-// One lookup table of the GPU shader, as OCIO's GpuShaderDesc hands it over.
-struct DisplayLut {
+// One lookup table of OCIO's GPU shader, as its GpuShaderDesc hands it over.
+struct OcioLut {
     std::string sampler;  // the GLSL sampler uniform's name
     int dimensions = 1;   // 1 (width values), 2 (a 1D table wrapped into width x height), 3
     int width = 0, height = 1, depth = 1;
@@ -26,9 +27,9 @@ struct DisplayLut {
 };
 
 // GLSL (version 4.x) declaring the LUT samplers and `vec4 NAME(vec4)`, and the LUTs' data.
-struct DisplayShader {
+struct OcioShader {
     std::string glsl;
-    std::vector<DisplayLut> luts;
+    std::vector<OcioLut> luts;
 };
 
 class DisplayTransform {
@@ -49,9 +50,9 @@ public:
     glm::vec3 apply(glm::vec3 linear) const;
     // Every pixel's RGB through apply(); alpha kept (coverage, or -1 for uncovered rays).
     Image apply(const Image& linear) const;
-    // The GPU's part: the transform without the exposure, which the shader applies as a scale
-    // 2^exposure from a uniform so that the slider needs no new shader.
-    DisplayShader gpuShader(const std::string& functionName) const;
+    // OCIO's own GPU code for the transform without the exposure (a uniform scale 2^exposure
+    // before it), for the transforms a baked table cannot follow (DisplayLut::faithful).
+    OcioShader ocioShader(const std::string& functionName) const;
     // Same settings and config as `other`, another view/look/exposure/gamma.
     DisplayTransform with(const ColourSettings& settings) const;
 

@@ -8,8 +8,8 @@
 namespace cslf {
 
 // The configs to try, best first: `recorded` (the capture's, may be empty), $OCIO, Debian's
-// Blender, then the official builds in the checkout's .venv/bpy-X.Y, newest first. Only
-// existing files are listed, each once.
+// Blender, then the official builds in $CSLF_BPY_HOME/bpy-X.Y (default: the checkout's .venv),
+// newest first. Only existing files are listed, each once.
 std::vector<std::filesystem::path> blenderConfigCandidates(const std::filesystem::path& recorded);
 
 }  // namespace cslf
