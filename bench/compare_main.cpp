@@ -8,7 +8,8 @@
 // depth and the share of background pixels where the image draws something (phantoms);
 // --error-pictures DIR writes DIR/<image>_error.png: reference | image | 4 x |difference|.
 // With a view transform (--view-transform, ..., docs/conventions.md "View transforms") each line
-// also gives display_psnr_db: the PSNR of both images through it, what the artist sees.
+// also gives display_psnr_db and display_ssim: PSNR and SSIM of both images through it, what
+// the artist sees.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -77,8 +78,10 @@ int main(int argc, char** argv) {
             std::string line = "{\"image\": \"" + file + "\", \"psnr_db\": " + number(cslf::psnr(im, ref, include)) +
                                ", \"ssim\": " + number(cslf::ssim(im, ref), "%.5f");
             if (refShown) {
-                const double d = cslf::displayPsnr(transform->apply(im), *refShown);
-                line += ", \"display_psnr_db\": " + number(d);
+                const cslf::Image shown = transform->apply(im);
+                line += ", \"display_psnr_db\": " + number(cslf::displayPsnr(shown, *refShown)) +
+                        ", \"display_ssim\": " +
+                        number(cslf::displaySsim(shown, *refShown), "%.5f");
             }
             if (depth) {
                 const cslf::ImageErrors e = cslf::measureErrors(im, ref, refDepth);

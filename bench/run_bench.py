@@ -484,20 +484,22 @@ def report(results, outdir):
              (r["machine"]["cpu"], r["machine"]["cores"], r["renderer"], r["command"], r["elapsed_s"]), "",
              "Error: PSNR and SSIM on sRGB display values (clamped, no tone mapping) against Cycles "
              "at %d samples per pixel, mean over %d novel views of %dx%d outside the box; "
-             "display dB: "
-             "PSNR through the scene's view transform (Filmic, AgX; the sRGB figure for Standard, "
+             "display dB and SSIM: "
+             "PSNR and SSIM through the scene's view transform (Filmic, AgX; the sRGB figures for "
+             "Standard, "
              "docs/conventions.md). Frame time: "
              "wall clock around the draw and glFinish, median of %d frames (the GPU timer, where cslf-render trusts it, is "
              "gpu_timer_ms in results.json; llvmpipe's is not)." %
              (r["truth_samples"], r["views"], r["view_size"], r["view_size"], r["frames"]), "",
              "## Error against speed", "",
-             "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM | GPU MiB "
-             "| Pareto |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| N | W | codec | layout | mode | frame ms | PSNR dB | display dB | SSIM "
+             "| display SSIM | GPU MiB | Pareto |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, p in sorted(enumerate(r["configurations"]), key=lambda ip: (ip[1]["N"], ip[1]["W"], ip[1]["codec"], ip[1]["layout"], MODES.index(ip[1]["mode"]))):
-        lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.2f | %.4f | %.1f | %s |" %
+        lines.append("| %d | %d | %s | %s | %s | %.2f | %.2f | %.2f | %.4f | %.4f | %.1f | %s |" %
                      (p["N"], p["W"], p["codec"], p["layout"], p["mode"], p["frame_ms"], p["psnr_db"],
-                      p.get("display_psnr_db", p["psnr_db"]), p["ssim"], p["gpu_bytes"] / 2 ** 20,
+                      p.get("display_psnr_db", p["psnr_db"]), p["ssim"],
+                      p.get("display_ssim", p["ssim"]), p["gpu_bytes"] / 2 ** 20,
                       "yes" if i in r["pareto"] else ""))
     lines += ["", "![error against speed](error_vs_speed.png)", "", "## Against path tracing", "",
               "| Cycles spp | s per frame | PSNR dB | SSIM |", "|---|---|---|---|"]
@@ -632,6 +634,7 @@ def main():
                          # through the file's view transform; without one it is the sRGB figure
                          "display_psnr_db":
                              mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
+                         "display_ssim": mean([x.get("display_ssim", x["ssim"]) for x in rs]),
                          "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)
                     by_layout.setdefault(mode, {})[layout] = p

@@ -361,8 +361,10 @@ int run(const Options& o) {
                 r["ssim"] = q;
                 if (truthShown) {  // what the artist sees, through the same transform
                     const double d = displayPsnr(shown, *truthShown);
-                    std::printf(", display-referred PSNR %.2f dB", d);
+                    const double e = displaySsim(shown, *truthShown);
+                    std::printf(", display-referred PSNR %.2f dB, SSIM %.4f", d, e);
                     r["display_psnr_db"] = d;
+                    r["display_ssim"] = e;
                 }
             }
             // Rays the light field does not cover (docs/conventions.md): how many, and the

@@ -40,14 +40,20 @@ double psnrOfMse(double mse) {
     return mse == 0.0 ? std::numeric_limits<double>::infinity() : -10.0 * std::log10(mse);
 }
 
-std::vector<double> luma(const Image& im) {
+// encode: of the sRGB-encoded (clamped) values; else of the display-referred values, clamped.
+std::vector<double> luma(const Image& im, bool encode) {
     std::vector<double> y(im.pixels.size());
     for (std::size_t k = 0; k < y.size(); ++k) {
         const glm::vec4& p = im.pixels[k];
-        y[k] = 0.2126 * srgbEncode(p.r) + 0.7152 * srgbEncode(p.g) + 0.0722 * srgbEncode(p.b);
+        const auto v = [&](float x) {
+            return encode ? double(srgbEncode(x)) : double(std::clamp(x, 0.0f, 1.0f));
+        };
+        y[k] = 0.2126 * v(p.r) + 0.7152 * v(p.g) + 0.0722 * v(p.b);
     }
     return y;
 }
+
+double ssimOfLuma(const Image& a, const Image& b, bool encode);
 }  // namespace
 
 double rmse(const Image& a, const Image& b) { return std::sqrt(meanSquaredError(a, b)); }
@@ -63,7 +69,12 @@ double psnr(const Image& a, const Image& b, const std::vector<bool>& include) {
     return psnrOfMse(meanSquaredError(a, b, &include));
 }
 
-double ssim(const Image& a, const Image& b) {
+double ssim(const Image& a, const Image& b) { return ssimOfLuma(a, b, true); }
+
+double displaySsim(const Image& a, const Image& b) { return ssimOfLuma(a, b, false); }
+
+namespace {
+double ssimOfLuma(const Image& a, const Image& b, bool encode) {
     requireSameSize(a, b);
     constexpr int kRadius = 5;
     if (a.width < 2 * kRadius + 1 || a.height < 2 * kRadius + 1) {
@@ -76,7 +87,7 @@ double ssim(const Image& a, const Image& b) {
         gsum += g[k + kRadius];
     }
     for (double& w : g) w /= gsum;
-    const std::vector<double> x = luma(a), y = luma(b);
+    const std::vector<double> x = luma(a, encode), y = luma(b, encode);
     const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
     double total = 0.0;
     int windows = 0;
@@ -102,6 +113,7 @@ double ssim(const Image& a, const Image& b) {
     }
     return total / windows;
 }
+}  // namespace
 
 std::vector<bool> objectMask(const Image& truth) {
     std::vector<bool> mask(truth.pixels.size());

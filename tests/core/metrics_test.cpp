@@ -55,6 +55,30 @@ TEST(Metrics, SsimOfAnInvertedPatternIsStronglyNegative) {
     EXPECT_GT(s, -0.9862);
 }
 
+TEST(Metrics, DisplaySsimTakesTheValuesAsTheyAreClamped) {
+    // Display-referred 0.4 and 0.6 (a view transform's output): the flat-image luminance term
+    // of those values themselves, not of their sRGB encodings; above 1 counts as 1.
+    Image a(20, 20, glm::vec4(glm::vec3(0.4f), 1.0f));
+    Image b(20, 20, glm::vec4(glm::vec3(0.6f), 1.0f));
+    const double c1 = 1e-4, expected = (2 * 0.4 * 0.6 + c1) / (0.16 + 0.36 + c1);
+    EXPECT_NEAR(displaySsim(a, b), expected, 1e-5);
+    Image white(20, 20, glm::vec4(1.0f)), brighter(20, 20, glm::vec4(glm::vec3(1.7f), 1.0f));
+    EXPECT_NEAR(displaySsim(white, brighter), 1.0, 1e-12);
+    // and the same structure term as ssim on the linear values those codes encode
+    Image c(24, 24), d(24, 24), cl(24, 24), dl(24, 24);
+    for (int y = 0; y < 24; ++y) {
+        for (int x = 0; x < 24; ++x) {
+            const float e = 0.2f + 0.02f * float((3 * x + 5 * y) % 17), f = 0.9f - 0.5f * e;
+            c.at(x, y) = glm::vec4(glm::vec3(e), 1.0f);
+            d.at(x, y) = glm::vec4(glm::vec3(f), 1.0f);
+            cl.at(x, y) = glm::vec4(glm::vec3(encodedAs(e)), 1.0f);
+            dl.at(x, y) = glm::vec4(glm::vec3(encodedAs(f)), 1.0f);
+        }
+    }
+    EXPECT_NEAR(displaySsim(c, d), ssim(cl, dl), 1e-5);
+    EXPECT_LT(displaySsim(c, d), 0.0);
+}
+
 // Where only some pixels count (the covered ones of a partial light field).
 TEST(Metrics, MaskedPsnrCountsOnlyTheIncludedPixels) {
     Image a(4, 4, glm::vec4(glm::vec3(encodedAs(0.5f)), 1.0f)), b = a;

@@ -22,6 +22,9 @@ double rmse(const Image& a, const Image& b);
 // the luma Y' = 0.2126 R' + 0.7152 G' + 0.0722 B' of the encoded values; windows that would
 // leave the image are skipped (the "valid" region).
 double ssim(const Image& a, const Image& b);
+// SSIM as above on the luma of images already display-referred (as displayPsnr), clamped to
+// [0, 1]: the structure the artist sees through the view transform.
+double displaySsim(const Image& a, const Image& b);
 
 // Where the error goes (issue 12). A truth is a Cycles render (`./cslf truth`): premultiplied
 // RGBA, alpha the coverage (0 where the camera ray meets nothing), and its Z channel, the ray
