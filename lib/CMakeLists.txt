@@ -22,6 +22,7 @@ add_library(cslf
   src/light_field_file.cpp
   src/metrics.cpp
   src/ocio_config.cpp
+  src/ocio_newer_config.cpp
   src/parallel.cpp
   src/progress_line.cpp
   src/reference_renderer.cpp

@@ -6,6 +6,7 @@
 #include <OpenColorIO/OpenColorIO.h>
 
 #include "cslf/error.h"
+#include "ocio_newer_config.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -108,7 +109,7 @@ DisplayTransform DisplayTransform::load(const ColourSettings& wanted,
     state->settings = wanted;
     for (const auto& path : configs) {
         try {
-            OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
+            OCIO::ConstConfigRcPtr config = loadOcioConfig(path, state->notes);
             if (const std::string why = missingName(*config, wanted); !why.empty()) {
                 state->notes.push_back(path.string() + ": " + why);
                 continue;

@@ -16,4 +16,6 @@ add_executable(cslf_core_tests
   sample_grid_test.cpp
 )
 target_link_libraries(cslf_core_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
+target_compile_definitions(cslf_core_tests PRIVATE
+                           CSLF_CORE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 gtest_discover_tests(cslf_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

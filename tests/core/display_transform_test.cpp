@@ -1,11 +1,15 @@
 // The view transforms through OpenColorIO on the CPU: Blender's own configs (Debian's 3.4 and
 // the official 4.5 in .venv; a test whose config is not on this machine is skipped, saying so),
 // the built-in Standard fallback, exposure and gamma, and the errors.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cslf/display_transform.h"
 #include "cslf/error.h"
@@ -115,16 +119,6 @@ TEST(DisplayTransform, AgXOfBlender45AndItsErrors) {
     }
 }
 
-TEST(DisplayTransform, AConfigNewerThanThisOpenColorIOIsSkippedSayingWhy) {
-    const std::filesystem::path config = officialConfig("5.0");
-    if (config.empty()) GTEST_SKIP() << "Blender 5.0's bpy module is not in .venv";
-    const DisplayTransform t = DisplayTransform::load(view("AgX"), {config}, false);
-    EXPECT_EQ(t.settings().view, "Standard");
-    ASSERT_EQ(t.notes().size(), 2u);
-    EXPECT_NE(t.notes()[0].find(config.string() + ": "), std::string::npos) << t.notes()[0];
-    EXPECT_NE(t.notes()[0].find("is version 2.4"), std::string::npos) << t.notes()[0];
-}
-
 TEST(DisplayTransform, AnImageKeepsItsAlpha) {
     const DisplayTransform t = DisplayTransform::load(view("Standard"), {}, false);
     Image linear(2, 1);
@@ -135,6 +129,46 @@ TEST(DisplayTransform, AnImageKeepsItsAlpha) {
     EXPECT_NEAR(shown.at(0, 0).g, 1.0f, 2e-6);
     EXPECT_EQ(shown.at(0, 0).a, 0.25f);
     EXPECT_EQ(shown.at(1, 0).a, -1.0f);
+}
+
+// Blender 5.0's config is profile 2.4, which OpenColorIO 2.1 refuses; read down-converted
+// (lib/src/ocio_newer_config.h), its views give what Blender 5.0.1 itself saves a render as
+// (tests/capture/blender_display_check.py: 16-bit PNGs, so within 1e-4 with rounding), and
+// the ACES 2.0 views, which need 2.4's built-ins, are refused naming the built-in.
+TEST(DisplayTransform, Blender50ConfigDownConvertedShowsWhatBlender50Saves) {
+    const std::filesystem::path config = officialConfig("5.0");
+    if (config.empty()) GTEST_SKIP() << "Blender 5.0's bpy module is not installed";
+    std::ifstream in(std::filesystem::path(CSLF_CORE_FIXTURES) / "blender_5.0_display.json");
+    const nlohmann::json blender = nlohmann::json::parse(in);
+    const DisplayTransform probe = DisplayTransform::load(view("AgX"), {config}, true);
+    ASSERT_FALSE(probe.notes().empty());
+    EXPECT_NE(probe.notes().front().find("ocio_profile_version: 2.4 read as 2.1"),
+              std::string::npos)
+        << probe.notes().front();
+    for (const auto& c : blender["cases"]) {
+        const DisplayTransform t = DisplayTransform::load(
+            view(c["view"], c["look"], c["exposure"], c["gamma"]), {config}, true);
+        double worst = 0.0;
+        for (std::size_t k = 0; k < blender["colours"].size(); ++k) {
+            const auto& lin = blender["colours"][k];
+            const glm::vec3 ours = glm::clamp(
+                t.apply(glm::vec3(float(lin[0]), float(lin[1]), float(lin[2]))), 0.0f, 1.0f);
+            for (int ch = 0; ch < 3; ++ch) {
+                worst = std::max(worst, std::abs(double(ours[ch]) - double(c["shown"][k][ch])));
+            }
+        }
+        EXPECT_LT(worst, 1e-4) << c["view"] << " " << c["look"];
+        std::printf("%s, %s: max |cslf - Blender 5.0| %.2g\n",
+                    std::string(c["view"]).c_str(), std::string(c["look"]).c_str(), worst);
+    }
+    try {
+        DisplayTransform::load(view("ACES 2.0"), {config}, true);
+        ADD_FAILURE() << "ACES 2.0 needs OpenColorIO 2.4's built-in transforms";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("lacks the built-in transform 'ACES-OUTPUT"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace
