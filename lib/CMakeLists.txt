@@ -15,6 +15,8 @@ add_library(cslf
   src/environment_map.cpp
   src/focus_pick.cpp
   src/header_extension.cpp
+  src/utf8_field.cpp
+  src/colour_origin.cpp
   src/camera.cpp
   src/image.cpp
   src/interpolation.cpp

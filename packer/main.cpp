@@ -118,7 +118,12 @@ std::string colourText(const LightFieldFile& f) {
                   ", view transform %s, look %s, exposure %+.3g EV, gamma %.3g, display %s",
                   f.colour->view.c_str(), f.colour->look.c_str(), f.colour->exposure,
                   f.colour->gamma, f.colour->display.c_str());
-    return t + b;
+    t += b;
+    if (!f.colourOrigin) return t + "; its OpenColorIO config not recorded";
+    const ColourOrigin& o = *f.colourOrigin;
+    const std::string name = !o.configName.empty() ? o.configName : o.configDescription;
+    return t + "; OpenColorIO config " + (name.empty() ? "" : "'" + name + "' ") + "sha256 " +
+           o.configSha256 + (o.blenderBuild.empty() ? "" : " of Blender " + o.blenderBuild);
 }
 
 // rgba8 / bc1 colour codes: auto takes log2 when the capture shows the scene through a view
@@ -209,6 +214,7 @@ int runPack(const PackArgs& a) {
     f.background = cap.background;
     f.sceneCamera = cap.sceneCamera;
     f.colour = cap.colour;
+    f.colourOrigin = cap.colourOrigin;
     if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
@@ -361,6 +367,13 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
                              {"look", f.colour->look},
                              {"exposure", f.colour->exposure},
                              {"gamma", f.colour->gamma}}}};
+        if (f.colourOrigin) {
+            auto& cm = extra["render"]["colour_management"];
+            cm["ocio_config_sha256"] = f.colourOrigin->configSha256;
+            cm["ocio_config_name"] = f.colourOrigin->configName;
+            cm["ocio_config_description"] = f.colourOrigin->configDescription;
+            cm["blender_build"] = f.colourOrigin->blenderBuild;
+        }
     }
     if (f.environmentWidth > 0) {
         extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},

@@ -207,6 +207,17 @@ void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
     c.gamma = float(number("gamma", 1.0));
     cap.colour = c;
     cap.ocioConfig = text("ocio_config", "");
+    // the config's identity (captures before it was recorded have the hash alone, or nothing)
+    const std::string sha = text("ocio_config_sha256", "");
+    if (!sha.empty()) {
+        if (sha.size() != 64 || sha.find_first_not_of("0123456789abcdef") != std::string::npos) {
+            fail(mf, "\"render.colour_management.ocio_config_sha256\" must be 64 lowercase hex "
+                     "digits, got '" + sha + "'");
+        }
+        cap.colourOrigin = ColourOrigin{sha, text("ocio_config_name", ""),
+                                        text("ocio_config_description", ""),
+                                        text("blender_build", text("blender_version", ""))};
+    }
 }
 
 }  // namespace

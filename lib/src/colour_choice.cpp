@@ -1,7 +1,9 @@
 #include "cslf/colour_choice.h"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "cslf/colour_origin.h"
 #include "cslf/ocio_config.h"
 
 namespace cslf {
@@ -22,12 +24,30 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
     if (flags.display) s.display = *flags.display;
     if (flags.exposure) s.exposure = *flags.exposure;
     if (flags.gamma) s.gamma = *flags.gamma;
-    const std::vector<std::filesystem::path> configs =
+    std::vector<std::filesystem::path> configs =
         flags.ocioConfig.empty() ? blenderConfigCandidates({}) : std::vector{flags.ocioConfig};
+    const std::optional<ColourOrigin> origin = file ? file->colourOrigin : std::nullopt;
+    if (origin) {  // the config the capture's Blender read, where this machine has it, first
+        std::stable_partition(configs.begin(), configs.end(), [&](const auto& c) {
+            return sha256OfFile(c) == origin->configSha256;
+        });
+    }
     DisplayTransform t =
         DisplayTransform::load(s, configs, flags.view || !flags.ocioConfig.empty());
     for (const std::string& n : t.notes()) {
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
+    }
+    if (origin && (t.config().empty() || sha256OfFile(t.config()) != origin->configSha256)) {
+        std::fprintf(stderr,
+                     "%s: warning: the light field was captured with the OpenColorIO config of "
+                     "Blender %s (sha256 %s); %s is not that config: its '%s' may differ from "
+                     "what Blender showed\n",
+                     program.c_str(),
+                     origin->blenderBuild.empty() ? "(build not recorded)"
+                                                  : origin->blenderBuild.c_str(),
+                     origin->configSha256.substr(0, 12).c_str(),
+                     t.config().empty() ? "the built-in sRGB curve" : t.config().c_str(),
+                     t.settings().view.c_str());
     }
     std::fprintf(summary,
                  "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",

@@ -16,6 +16,7 @@
 #include "cslf/parallel.h"
 #include "byte_fields.h"
 #include "checksum_policy.h"
+#include "colour_origin_block.h"
 #include "header_extension.h"
 
 namespace cslf {
@@ -135,11 +136,14 @@ double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int 
 namespace {
 
 constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r', '\n', 0x1a, '\n'};
-// Versions 1 to 4: 256 bytes; version 5 adds the 256-byte extension (header_extension.h).
+// Versions 1 to 4: 256 bytes; version 5 adds the 256-byte extension (header_extension.h),
+// version 7 the 256-byte colour origin block (colour_origin_block.h).
 constexpr std::size_t kBaseHeaderSize = 256;
-constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize;
+constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize + kColourOriginSize;
 constexpr std::size_t headerSizeOf(std::uint32_t version) {  // version 6: the same as 5
-    return version >= 5 ? kHeaderSize : kBaseHeaderSize;
+    return version >= 7   ? kHeaderSize
+           : version >= 5 ? kBaseHeaderSize + kHeaderExtensionSize
+                          : kBaseHeaderSize;
 }
 constexpr std::size_t kHeaderCrcOffset = 252;
 constexpr std::uint32_t kLayoutAtlas = 1;
@@ -177,6 +181,8 @@ struct Header {
     float depthRange[2]{};
     // Version 5: the header extension.
     HeaderExtension extension;
+    // Version 7: which OpenColorIO config the colour names are of.
+    std::optional<ColourOrigin> colourOrigin;
 };
 
 std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
@@ -222,6 +228,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const Header& h) {
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     encodeHeaderExtension(h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset,
                                                             kHeaderExtensionSize));
+    encodeColourOrigin(h.colourOrigin, std::span<std::byte, kColourOriginSize>(
+                                           b.data() + kColourOriginOffset, kColourOriginSize));
     return b;
 }
 
@@ -378,6 +386,12 @@ Header decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
                                                              kHeaderExtensionSize),
             name, h.version);
     }
+    if (h.version >= 7) {
+        h.colourOrigin = decodeColourOrigin(
+            std::span<const std::byte, kColourOriginSize>(bytes.data() + kColourOriginOffset,
+                                                          kColourOriginSize),
+            name);
+    }
 
     if (actualSize < h.fileSize) {
         fail(name, "truncated: " + str(actualSize) + " bytes, the header says " +
@@ -525,6 +539,7 @@ LightFieldFile fromHeader(const Header& h, const std::string& name) {
     f.colourEncoding = h.extension.colourEncoding;
     f.log2Range = h.extension.log2Range;
     f.colour = h.extension.colour;
+    f.colourOrigin = h.colourOrigin;
     return f;
 }
 
@@ -667,6 +682,7 @@ Header makeHeader(const LightFieldFile& lf, const std::vector<std::byte>& table,
     h.extension.colourEncoding = lf.colourEncoding;
     h.extension.log2Range = lf.log2Range;
     h.extension.colour = lf.colour;
+    h.colourOrigin = lf.colourOrigin;
     h.payloadOffset = kPayloadAlignment;
     h.payloadSize = lf.payload.size();
     h.payloadCrc = crc32(lf.payload);

@@ -93,7 +93,8 @@ if(CSLF_CAPTURE_PYTHON)
                WORKING_DIRECTORY ${_dir})
       set_tests_properties(capture.${engine}.${_name} PROPERTIES
                            LABELS "blender;blender-${engine}" TIMEOUT 480 SKIP_RETURN_CODE 77
-                           ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
+                           ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>;\
+CSLF_RENDER=$<TARGET_FILE:cslf-render>")
     endforeach()
   endforeach()
 endif()

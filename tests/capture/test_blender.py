@@ -1388,6 +1388,27 @@ class Builds(unittest.TestCase):
         text = open(config, encoding="utf-8").read()
         self.assertRegex(text, r"- !<View> \{name: %s," % re.escape(view))
         self.assertRegex(text, r"- !<Look>\n\s+name: %s\n" % re.escape(look))
+        # its identity: Blender's configs have a description and no name; 5.0's is profile 2.4
+        self.assertEqual((cm["ocio_config_name"], cm["ocio_config_description"]),
+                         ("", "RRT version ut33"))
+        self.assertEqual(cm["ocio_profile_version"], "2.4" if version >= (5, 0) else "2")
+        self.assertTrue(cm["blender_build"].startswith(cm["blender_version"] + " (build "))
+        # packed, the file records it, and cslf-render shows the view with this very config
+        # (5.0's read down-converted by Debian's OpenColorIO 2.1), without a warning
+        pack, render = os.environ.get("CSLF_PACK"), os.environ.get("CSLF_RENDER")
+        if not (pack and render):
+            self.skipTest("CSLF_PACK and CSLF_RENDER (cslf-pack, cslf-render) not given")
+        packed = os.path.join(self.tmp, "graded.cslf")
+        p = run([pack, out, "-o", packed])
+        self.assertIn("sha256 %s of Blender %s" % (cm["ocio_config_sha256"], cm["blender_build"]),
+                      p.stdout)
+        # an official build's config is found under its bpy home (.../bpy-X.Y/bin/blender)
+        home = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(BLENDER))))
+        r = run([render, packed, "--orbit", "1", "--size", "16", "--interp", "BLI", "-o",
+                 os.path.join(self.tmp, "graded_frames")], env={"CSLF_BPY_HOME": home})
+        self.assertIn("view transform: %s, look %s, exposure +0.75 EV, gamma 1.25, display sRGB (%s"
+                      % (view, look, config), r.stdout)
+        self.assertNotIn("warning", r.stderr)
 
     def test_the_scene_camera_is_recorded(self):
         blend = os.path.join(self.tmp, "camera.blend")

@@ -74,7 +74,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
-        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 6, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 7, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
         EXPECT_EQ(infoField(r.output, "empty views"), "24");
@@ -227,7 +227,7 @@ TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string shown = "log2 codes over [-8, 4.00035238] stops (white 16), view transform "
                               "Filmic, look Medium High Contrast, exposure +0.5 EV, gamma 1, "
-                              "display sRGB";
+                              "display sRGB; its OpenColorIO config not recorded";
     EXPECT_EQ(infoField(r.output, "colour"), shown) << r.output;
     EXPECT_EQ(infoField(runPack("info " + q(out)).output, "colour"), shown);
     ASSERT_EQ(runPack("unpack " + q(out) + " -o " + q(dir / "unpacked")).status, 0);
@@ -244,6 +244,31 @@ TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("--colour-encoding log2 is for rgba8 and bc1; rgba16f stays linear"),
               std::string::npos) << r.output;
+
+    // the config's identity (format version 7): packed, shown, unpacked, packed again
+    const std::string sha = std::string(32, 'a') + std::string(32, '0');
+    auto& cm = man["render"]["colour_management"];
+    cm["ocio_config_sha256"] = sha;
+    cm["ocio_config_name"] = "";
+    cm["ocio_config_description"] = "RRT version ut33";
+    cm["blender_build"] = "3.4.1 (build 55485cb379f7)";
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    const std::string identified = shown.substr(0, shown.find(';')) +
+                                   "; OpenColorIO config 'RRT version ut33' sha256 " + sha +
+                                   " of Blender 3.4.1 (build 55485cb379f7)";
+    r = runPack(q(cap) + " -o " + q(dir / "known.cslf") + " --log2-white 16");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "colour"), identified) << r.output;
+    ASSERT_EQ(runPack("unpack " + q(dir / "known.cslf") + " -o " + q(dir / "known")).status, 0);
+    r = runPack(q(dir / "known") + " -o " + q(dir / "known2.cslf") + " --log2-white 16");
+    EXPECT_EQ(infoField(r.output, "colour"), identified) << r.output;
+    cm["ocio_config_sha256"] = "ABC";
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    expectPackFails(q(cap) + " -o " + q(dir / "badsha" / "bad.cslf"), dir / "badsha",
+                    (cap / "manifest.json").string(),
+                    "\"render.colour_management.ocio_config_sha256\" must be 64 lowercase hex "
+                    "digits, got 'ABC'");
+    cm.erase("ocio_config_sha256");
 
     man["render"]["colour_management"]["exposure"] = "bright";
     std::ofstream(cap / "manifest.json") << man.dump(1);

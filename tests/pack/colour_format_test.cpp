@@ -3,12 +3,15 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "cslf/colour_encoding.h"
+#include "cslf/colour_origin.h"
 #include "cslf/error.h"
 #include "cslf/light_field_file.h"
 #include "test_util.h"
@@ -73,11 +76,11 @@ TEST(ColourEncoding, Log2KeepsHighlightsThatSrgbClips) {
     }
 }
 
-TEST(ColourEncoding, FieldsRoundTripInVersion6) {
+TEST(ColourEncoding, FieldsRoundTrip) {
     LightFieldFile f = rampFile(Codec::Bc1, ColourEncoding::Log2, {-8.0f, 4.25f}, 12.0f);
     f.colour = ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.75f, 1.25f};
     const std::vector<std::byte> bytes = serializeLightFieldFile(f);
-    EXPECT_EQ(test::get32(bytes, 8), 6u);
+    EXPECT_EQ(test::get32(bytes, 8), 7u);
     EXPECT_EQ(test::get32(bytes, 368), 1u);                           // colour_encoding
     EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 376)), 4.25f);  // log2 high
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(bytes.data() + 412)), "AgX");  // view
@@ -95,14 +98,14 @@ TEST(ColourEncoding, FieldsRoundTripInVersion6) {
 
     // Version 5 has no colour fields: sRGB codes, none recorded, and its bytes 352.. zero.
     auto v5 = plain;
-    put32(v5, 8, 5);
-    fixHeaderCrc(v5);
+    test::asVersion(v5, 5);
     const LightFieldFile old = parseLightFieldFile(v5, "v5.cslf");
     EXPECT_EQ(old.formatVersion, 5u);
     EXPECT_EQ(old.colourEncoding, ColourEncoding::Srgb);
     EXPECT_FALSE(old.colour.has_value());
     auto v5bad = bytes;
     put32(v5bad, 8, 5);
+    put32(v5bad, 12, 512);
     fixHeaderCrc(v5bad);
     EXPECT_NE(parseError(v5bad).find("scene.cslf: header extension bytes 112..251 are not zero"),
               std::string::npos)
@@ -175,6 +178,74 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
     fixExtensionCrc(half);
     EXPECT_EQ(parseError(half),
               "scene.cslf: the log2 colour encoding is for rgba8 and bc1, not rgba16f (linear)");
+}
+
+// Version 7: the colour origin block (bytes 512..767): the config's SHA-256, name and
+// description and the Blender build round-trip; version 6 files (512-byte header) still read,
+// as recording none; the reader's checks name the problem.
+TEST(ColourOrigin, RoundTripsAndVersion6StillReads) {
+    LightFieldFile f = rampFile(Codec::Bc1, ColourEncoding::Log2, {-8.0f, 4.0f}, 4.0f);
+    f.colour = ColourSettings{"sRGB", "AgX", "None", 0.0f, 1.0f};
+    const std::string sha = "6a3ebdc460f052419c87c3ecba049c2ee578e19494995ac20fd4c99286c63998";
+    // a description longer than its 63 bytes is cut before a whole character ("é": 2 bytes)
+    f.colourOrigin = ColourOrigin{sha, "", std::string(62, 'd') + "\xc3\xa9" + "tail",
+                                  "5.0.1 (build a3db93c5b259)"};
+    const std::vector<std::byte> bytes = serializeLightFieldFile(f);
+    EXPECT_EQ(test::get32(bytes, 12), 768u);
+    EXPECT_EQ(bytes[512], std::byte{0x6a});
+    EXPECT_EQ(bytes[543], std::byte{0x98});
+    const LightFieldFile back = parseLightFieldFile(bytes, "origin.cslf");
+    ASSERT_TRUE(back.colourOrigin.has_value());
+    EXPECT_EQ(back.colourOrigin->configSha256, sha);
+    EXPECT_EQ(back.colourOrigin->configDescription, std::string(62, 'd'));
+    EXPECT_EQ(back.colourOrigin->blenderBuild, "5.0.1 (build a3db93c5b259)");
+    EXPECT_EQ(back.payload, f.payload);
+
+    auto v6 = bytes;  // as a version-6 writer leaves it: the block zero, not read
+    test::asVersion(v6, 6);
+    const LightFieldFile old = parseLightFieldFile(v6, "v6.cslf");
+    EXPECT_EQ(old.formatVersion, 6u);
+    EXPECT_FALSE(old.colourOrigin.has_value());
+    EXPECT_EQ(*old.colour, *f.colour);
+
+    auto corrupt = bytes;
+    corrupt[600] ^= std::byte{1};
+    EXPECT_EQ(parseError(corrupt), "scene.cslf: colour origin checksum mismatch (corrupt file)");
+    auto named = bytes;  // a build name without its NUL
+    std::fill(named.begin() + 672, named.begin() + 736, std::byte{'x'});
+    test::fixColourOriginCrc(named);
+    EXPECT_EQ(parseError(named), "scene.cslf: Blender build is not NUL-terminated");
+    auto reserved = bytes;
+    reserved[740] = std::byte{1};
+    test::fixColourOriginCrc(reserved);
+    EXPECT_EQ(parseError(reserved), "scene.cslf: colour origin: reserved bytes are not zero");
+    auto noHash = bytes;
+    std::fill(noHash.begin() + 512, noHash.begin() + 544, std::byte{0});
+    test::fixColourOriginCrc(noHash);
+    EXPECT_EQ(parseError(noHash), "scene.cslf: colour origin: names without the config's SHA-256");
+
+    f.colourOrigin->configSha256 = "not a hash";
+    try {
+        serializeLightFieldFile(f);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "light field file: the OpenColorIO config's SHA-256 "
+                                         "'not a hash' is not 64 lowercase hex digits");
+    }
+}
+
+TEST(ColourOrigin, Sha256OfAFileIsTheStandardOne) {
+    const std::filesystem::path p = std::filesystem::temp_directory_path() / "cslf_sha256.txt";
+    {
+        std::ofstream(p, std::ios::binary) << "abc";
+    }
+    EXPECT_EQ(sha256OfFile(p), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    {
+        std::ofstream(p, std::ios::binary) << std::string(1000, 'a');  // several blocks
+    }
+    EXPECT_EQ(sha256OfFile(p), "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3");
+    std::filesystem::remove(p);
+    EXPECT_THROW(sha256OfFile(p), Error);
 }
 
 }  // namespace

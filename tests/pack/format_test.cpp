@@ -456,8 +456,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 7);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 7 (this program reads 1 to 6)"),
+    put32(b, kVersion, 8);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 8 (this program reads 1 to 7)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC
@@ -661,7 +661,7 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Bc1, 2);
     const std::vector<std::byte> none = serializeLightFieldFile(f);
     EXPECT_FALSE(parseLightFieldFile(none, "none.cslf").sceneCamera.has_value());
-    EXPECT_EQ(test::get32(none, 12), 512u);  // header_size
+    EXPECT_EQ(test::get32(none, 12), 768u);  // header_size (version 7)
     for (std::size_t at = 256; at < 508; ++at) ASSERT_EQ(none[at], std::byte{0}) << at;
 
     Camera c;
@@ -717,11 +717,11 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     put32(noCamera, 264, 5);  // a height without a camera
     test::fixExtensionCrc(noCamera);
     EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"), std::string::npos);
-    // Version 6 with version 4's header size, and a file that ends inside the extension.
+    // Version 7 with version 4's header size, and a file that ends inside the extension.
     b = good;
     put32(b, 12, 256);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("bad header size 256 (version 6 has 512)"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("bad header size 256 (version 7 has 768)"), std::string::npos) << parseError(b);
     const std::vector<std::byte> cut(good.begin(), good.begin() + 300);
     EXPECT_NE(parseError(cut).find("truncated"), std::string::npos) << parseError(cut);
     // The writer refuses a camera that the reader would refuse.

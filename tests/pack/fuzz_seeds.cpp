@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
                 f.colour = cslf::ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.5f, 1.0f};
                 f.colourEncoding = cslf::ColourEncoding::Log2;
                 f.log2Range = {-8.0f, 4.0f};
+                // version 7's colour origin
+                f.colourOrigin = cslf::ColourOrigin{std::string(64, 'e'), "", "RRT version ut33",
+                                                    "5.0.1 (build a3db93c5b259)"};
             }
             cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
         }

@@ -3,7 +3,7 @@
 # bounded time. The main build never uses clang; this script compiles only what the reader
 # needs (block_codec.cpp, light_field_file.cpp, atomic_file.cpp, light_field.cpp and the
 # depth_correction.cpp and edge_aware.cpp it calls, interpolation.cpp, parallel.cpp, sample_grid.cpp,
-# header_extension.cpp, camera.cpp and colour_encoding.cpp) and links
+# header_extension.cpp, camera.cpp, colour_encoding.cpp, utf8_field.cpp and colour_origin.cpp) and links
 # libsquish (the seed writer encodes BC1).
 #   tests/pack/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)]
 # Seeds: small valid files of each codec with and without depth, an environment map and
@@ -23,7 +23,8 @@ SRC=("$ROOT/lib/src/block_codec.cpp" "$ROOT/lib/src/light_field_file.cpp"
      "$ROOT/lib/src/atomic_file.cpp" "$ROOT/lib/src/light_field.cpp"
      "$ROOT/lib/src/depth_correction.cpp" "$ROOT/lib/src/edge_aware.cpp" "$ROOT/lib/src/interpolation.cpp"
      "$ROOT/lib/src/parallel.cpp" "$ROOT/lib/src/sample_grid.cpp"
-     "$ROOT/lib/src/header_extension.cpp" "$ROOT/lib/src/camera.cpp" "$ROOT/lib/src/colour_encoding.cpp")
+     "$ROOT/lib/src/header_extension.cpp" "$ROOT/lib/src/camera.cpp" "$ROOT/lib/src/colour_encoding.cpp"
+     "$ROOT/lib/src/utf8_field.cpp" "$ROOT/lib/src/colour_origin.cpp")
 clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -pthread -o "$OUT/fuzz_reader"
 # Seed writer: same sources without the fuzzer main.
 clang++ -std=c++20 -O1 -I"$ROOT/lib/include" "${SRC[@]}" "$ROOT/tests/pack/fuzz_seeds.cpp" \

@@ -151,12 +151,18 @@ inline void fixHeaderCrc(std::vector<std::byte>& b) {
 inline void fixExtensionCrc(std::vector<std::byte>& b) {
     put32(b, 508, crc32(std::span(b).subspan(256, 252)));
 }
-// A version-5 file's bytes as an older version writes them: the version, the 256-byte
-// header (header_size, and the extension's bytes zero, as old writers leave them).
+// After editing the version-7 colour origin block (bytes 512..767): its own checksum.
+inline void fixColourOriginCrc(std::vector<std::byte>& b) {
+    put32(b, 764, crc32(std::span(b).subspan(512, 252)));
+}
+// A file's bytes as an older version writes them: the version, its header size (256 bytes
+// before version 5, 512 before version 7), and the bytes past that header zero, as old
+// writers leave them.
 inline void asVersion(std::vector<std::byte>& b, std::uint32_t version) {
+    const std::size_t size = version >= 7 ? 768 : version >= 5 ? 512 : 256;
     put32(b, 8, version);
-    put32(b, 12, 256);
-    std::fill(b.begin() + 256, b.begin() + 512, std::byte{0});
+    put32(b, 12, std::uint32_t(size));
+    std::fill(b.begin() + std::ptrdiff_t(size), b.begin() + 768, std::byte{0});
     fixHeaderCrc(b);
 }
 // The reader's error for these bytes, named "scene.cslf" ("" if they parse).

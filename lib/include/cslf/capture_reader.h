@@ -19,6 +19,7 @@
 
 #include "cslf/box.h"
 #include "cslf/camera.h"
+#include "cslf/colour_origin.h"
 #include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
@@ -56,6 +57,7 @@ struct Capture {
     // gamma, display) and the OpenColorIO config it came from; none in captures without it.
     std::optional<ColourSettings> colour;
     std::filesystem::path ocioConfig;
+    std::optional<ColourOrigin> colourOrigin;  // the config's hash, name, Blender build
     std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
                                      // a pair not captured has an empty file name
     // How to repair a damaged or missing view: the capture command with --verify, from the

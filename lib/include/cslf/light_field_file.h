@@ -22,6 +22,7 @@
 #include "cslf/box.h"
 #include "cslf/camera.h"
 #include "cslf/colour_encoding.h"
+#include "cslf/colour_origin.h"
 #include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
@@ -39,7 +40,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 6;  // versions 1 to 5 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 7;  // versions 1 to 6 are still read
 inline constexpr int kMaxLayerSize = 8192;   // texels per layer side (GL_MAX_TEXTURE_SIZE)
 inline constexpr int kMaxLayers = 2048;      // GL_MAX_ARRAY_TEXTURE_LAYERS
 inline constexpr int kMaxAngular = 1024;     // N
@@ -122,6 +123,9 @@ struct LightFieldFile {
     // The scene's colour management as Blender showed its render (version 6; none in older
     // files and captures without it: shown as Standard).
     std::optional<ColourSettings> colour;
+    // Which OpenColorIO config those names are of, and the Blender build (version 7; none in
+    // older files and captures that do not record it).
+    std::optional<ColourOrigin> colourOrigin;
 
     TexelCurve texelCurve() const;  // of rgba8 / bc1 codes
     int environmentHeight() const { return environmentWidth / 2; }
