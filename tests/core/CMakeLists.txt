@@ -5,6 +5,7 @@ add_executable(cslf_core_tests
   reference_renderer_test.cpp
   metrics_test.cpp
   camera_test.cpp
+  colour_choice_test.cpp
   stereo_test.cpp
   thin_lens_test.cpp
   depth_correction_test.cpp
