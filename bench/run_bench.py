@@ -378,6 +378,7 @@ def main():
                          # through the file's view transform; without one it is the sRGB figure
                          "display_psnr_db":
                              mean([x.get("display_psnr_db", x["psnr_db"]) for x in rs]),
+                         "display_ssim": mean([x.get("display_ssim", x["ssim"]) for x in rs]),
                          "gpu_bytes": gpu_bytes_for(rj, mode), "file_bytes": info["file_bytes"]}
                     configurations.append(p)
                     by_layout.setdefault(mode, {})[layout] = p

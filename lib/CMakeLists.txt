@@ -14,6 +14,7 @@ add_library(cslf
   src/colour_encoding.cpp
   src/depth_codecs.cpp
   src/depth_correction.cpp
+  src/display_lut.cpp
   src/display_transform.cpp
   src/edge_aware.cpp
   src/environment_map.cpp
@@ -23,6 +24,8 @@ add_library(cslf
   src/file_validation.cpp
   src/focus_pick.cpp
   src/header_extension.cpp
+  src/utf8_field.cpp
+  src/colour_origin.cpp
   src/camera.cpp
   src/image.cpp
   src/interpolation.cpp
@@ -32,6 +35,7 @@ add_library(cslf
   src/memory_policy.cpp
   src/metrics.cpp
   src/ocio_config.cpp
+  src/ocio_newer_config.cpp
   src/parallel.cpp
   src/progress_line.cpp
   src/reference_renderer.cpp

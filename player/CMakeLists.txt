@@ -22,6 +22,7 @@ add_library(cslf_gl STATIC
   display_pass.cpp
   egl_context.cpp
   gl_program.cpp
+  gpu_display_lut.cpp
   gpu_environment.cpp
   gpu_light_field.cpp
   light_field_renderer.cpp

@@ -50,9 +50,10 @@ LightFieldRenderer::~LightFieldRenderer() {
 
 namespace {
 
-LightFieldVariant variantFor(const GpuLightField& lf, Interp mode, const GpuBackground& world) {
-    return {mode, lf.layout() == GpuLayout::Volume, lf.sparse(), world.environment != nullptr,
-            lf.resolution().uniform(), lf.bc4Depth(), lf.log2Codes()};
+LightFieldVariant variantFor(const GpuLightField& lf, Interp mode, const GpuBackground& world,
+                             bool display) {
+    return {mode,        lf.layout() == GpuLayout::Volume, lf.sparse(), world.environment != nullptr,
+            lf.resolution().uniform(), lf.bc4Depth(),        lf.log2Codes(), display};
 }
 
 }  // namespace
@@ -104,15 +105,17 @@ LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& cam
 
 }  // namespace
 
-const GlProgram& LightFieldRenderer::backgroundProgram() {
-    if (!backgroundProgram_) {
-        backgroundProgram_ = std::make_unique<GlProgram>(backgroundVertexSource(), backgroundFragmentSource());
-    }
-    return *backgroundProgram_;
+const GlProgram& LightFieldRenderer::backgroundProgram(bool display) {
+    std::unique_ptr<GlProgram>& p = backgroundPrograms_[display ? 1 : 0];
+    if (!p) p = std::make_unique<GlProgram>(backgroundVertexSource(), backgroundFragmentSource(display));
+    return *p;
 }
 
-void LightFieldRenderer::drawEnvironment(const GpuEnvironment& environment) {
-    backgroundProgram().use();
+void LightFieldRenderer::drawEnvironment(const GpuEnvironment& environment,
+                                         const GpuDisplayLut* display) {
+    const GlProgram& prog = backgroundProgram(display != nullptr);
+    prog.use();
+    if (display) display->bind(prog);
     environment.bind();
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
@@ -122,18 +125,20 @@ void LightFieldRenderer::drawEnvironment(const GpuEnvironment& environment) {
 }
 
 bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Interp mode,
-                              const GpuBackground& world, glm::ivec2 origin) {
+                              const GpuBackground& world, glm::ivec2 origin,
+                              const GpuDisplayLut* display) {
     glViewport(origin.x, origin.y, camera.width, camera.height);
     // the world pass reads the camera basis from them, the light field all of them
     const LightFieldUniforms uniforms = lightFieldUniforms(lf, camera, world, origin);
     glNamedBufferSubData(uniformBuffer_, 0, sizeof(uniforms), &uniforms);
     glBindBufferBase(GL_UNIFORM_BUFFER, kLightFieldUniformsBinding, uniformBuffer_);
     if (world.environment) {
-        drawEnvironment(*world.environment);
+        drawEnvironment(*world.environment, display);
     } else {  // the clear kept to the viewport: the other eye may be beside it
         glScissor(origin.x, origin.y, camera.width, camera.height);
         glEnable(GL_SCISSOR_TEST);
-        glClearColor(world.colour.r, world.colour.g, world.colour.b, 0.0f);
+        const glm::vec3 clear = display ? display->shown(world.colour) : world.colour;
+        glClearColor(clear.r, clear.g, clear.b, 0.0f);
         glClear(GL_COLOR_BUFFER_BIT);
         glDisable(GL_SCISSOR_TEST);
     }
@@ -149,7 +154,9 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     glEnable(GL_CULL_FACE);  // front faces only: one fragment per pixel, no seams
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    program(variantFor(lf, mode, world)).use();
+    const GlProgram& prog = program(variantFor(lf, mode, world, display != nullptr));
+    prog.use();
+    if (display) display->bind(prog);
     if (world.environment) world.environment->bind();
     lf.bind();
     glBindVertexArray(vertexArray_);
@@ -162,15 +169,17 @@ FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& c
                                         DisplayPass* display) {
     GLint target = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+    const GpuDisplayLut* inShader = display && display->lut().inShader() ? &display->lut() : nullptr;
+    DisplayPass* pass = display && !inShader ? display : nullptr;
     // Compiled on first use: not part of a frame.
-    program(variantFor(lf, mode, world));
-    if (world.environment) backgroundProgram();
+    program(variantFor(lf, mode, world, inShader != nullptr));
+    if (world.environment) backgroundProgram(inShader != nullptr);
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     glBeginQuery(GL_TIME_ELAPSED, timerQuery_);
-    if (display) display->bindScene(camera.width, camera.height);
-    const bool drawn = draw(lf, camera, mode, world);
-    if (display) display->resolve(GLuint(target));
+    if (pass) pass->bindScene(camera.width, camera.height);
+    const bool drawn = draw(lf, camera, mode, world, glm::ivec2(0), inShader);
+    if (pass) pass->resolve(GLuint(target));
     glEndQuery(GL_TIME_ELAPSED);
     glFinish();
     const auto end = std::chrono::steady_clock::now();

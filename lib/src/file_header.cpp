@@ -18,6 +18,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const FileHeader& h) {
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     encodeHeaderExtension(h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset,
                                                             kHeaderExtensionSize));
+    encodeColourOrigin(h.colourOrigin, std::span<std::byte, kColourOriginSize>(
+                                           b.data() + kColourOriginOffset, kColourOriginSize));
     return b;
 }
 
@@ -60,6 +62,12 @@ FileHeader decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSi
             std::span<const std::byte, kHeaderExtensionSize>(bytes.data() + kHeaderExtensionOffset,
                                                              kHeaderExtensionSize),
             name, h.version);
+    }
+    if (h.version >= 7) {
+        h.colourOrigin = decodeColourOrigin(
+            std::span<const std::byte, kColourOriginSize>(bytes.data() + kColourOriginOffset,
+                                                          kColourOriginSize),
+            name);
     }
     validateHeader(h, actualSize, name);
     return h;

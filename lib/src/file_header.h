@@ -6,21 +6,26 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "cslf/box.h"
 #include "cslf/light_field_file.h"
+#include "colour_origin_block.h"
 #include "header_extension.h"
 
 namespace cslf {
 
 inline constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r', '\n', 0x1a, '\n'};
-// Versions 1 to 4: 256 bytes; version 5 adds the extension; version 6 keeps 5's size.
+// Versions 1 to 4: 256 bytes; version 5 adds the extension; version 6 keeps 5's size;
+// version 7 adds the 256-byte colour origin block (colour_origin_block.h).
 inline constexpr std::size_t kBaseHeaderSize = 256;
-inline constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize;
+inline constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize + kColourOriginSize;
 constexpr std::size_t headerSizeOf(std::uint32_t version) {
-    return version >= 5 ? kHeaderSize : kBaseHeaderSize;
+    return version >= 7   ? kHeaderSize
+           : version >= 5 ? kBaseHeaderSize + kHeaderExtensionSize
+                          : kBaseHeaderSize;
 }
 inline constexpr std::size_t kVersionOffset = 8;
 inline constexpr std::size_t kHeaderSizeOffset = 12;
@@ -60,6 +65,8 @@ struct FileHeader {
     float depthRange[2]{};
     // Version 5: the header extension.
     HeaderExtension extension;
+    // Version 7: which OpenColorIO config the colour names are of.
+    std::optional<ColourOrigin> colourOrigin;
 };
 
 // Every field of the base header: field(byte offset, first version that has it, member). H is

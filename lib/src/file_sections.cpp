@@ -105,6 +105,7 @@ FileHeader makeHeader(const LightFieldFile& lf, const SectionBytes& sections) {
     h.extension.colourEncoding = lf.colourEncoding;
     h.extension.log2Range = lf.log2Range;
     h.extension.colour = lf.colour;
+    h.colourOrigin = lf.colourOrigin;
     h.payloadOffset = kPayloadAlignment;
     h.payloadSize = lf.payload.size();
     h.payloadCrc = crc32(lf.payload);
@@ -177,6 +178,7 @@ LightFieldFile fromHeader(const FileHeader& h, const std::string& name) {
     f.colourEncoding = h.extension.colourEncoding;
     f.log2Range = h.extension.log2Range;
     f.colour = h.extension.colour;
+    f.colourOrigin = h.colourOrigin;
     return f;
 }
 

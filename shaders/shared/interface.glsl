@@ -30,6 +30,7 @@ const int kVolumeUnit = 1;
 const int kViewTableUnit = 2;
 const int kDepthUnit = 3;
 const int kEnvironmentUnit = 4;
+const int kDisplayLutUnit = 5;  // the view transform's table (shaders/display_lut.glsl)
 
 // The binding point of the LightFieldUniforms block (shared/light_field_uniforms.glsl).
 const int kLightFieldUniformsBinding = 0;

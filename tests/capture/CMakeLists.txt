@@ -19,6 +19,9 @@ if(CSLF_CAPTURE_PYTHON)
   add_test(NAME capture.unit.budget
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
            WORKING_DIRECTORY ${_dir})
+  add_test(NAME capture.unit.ocio_identity
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_ocio_identity
+           WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.tiled
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
            WORKING_DIRECTORY ${_dir})
@@ -35,7 +38,7 @@ if(CSLF_CAPTURE_PYTHON)
                    "import sys; [compile(open(f).read(), f, 'exec') for f in sys.argv[1:]]"
                    ${_python_sources})
   set_tests_properties(capture.unit.geometry_manifest capture.unit.budget capture.unit.tiled
-                       capture.unit.bpy_free capture.unit.compile
+                       capture.unit.bpy_free capture.unit.ocio_identity capture.unit.compile
                        PROPERTIES
                        LABELS unit ENVIRONMENT "${_env}" TIMEOUT 300)
   # the Python geometry against the C++'s (golden file written by cslf_geometry_golden)
@@ -110,7 +113,8 @@ if(CSLF_CAPTURE_PYTHON)
                WORKING_DIRECTORY ${_dir})
       set_tests_properties(capture.${engine}.${_name} PROPERTIES
                            LABELS "blender;blender-${engine}" TIMEOUT 480 SKIP_RETURN_CODE 77
-                           ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>")
+                           ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>;\
+CSLF_RENDER=$<TARGET_FILE:cslf-render>")
     endforeach()
   endforeach()
 endif()

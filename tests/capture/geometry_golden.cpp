@@ -17,17 +17,15 @@ namespace {
 using nlohmann::json;
 
 json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
-json axis(cslf::SignedAxis a) { return vec(cslf::unitVector<double>(a)); }
 
 json faceFrames() {
     json out = json::array();
     for (int f = 0; f < cslf::kFaceCount; ++f) {
-        const cslf::FaceFrame& fr = cslf::kFaceFrames[std::size_t(f)];
         out.push_back({{"face", f},
                        {"name", cslf::kFaceNames[std::size_t(f)]},
-                       {"normal", axis(fr.normal)},
-                       {"u", axis(fr.u)},
-                       {"v", axis(fr.v)}});
+                       {"normal", vec(cslf::faceNormal(f))},
+                       {"u", vec(cslf::faceU(f))},
+                       {"v", vec(cslf::faceV(f))}});
     }
     return out;
 }

@@ -96,8 +96,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 7);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 7 (this program reads 1 to 6)"),
+    put32(b, kVersion, 8);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 8 (this program reads 1 to 7)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC

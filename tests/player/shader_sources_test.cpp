@@ -34,7 +34,7 @@ TEST(ShaderSources, EachVariantDefinesItsChoices) {
     EXPECT_NE(s.find("#define CSLF_SPARSE 0\n"), std::string::npos);
     EXPECT_NE(s.find("#define CSLF_DEPTH_BC4 1\n"), std::string::npos);
     EXPECT_NE(s.find("#define CSLF_LOG2_CODES 0\n"), std::string::npos);
-    EXPECT_EQ(allLightFieldVariants().size(), std::size_t(kInterpCount) * 64);
+    EXPECT_EQ(allLightFieldVariants().size(), std::size_t(kInterpCount) * 128);
 }
 
 TEST(ShaderSources, AFileThatIsNotEmbeddedIsNamed) {

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
     write("background.vert", cslf::backgroundVertexSource());
     write("background.frag", cslf::backgroundFragmentSource());
     write("lens_average.frag", cslf::lensAverageFragmentSource());
+    write("display_transform.frag", cslf::displayFragmentSource());
+    write("background_display.frag", cslf::backgroundFragmentSource(true));
     for (const cslf::LightFieldVariant& v : cslf::allLightFieldVariants()) {
         write("light_field_" + std::to_string(written) + ".frag", cslf::lightFieldFragmentSource(v));
     }

@@ -22,6 +22,7 @@
 #include "cslf/box.h"
 #include "cslf/camera.h"
 #include "cslf/colour_encoding.h"
+#include "cslf/colour_origin.h"
 #include "cslf/colour_settings.h"
 #include "cslf/environment_map.h"
 #include "cslf/light_field.h"
@@ -41,7 +42,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 6;  // versions 1 to 5 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 7;  // versions 1 to 6 are still read
 inline constexpr std::size_t kPayloadAlignment = 4096;
 
 // View indices and counts: sample_grid.h.
@@ -120,6 +121,9 @@ struct LightFieldFile {
     // The scene's colour management as Blender showed its render (version 6; none in older
     // files and captures without it: shown as Standard).
     std::optional<ColourSettings> colour;
+    // Which OpenColorIO config those names are of, and the Blender build (version 7; none in
+    // older files and captures that do not record it).
+    std::optional<ColourOrigin> colourOrigin;
 
     TexelCurve texelCurve() const;  // of rgba8 / bc1 codes
     int environmentHeight() const { return environmentWidth / 2; }
