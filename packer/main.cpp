@@ -35,19 +35,22 @@ double secondsSince(Clock::time_point t) {
 
 // "N x N on every face", or each face's Nu x Nv.
 std::string sampleGridsText(const Resolution& res) {
-    if (res.uniform()) return std::to_string(res.angular) + "x" + std::to_string(res.angular) + " on every face";
+    if (res.uniform())
+        return std::to_string(res.angular) + "x" + std::to_string(res.angular) + " on every face";
     std::string s;
     for (int f = 0; f < kFaceCount; ++f) {
-        s += (f ? ", " : "") + std::string(kFaceNames[std::size_t(f)]) + " " + std::to_string(res.samples(f).x) +
-             "x" + std::to_string(res.samples(f).y);
+        s += (f ? ", " : "") + std::string(kFaceNames[std::size_t(f)]) + " " +
+             std::to_string(res.samples(f).x) + "x" + std::to_string(res.samples(f).y);
     }
     return s;
 }
 
 std::string bytesText(std::uint64_t b) {
     char buf[64];
-    if (b >= (1ull << 30)) std::snprintf(buf, sizeof buf, "%.2f GiB", double(b) / double(1ull << 30));
-    else if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.2f MiB", double(b) / double(1ull << 20));
+    if (b >= (1ull << 30))
+        std::snprintf(buf, sizeof buf, "%.2f GiB", double(b) / double(1ull << 30));
+    else if (b >= (1ull << 20))
+        std::snprintf(buf, sizeof buf, "%.2f MiB", double(b) / double(1ull << 20));
     else if (b >= 1024) std::snprintf(buf, sizeof buf, "%.1f KiB", double(b) / 1024.0);
     else std::snprintf(buf, sizeof buf, "%" PRIu64 " B", b);
     return buf;
@@ -183,7 +186,9 @@ int runPack(const PackArgs& a) {
     else {
         // bc4: BC4 blocks of the distance as a fraction of each texel's ray (docs/format.md), at
         // W (bc4) or W/2 (bc4-half); the others binary16 metres.
-        opt.depthDivisor = a.depth == "full" || a.depth == "bc4" ? 1 : a.depth == "half" || a.depth == "bc4-half" ? 2 : 4;
+        opt.depthDivisor = a.depth == "full" || a.depth == "bc4"        ? 1
+                           : a.depth == "half" || a.depth == "bc4-half" ? 2
+                                                                        : 4;
         if (a.depth == "bc4" || a.depth == "bc4-half") opt.depthCodec = DepthCodec::Bc4;
         if (!cap.hasDepth) {
             const auto first = std::find_if(cap.views.begin(), cap.views.end(),
@@ -203,11 +208,12 @@ int runPack(const PackArgs& a) {
     int captured = 0;
     for (int g = 0; g < viewCount(cap.res); ++g) captured += cap.captured(g) ? 1 : 0;
     std::optional<ProgressLine> progress(std::in_place, "packing", "views", captured, a.verbose);
-    LightFieldFile f =
-        encodeViews(cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+    LightFieldFile f = encodeViews(
+        cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
             const auto t0 = Clock::now();
             readCaptureView(cap, g, rgba, d, ropt, stats);
-            readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+            readNs +=
+                std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
             progress->step(viewName(viewOfGlobalIndex(g, cap.res)));
         });
     progress.reset();  // the line is cleared before the summary
@@ -243,30 +249,34 @@ int runPack(const PackArgs& a) {
     std::printf("packed %d views of %dx%d (N=%d, %.2f Mpixel) from %s into %s\n", f.views(),
                 f.res.spatial, f.res.spatial, f.res.angular, mpix, a.dir.c_str(), a.output.c_str());
     if (!f.res.uniform()) std::printf("sample grids: %s\n", sampleGridsText(f.res).c_str());
-    std::printf("codec %s%s, %d layer(s) of %dx%d tiles (%dx%d texels), depth %s, %s\n",
-                std::string(codecName(f.codec)).c_str(),
-                f.codec == Codec::Bc1 ? (" (" + std::string(bc1EncoderName(opt.bc1)) + ")").c_str() : "",
-                f.layers, f.tilesPerSide, f.tilesPerSide, f.layerSize(), f.layerSize(),
-                f.depthResolution ? (std::to_string(f.depthResolution) + "x" +
-                                     std::to_string(f.depthResolution) + " per view " +
-                                     std::string(depthCodecName(f.depthCodec))).c_str()
-                                  : "none",
-                bytesText(size).c_str());
+    std::printf(
+        "codec %s%s, %d layer(s) of %dx%d tiles (%dx%d texels), depth %s, %s\n",
+        std::string(codecName(f.codec)).c_str(),
+        f.codec == Codec::Bc1 ? (" (" + std::string(bc1EncoderName(opt.bc1)) + ")").c_str() : "",
+        f.layers, f.tilesPerSide, f.tilesPerSide, f.layerSize(), f.layerSize(),
+        f.depthResolution
+            ? (std::to_string(f.depthResolution) + "x" + std::to_string(f.depthResolution) +
+               " per view " + std::string(depthCodecName(f.depthCodec)))
+                  .c_str()
+            : "none",
+        bytesText(size).c_str());
     if (f.environmentWidth > 0) {
         std::printf("environment map %dx%d, RGB half float, %s\n", f.environmentWidth,
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
     std::printf("%s\n%s\n", sceneCameraText(f).c_str(), colourText(f).c_str());
     const ViewCounts n = countViews(f);
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
+    const std::uint64_t dense =
+        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
                 n.empty, n.missing);
     std::printf("saved %s against storing every view (%s, %.1f%%)\n",
                 bytesText(dense - std::min(dense, size)).c_str(), bytesText(dense).c_str(),
                 100.0 * double(dense - std::min(dense, size)) / double(dense));
-    std::printf("time %.3f s: read+encode %.3f s (EXR reading %.3f thread-s), write %.3f s; "
-                "%.2f Mpixel/s\n",
-                total, encodeWall, double(readNs.load()) * 1e-9, writeWall, mpix / total);
+    std::printf(
+        "time %.3f s: read+encode %.3f s (EXR reading %.3f thread-s), write %.3f s; "
+        "%.2f Mpixel/s\n",
+        total, encodeWall, double(readNs.load()) * 1e-9, writeWall, mpix / total);
     return 0;
 }
 
@@ -311,7 +321,8 @@ int runInfo(const std::string& file) {
     } else {
         std::printf("environment: none (the background colour)\n");
     }
-    const std::uint64_t dense = denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
+    const std::uint64_t dense =
+        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
     std::printf("bytes saved against storing every view: %" PRIu64 " of %" PRIu64 "\n",
                 dense - std::min(dense, size), dense);
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;
@@ -347,14 +358,17 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
         std::error_code ec;
         fs::create_directories(fs::path(dir) / "views", ec);
         const int w = f.res.spatial;
-        parallelFor(f.views(), [&](int g) {
-            const ViewId id = viewOfGlobalIndex(g, f.res);
-            if (lf.viewState(id) == ViewState::Missing) return;  // not in the capture either
-            Image img(w, w);
-            const auto v = lf.view(id);
-            std::copy(v.begin(), v.end(), img.pixels.begin());
-            writePng(fs::path(dir) / "views" / (viewName(id) + ".png"), img);
-        }, threads);
+        parallelFor(
+            f.views(),
+            [&](int g) {
+                const ViewId id = viewOfGlobalIndex(g, f.res);
+                if (lf.viewState(id) == ViewState::Missing) return;  // not in the capture either
+                Image img(w, w);
+                const auto v = lf.view(id);
+                std::copy(v.begin(), v.end(), img.pixels.begin());
+                writePng(fs::path(dir) / "views" / (viewName(id) + ".png"), img);
+            },
+            threads);
     }
     nlohmann::json extra = {{"unpacked_from", fs::absolute(file).string()},
                             {"codec", std::string(codecName(f.codec))},
@@ -376,7 +390,8 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
         }
     }
     if (f.environmentWidth > 0) {
-        extra["environment"] = {{"file", "environment.exr"}, {"width", f.environmentWidth},
+        extra["environment"] = {{"file", "environment.exr"},
+                                {"width", f.environmentWidth},
                                 {"height", f.environmentHeight()}};
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -384,18 +399,19 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
     }
     writeCapture(dir, lf, depth, false, extra);
     std::printf("unpacked %d views of %dx%d (%s) from %s into %s%s in %.3f s\n", f.views(),
-                f.res.spatial, f.res.spatial, std::string(codecName(f.codec)).c_str(),
-                file.c_str(), dir.c_str(), png ? " (EXR and PNG)" : "", secondsSince(start));
+                f.res.spatial, f.res.spatial, std::string(codecName(f.codec)).c_str(), file.c_str(),
+                dir.c_str(), png ? " (EXR and PNG)" : "", secondsSince(start));
     return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"cslf-pack: pack a capture into a .cslf light field, show or unpack one.\n"
-                 "  cslf-pack DIR -o SCENE.cslf [--codec bc1|rgba8|rgba16f] [--threads T]\n"
-                 "  cslf-pack info SCENE.cslf\n"
-                 "  cslf-pack unpack SCENE.cslf -o DIR [--png]"};
+    CLI::App app{
+        "cslf-pack: pack a capture into a .cslf light field, show or unpack one.\n"
+        "  cslf-pack DIR -o SCENE.cslf [--codec bc1|rgba8|rgba16f] [--threads T]\n"
+        "  cslf-pack info SCENE.cslf\n"
+        "  cslf-pack unpack SCENE.cslf -o DIR [--png]"};
     app.require_subcommand(1, 1);
 
     PackArgs pack;
@@ -406,23 +422,26 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"bc1", "rgba8", "rgba16f"}));
     packCmd->add_option("--threads", pack.threads, "worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024));
-    packCmd->add_option("--bc1-encoder", pack.bc1Encoder,
-                        "squish (default), squish-iter or stb")
+    packCmd->add_option("--bc1-encoder", pack.bc1Encoder, "squish (default), squish-iter or stb")
         ->check(CLI::IsMember({"squish", "squish-iter", "stb"}));
-    packCmd->add_option("--depth", pack.depth,
-                        "depth section: auto (bc4-half if the views have Z), full, half, quarter "
-                        "(binary16), bc4, bc4-half (BC4 at W, W/2), none")
+    packCmd
+        ->add_option("--depth", pack.depth,
+                     "depth section: auto (bc4-half if the views have Z), full, half, quarter "
+                     "(binary16), bc4, bc4-half (BC4 at W, W/2), none")
         ->check(CLI::IsMember({"auto", "full", "half", "quarter", "bc4", "bc4-half", "none"}));
-    packCmd->add_option("--colour-encoding", pack.colourEncoding,
-                        "rgba8 / bc1 colour: auto (log2 when the capture's view transform is not "
-                        "Standard), srgb (clipped at 1), log2 (up to the view transform's white)")
+    packCmd
+        ->add_option("--colour-encoding", pack.colourEncoding,
+                     "rgba8 / bc1 colour: auto (log2 when the capture's view transform is not "
+                     "Standard), srgb (clipped at 1), log2 (up to the view transform's white)")
         ->check(CLI::IsMember({"auto", "srgb", "log2"}));
-    packCmd->add_option("--log2-white", pack.log2White,
-                        "log2: the scene-linear value stored as white (default: where the view "
-                        "transform reaches display white)")
+    packCmd
+        ->add_option("--log2-white", pack.log2White,
+                     "log2: the scene-linear value stored as white (default: where the view "
+                     "transform reaches display white)")
         ->check(CLI::Range(0.01f, 4096.0f));
-    packCmd->add_flag("--sanitize", pack.sanitize,
-                      "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
+    packCmd->add_flag(
+        "--sanitize", pack.sanitize,
+        "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
     packCmd->add_flag("--verbose", pack.verbose,
                       "a line per view read (a terminal otherwise shows one progress line)");
 

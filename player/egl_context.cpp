@@ -22,7 +22,8 @@ EGLDisplay openDisplay(std::string& how) {
         std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
         if (count > 0 && eglQueryDevicesEXT(count, devices.data(), &count)) {
             for (EGLint k = 0; k < count; ++k) {
-                EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[k], nullptr);
+                EGLDisplay d =
+                    eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[k], nullptr);
                 EGLint major = 0, minor = 0;
                 if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) {
                     how = "EGL device " + std::to_string(k) + " of " + std::to_string(count);
@@ -32,16 +33,17 @@ EGLDisplay openDisplay(std::string& how) {
         }
     }
     if (hasExtension(clientExts, "EGL_MESA_platform_surfaceless")) {
-        EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                                nullptr);
+        EGLDisplay d =
+            eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         EGLint major = 0, minor = 0;
         if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) {
             how = "EGL surfaceless";
             return d;
         }
     }
-    throw Error("headless OpenGL: no EGL display (need EGL_EXT_platform_device or "
-                "EGL_MESA_platform_surfaceless; on Debian install libegl-mesa0 libgl1-mesa-dri)");
+    throw Error(
+        "headless OpenGL: no EGL display (need EGL_EXT_platform_device or "
+        "EGL_MESA_platform_surfaceless; on Debian install libegl-mesa0 libgl1-mesa-dri)");
 }
 }  // namespace
 
@@ -57,9 +59,13 @@ EglContext::EglContext() {
             throw Error("headless OpenGL: no EGL config for desktop OpenGL");
         }
     }
-    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                 4,
+                                 EGL_CONTEXT_MINOR_VERSION,
+                                 5,
                                  EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                 EGL_NONE};
     context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, attributes);
     if (context_ == EGL_NO_CONTEXT) {
         throw Error("headless OpenGL: cannot create an OpenGL 4.5 core context (EGL error " +

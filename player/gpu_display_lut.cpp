@@ -5,8 +5,7 @@
 namespace cslf {
 
 GpuDisplayLut::GpuDisplayLut(const DisplayTransform& transform)
-    : transform_(transform),
-      table_(bakeDisplayLut(transform)),
+    : transform_(transform), table_(bakeDisplayLut(transform)),
       exposureScale_(transform.exposureScale()) {
     const int e = table_.edge;
     glCreateTextures(GL_TEXTURE_3D, 1, &texture_);

@@ -15,7 +15,8 @@ namespace {
 // square as the GPU's 3D size allows.
 glm::ivec2 volumeTiles(Resolution res, int max3D) {
     const int count = volumeRowBase(res, kFacePairCount);
-    const int across = std::max(1, std::min(int(std::ceil(std::sqrt(double(count)))), max3D / res.spatial));
+    const int across =
+        std::max(1, std::min(int(std::ceil(std::sqrt(double(count)))), max3D / res.spatial));
     return {across, (count + across - 1) / across};
 }
 
@@ -51,10 +52,9 @@ void GpuLightField::allocate(GLenum internalFormat, glm::ivec3 size) {
                           : size.x <= maxSide && size.y <= maxSide && size.z <= maxLayers;
     if (!fits) {
         throw Error("light field needs a texture of " + std::to_string(size.x) + " x " +
-                    std::to_string(size.y) + " x " + std::to_string(size.z) +
-                    "; this GPU allows " + std::to_string(maxSide) + "^2 x " +
-                    std::to_string(maxLayers) + " layers (2D arrays), " + std::to_string(max3D) +
-                    "^3 (3D)");
+                    std::to_string(size.y) + " x " + std::to_string(size.z) + "; this GPU allows " +
+                    std::to_string(maxSide) + "^2 x " + std::to_string(maxLayers) +
+                    " layers (2D arrays), " + std::to_string(max3D) + "^3 (3D)");
     }
     while (glGetError() != GL_NO_ERROR) {
     }
@@ -93,7 +93,8 @@ void GpuLightField::uploadVolume(GLenum internalFormat, GLenum type, std::size_t
             const int g = exists ? globalViewIndex(res_, pair, i, j) : -1;
             const int x0 = (k % tiles_.x) * w, y0 = (k / tiles_.x) * w;
             for (int y = 0; y < w; ++y) {
-                const auto to = slice.begin() + std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes);
+                const auto to = slice.begin() +
+                                std::ptrdiff_t(((std::size_t(y0) + y) * size.x + x0) * texelBytes);
                 const std::byte* from = exists ? viewRow(g, y) : nullptr;
                 if (from) {
                     std::copy_n(from, std::size_t(w) * texelBytes, to);
@@ -124,7 +125,8 @@ void GpuLightField::uploadViewTable(const std::vector<std::uint32_t>& viewSlots)
 
 void GpuLightField::uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat,
                                 GLenum type, std::size_t texelBytes,
-                                const std::function<const void*(int slot)>& slotDepth, GLenum format) {
+                                const std::function<const void*(int slot)>& slotDepth,
+                                GLenum format) {
     depthResolution_ = resolution;
     depthTiles_ = atlas.tilesPerSide;
     const int side = atlas.tilesPerSide * resolution;
@@ -161,14 +163,13 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
     std::vector<std::uint32_t> slots(std::size_t(viewCount(res_)));
     for (int g = 0; g < viewCount(res_); ++g) {
         const ViewState state = lf.viewState(viewOfGlobalIndex(g, res_));
-        slots[std::size_t(g)] = state == ViewState::Stored ? std::uint32_t(g)
+        slots[std::size_t(g)] = state == ViewState::Stored  ? std::uint32_t(g)
                                 : state == ViewState::Empty ? kEmptyView
                                                             : kMissingView;
     }
     const AtlasLayout atlas = chooseAtlasLayout(res_, viewCount(res_));  // slot g is view g
     if (lf.hasDepth()) {
-        uploadDepth(atlas, viewCount(res_), lf.depthResolution(),
-                    GL_R32F, GL_FLOAT, sizeof(float),
+        uploadDepth(atlas, viewCount(res_), lf.depthResolution(), GL_R32F, GL_FLOAT, sizeof(float),
                     [&](int g) { return lf.viewDepth(viewOfGlobalIndex(g, res_)).data(); });
     }
     if (layout == GpuLayout::Volume) {
@@ -193,42 +194,53 @@ GpuLightField::GpuLightField(const LightField& lf, GpuLayout layout)
 }
 
 GpuLightField::GpuLightField(const LightFieldFile& file, GpuLayout layout)
-    : box_(file.box), res_(file.res), layout_(layout), formatName_(std::string(codecName(file.codec))) {
+    : box_(file.box), res_(file.res), layout_(layout),
+      formatName_(std::string(codecName(file.codec))) {
     GLenum internalFormat = GL_SRGB8_ALPHA8, type = GL_UNSIGNED_BYTE;
     std::size_t texelBytes = 4;
     log2Codes_ = file.colourEncoding == ColourEncoding::Log2;
     log2Range_ = {file.log2Range.low, file.log2Range.high};
     switch (file.codec) {  // log2 codes: the sampler returns the codes, the shader decodes them
         case Codec::Rgba8: internalFormat = log2Codes_ ? GL_RGBA8 : GL_SRGB8_ALPHA8; break;
-        case Codec::Rgba16f: internalFormat = GL_RGBA16F; type = GL_HALF_FLOAT; texelBytes = 8; break;
+        case Codec::Rgba16f:
+            internalFormat = GL_RGBA16F;
+            type = GL_HALF_FLOAT;
+            texelBytes = 8;
+            break;
         case Codec::Bc1:
             internalFormat = log2Codes_ ? GL_COMPRESSED_RGBA_S3TC_DXT1_EXT
                                         : GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT;
             break;
     }
     if (log2Codes_ && layout == GpuLayout::Volume) {
-        throw Error("the volume layout filters colour codes across views, which log2 codes "
-                    "(decoded before interpolation) cannot take; use the atlas layout");
+        throw Error(
+            "the volume layout filters colour codes across views, which log2 codes "
+            "(decoded before interpolation) cannot take; use the atlas layout");
     }
     if (file.depthResolution > 0 && file.depthCodec == DepthCodec::Bc4) {  // blocks, in slot order
         const int blocks = file.depthResolution / 4;
         const std::size_t bytes = std::size_t(blocks) * std::size_t(blocks) * 8;
-        uploadDepth({file.tilesPerSide, file.layers}, int(file.storedViews()), blocks, GL_RG32UI,
-                    GL_UNSIGNED_INT, 8, [&](int slot) { return file.depthBlocks.data() + std::size_t(slot) * bytes; },
-                    GL_RG_INTEGER);
+        uploadDepth(
+            {file.tilesPerSide, file.layers}, int(file.storedViews()), blocks, GL_RG32UI,
+            GL_UNSIGNED_INT, 8,
+            [&](int slot) { return file.depthBlocks.data() + std::size_t(slot) * bytes; },
+            GL_RG_INTEGER);
         depthResolution_ = file.depthResolution;
         bc4Depth_ = true;
         depthRange_ = file.depthRange;
     } else if (file.depthResolution > 0) {  // the file's depth is already in slot order
-        const std::size_t d2 = std::size_t(file.depthResolution) * std::size_t(file.depthResolution);
+        const std::size_t d2 =
+            std::size_t(file.depthResolution) * std::size_t(file.depthResolution);
         uploadDepth({file.tilesPerSide, file.layers}, int(file.storedViews()), file.depthResolution,
                     GL_R16F, GL_HALF_FLOAT, sizeof(std::uint16_t),
                     [&](int slot) { return file.depth.data() + std::size_t(slot) * d2; });
     }
     if (layout == GpuLayout::Volume) {
         if (isBlockCodec(file.codec)) {
-            throw Error("the volume layout needs an uncompressed light field (rgba8 or rgba16f), "
-                        "this one is " + formatName_ + "; use the atlas layout");
+            throw Error(
+                "the volume layout needs an uncompressed light field (rgba8 or rgba16f), "
+                "this one is " +
+                formatName_ + "; use the atlas layout");
         }
         const std::size_t rowBytes = std::size_t(file.layerSize()) * texelBytes;
         uploadVolume(internalFormat, type, texelBytes, [&](int g, int row) -> const std::byte* {

@@ -3,8 +3,9 @@
 // - Atlas: the file's own layout (docs/format.md), uploaded as it is, block-compressed
 //   payloads included: all views in one GL_TEXTURE_2D_ARRAY of T x T tiles per layer.
 // - Volume: one GL_TEXTURE_3D whose N slices are the u samples; tile (volumeRowBase(pair) + j)
-//   of each slice holds view (pair, i = slice, j) (pair N + j on uniform grids). Uncompressed payloads only (no GPU filters BC1
-//   across slices of a 3D texture portably). Empty and missing views are zero tiles.
+//   of each slice holds view (pair, i = slice, j) (pair N + j on uniform grids). Uncompressed
+//   payloads only (no GPU filters BC1 across slices of a 3D texture portably). Empty and missing
+//   views are zero tiles.
 // Both come with the view table (docs/format.md) as a GL_R32UI texture, view g at texel
 // (g % 4096, g / 4096): the atlas maps views to slots through it, and both layouts find
 // missing views (uncovered rays) in it.
@@ -79,9 +80,9 @@ private:
     // Depth tiles of `slots` stored views, T per layer side; slotDepth(s) gives D x D values
     // of `type` in the view's row order.
     // `resolution` texels per tile side of `format` (GL_RED, or GL_RG_INTEGER for BC4 blocks).
-    void uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat, GLenum type,
-                     std::size_t texelBytes, const std::function<const void*(int slot)>& slotDepth,
-                     GLenum format = GL_RED);
+    void uploadDepth(AtlasLayout atlas, int slots, int resolution, GLenum internalFormat,
+                     GLenum type, std::size_t texelBytes,
+                     const std::function<const void*(int slot)>& slotDepth, GLenum format = GL_RED);
 
     Box box_;
     Resolution res_;

@@ -39,8 +39,9 @@ void LensAccumulator::resize(int width, int height) {
     }
 }
 
-bool LensAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera,
-                           const ThinLens& lens, Interp mode, const GpuBackground& world, GLuint target) {
+bool LensAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf,
+                           const Camera& camera, const ThinLens& lens, Interp mode,
+                           const GpuBackground& world, GLuint target) {
     if (camera.width != width_ || camera.height != height_) resize(camera.width, camera.height);
     if (camera != camera_ || lens.apertureRadius != lens_.apertureRadius ||
         lens.focusDistance != lens_.focusDistance || mode != mode_ || &lf != lightField_) {

@@ -26,8 +26,8 @@ public:
     // Renders the next lens point of `camera` into the mean (or starts again when anything
     // differs from the last call), then draws the mean into framebuffer `target`. Returns
     // false when the eye is inside the box.
-    bool draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera, const ThinLens& lens,
-              Interp mode, const GpuBackground& world, GLuint target);
+    bool draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera,
+              const ThinLens& lens, Interp mode, const GpuBackground& world, GLuint target);
     int passes() const { return passes_; }  // in the mean now
 
 private:

@@ -39,7 +39,8 @@ LightFieldRenderer::LightFieldRenderer() {
     glCreateVertexArrays(1, &vertexArray_);
     glCreateQueries(GL_TIME_ELAPSED, 1, &timerQuery_);
     glCreateBuffers(1, &uniformBuffer_);
-    glNamedBufferStorage(uniformBuffer_, sizeof(LightFieldUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glNamedBufferStorage(uniformBuffer_, sizeof(LightFieldUniforms), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
 }
 
 LightFieldRenderer::~LightFieldRenderer() {
@@ -52,8 +53,14 @@ namespace {
 
 LightFieldVariant variantFor(const GpuLightField& lf, Interp mode, const GpuBackground& world,
                              bool display) {
-    return {mode,        lf.layout() == GpuLayout::Volume, lf.sparse(), world.environment != nullptr,
-            lf.resolution().uniform(), lf.bc4Depth(),        lf.log2Codes(), display};
+    return {mode,
+            lf.layout() == GpuLayout::Volume,
+            lf.sparse(),
+            world.environment != nullptr,
+            lf.resolution().uniform(),
+            lf.bc4Depth(),
+            lf.log2Codes(),
+            display};
 }
 
 }  // namespace
@@ -61,7 +68,9 @@ LightFieldVariant variantFor(const GpuLightField& lf, Interp mode, const GpuBack
 const GlProgram& LightFieldRenderer::program(LightFieldVariant variant) {
     variant.bc4Depth = variant.bc4Depth && needsDepth(variant.mode);  // others read no depth
     std::unique_ptr<GlProgram>& p = programs_[variant];
-    if (!p) p = std::make_unique<GlProgram>(lightFieldVertexSource(), lightFieldFragmentSource(variant));
+    if (!p)
+        p = std::make_unique<GlProgram>(lightFieldVertexSource(),
+                                        lightFieldFragmentSource(variant));
     return *p;
 }
 
@@ -88,7 +97,8 @@ LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& cam
     u.uTiles = lf.tiles();
     for (int f = 0; f < kFaceCount; ++f) u.uFaceSamples[f] = glm::ivec4(res.samples(f), 0, 0);
     for (int p = 0; p < kFacePairCount; ++p) {
-        u.uPairs[p] = {res.samples(facePairOf(p).m).x, pairViewBase(res, p), volumeRowBase(res, p), 0};
+        u.uPairs[p] = {res.samples(facePairOf(p).m).x, pairViewBase(res, p), volumeRowBase(res, p),
+                       0};
     }
     if (lf.log2Codes()) u.uLog2Range = lf.log2Range();
     if (lf.hasDepth()) {
@@ -107,7 +117,9 @@ LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& cam
 
 const GlProgram& LightFieldRenderer::backgroundProgram(bool display) {
     std::unique_ptr<GlProgram>& p = backgroundPrograms_[display ? 1 : 0];
-    if (!p) p = std::make_unique<GlProgram>(backgroundVertexSource(), backgroundFragmentSource(display));
+    if (!p)
+        p = std::make_unique<GlProgram>(backgroundVertexSource(),
+                                        backgroundFragmentSource(display));
     return *p;
 }
 
@@ -146,7 +158,8 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     if (insideClosedBox(eye, lf.box().halfExtents)) return false;
 
     if (needsDepth(mode) && !lf.hasDepth()) {
-        throw Error(std::string(interpName(mode)) + " needs the light field's depth, and it has none "
+        throw Error(std::string(interpName(mode)) +
+                    " needs the light field's depth, and it has none "
                     "(pack with --depth full, half or quarter)");
     }
     glDisable(GL_DEPTH_TEST);
@@ -164,12 +177,13 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
     return true;
 }
 
-FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera,
-                                        Interp mode, const GpuBackground& world, bool* eyeInside,
+FrameTime LightFieldRenderer::drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,
+                                        const GpuBackground& world, bool* eyeInside,
                                         DisplayPass* display) {
     GLint target = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-    const GpuDisplayLut* inShader = display && display->lut().inShader() ? &display->lut() : nullptr;
+    const GpuDisplayLut* inShader =
+        display && display->lut().inShader() ? &display->lut() : nullptr;
     DisplayPass* pass = display && !inShader ? display : nullptr;
     // Compiled on first use: not part of a frame.
     program(variantFor(lf, mode, world, inShader != nullptr));

@@ -39,8 +39,9 @@ public:
     // the world, if the eye is inside the box. Throws Error for a depth-corrected mode on a
     // light field without depth. With `display`, every pixel goes through that view transform
     // in the same shaders (display-referred out); without, scene-linear.
-    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode, const GpuBackground& world,
-              glm::ivec2 origin = glm::ivec2(0), const GpuDisplayLut* display = nullptr);
+    bool draw(const GpuLightField& lf, const Camera& camera, Interp mode,
+              const GpuBackground& world, glm::ivec2 origin = glm::ivec2(0),
+              const GpuDisplayLut* display = nullptr);
     // draw() with glFinish and a timer query around it; with `display`, through its view
     // transform: inside the shaders where its table may be used, else through its pass.
     FrameTime drawTimed(const GpuLightField& lf, const Camera& camera, Interp mode,

@@ -7,7 +7,8 @@ namespace cslf {
 
 LightField LightFieldSource::decoded() const { return file ? decodeLightField(*file) : *exact; }
 
-LightFieldSource analyticSource(const std::string& name, Resolution res, std::optional<Codec> codec) {
+LightFieldSource analyticSource(const std::string& name, Resolution res,
+                                std::optional<Codec> codec) {
     const auto scene = makeAnalyticScene(name);
     LightField lf = captureAnalytic(*scene, scene->box(), res);
     if (!codec) return {std::nullopt, std::move(lf), "analytic " + name};
@@ -17,7 +18,8 @@ LightFieldSource analyticSource(const std::string& name, Resolution res, std::op
 
 LightFieldSource fileSource(const std::filesystem::path& file) {
     LightFieldFile f = readLightFieldFile(file);
-    const std::string description = std::string(codecName(f.codec)) + " file " + file.filename().string();
+    const std::string description =
+        std::string(codecName(f.codec)) + " file " + file.filename().string();
     return {std::move(f), std::nullopt, description};
 }
 

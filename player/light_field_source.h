@@ -21,7 +21,8 @@ struct LightFieldSource {
     LightField decoded() const;  // what the GPU samples, for the CPU reference renderer
 };
 
-LightFieldSource analyticSource(const std::string& name, Resolution res, std::optional<Codec> codec);
+LightFieldSource analyticSource(const std::string& name, Resolution res,
+                                std::optional<Codec> codec);
 LightFieldSource fileSource(const std::filesystem::path& file);
 
 // The layout a player uses unless told otherwise: volume when uncompressed and within the

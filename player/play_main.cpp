@@ -54,15 +54,15 @@ struct Options {
     std::string analytic = "glossy";
     int angular = 8;
     int spatial = 32;
-    std::filesystem::path path;  // camera path JSON
+    std::filesystem::path path;        // camera path JSON
     std::filesystem::path recordPath;  // where the walk is written on exit
-    StereoFlags stereo;  // start in stereo (V cycles)
-    LensFlags lens;      // start with depth of field (L toggles)
+    StereoFlags stereo;                // start in stereo (V cycles)
+    LensFlags lens;                    // start with depth of field (L toggles)
     int width = 1280;
     int height = 800;
-    int frames = 0;              // > 0: render this many frames, screenshot, exit (tests)
+    int frames = 0;  // > 0: render this many frames, screenshot, exit (tests)
     std::filesystem::path screenshot;
-    bool overlay = true;  // F1 toggles it; --no-overlay starts without (clean screenshots)
+    bool overlay = true;        // F1 toggles it; --no-overlay starts without (clean screenshots)
     std::string mode = "auto";  // DBLI when the light field has depth, else BLI
     std::string layout = "auto";
     ColourFlags colour;
@@ -116,10 +116,9 @@ void colourControls(Colour& colour, float& exposure) {
     if (colour.pass) {
         ImGui::SliderFloat("exposure (EV)", &exposure, -10.0f, 10.0f, "%+.2f");
         const DisplayTransform& t = colour.pass->transform();
-        ImGui::TextDisabled("look %s, gamma %.2f, %s", t.settings().look.c_str(),
-                            t.settings().gamma,
-                            t.config().empty() ? "built-in sRGB (no Blender config found)"
-                                               : t.config().c_str());
+        ImGui::TextDisabled(
+            "look %s, gamma %.2f, %s", t.settings().look.c_str(), t.settings().gamma,
+            t.config().empty() ? "built-in sRGB (no Blender config found)" : t.config().c_str());
     }
     if (!colour.error.empty()) {
         ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());
@@ -215,7 +214,8 @@ struct WindowEvents {
 };
 
 int run(const Options& o) {
-    if (!glfwInit()) throw Error("cannot initialise GLFW (is there a display? use cslf-render headless)");
+    if (!glfwInit())
+        throw Error("cannot initialise GLFW (is there a display? use cslf-render headless)");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -264,8 +264,9 @@ int run(const Options& o) {
         Navigation nav = startView(*loaded);
         const auto sayStart = [&](const Loaded& l) {
             std::printf("start view: %s\n", !path.views.empty() ? "the camera path's first view"
-                                            : startCamera(l) ? "the scene camera the file recorded"
-                                                             : "the whole box (no scene camera recorded)");
+                                            : startCamera(l)
+                                                ? "the scene camera the file recorded"
+                                                : "the whole box (no scene camera recorded)");
         };
         sayStart(*loaded);
         bool overlay = o.overlay;
@@ -281,17 +282,22 @@ int run(const Options& o) {
         // Depth of field: L toggles it, a click focuses on the surface under the cursor.
         LensAccumulator accumulator;
         bool dof = o.lens.fStop > 0.0 || o.lens.apertureRadius > 0.0;
-        ThinLens lens{o.lens.apertureRadius, o.lens.focusDistance > 0.0 ? o.lens.focusDistance : 3.5 * glm::length(loaded->gpu->box().halfExtents)};
+        ThinLens lens{o.lens.apertureRadius,
+                      o.lens.focusDistance > 0.0
+                          ? o.lens.focusDistance
+                          : 3.5 * glm::length(loaded->gpu->box().halfExtents)};
         std::string focusNote;
 
         // Installed before ImGui's callbacks, which call them after their own.
         WindowEvents events;
         glfwSetWindowUserPointer(window, &events);
         glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
-            static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))->keys.onKey(key, action == GLFW_PRESS);
+            static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))
+                ->keys.onKey(key, action == GLFW_PRESS);
         });
         glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
-            if (count > 0) static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))->dropped = paths[0];
+            if (count > 0)
+                static_cast<WindowEvents*>(glfwGetWindowUserPointer(w))->dropped = paths[0];
         });
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
@@ -362,7 +368,8 @@ int run(const Options& o) {
             if (!io.WantCaptureKeyboard) {
                 for (int k = 0; k < 5; ++k) {
                     for (int p = 0; p < pressed[GLFW_KEY_1 + k]; ++p) {
-                        mode = isDepthCorrected(mode) ? depthCorrected(kAllInterps[k]) : kAllInterps[k];
+                        mode = isDepthCorrected(mode) ? depthCorrected(kAllInterps[k])
+                                                      : kAllInterps[k];
                     }
                 }
                 for (int p = 0; p < pressed[GLFW_KEY_C] && lf.hasDepth(); ++p) {
@@ -376,9 +383,11 @@ int run(const Options& o) {
                 if (pressed[GLFW_KEY_L] % 2) dof = !dof;
                 for (int p = 0; p < pressed[GLFW_KEY_V]; ++p) {  // off, sbs, ou, anaglyph, off, ...
                     stereoLayout = !stereoLayout ? std::optional(StereoLayout::SideBySide)
-                                   : *stereoLayout == StereoLayout::SideBySide ? std::optional(StereoLayout::OverUnder)
-                                   : *stereoLayout == StereoLayout::OverUnder ? std::optional(StereoLayout::Anaglyph)
-                                                                               : std::nullopt;
+                                   : *stereoLayout == StereoLayout::SideBySide
+                                       ? std::optional(StereoLayout::OverUnder)
+                                   : *stereoLayout == StereoLayout::OverUnder
+                                       ? std::optional(StereoLayout::Anaglyph)
+                                       : std::nullopt;
                 }
                 if (pressed[GLFW_KEY_P] % 2) path.playing = !path.playing;
                 if (pressed[GLFW_KEY_ESCAPE]) glfwSetWindowShouldClose(window, 1);
@@ -389,7 +398,9 @@ int run(const Options& o) {
                 }
                 if (fly) {
                     const double speed = 0.8 * glm::length(box.halfExtents) * dt;
-                    const auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS ? 1.0 : 0.0; };
+                    const auto held = [&](int key) {
+                        return glfwGetKey(window, key) == GLFW_PRESS ? 1.0 : 0.0;
+                    };
                     nav.fly(speed * (held(GLFW_KEY_W) - held(GLFW_KEY_S)),
                             speed * (held(GLFW_KEY_D) - held(GLFW_KEY_A)),
                             speed * (held(GLFW_KEY_E) - held(GLFW_KEY_Q)));
@@ -399,15 +410,20 @@ int run(const Options& o) {
 
             const Camera camera = nav.camera(fovDeg, fbWidth, fbHeight);
             if (!o.recordPath.empty()) recorder.add(camera, frame == 0 ? 0.0 : dt);
-            if (o.lens.fStop > 0.0 && frame == 0) lens.apertureRadius = apertureRadiusForFStop(camera, o.lens.fStop);
+            if (o.lens.fStop > 0.0 && frame == 0)
+                lens.apertureRadius = apertureRadiusForFStop(camera, o.lens.fStop);
             if (clicked) {  // the cursor in framebuffer pixels (HiDPI windows differ)
-                const glm::dvec2 pixel = mouse * glm::dvec2(double(fbWidth) / windowWidth, double(fbHeight) / windowHeight);
+                const glm::dvec2 pixel = mouse * glm::dvec2(double(fbWidth) / windowWidth,
+                                                            double(fbHeight) / windowHeight);
                 const std::optional<double> at =
-                    loaded->source.file ? focusDistanceAt(*loaded->source.file, camera, pixel.x, pixel.y) : std::nullopt;
+                    loaded->source.file
+                        ? focusDistanceAt(*loaded->source.file, camera, pixel.x, pixel.y)
+                        : std::nullopt;
                 char note[96];
                 if (at && *at > 0.0) {
                     lens.focusDistance = *at;
-                    std::snprintf(note, sizeof note, "focused at %.3g (the surface under the cursor)", *at);
+                    std::snprintf(note, sizeof note,
+                                  "focused at %.3g (the surface under the cursor)", *at);
                 } else {
                     std::snprintf(note, sizeof note, "nothing to focus on there (no depth seen)");
                 }
@@ -419,8 +435,8 @@ int run(const Options& o) {
             // a mean (depth of field) or a pair of eyes is transformed after it is made, by
             // the pass (as is every frame of a transform the table cannot follow); a plain
             // frame inside its own shaders
-            const bool averaged = (dof && !stereoLayout && lens.apertureRadius > 0.0) || stereoLayout ||
-                                  (colour->pass && !colour->pass->lut().inShader());
+            const bool averaged = (dof && !stereoLayout && lens.apertureRadius > 0.0) ||
+                                  stereoLayout || (colour->pass && !colour->pass->lut().inShader());
             if (colour->pass) colour->pass->setExposure(exposure);
             if (colour->pass && averaged) {
                 colour->pass->bindScene(fbWidth, fbHeight);
@@ -432,7 +448,8 @@ int run(const Options& o) {
                 glEnable(GL_FRAMEBUFFER_SRGB);
             }
             if (dof && !stereoLayout && lens.apertureRadius > 0.0) {
-                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background, frameTarget);
+                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background,
+                                         frameTarget);
             } else if (stereoLayout) {
                 stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
@@ -448,18 +465,23 @@ int run(const Options& o) {
             if (overlay) {  // hidden: nothing of it is drawn or takes the mouse
                 ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
                 ImGui::Begin("cslf", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-                const double meanMs = std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
-                ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs, timer.lastMs());
+                const double meanMs =
+                    std::accumulate(frameMs.begin(), frameMs.end(), 0.0) / double(frameMs.size());
+                ImGui::Text("%.1f FPS  (frame %.2f ms, GPU %.2f ms)", 1e3 / meanMs, meanMs,
+                            timer.lastMs());
                 ImGui::Text("render %d x %d", fbWidth, fbHeight);
-                ImGui::Text("light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
-                            lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
-                            loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
-                // the overlay changes the mode only when clicked (EBLI has no radio button of its own)
+                ImGui::Text(
+                    "light field N=%d%s W=%d, %s, %.1f MiB on the GPU", lf.resolution().angular,
+                    lf.resolution().uniform() ? "" : " (per-face grids)", lf.resolution().spatial,
+                    loaded->source.description.c_str(), double(lf.gpuBytes()) / (1 << 20));
+                // the overlay changes the mode only when clicked (EBLI has no radio button of its
+                // own)
                 int modeIndex = static_cast<int>(paperMode(mode));
                 bool changed = false;
                 for (int k = 0; k < 5; ++k) {
                     if (k) ImGui::SameLine();
-                    changed |= ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(), &modeIndex, k);
+                    changed |= ImGui::RadioButton(std::string(interpName(kAllInterps[k])).c_str(),
+                                                  &modeIndex, k);
                 }
                 bool corrected = isDepthCorrected(mode);
                 bool edgeAware = isEdgeAware(mode);
@@ -472,36 +494,46 @@ int run(const Options& o) {
                 } else {
                     ImGui::TextDisabled("depth-corrected: this light field has no depth");
                 }
-                if (changed) mode = corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
+                if (changed)
+                    mode =
+                        corrected ? depthCorrected(kAllInterps[modeIndex]) : kAllInterps[modeIndex];
                 colourControls(*colour, exposure);
                 ImGui::Checkbox("depth of field (L; click to focus)", &dof);
                 if (dof) {
                     const float size = float(glm::length(box.halfExtents));
                     float radius = float(lens.apertureRadius), focus = float(lens.focusDistance);
-                    if (ImGui::SliderFloat("aperture radius", &radius, 0.0f, 0.2f * size, "%.4f")) lens.apertureRadius = radius;
-                    if (ImGui::SliderFloat("focus distance", &focus, 0.01f * size, 20.0f * size, "%.3f",
-                                           ImGuiSliderFlags_Logarithmic)) {
+                    if (ImGui::SliderFloat("aperture radius", &radius, 0.0f, 0.2f * size, "%.4f"))
+                        lens.apertureRadius = radius;
+                    if (ImGui::SliderFloat("focus distance", &focus, 0.01f * size, 20.0f * size,
+                                           "%.3f", ImGuiSliderFlags_Logarithmic)) {
                         lens.focusDistance = focus;
                     }
-                    ImGui::Text("%d of %d lens passes%s", accumulator.passes(), LensAccumulator::kMaxPasses,
+                    ImGui::Text("%d of %d lens passes%s", accumulator.passes(),
+                                LensAccumulator::kMaxPasses,
                                 stereoLayout ? " (not in stereo)" : "");
                     if (!focusNote.empty()) ImGui::TextDisabled("%s", focusNote.c_str());
                 }
                 if (stereoLayout) {
                     ImGui::Text("stereo %s (V): interocular %.3g, convergence %.3g",
-                                std::string(stereoLayoutName(*stereoLayout)).c_str(), stereo.interocularDistance,
-                                stereo.convergenceDistance);
+                                std::string(stereoLayoutName(*stereoLayout)).c_str(),
+                                stereo.interocularDistance, stereo.convergenceDistance);
                 } else {
                     ImGui::TextDisabled("V: stereo (side by side, over-under, anaglyph)");
                 }
                 ImGui::Text("eye %.3f %.3f %.3f   %s", camera.eye.x, camera.eye.y, camera.eye.z,
                             fly ? "[fly: WASD QE, right mouse looks]" : "[orbit: middle mouse]");
-                if (!path.views.empty()) ImGui::Text("camera path: %zu views, P to %s", path.views.size(), path.playing ? "stop" : "play");
-                ImGui::TextDisabled("Home: back to the start view; drop a .cslf on the window to open it");
-                if (!loadError.empty()) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", loadError.c_str());
+                if (!path.views.empty())
+                    ImGui::Text("camera path: %zu views, P to %s", path.views.size(),
+                                path.playing ? "stop" : "play");
+                ImGui::TextDisabled(
+                    "Home: back to the start view; drop a .cslf on the window to open it");
+                if (!loadError.empty())
+                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", loadError.c_str());
                 if (!drawn) {
-                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "The eye is inside the light-field box:");
-                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "the light field only answers from outside. Zoom out.");
+                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1),
+                                       "The eye is inside the light-field box:");
+                    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1),
+                                       "the light field only answers from outside. Zoom out.");
                 }
                 ImGui::End();
             }
@@ -512,7 +544,8 @@ int run(const Options& o) {
             if (pressed[GLFW_KEY_F12] || (last && !o.screenshot.empty())) {
                 const std::filesystem::path file =
                     o.screenshot.empty()
-                        ? std::filesystem::path("cslf-screenshot-" + std::to_string(screenshots++) + ".png")
+                        ? std::filesystem::path("cslf-screenshot-" + std::to_string(screenshots++) +
+                                                ".png")
                         : o.screenshot;
                 writePng(file, readWindow(fbWidth, fbHeight));
                 std::printf("screenshot: %s\n", file.c_str());
@@ -525,9 +558,9 @@ int run(const Options& o) {
         ImGui::DestroyContext();
         if (!o.recordPath.empty()) {
             recorder.save(o.recordPath);
-            std::printf("recorded the walk: %zu views at %.0f per second (%.1f s) to %s\n", recorder.size(),
-                        kRecordedViewsPerSecond, double(recorder.size()) / kRecordedViewsPerSecond,
-                        o.recordPath.c_str());
+            std::printf("recorded the walk: %zu views at %.0f per second (%.1f s) to %s\n",
+                        recorder.size(), kRecordedViewsPerSecond,
+                        double(recorder.size()) / kRecordedViewsPerSecond, o.recordPath.c_str());
         }
     }
     glfwDestroyWindow(window);
@@ -540,21 +573,27 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
     CLI::App app{"cslf-play: walk around a light field"};
     Options o;
-    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")->check(CLI::ExistingFile);
-    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
+    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")
+        ->check(CLI::ExistingFile);
+    app.add_option("--analytic", o.analytic,
+                   "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
     app.add_option("--angular", o.angular, "analytic light field: N")->check(CLI::Range(1, 64));
     app.add_option("--spatial", o.spatial, "analytic light field: W")->check(CLI::Range(4, 1024));
-    app.add_option("--path", o.path, "camera path JSON to start at and play (P)")->check(CLI::ExistingFile);
+    app.add_option("--path", o.path, "camera path JSON to start at and play (P)")
+        ->check(CLI::ExistingFile);
     addStereoFlags(app, o.stereo);  // the player starts in stereo with it; V cycles
     addLensFlags(app, o.lens);      // the player starts with depth of field with it; L toggles
-    app.add_option("--record-path", o.recordPath, "write the walk to this camera path JSON on exit (30 views a second)");
+    app.add_option("--record-path", o.recordPath,
+                   "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
     app.add_option("--height", o.height, "window height")->check(CLI::Range(64, 8192));
-    app.add_option("--interp", o.mode, "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected); "
-                                       "default auto: DBLI with depth, else BLI");
+    app.add_option("--interp", o.mode,
+                   "start mode: NNI LI BLI BCI CBSI, or D + one of them (depth-corrected); "
+                   "default auto: DBLI with depth, else BLI");
     app.add_option("--layout", o.layout, "GPU layout: auto, atlas (the paper's way), volume")
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
-    app.add_option("--frames", o.frames, "render this many frames, then exit (with --screenshot: save the last)");
+    app.add_option("--frames", o.frames,
+                   "render this many frames, then exit (with --screenshot: save the last)");
     app.add_option("--screenshot", o.screenshot, "PNG of the last frame when --frames is given");
     app.add_flag("!--no-overlay", o.overlay, "start with the overlay hidden (F1 shows it)");
     addColourFlags(app, o.colour);

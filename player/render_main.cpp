@@ -39,7 +39,7 @@ namespace {
 struct Options {
     std::filesystem::path scene;  // .cslf; empty: analytic
     std::string analytic = "matte";
-    std::string codec;            // analytic only: store through this codec first
+    std::string codec;  // analytic only: store through this codec first
     std::string layout = "auto";
     int angular = 8;
     int spatial = 32;
@@ -47,11 +47,11 @@ struct Options {
     std::filesystem::path outDir;
     std::vector<std::string> modes{"BLI"};
     std::string backend = "gpu";
-    int size = 0;  // 0: the views' own size
+    int size = 0;               // 0: the views' own size
     int width = 0, height = 0;  // 0: the views' own (one alone keeps each view's aspect)
     int frames = 1;
     std::vector<float> background;  // empty: the file's (the scene's world colour), else black
-    std::string truth;  // folder of view_NNN.exr ground truth, or "analytic"
+    std::string truth;              // folder of view_NNN.exr ground truth, or "analytic"
     std::filesystem::path json;
     cslf::ColourFlags colour;
     // --orbit K: a turntable path instead of --views
@@ -74,7 +74,8 @@ struct Shot {
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
 // Cycles render (premultiplied RGBA) composited the way the light field's pixels are.
-cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, const cslf::Background& world) {
+cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c,
+                       const cslf::Background& world) {
     using namespace cslf;
     if (o.truth == "analytic") return renderAnalytic(*makeAnalyticScene(o.analytic), c, world);
     char name[32];
@@ -96,7 +97,9 @@ cslf::Image truthImage(const Options& o, std::size_t k, const cslf::Camera& c, c
 
 // Whether a timer query's figure is possible: positive and at most the wall time measured
 // around the same frame (with 5 % and 0.1 ms of slack for the clocks' resolutions).
-bool gpuTimerTrusted(double gpuMs, double wallMs) { return gpuMs > 0.0 && gpuMs <= 1.05 * wallMs + 0.1; }
+bool gpuTimerTrusted(double gpuMs, double wallMs) {
+    return gpuMs > 0.0 && gpuMs <= 1.05 * wallMs + 0.1;
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -108,7 +111,9 @@ int run(const Options& o) {
     std::vector<Interp> modes;
     for (const std::string& name : o.modes) {
         const auto mode = parseInterp(name);
-        if (!mode) throw Error("unknown interpolation mode '" + name + "' (NNI, LI, BLI, BCI, CBSI, D and one of them, or EBLI)");
+        if (!mode)
+            throw Error("unknown interpolation mode '" + name +
+                        "' (NNI, LI, BLI, BCI, CBSI, D and one of them, or EBLI)");
         modes.push_back(*mode);
     }
     std::optional<Codec> codec;
@@ -146,13 +151,16 @@ int run(const Options& o) {
         }
     }
     // The world: --background, else the file's environment map, else its world colour.
-    const bool useEnvironment = o.background.empty() && source.file && source.file->environmentWidth > 0;
-    const EnvironmentMap environment = useEnvironment ? decodeEnvironment(*source.file) : EnvironmentMap{};
-    const Background background = useEnvironment ? Background(environment)
-                                  : !o.background.empty()
-                                      ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
-                                  : source.file ? Background(source.file->background)
-                                                : Background(glm::vec3(0.0f));
+    const bool useEnvironment =
+        o.background.empty() && source.file && source.file->environmentWidth > 0;
+    const EnvironmentMap environment =
+        useEnvironment ? decodeEnvironment(*source.file) : EnvironmentMap{};
+    const Background background =
+        useEnvironment ? Background(environment)
+        : !o.background.empty()
+            ? Background(glm::vec3(o.background[0], o.background[1], o.background[2]))
+        : source.file ? Background(source.file->background)
+                      : Background(glm::vec3(0.0f));
     const std::optional<DisplayTransform> transform =
         chooseDisplayTransform(o.colour, source.file ? &*source.file : nullptr, "cslf-render");
     if (!o.outDir.empty()) std::filesystem::create_directories(o.outDir);
@@ -192,12 +200,14 @@ int run(const Options& o) {
             // timed through the view transform (inside the light field's shaders, or the
             // pass of a transform its table cannot follow) when there is one
             DisplayPass* pass = displayPass.get();
-            OffscreenTarget display(c.width, c.height, pass ? TargetFormat::Encoded : TargetFormat::Display);
+            OffscreenTarget display(c.width, c.height,
+                                    pass ? TargetFormat::Encoded : TargetFormat::Display);
             display.bind();
-            const GpuBackground world = gpuEnvironment ? GpuBackground(*gpuEnvironment)
-                                                       : GpuBackground(background.colour);
+            const GpuBackground world =
+                gpuEnvironment ? GpuBackground(*gpuEnvironment) : GpuBackground(background.colour);
             for (int f = 0; f < o.frames; ++f) {
-                const FrameTime t = renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside, pass);
+                const FrameTime t =
+                    renderer->drawTimed(*gpuLf, c, mode, world, &shot.eyeInside, pass);
                 shot.wall.push_back(t.wallMs);
                 shot.gpu.push_back(t.gpuMs);
             }
@@ -217,7 +227,8 @@ int run(const Options& o) {
                 Rendering r = renderReference(*cpuLf, c, mode, background);
                 if (transform) shot.shown = transform->apply(r.image);
                 shot.wall.push_back(std::chrono::duration<double, std::milli>(
-                                        std::chrono::steady_clock::now() - start).count());
+                                        std::chrono::steady_clock::now() - start)
+                                        .count());
                 shot.gpu.push_back(0.0);
                 shot.image = std::move(r.image);
                 shot.eyeInside = r.eyeInside;
@@ -231,11 +242,13 @@ int run(const Options& o) {
         throw Error("depth of field needs --focus-distance");
     }
     const auto render = [&](const Camera& c, Interp mode) {
-        const double radius = o.lens.fStop > 0.0 ? apertureRadiusForFStop(c, o.lens.fStop) : o.lens.apertureRadius;
+        const double radius =
+            o.lens.fStop > 0.0 ? apertureRadiusForFStop(c, o.lens.fStop) : o.lens.apertureRadius;
         if (!(radius > 0.0)) return renderPinhole(c, mode);
         Shot shot;
         double wall = 0.0, gpu = 0.0;
-        for (const Camera& lensPoint : lensSampleCameras(c, {radius, o.lens.focusDistance}, o.lensSamples)) {
+        for (const Camera& lensPoint :
+             lensSampleCameras(c, {radius, o.lens.focusDistance}, o.lensSamples)) {
             Shot pass = renderPinhole(lensPoint, mode);
             if (shot.image.pixels.empty()) shot.image = Image(pass.image.width, pass.image.height);
             for (std::size_t p = 0; p < pass.image.pixels.size(); ++p) {
@@ -263,7 +276,8 @@ int run(const Options& o) {
     std::vector<std::unique_ptr<VideoWriter>> videos;
     std::optional<ProgressLine> progress;
     const auto displayed = [](Image image) {  // the sRGB encoding of the PNGs
-        for (glm::vec4& p : image.pixels) p = glm::vec4(srgbEncode(p.r), srgbEncode(p.g), srgbEncode(p.b), 1.0f);
+        for (glm::vec4& p : image.pixels)
+            p = glm::vec4(srgbEncode(p.r), srgbEncode(p.g), srgbEncode(p.b), 1.0f);
         return image;
     };
     if (!o.video.empty()) {
@@ -278,8 +292,8 @@ int run(const Options& o) {
         for (Interp mode : modes) {
             std::filesystem::path file = o.video;
             if (modes.size() > 1) {
-                file.replace_filename(o.video.stem().string() + "_" + std::string(interpName(mode)) +
-                                      o.video.extension().string());
+                file.replace_filename(o.video.stem().string() + "_" +
+                                      std::string(interpName(mode)) + o.video.extension().string());
             }
             videos.push_back(std::make_unique<VideoWriter>(file, frame.x, frame.y, o.fps));
         }
@@ -325,7 +339,8 @@ int run(const Options& o) {
                 continue;
             }
             char name[64];
-            std::snprintf(name, sizeof name, "view_%03zu_%s", k, std::string(interpName(mode)).c_str());
+            std::snprintf(name, sizeof name, "view_%03zu_%s", k,
+                          std::string(interpName(mode)).c_str());
             writeExr(o.outDir / (std::string(name) + ".exr"), image);
             if (transform) {
                 writeDisplayPng(o.outDir / (std::string(name) + ".png"), shown);
@@ -333,12 +348,17 @@ int run(const Options& o) {
                 writePng(o.outDir / (std::string(name) + ".png"), image);
             }
             std::printf("%s %dx%d%s %s%s: %.2f ms wall (median of %d%s)", name, image.width,
-                        image.height, stereo ? (" " + std::string(stereoLayoutName(*stereo))).c_str() : "",
-                        o.backend.c_str(), transform ? " + view transform" : "", median(wall), o.frames,
-                        stereo ? ", both eyes" : "");
-            nlohmann::json r = {{"view", k}, {"mode", interpName(mode)}, {"width", image.width},
-                                {"height", image.height}, {"backend", o.backend},
-                                {"wall_ms", median(wall)}, {"frames", o.frames},
+                        image.height,
+                        stereo ? (" " + std::string(stereoLayoutName(*stereo))).c_str() : "",
+                        o.backend.c_str(), transform ? " + view transform" : "", median(wall),
+                        o.frames, stereo ? ", both eyes" : "");
+            nlohmann::json r = {{"view", k},
+                                {"mode", interpName(mode)},
+                                {"width", image.width},
+                                {"height", image.height},
+                                {"backend", o.backend},
+                                {"wall_ms", median(wall)},
+                                {"frames", o.frames},
                                 {"eye_inside", eyeInside}};
             if (stereo) r["stereo"] = stereoLayoutName(*stereo);
             // The GPU's own timer, where it can be trusted: a frame's GPU time cannot exceed
@@ -390,11 +410,12 @@ int run(const Options& o) {
         }
     }
     if (!o.json.empty()) {
-        nlohmann::json doc = {{"source", source.description},
-                              {"renderer", context ? context->description() : std::string("cpu reference")},
-                              {"angular", source.file ? source.file->res.angular : source.exact->angular()},
-                              {"spatial", source.file ? source.file->res.spatial : source.exact->spatial()},
-                              {"results", results}};
+        nlohmann::json doc = {
+            {"source", source.description},
+            {"renderer", context ? context->description() : std::string("cpu reference")},
+            {"angular", source.file ? source.file->res.angular : source.exact->angular()},
+            {"spatial", source.file ? source.file->res.spatial : source.exact->spatial()},
+            {"results", results}};
         if (gpuLf) {
             doc["layout"] = gpuLf->layout() == GpuLayout::Volume ? "volume" : "atlas";
             doc["gpu_bytes"] = gpuLf->gpuBytes();  // colour and depth
@@ -404,7 +425,8 @@ int run(const Options& o) {
     }
     if (!videos.empty()) {
         progress.reset();
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - videoStart).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - videoStart).count();
         const glm::ivec2 frame = stereoFrameSize(stereo.value_or(StereoLayout::Anaglyph),
                                                  cameras.front().width, cameras.front().height);
         for (std::size_t mi = 0; mi < videos.size(); ++mi) {
@@ -414,7 +436,8 @@ int run(const Options& o) {
                         std::string(interpName(modes[mi])).c_str());
         }
         std::printf("rendered and encoded %zu frames in %.1f s (%.1f ms per frame)\n",
-                    cameras.size() * modes.size(), seconds, 1e3 * seconds / double(cameras.size() * modes.size()));
+                    cameras.size() * modes.size(), seconds,
+                    1e3 * seconds / double(cameras.size() * modes.size()));
         return 0;
     }
     std::printf("wrote %zu views to %s\n", cameras.size() * modes.size(), o.outDir.c_str());
@@ -426,38 +449,72 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
     CLI::App app{"Render camera views of a light field headless (EGL GPU or CPU reference)"};
     Options o;
-    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")->check(CLI::ExistingFile);
-    app.add_option("--codec", o.codec, "analytic scene: store through this codec first (rgba8, bc1, rgba16f)");
-    app.add_option("--layout", o.layout, "GPU layout: auto (volume unless block-compressed), atlas (the paper's way), volume")
+    app.add_option("scene", o.scene, "light-field file (.cslf); without it, an analytic scene")
+        ->check(CLI::ExistingFile);
+    app.add_option("--codec", o.codec,
+                   "analytic scene: store through this codec first (rgba8, bc1, rgba16f)");
+    app.add_option(
+           "--layout", o.layout,
+           "GPU layout: auto (volume unless block-compressed), atlas (the paper's way), volume")
         ->check(CLI::IsMember({"auto", "atlas", "volume"}));
-    app.add_option("--analytic", o.analytic, "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
-    app.add_option("--angular", o.angular, "analytic light field: N samples per face side")->check(CLI::Range(1, 64));
-    app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")->check(CLI::Range(1, 1024));
-    app.add_option("--views", o.views, "camera views JSON (docs/conventions.md), or 'scene': the scene camera the file recorded")
+    app.add_option("--analytic", o.analytic,
+                   "analytic scene: matte, glossy, matte-offset, glossy-offset, glossy-wide");
+    app.add_option("--angular", o.angular, "analytic light field: N samples per face side")
+        ->check(CLI::Range(1, 64));
+    app.add_option("--spatial", o.spatial, "analytic light field: W pixels per view side")
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--views", o.views,
+                   "camera views JSON (docs/conventions.md), or 'scene': the scene camera the file "
+                   "recorded")
         ->check(CLI::ExistingFile | CLI::IsMember({"scene"}));
-    app.add_option("--orbit", o.orbit.frames, "instead of --views: a turntable of K views about the box")->check(CLI::Range(1, 100000));
-    app.add_option("--elevation", o.orbit.elevationDeg, "orbit: degrees above the box centre (default 20)")->check(CLI::Range(-89.0, 89.0));
-    app.add_option("--distance", o.orbit.distance, "orbit: distance from the box centre (default: the box fills the view)");
-    app.add_option("--arc", o.orbit.arcDeg, "orbit: degrees of the circle (default 360; less: a swing across the front)")
+    app.add_option("--orbit", o.orbit.frames,
+                   "instead of --views: a turntable of K views about the box")
+        ->check(CLI::Range(1, 100000));
+    app.add_option("--elevation", o.orbit.elevationDeg,
+                   "orbit: degrees above the box centre (default 20)")
+        ->check(CLI::Range(-89.0, 89.0));
+    app.add_option("--distance", o.orbit.distance,
+                   "orbit: distance from the box centre (default: the box fills the view)");
+    app.add_option("--arc", o.orbit.arcDeg,
+                   "orbit: degrees of the circle (default 360; less: a swing across the front)")
         ->check(CLI::Range(1.0, 360.0));
-    app.add_option("--fov", o.orbit.fovDeg, "orbit: vertical field of view, degrees (default 40)")->check(CLI::Range(1.0, 170.0));
-    app.add_option("--width", o.width, "every view's width (alone: the height follows each view's aspect); orbit: default 640")
+    app.add_option("--fov", o.orbit.fovDeg, "orbit: vertical field of view, degrees (default 40)")
+        ->check(CLI::Range(1.0, 170.0));
+    app.add_option(
+           "--width", o.width,
+           "every view's width (alone: the height follows each view's aspect); orbit: default 640")
         ->check(CLI::Range(1, 16384));
-    app.add_option("--height", o.height, "every view's height (alone: the width follows); orbit: default 480")
+    app.add_option("--height", o.height,
+                   "every view's height (alone: the width follows); orbit: default 480")
         ->check(CLI::Range(1, 16384));
     addStereoFlags(app, o.stereo);
     addLensFlags(app, o.lens);
-    app.add_option("--lens-samples", o.lensSamples, "depth of field: lens points per pixel (default 16)")->check(CLI::Range(1, 4096));
-    app.add_option("--video", o.video, "write the views as the frames of an H.264 MP4 video (per mode) instead of images");
+    app.add_option("--lens-samples", o.lensSamples,
+                   "depth of field: lens points per pixel (default 16)")
+        ->check(CLI::Range(1, 4096));
+    app.add_option(
+        "--video", o.video,
+        "write the views as the frames of an H.264 MP4 video (per mode) instead of images");
     app.add_option("--fps", o.fps, "video frame rate (default 30)")->check(CLI::Range(1.0, 240.0));
     app.add_option("-o,--out", o.outDir, "output folder (not needed with --video)");
-    app.add_option("--interp", o.modes, "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI (depth-corrected), EBLI (edge-aware)")->delimiter(',');
-    app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")->check(CLI::IsMember({"gpu", "cpu"}));
-    app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")->check(CLI::Range(1, 4096));
-    app.add_option("--frames", o.frames, "frames per view for timing (median)")->check(CLI::Range(1, 10000));
-    app.add_option("--truth", o.truth, "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
+    app.add_option("--interp", o.modes,
+                   "interpolation modes: NNI LI BLI BCI CBSI, DNNI DLI DBLI DBCI DCBSI "
+                   "(depth-corrected), EBLI (edge-aware)")
+        ->delimiter(',');
+    app.add_option("--backend", o.backend, "gpu (EGL) or cpu (reference)")
+        ->check(CLI::IsMember({"gpu", "cpu"}));
+    app.add_option("--size", o.size, "override every view's size: SIZE x SIZE")
+        ->check(CLI::Range(1, 4096));
+    app.add_option("--frames", o.frames, "frames per view for timing (median)")
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--truth", o.truth,
+                   "ground truth to measure against: a folder of view_NNN.exr, or 'analytic'");
     app.add_option("--json", o.json, "write frame times and errors as JSON here");
-    app.add_option("--background", o.background, "background colour r,g,b (default: the file's environment map, else its world colour)")->delimiter(',')->expected(3);
+    app.add_option(
+           "--background", o.background,
+           "background colour r,g,b (default: the file's environment map, else its world colour)")
+        ->delimiter(',')
+        ->expected(3);
     cslf::addColourFlags(app, o.colour);
     CLI11_PARSE(app, argc, argv);
     if (o.outDir.empty() && o.video.empty()) {

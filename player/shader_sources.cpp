@@ -22,7 +22,8 @@ const ShaderFile& shaderFile(std::string_view name) {
 }
 
 // `included` holds names from the table, which outlive it.
-void appendResolved(const ShaderFile& file, std::set<std::string_view>& included, std::string& out) {
+void appendResolved(const ShaderFile& file, std::set<std::string_view>& included,
+                    std::string& out) {
     if (!included.insert(file.name).second) return;
     std::istringstream lines{std::string(file.text)};
     constexpr std::string_view kInclude = "#include \"";

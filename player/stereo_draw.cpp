@@ -4,8 +4,8 @@
 
 namespace cslf {
 
-bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame, Interp mode,
-                const GpuBackground& world, const StereoSettings& settings) {
+bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame,
+                Interp mode, const GpuBackground& world, const StereoSettings& settings) {
     Camera centre = frame;
     glm::ivec2 leftOrigin(0), rightOrigin(0);
     switch (settings.layout) {

@@ -10,7 +10,7 @@ namespace cslf {
 
 // `frame` is the whole framebuffer's camera; each eye gets its own viewport's size and
 // aspect with frame's vertical field of view. Returns false when either eye is inside the box.
-bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame, Interp mode,
-                const GpuBackground& world, const StereoSettings& settings);
+bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame,
+                Interp mode, const GpuBackground& world, const StereoSettings& settings);
 
 }  // namespace cslf

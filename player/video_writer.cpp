@@ -28,7 +28,8 @@ std::string shellQuoted(const std::string& s) {
 
 VideoWriter::VideoWriter(std::filesystem::path file, int width, int height, double fps)
     : file_(std::move(file)), width_(width), height_(height) {
-    if (width < 1 || height < 1 || !(fps > 0.0)) throw Error(file_.string() + ": bad video size or frame rate");
+    if (width < 1 || height < 1 || !(fps > 0.0))
+        throw Error(file_.string() + ": bad video size or frame rate");
     const std::string stem = file_.filename().string() + ".partial-" + std::to_string(::getpid());
     temp_ = file_.parent_path() / (stem + ".mp4");
     log_ = file_.parent_path() / (stem + ".log");
@@ -38,8 +39,8 @@ VideoWriter::VideoWriter(std::filesystem::path file, int width, int height, doub
         "ffmpeg -hide_banner -loglevel error -nostdin -y -f rawvideo -pix_fmt rgb24 -s " +
         std::to_string(width) + "x" + std::to_string(height) + " -r " + std::to_string(fps) +
         " -i - -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -preset medium -crf 18 "
-        "-pix_fmt yuv420p -movflags +faststart -f mp4 " + shellQuoted(temp_.string()) + " 2> " +
-        shellQuoted(log_.string());
+        "-pix_fmt yuv420p -movflags +faststart -f mp4 " +
+        shellQuoted(temp_.string()) + " 2> " + shellQuoted(log_.string());
     pipe_ = ::popen(cmd.c_str(), "w");
     if (!pipe_) throw Error(file_.string() + ": cannot start ffmpeg");
 }
@@ -70,7 +71,8 @@ void VideoWriter::write(const Image& display) {
     for (std::size_t p = 0; p < display.pixels.size(); ++p) {
         for (int c = 0; c < 3; ++c) {
             const float v = std::clamp(display.pixels[p][c], 0.0f, 1.0f);  // NaN: 0
-            rgb[3 * p + std::size_t(c)] = static_cast<unsigned char>(std::lround((v == v ? v : 0.0f) * 255.0f));
+            rgb[3 * p + std::size_t(c)] =
+                static_cast<unsigned char>(std::lround((v == v ? v : 0.0f) * 255.0f));
         }
     }
     if (std::fwrite(rgb.data(), 1, rgb.size(), pipe_) != rgb.size()) {
@@ -83,13 +85,17 @@ void VideoWriter::finish() {
     const int status = ::pclose(pipe_);
     pipe_ = nullptr;
     if (status != 0) {
-        throw Error(file_.string() + ": ffmpeg failed" +
-                    (status == 127 << 8 ? std::string(" (not installed? apt-get install ffmpeg; ./cslf setup installs it)")
-                                        : ": " + failure()));
+        throw Error(
+            file_.string() + ": ffmpeg failed" +
+            (status == 127 << 8
+                 ? std::string(" (not installed? apt-get install ffmpeg; ./cslf setup installs it)")
+                 : ": " + failure()));
     }
     std::error_code ec;
     std::filesystem::rename(temp_, file_, ec);
-    if (ec) throw Error(file_.string() + ": cannot rename the finished video into place: " + ec.message());
+    if (ec)
+        throw Error(file_.string() +
+                    ": cannot rename the finished video into place: " + ec.message());
 }
 
 }  // namespace cslf

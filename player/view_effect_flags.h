@@ -22,7 +22,9 @@ struct LensFlags {
 };
 
 inline void addStereoFlags(CLI::App& app, StereoFlags& f) {
-    app.add_option("--stereo", f.layout, "two eyes: sbs (side by side), ou (over-under, left on top), anaglyph (red-cyan)")
+    app.add_option(
+           "--stereo", f.layout,
+           "two eyes: sbs (side by side), ou (over-under, left on top), anaglyph (red-cyan)")
         ->check(CLI::IsMember({"sbs", "ou", "anaglyph"}));
     app.add_option("--interocular", f.settings.interocularDistance,
                    "stereo: distance between the eyes, scene units (default 0.065, Blender's)")
@@ -30,19 +32,24 @@ inline void addStereoFlags(CLI::App& app, StereoFlags& f) {
     app.add_option("--convergence-distance", f.settings.convergenceDistance,
                    "stereo: distance of the convergence plane (default 1.95, Blender's)")
         ->check(CLI::PositiveNumber);
-    app.add_option("--convergence", f.convergence, "stereo: offaxis (Blender's default), parallel or toe-in")
+    app.add_option("--convergence", f.convergence,
+                   "stereo: offaxis (Blender's default), parallel or toe-in")
         ->check(CLI::IsMember({"offaxis", "parallel", "toe-in"}));
 }
 
 inline void addLensFlags(CLI::App& app, LensFlags& f) {
-    auto* fStop = app.add_option("--fstop", f.fStop,
-                                 "depth of field: Blender's aperture f-stop (36 mm sensor fitted to the wider side)")
-                      ->check(CLI::PositiveNumber);
-    app.add_option("--aperture", f.apertureRadius,
-                   "depth of field: the lens radius in scene units, instead of --fstop (0: a pinhole)")
+    auto* fStop =
+        app.add_option(
+               "--fstop", f.fStop,
+               "depth of field: Blender's aperture f-stop (36 mm sensor fitted to the wider side)")
+            ->check(CLI::PositiveNumber);
+    app.add_option(
+           "--aperture", f.apertureRadius,
+           "depth of field: the lens radius in scene units, instead of --fstop (0: a pinhole)")
         ->check(CLI::NonNegativeNumber)
         ->excludes(fStop);
-    app.add_option("--focus-distance", f.focusDistance, "depth of field: distance along the view to the plane in focus")
+    app.add_option("--focus-distance", f.focusDistance,
+                   "depth of field: distance along the view to the plane in focus")
         ->check(CLI::PositiveNumber);
 }
 

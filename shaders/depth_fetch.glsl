@@ -16,7 +16,8 @@ float bc4Code(uvec2 block, int p) {
     uint r0 = block.x & 0xffu, r1 = (block.x >> 8) & 0xffu;
     uint bit = 16u + 3u * uint(p);  // bits of the 64-bit block, little-endian
     uint k = (bit < 32u ? ((block.x >> bit) | (bit > 29u ? block.y << (32u - bit) : 0u))
-                        : (block.y >> (bit - 32u))) & 7u;
+                        : (block.y >> (bit - 32u))) &
+             7u;
     if (k == 0u) return float(r0);
     if (k == 1u) return float(r1);
     if (r0 > r1) return float((8u - k) * r0 + (k - 1u) * r1) * uintBitsToFloat(0x3E124925u);  // 1/7
@@ -31,9 +32,12 @@ float depthAt(int pair, int i, int j, vec2 st) {
     vec2 layerAndTile = divMod(float(slot), float(uDepthTiles * uDepthTiles));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uDepthTiles));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
-    ivec2 xy = clamp(ivec2(floor(st * float(uDepthResolution))), ivec2(0), ivec2(uDepthResolution - 1));
+    ivec2 xy =
+        clamp(ivec2(floor(st * float(uDepthResolution))), ivec2(0), ivec2(uDepthResolution - 1));
 #if CSLF_DEPTH_BC4
-    uvec2 block = texelFetch(uDepth, ivec3(tile * (uDepthResolution / 4) + (xy >> 2), int(layerAndTile.x)), 0).rg;
+    uvec2 block =
+        texelFetch(uDepth, ivec3(tile * (uDepthResolution / 4) + (xy >> 2), int(layerAndTile.x)), 0)
+            .rg;
     float code = bc4Code(block, 4 * (xy.y & 3) + (xy.x & 3));
     if (code == 0.0) return kBig;  // nothing hit
     // The code's fraction of the ray from the sample point to the texel centre on face n.
@@ -41,7 +45,8 @@ float depthAt(int pair, int i, int j, vec2 st) {
     int m = int(mk.x), k = int(mk.y);
     int n = k < m ? k : k + 1;
     vec3 b = facePoint(n, (vec2(xy) + 0.5) / float(uDepthResolution), uHalfExtents);
-    return (uDepthRange.x + (code - 1.0) * uDepthRange.y) * length(b - samplePoint(m, i, j, uHalfExtents));
+    return (uDepthRange.x + (code - 1.0) * uDepthRange.y) *
+           length(b - samplePoint(m, i, j, uHalfExtents));
 #else
     return texelFetch(uDepth, ivec3(tile * uDepthResolution + xy, int(layerAndTile.x)), 0).r;
 #endif

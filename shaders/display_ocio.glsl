@@ -3,6 +3,4 @@
 // full-screen pass then takes every frame (shaders/display_transform.frag, after this).
 uniform float uExposureScale;  // 2^exposure
 
-vec3 displayLut(vec3 linear) {
-    return cslfOcio(vec4(linear * uExposureScale, 1.0)).rgb;
-}
+vec3 displayLut(vec3 linear) { return cslfOcio(vec4(linear * uExposureScale, 1.0)).rgb; }

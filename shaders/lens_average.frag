@@ -3,6 +3,4 @@
 uniform sampler2D uImage;
 out vec4 fragColour;
 
-void main() {
-    fragColour = texelFetch(uImage, ivec2(gl_FragCoord.xy), 0);
-}
+void main() { fragColour = texelFetch(uImage, ivec2(gl_FragCoord.xy), 0); }

@@ -71,7 +71,8 @@ const bool kSparse = CSLF_SPARSE != 0;
 uint viewSlot(int pair, int i, int j) {
     int g = pairViewBase(pair) + j * pairSamplesU(pair) + i;
     return kSparse ? texelFetch(uViewTable,
-                               ivec2(g & (kViewTableWidth - 1), g >> kViewTableWidthLog2), 0).r
+                                ivec2(g & (kViewTableWidth - 1), g >> kViewTableWidthLog2), 0)
+                         .r
                    : uint(g);
 }
 
@@ -90,7 +91,8 @@ vec4 atlasTexel(ivec2 tile, int layer, ivec2 xy) {
 
 vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     uint slot = viewSlot(pair, i, j);
-    if (kSparse && slot >= kMissingView) return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
+    if (kSparse && slot >= kMissingView)
+        return vec4(0.0);  // empty, or missing (as zeros, like the CPU)
     vec2 layerAndTile = divMod(float(slot), float(uTiles.x * uTiles.y));
     vec2 rowAndColumn = divMod(layerAndTile.y, float(uTiles.x));
     ivec2 tile = ivec2(rowAndColumn.y, rowAndColumn.x);
@@ -107,8 +109,8 @@ vec4 fetchAtlas(int pair, int i, int j, vec2 st, bool nearest) {
     vec2 p = tileTexel(st) - 0.5;  // texel centres at integers, clamped to the view's edge
     ivec2 base = ivec2(floor(p));
     vec2 f = p - vec2(base);
-    vec4 below = mix(atlasTexel(tile, layer, base), atlasTexel(tile, layer, base + ivec2(1, 0)),
-                     f.x);
+    vec4 below =
+        mix(atlasTexel(tile, layer, base), atlasTexel(tile, layer, base + ivec2(1, 0)), f.x);
     vec4 above = mix(atlasTexel(tile, layer, base + ivec2(0, 1)),
                      atlasTexel(tile, layer, base + ivec2(1, 1)), f.x);
     return mix(below, above, f.y);
@@ -139,7 +141,7 @@ vec4 fetchVolume(int pair, int j, float a, vec2 st, bool nearest) {
 vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
     if (tu.count == 1) return fetchVolume(pair, j, float(tu.index[0]), st, nearest);
     if (tu.count == 2) return fetchVolume(pair, j, tu.base + tu.weight[1], st, false);
-    vec4 w = tu.weight;  // taps at base - 1 .. base + 2
+    vec4 w = tu.weight;       // taps at base - 1 .. base + 2
     if (kKernels == kCBSI) {  // B-spline weights are all positive: (0, 1) and (2, 3) merge
         return (w.x + w.y) * fetchVolume(pair, j, tu.base - 1.0 + w.y / (w.x + w.y), st, false) +
                (w.z + w.w) * fetchVolume(pair, j, tu.base + 1.0 + w.w / (w.z + w.w), st, false);
@@ -160,7 +162,8 @@ void main() {
     // box scale however far the eye, snapped onto its face.
     vec2 ndc = 2.0 * (gl_FragCoord.xy - uViewportOrigin) / uViewportSize - 1.0;
     vec3 d = uForward + ndc.x * uRight + ndc.y * uUp;
-    RayCoords c = rayCoordsFromBoxPoint(snapToFace(vFace, vBoxPoint, uHalfExtents), d, uHalfExtents);
+    RayCoords c =
+        rayCoordsFromBoxPoint(snapToFace(vFace, vBoxPoint, uHalfExtents), d, uHalfExtents);
     if (!c.hit) {
         fragColour = vec4(backgroundRadiance(d), 0.0);
         return;
@@ -195,7 +198,8 @@ void main() {
             continue;
         }
         for (int a = 0; a < tu.count; ++a) {
-            sum += tu.weight[a] * tv.weight[b] * fetchAtlas(pair, tu.index[a], tv.index[b], c.st, nearest);
+            sum += tu.weight[a] * tv.weight[b] *
+                   fetchAtlas(pair, tu.index[a], tv.index[b], c.st, nearest);
         }
     }
     fragColour = vec4(sum.rgb + (1.0 - sum.a) * backgroundRadiance(d), sum.a);

@@ -8,14 +8,13 @@ out vec3 vBoxPoint;
 flat out int vFace;
 
 // Per face (in the face order +X..-Z), two counter-clockwise triangles seen from outside.
-const int kCorners[36] = int[36](
-    1, 3, 7, 1, 7, 5,   0, 4, 6, 0, 6, 2,
-    2, 6, 7, 2, 7, 3,   0, 1, 5, 0, 5, 4,
-    4, 5, 7, 4, 7, 6,   0, 2, 3, 0, 3, 1);
+const int kCorners[36] = int[36](1, 3, 7, 1, 7, 5, 0, 4, 6, 0, 6, 2, 2, 6, 7, 2, 7, 3, 0, 1, 5, 0,
+                                 5, 4, 4, 5, 7, 4, 7, 6, 0, 2, 3, 0, 3, 1);
 
 void main() {
     int c = kCorners[gl_VertexID];
-    vec3 corner = vec3((c & 1) != 0 ? 1.0 : -1.0, (c & 2) != 0 ? 1.0 : -1.0, (c & 4) != 0 ? 1.0 : -1.0);
+    vec3 corner =
+        vec3((c & 1) != 0 ? 1.0 : -1.0, (c & 2) != 0 ? 1.0 : -1.0, (c & 4) != 0 ? 1.0 : -1.0);
     vBoxPoint = corner * uHalfExtents;
     vFace = gl_VertexID / 6;
     gl_Position = uViewProjection * vec4(vBoxPoint, 1.0);

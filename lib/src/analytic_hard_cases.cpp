@@ -91,12 +91,11 @@ std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name) {
         // at a few degrees above the front face from the cameras of the test.
         const glm::dvec3 block(0.5, 0.5, 0.3);
         const glm::dvec3 c(0.0, 0.0, -0.6);
-        return std::make_unique<Rectangles>(
-            std::vector<Rectangle>{{2, -0.3, c, block, 0.0, true},
-                                   {1, -0.5, c, block, 0.0, false},
-                                   {0, -0.5, c, block, 0.0, false},
-                                   {0, 0.5, c, block, 0.0, false}},
-            false);
+        return std::make_unique<Rectangles>(std::vector<Rectangle>{{2, -0.3, c, block, 0.0, true},
+                                                                   {1, -0.5, c, block, 0.0, false},
+                                                                   {0, -0.5, c, block, 0.0, false},
+                                                                   {0, 0.5, c, block, 0.0, false}},
+                                            false);
     }
     if (name == "mirror") {
         // A horizontal mirror at z = -0.5: what it shows depends on the direction alone.

@@ -17,8 +17,7 @@ constexpr double kMinDistance = 1e-9;
 // Smooth procedural textures, so the exact image is band-limited enough to converge on.
 glm::vec3 sphereTexture(const glm::dvec3& q) {
     return {0.55 + 0.35 * std::sin(4.0 * q.x + 1.0) * std::cos(3.0 * q.y),
-            0.45 + 0.30 * std::sin(5.0 * q.z + 2.0),
-            0.40 + 0.30 * std::cos(3.0 * q.x - 4.0 * q.z)};
+            0.45 + 0.30 * std::sin(5.0 * q.z + 2.0), 0.40 + 0.30 * std::cos(3.0 * q.x - 4.0 * q.z)};
 }
 glm::vec3 floorTexture(const glm::dvec3& q) {
     const double c = std::sin(6.0 * q.x) * std::sin(6.0 * q.y);
@@ -120,14 +119,16 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
         const int j = rows[std::size_t(job)].y;
         const glm::ivec2 n = res.samples(fp.m);
         for (int i = 0; i < n.x; ++i) {
-            const glm::dvec3 from = box.center + facePoint(
-                fp.m, {cellCentre(i, n.x), cellCentre(j, n.y)}, box.halfExtents);
+            const glm::dvec3 from =
+                box.center +
+                facePoint(fp.m, {cellCentre(i, n.x), cellCentre(j, n.y)}, box.halfExtents);
             auto pixels = lf.view({fp.m, i, j, fp.n});
             auto depth = lf.viewDepth({fp.m, i, j, fp.n});
             for (int y = 0; y < w; ++y) {
                 for (int x = 0; x < w; ++x) {
-                    const glm::dvec3 to = box.center + facePoint(
-                        fp.n, {cellCentre(x, w), cellCentre(y, w)}, box.halfExtents);
+                    const glm::dvec3 to =
+                        box.center +
+                        facePoint(fp.n, {cellCentre(x, w), cellCentre(y, w)}, box.halfExtents);
                     const auto hit = scene.trace(from, glm::normalize(to - from));
                     const std::size_t k = static_cast<std::size_t>(y) * w + x;
                     pixels[k] = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(0.0f);
@@ -160,7 +161,8 @@ Image renderAnalytic(const AnalyticScene& scene, const Camera& camera, const Bac
         for (int x = 0; x < camera.width; ++x) {
             const glm::dvec3 direction = camera.rayDirection(x, y);
             const auto hit = scene.trace(camera.eye, glm::normalize(direction));
-            image.at(x, y) = hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(world.radiance(direction), 0.0f);
+            image.at(x, y) =
+                hit ? glm::vec4(hit->radiance, 1.0f) : glm::vec4(world.radiance(direction), 0.0f);
         }
     });
     return image;
@@ -171,8 +173,8 @@ glm::vec3 analyticSkyRadiance(const glm::dvec3& direction) {
     const glm::dvec3 ground(0.30, 0.25, 0.20), zenith(0.35, 0.55, 1.00);
     const glm::dvec3 tint = 0.1 * glm::dvec3(d.x, d.y, -d.x);
     const double elevation = glm::radians(40.0), azimuth = glm::radians(30.0);
-    const glm::dvec3 sun(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
-                         std::sin(elevation));
+    const glm::dvec3 sun(std::cos(elevation) * std::cos(azimuth),
+                         std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
     const double glow = 8.0 * std::pow(std::max(0.0, glm::dot(d, sun)), 64.0);
     return glm::vec3(glm::mix(ground, zenith, 0.5 + 0.5 * d.z) + tint + glow);
 }

@@ -20,8 +20,8 @@ AtlasLayout chooseAtlasLayout(Resolution res, long long tiles) {
     const long long layers = (views + across * across - 1) / (across * across);
     if (layers > kMaxLayers) {
         throw Error("light field of " + std::to_string(views) + " stored views of " +
-                    std::to_string(res.spatial) + "x" + std::to_string(res.spatial) +
-                    " needs " + std::to_string(layers) + " texture layers, more than " +
+                    std::to_string(res.spatial) + "x" + std::to_string(res.spatial) + " needs " +
+                    std::to_string(layers) + " texture layers, more than " +
                     std::to_string(kMaxLayers));
     }
     CSLF_CHECK_GE(across * across * layers, views);
@@ -55,7 +55,9 @@ int LightFieldFile::storedViews() const {
 ViewState LightFieldFile::viewState(int g) const {
     CSLF_DCHECK_LT(std::size_t(g), viewSlots.size());
     const std::uint32_t s = viewSlots[std::size_t(g)];
-    return s == kEmptyView ? ViewState::Empty : s == kMissingView ? ViewState::Missing : ViewState::Stored;
+    return s == kEmptyView     ? ViewState::Empty
+           : s == kMissingView ? ViewState::Missing
+                               : ViewState::Stored;
 }
 
 TileLocation LightFieldFile::tile(int g) const {
@@ -68,27 +70,33 @@ TileLocation LightFieldFile::tile(int g) const {
 }
 
 std::span<const std::uint16_t> LightFieldFile::viewDepth(int g) const {
-    if (depthResolution == 0 || depthCodec != DepthCodec::Half || viewState(g) != ViewState::Stored) return {};
+    if (depthResolution == 0 || depthCodec != DepthCodec::Half || viewState(g) != ViewState::Stored)
+        return {};
     const std::size_t n = std::size_t(depthResolution) * std::size_t(depthResolution);
-    return std::span<const std::uint16_t>(depth).subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
+    return std::span<const std::uint16_t>(depth).subspan(std::size_t(viewSlots[std::size_t(g)]) * n,
+                                                         n);
 }
 
 std::span<const std::uint8_t> LightFieldFile::viewDepthBlocks(int g) const {
-    if (depthResolution == 0 || depthCodec != DepthCodec::Bc4 || viewState(g) != ViewState::Stored) return {};
+    if (depthResolution == 0 || depthCodec != DepthCodec::Bc4 || viewState(g) != ViewState::Stored)
+        return {};
     const std::size_t n = std::size_t(depthResolution / 4) * std::size_t(depthResolution / 4) * 8;
-    return std::span<const std::uint8_t>(depthBlocks).subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
+    return std::span<const std::uint8_t>(depthBlocks)
+        .subspan(std::size_t(viewSlots[std::size_t(g)]) * n, n);
 }
 
 TileRows tileRows(const LightFieldFile& f, TileLocation t) {
     const std::size_t w = std::size_t(f.res.spatial), side = std::size_t(f.layerSize());
     if (isBlockCodec(f.codec)) {
-        return {w / 4, w / 4 * 8, side / 4 * 8, (std::size_t(t.y0) / 4 * (side / 4) + std::size_t(t.x0) / 4) * 8};
+        return {w / 4, w / 4 * 8, side / 4 * 8,
+                (std::size_t(t.y0) / 4 * (side / 4) + std::size_t(t.x0) / 4) * 8};
     }
     const std::size_t texel = f.codec == Codec::Rgba8 ? 4 : 8;
     return {w, w * texel, side * texel, (std::size_t(t.y0) * side + std::size_t(t.x0)) * texel};
 }
 
-std::size_t tileBytes(Codec codec, int w) { return std::size_t(layerByteSize(codec, std::uint64_t(w))); }
-
+std::size_t tileBytes(Codec codec, int w) {
+    return std::size_t(layerByteSize(codec, std::uint64_t(w)));
+}
 
 }  // namespace cslf

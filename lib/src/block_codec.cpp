@@ -119,9 +119,8 @@ std::uint32_t crc32(std::span<const std::byte> data, std::uint32_t crc) {
         const std::uint32_t hi = std::uint32_t(p[4]) | (std::uint32_t(p[5]) << 8) |
                                  (std::uint32_t(p[6]) << 16) | (std::uint32_t(p[7]) << 24);
         const std::uint32_t x = lo ^ c;
-        c = t[7][x & 0xffu] ^ t[6][(x >> 8) & 0xffu] ^ t[5][(x >> 16) & 0xffu] ^
-            t[4][x >> 24] ^ t[3][hi & 0xffu] ^ t[2][(hi >> 8) & 0xffu] ^
-            t[1][(hi >> 16) & 0xffu] ^ t[0][hi >> 24];
+        c = t[7][x & 0xffu] ^ t[6][(x >> 8) & 0xffu] ^ t[5][(x >> 16) & 0xffu] ^ t[4][x >> 24] ^
+            t[3][hi & 0xffu] ^ t[2][(hi >> 8) & 0xffu] ^ t[1][(hi >> 16) & 0xffu] ^ t[0][hi >> 24];
         p += 8;
         n -= 8;
     }

@@ -102,7 +102,8 @@ std::vector<Camera> loadCameras(const std::filesystem::path& file) {
     }
     std::vector<Camera> cameras;
     for (std::size_t k = 0; k < doc["views"].size(); ++k) {
-        cameras.push_back(cameraFromJson(doc["views"][k], file.string() + ": view " + std::to_string(k)));
+        cameras.push_back(
+            cameraFromJson(doc["views"][k], file.string() + ": view " + std::to_string(k)));
     }
     if (cameras.empty()) throw Error(file.string() + ": 'views' is empty");
     return cameras;

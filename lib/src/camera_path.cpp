@@ -9,9 +9,12 @@
 namespace cslf {
 
 std::vector<Camera> orbitPath(const Box& box, const OrbitSettings& s) {
-    if (s.frames < 1 || s.frames > 100000) throw Error("orbit: the frame count must be in 1..100000");
-    if (!(std::abs(s.elevationDeg) < 90.0)) throw Error("orbit: the elevation must be within (-90, 90) degrees");
-    if (!(s.arcDeg > 0.0 && s.arcDeg <= 360.0)) throw Error("orbit: the arc must be within (0, 360] degrees");
+    if (s.frames < 1 || s.frames > 100000)
+        throw Error("orbit: the frame count must be in 1..100000");
+    if (!(std::abs(s.elevationDeg) < 90.0))
+        throw Error("orbit: the elevation must be within (-90, 90) degrees");
+    if (!(s.arcDeg > 0.0 && s.arcDeg <= 360.0))
+        throw Error("orbit: the arc must be within (0, 360] degrees");
     const double radius = glm::length(box.halfExtents);  // the box's bounding sphere
     const double tanHalf = std::tan(glm::radians(s.fovDeg) * 0.5);
     const double aspect = double(s.width) / double(s.height);
@@ -20,7 +23,8 @@ std::vector<Camera> orbitPath(const Box& box, const OrbitSettings& s) {
     const double distance = s.distance > 0.0 ? s.distance : fit;
     if (!(std::isfinite(distance) && distance > radius)) {
         throw Error("orbit: the distance " + std::to_string(distance) +
-                    " puts the eye inside the box's bounding sphere (radius " + std::to_string(radius) + ")");
+                    " puts the eye inside the box's bounding sphere (radius " +
+                    std::to_string(radius) + ")");
     }
     std::vector<Camera> path;
     const double elevation = glm::radians(s.elevationDeg);
@@ -28,11 +32,13 @@ std::vector<Camera> orbitPath(const Box& box, const OrbitSettings& s) {
         // angle 0 is -Y (in front), growing counter-clockwise seen from +Z
         const double arc = glm::radians(s.arcDeg);
         const double a = (s.arcDeg >= 360.0 ? arc * double(k) / double(s.frames)
-                          : s.frames == 1 ? 0.0 : arc * (double(k) / double(s.frames - 1) - 0.5)) -
+                          : s.frames == 1   ? 0.0
+                                            : arc * (double(k) / double(s.frames - 1) - 0.5)) -
                          0.5 * std::numbers::pi;
         Camera c;
         c.eye = box.center + distance * glm::dvec3(std::cos(elevation) * std::cos(a),
-                                                   std::cos(elevation) * std::sin(a), std::sin(elevation));
+                                                   std::cos(elevation) * std::sin(a),
+                                                   std::sin(elevation));
         c.target = box.center;
         c.up = {0.0, 0.0, 1.0};
         c.fovDeg = s.fovDeg;

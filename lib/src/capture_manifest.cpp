@@ -30,7 +30,8 @@ namespace {
 // A word for a POSIX shell: as it is when it is safe, else single-quoted.
 std::string shellWord(const std::string& w) {
     const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
+        return std::isalnum(static_cast<unsigned char>(c)) ||
+               std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
     });
     if (plain) return w;
     std::string q = "'";
@@ -44,8 +45,8 @@ std::string captureRepairCommand(const fs::path& dir, const json& command) {
     const std::string tail = " (it reads every view back and renders again only those that fail)";
     if (command.is_object() && command.contains("scene") && command["scene"].is_string() &&
         command.contains("options") && command["options"].is_array()) {
-        std::string cmd = "./cslf capture " + shellWord(command["scene"].get<std::string>()) + " -o " +
-                          shellWord(dir.string());
+        std::string cmd = "./cslf capture " + shellWord(command["scene"].get<std::string>()) +
+                          " -o " + shellWord(dir.string());
         if (command.contains("blender") && command["blender"].is_string()) {
             cmd += " --blender " + shellWord(command["blender"].get<std::string>());
         }
@@ -81,13 +82,12 @@ long long integerIn(const fs::path& file, const json& v, const std::string& what
         fail(file, "\"" + what + "\" must be an integer in " + std::to_string(lo) + ".." +
                        std::to_string(hi) + ", got " + typeName(v));
     }
-    const long long x = v.is_number_unsigned()
-                            ? static_cast<long long>(std::min<std::uint64_t>(
-                                  v.get<std::uint64_t>(), std::uint64_t(hi) + 1))
-                            : v.get<long long>();
+    const long long x = v.is_number_unsigned() ? static_cast<long long>(std::min<std::uint64_t>(
+                                                     v.get<std::uint64_t>(), std::uint64_t(hi) + 1))
+                                               : v.get<long long>();
     if (x < lo || x > hi) {
-        fail(file, "\"" + what + "\" is " + std::to_string(x) + ", outside " +
-                       std::to_string(lo) + ".." + std::to_string(hi));
+        fail(file, "\"" + what + "\" is " + std::to_string(x) + ", outside " + std::to_string(lo) +
+                       ".." + std::to_string(hi));
     }
     return x;
 }
@@ -100,8 +100,8 @@ glm::dvec3 vec3Field(const fs::path& file, const json& box, const std::string& k
     glm::dvec3 out;
     for (int k = 0; k < 3; ++k) {
         if (!v[std::size_t(k)].is_number() || !std::isfinite(v[std::size_t(k)].get<double>())) {
-            fail(file, "\"box." + key + "\" must be an array of 3 finite numbers, got " +
-                           typeName(v));
+            fail(file,
+                 "\"box." + key + "\" must be an array of 3 finite numbers, got " + typeName(v));
         }
         out[k] = v[std::size_t(k)].get<double>();
     }
@@ -146,12 +146,14 @@ void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
     const std::string sha = text("ocio_config_sha256", "");
     if (!sha.empty()) {
         if (sha.size() != 64 || sha.find_first_not_of("0123456789abcdef") != std::string::npos) {
-            fail(mf, "\"render.colour_management.ocio_config_sha256\" must be 64 lowercase hex "
-                     "digits, got '" + sha + "'");
+            fail(mf,
+                 "\"render.colour_management.ocio_config_sha256\" must be 64 lowercase hex "
+                 "digits, got '" +
+                     sha + "'");
         }
-        cap.colourOrigin = ColourOrigin{sha, text("ocio_config_name", ""),
-                                        text("ocio_config_description", ""),
-                                        text("blender_build", text("blender_version", ""))};
+        cap.colourOrigin =
+            ColourOrigin{sha, text("ocio_config_name", ""), text("ocio_config_description", ""),
+                         text("blender_build", text("blender_version", ""))};
     }
 }
 
@@ -168,11 +170,13 @@ Capture openCapture(const fs::path& dirIn) {
         bool shards = false;
         for (const auto& e : fs::directory_iterator(dirIn, ec)) {
             const std::string n = e.path().filename().string();
-            shards = shards || (n.rfind("manifest_shard", 0) == 0 && e.path().extension() == ".json");
+            shards =
+                shards || (n.rfind("manifest_shard", 0) == 0 && e.path().extension() == ".json");
         }
         if (shards) {
-            fail(mf, "missing, but the directory holds shard manifests: merge the shards first "
-                     "(capture --merge)");
+            fail(mf,
+                 "missing, but the directory holds shard manifests: merge the shards first "
+                 "(capture --merge)");
         }
         fail(mf, "missing: not a capture directory (no manifest)");
     }
@@ -231,15 +235,18 @@ Capture openCapture(const fs::path& dirIn) {
         for (std::size_t f = 0; f < std::size_t(kFaceCount); ++f) {
             const json& s = (*it)[f];
             const std::string what = "face_samples[" + std::to_string(f) + "]";
-            if (!s.is_array() || s.size() != 2) fail(mf, "\"" + what + "\" must be [Nu, Nv], got " + typeName(s));
+            if (!s.is_array() || s.size() != 2)
+                fail(mf, "\"" + what + "\" must be [Nu, Nv], got " + typeName(s));
             for (std::size_t k = 0; k < 2; ++k) {
-                samples[f][int(k)] = int(integerIn(mf, s[k], what + "[" + std::to_string(k) + "]", 1, cap.res.angular));
+                samples[f][int(k)] = int(
+                    integerIn(mf, s[k], what + "[" + std::to_string(k) + "]", 1, cap.res.angular));
             }
         }
         const Resolution res = withFaceSamples(samples, cap.res.spatial);
         if (res.angular != cap.res.angular) {
             fail(mf, "\"face_samples\" count at most " + std::to_string(res.angular) +
-                         " per side, but \"angular_resolution\" is " + std::to_string(cap.res.angular));
+                         " per side, but \"angular_resolution\" is " +
+                         std::to_string(cap.res.angular));
         }
         cap.res = res;
     }
@@ -255,7 +262,8 @@ Capture openCapture(const fs::path& dirIn) {
         for (std::size_t k = 0; k < it->size(); ++k) {
             const std::string what = "captured_pairs[" + std::to_string(k) + "]";
             const auto pair = std::size_t(integerIn(mf, (*it)[k], what, 0, kFacePairCount - 1));
-            if (cap.pairCaptured[pair]) fail(mf, "\"" + what + "\": pair " + std::to_string(pair) + " is listed twice");
+            if (cap.pairCaptured[pair])
+                fail(mf, "\"" + what + "\": pair " + std::to_string(pair) + " is listed twice");
             cap.pairCaptured[pair] = true;
         }
     }
@@ -281,22 +289,25 @@ Capture openCapture(const fs::path& dirIn) {
         if (it != render->end() && it->is_object()) readColourManagement(mf, *it, cap);
     }
     if (const auto it = man.find("environment"); it != man.end() && !it->is_null()) {
-        if (!it->is_object()) fail(mf, "\"environment\" must be null or an object, got " + typeName(*it));
+        if (!it->is_object())
+            fail(mf, "\"environment\" must be null or an object, got " + typeName(*it));
         const json& file = member(mf, *it, "file", "environment.");
         if (!file.is_string() || file.get<std::string>().empty()) {
             fail(mf, "\"environment.file\" must be a non-empty string");
         }
-        const long long w = integerIn(mf, member(mf, *it, "width", "environment."), "environment.width",
-                                      kMinEnvironmentWidth, kMaxEnvironmentWidth);
-        const long long h = integerIn(mf, member(mf, *it, "height", "environment."), "environment.height",
-                                      1, kMaxEnvironmentWidth / 2);
+        const long long w =
+            integerIn(mf, member(mf, *it, "width", "environment."), "environment.width",
+                      kMinEnvironmentWidth, kMaxEnvironmentWidth);
+        const long long h = integerIn(mf, member(mf, *it, "height", "environment."),
+                                      "environment.height", 1, kMaxEnvironmentWidth / 2);
         if (w % 2 != 0 || 2 * h != w) {
             fail(mf, "\"environment\" is " + std::to_string(w) + "x" + std::to_string(h) +
                          ", not W x W/2 with W even");
         }
         cap.environmentFile = dirIn / fs::path(file.get<std::string>());
         cap.environmentWidth = int(w);
-        if (!fs::is_regular_file(cap.environmentFile, ec)) fail(cap.environmentFile, "environment map is missing");
+        if (!fs::is_regular_file(cap.environmentFile, ec))
+            fail(cap.environmentFile, "environment map is missing");
     }
     if (views.size() > total) {
         fail(mf, "lists " + std::to_string(views.size()) + " views, more than the " +
@@ -312,11 +323,14 @@ Capture openCapture(const fs::path& dirIn) {
         ViewId id;
         id.m = int(integerIn(mf, member(mf, v, "m", where), where + "m", 0, 5));
         id.n = int(integerIn(mf, member(mf, v, "n", where), where + "n", 0, 5));
-        id.i = int(integerIn(mf, member(mf, v, "i", where), where + "i", 0, cap.res.samples(id.m).x - 1));
-        id.j = int(integerIn(mf, member(mf, v, "j", where), where + "j", 0, cap.res.samples(id.m).y - 1));
+        id.i = int(
+            integerIn(mf, member(mf, v, "i", where), where + "i", 0, cap.res.samples(id.m).x - 1));
+        id.j = int(
+            integerIn(mf, member(mf, v, "j", where), where + "j", 0, cap.res.samples(id.m).y - 1));
         if (id.m == id.n) fail(mf, "\"" + where + "m\" and \"n\" are both " + std::to_string(id.m));
         const std::string name = viewName(id);
-        if (v.contains("name") && (!v["name"].is_string() || v["name"].get<std::string>() != name)) {
+        if (v.contains("name") &&
+            (!v["name"].is_string() || v["name"].get<std::string>() != name)) {
             fail(mf, "\"" + where + "name\" is " + typeName(v["name"]) + ", but m, i, j, n say " +
                          name);
         }
@@ -339,8 +353,8 @@ Capture openCapture(const fs::path& dirIn) {
         if (v.contains("bytes") || v.contains("crc32")) {
             cv.bytes = integerIn(mf, member(mf, v, "bytes", where), where + "bytes", 0,
                                  std::numeric_limits<std::int64_t>::max() / 2);
-            cv.crc32 = std::uint32_t(integerIn(mf, member(mf, v, "crc32", where), where + "crc32", 0,
-                                               0xFFFFFFFFll));
+            cv.crc32 = std::uint32_t(
+                integerIn(mf, member(mf, v, "crc32", where), where + "crc32", 0, 0xFFFFFFFFll));
         }
         cap.views[std::size_t(g)] = cv;
     }
@@ -373,21 +387,25 @@ Capture openCapture(const fs::path& dirIn) {
         }
         const std::uintmax_t size = fs::file_size(v.file, ec);
         if (v.bytes >= 0 && !ec && size != std::uintmax_t(v.bytes) && damaged++ == 0) {
-            damagedExample = v.file.string() + ": damaged view: the file is " + std::to_string(size) +
-                             " bytes, the manifest records " + std::to_string(v.bytes);
+            damagedExample = v.file.string() + ": damaged view: the file is " +
+                             std::to_string(size) + " bytes, the manifest records " +
+                             std::to_string(v.bytes);
         }
     }
     if (missing > 0) {
         fail(example, "view image is missing" +
                           (missing > 1 ? " (" + std::to_string(missing) + " of " +
                                              std::to_string(expected) + " view images are missing)"
-                                       : std::string()) + "; " + cap.repair);
+                                       : std::string()) +
+                          "; " + cap.repair);
     }
     if (damaged > 0) {
         throw Error(damagedExample +
-                    (damaged > 1 ? " (" + std::to_string(damaged) + " of " + std::to_string(expected) +
-                                       " view files have another size than the manifest records)"
-                                 : std::string()) + "; " + cap.repair);
+                    (damaged > 1
+                         ? " (" + std::to_string(damaged) + " of " + std::to_string(expected) +
+                               " view files have another size than the manifest records)"
+                         : std::string()) +
+                    "; " + cap.repair);
     }
     ExrChannels ch;
     try {

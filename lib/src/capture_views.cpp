@@ -24,13 +24,15 @@ EnvironmentMap readCaptureEnvironment(const Capture& cap, const CaptureReadOptio
     const OIIO::ImageSpec& spec = in->spec();
     const int w = cap.environmentWidth, h = w / 2;
     if (spec.width != w || spec.height != h || spec.depth != 1) {
-        fail(file, "environment map is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                       ", the manifest says " + std::to_string(w) + "x" + std::to_string(h));
+        fail(file, "environment map is " + std::to_string(spec.width) + "x" +
+                       std::to_string(spec.height) + ", the manifest says " + std::to_string(w) +
+                       "x" + std::to_string(h));
     }
     requireFullWindow(file, spec);
     const ExrChannels ch = channelsOf(spec);
     if (ch.r < 0 || ch.g < 0 || ch.b < 0) {
-        fail(file, "wrong channel set (" + channelList(spec) + "): an environment map needs R, G and B");
+        fail(file,
+             "wrong channel set (" + channelList(spec) + "): an environment map needs R, G and B");
     }
     std::vector<float> pixels(std::size_t(w) * std::size_t(h) * std::size_t(spec.nchannels));
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
@@ -45,14 +47,16 @@ EnvironmentMap readCaptureEnvironment(const Capture& cap, const CaptureReadOptio
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             // EXR rows run from the top; the map's row 0 is at v = 0, looking down.
-            const float* p = &pixels[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * std::size_t(spec.nchannels)];
+            const float* p = &pixels[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) *
+                                     std::size_t(spec.nchannels)];
             glm::vec3& out = map.texels[std::size_t(y) * std::size_t(w) + std::size_t(x)];
             for (int c = 0; c < 3; ++c) {
                 float v = p[channel[c]];
                 if (!std::isfinite(v)) {
                     if (!options.sanitize) {
                         fail(file, "non-finite value at pixel (" + std::to_string(x) + ", " +
-                                       std::to_string(h - 1 - y) + ") (use --sanitize to replace by 0)");
+                                       std::to_string(h - 1 - y) +
+                                       ") (use --sanitize to replace by 0)");
                     }
                     ++stats.nonFinite;
                     v = 0.0f;
@@ -77,17 +81,19 @@ void readCaptureViewUnchecked(const Capture& cap, int g, std::span<glm::vec4> rg
     if (view.bytes >= 0) {
         std::ifstream in(file, std::ios::binary);
         if (!in) fail(file, "cannot open the view image for reading");
-        std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
         if (in.bad()) fail(file, "cannot read the view image");
         if (std::int64_t(bytes.size()) != view.bytes) {
             fail(file, "damaged view: the file is " + std::to_string(bytes.size()) +
                            " bytes, the manifest records " + std::to_string(view.bytes));
         }
-        const std::uint32_t crc =
-            crc32(std::span<const std::byte>(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()));
+        const std::uint32_t crc = crc32(std::span<const std::byte>(
+            reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()));
         if (crc != view.crc32) {
             char buf[128];
-            std::snprintf(buf, sizeof buf, "damaged view: its CRC-32 is %08x, the manifest records %08x",
+            std::snprintf(buf, sizeof buf,
+                          "damaged view: its CRC-32 is %08x, the manifest records %08x",
                           unsigned(crc), unsigned(view.crc32));
             fail(file, buf);
         }

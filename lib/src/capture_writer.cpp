@@ -19,8 +19,11 @@ void writeEnvironmentExr(const fs::path& file, const EnvironmentMap& map) {
     std::vector<float> rows(std::size_t(w) * std::size_t(h) * 3);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const glm::vec3& t = map.texels[std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)];
-            for (int c = 0; c < 3; ++c) rows[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3 + std::size_t(c)] = t[c];
+            const glm::vec3& t =
+                map.texels[std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)];
+            for (int c = 0; c < 3; ++c)
+                rows[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3 + std::size_t(c)] =
+                    t[c];
         }
     }
     OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
@@ -30,7 +33,8 @@ void writeEnvironmentExr(const fs::path& file, const EnvironmentMap& map) {
         auto out = OIIO::ImageOutput::create("openexr");
         if (!out || !out->open(temp.string(), spec) ||
             !out->write_image(OIIO::TypeDesc::FLOAT, rows.data()) || !out->close()) {
-            fail(file, "cannot write the environment map: " + (out ? out->geterror() : OIIO::geterror()));
+            fail(file,
+                 "cannot write the environment map: " + (out ? out->geterror() : OIIO::geterror()));
         }
     });
 }
@@ -82,7 +86,8 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
         int missing = 0;
         const int views = viewsOfPair(res, pair);
         for (int k = 0; k < views; ++k) {
-            missing += lf.viewState(viewOfGlobalIndex(pairViewBase(res, pair) + k, res)) == ViewState::Missing;
+            missing += lf.viewState(viewOfGlobalIndex(pairViewBase(res, pair) + k, res)) ==
+                       ViewState::Missing;
         }
         if (missing != 0 && missing != views) {
             throw Error(dir.string() + ": face pair " + std::to_string(pair) + " is missing " +
@@ -91,7 +96,8 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
         }
         if (missing == 0) capturedPairs.push_back(pair);
     }
-    if (capturedPairs.empty()) throw Error(dir.string() + ": no view was captured, nothing to write");
+    if (capturedPairs.empty())
+        throw Error(dir.string() + ": no view was captured, nothing to write");
     json views = json::array();
     std::vector<ViewId> ids;
     for (int m = 0; m < 6; ++m) {
@@ -102,9 +108,15 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
                     const ViewId id{m, i, j, nn};
                     if (lf.viewState(id) == ViewState::Missing) continue;
                     const std::string name = viewName(id);
-                    views.push_back({{"index", ids.size()}, {"name", name}, {"m", m}, {"i", i},
-                                     {"j", j}, {"n", nn}, {"pair", facePairIndex(m, nn)},
-                                     {"file", "views/" + name + ".exr"}, {"done", true}});
+                    views.push_back({{"index", ids.size()},
+                                     {"name", name},
+                                     {"m", m},
+                                     {"i", i},
+                                     {"j", j},
+                                     {"n", nn},
+                                     {"pair", facePairIndex(m, nn)},
+                                     {"file", "views/" + name + ".exr"},
+                                     {"done", true}});
                     ids.push_back(id);
                 }
             }
@@ -113,8 +125,8 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     parallelFor(int(ids.size()), [&](int k) {
         const ViewId& id = ids[std::size_t(k)];
         const int g = globalIndex(id, res);
-        const auto d = depth.empty() ? std::span<const float>()
-                                     : depth.subspan(std::size_t(g) * w2, w2);
+        const auto d =
+            depth.empty() ? std::span<const float>() : depth.subspan(std::size_t(g) * w2, w2);
         writeCaptureView(dir / "views" / (viewName(id) + ".exr"), w, lf.view(id), d, half);
     });
     const Box& b = lf.box();
@@ -132,7 +144,8 @@ void writeCapture(const fs::path& dir, const LightField& lf, std::span<const flo
     if (capturedPairs.size() < std::size_t(kFacePairCount)) man["captured_pairs"] = capturedPairs;
     if (!res.uniform()) {
         man["face_samples"] = json::array();
-        for (int f = 0; f < kFaceCount; ++f) man["face_samples"].push_back({res.samples(f).x, res.samples(f).y});
+        for (int f = 0; f < kFaceCount; ++f)
+            man["face_samples"].push_back({res.samples(f).x, res.samples(f).y});
     }
     for (const auto& [key, value] : extra.items()) man[key] = value;
     writeFileAtomically(dir / "manifest.json", man.dump(1) + "\n");

@@ -38,16 +38,16 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
     }
     if (origin && (t.config().empty() || sha256OfFile(t.config()) != origin->configSha256)) {
-        std::fprintf(stderr,
-                     "%s: warning: the light field was captured with the OpenColorIO config of "
-                     "Blender %s (sha256 %s); %s is not that config: its '%s' may differ from "
-                     "what Blender showed\n",
-                     program.c_str(),
-                     origin->blenderBuild.empty() ? "(build not recorded)"
-                                                  : origin->blenderBuild.c_str(),
-                     origin->configSha256.substr(0, 12).c_str(),
-                     t.config().empty() ? "the built-in sRGB curve" : t.config().c_str(),
-                     t.settings().view.c_str());
+        std::fprintf(
+            stderr,
+            "%s: warning: the light field was captured with the OpenColorIO config of "
+            "Blender %s (sha256 %s); %s is not that config: its '%s' may differ from "
+            "what Blender showed\n",
+            program.c_str(),
+            origin->blenderBuild.empty() ? "(build not recorded)" : origin->blenderBuild.c_str(),
+            origin->configSha256.substr(0, 12).c_str(),
+            t.config().empty() ? "the built-in sRGB curve" : t.config().c_str(),
+            t.settings().view.c_str());
     }
     std::fprintf(summary,
                  "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",

@@ -53,8 +53,8 @@ std::array<std::uint8_t, 32> sha256(const std::vector<std::uint8_t>& message) {
         std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6],
                       hh = h[7];
         for (int t = 0; t < 64; ++t) {
-            const std::uint32_t t1 = hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) +
-                                     ((e & f) ^ (~e & g)) + k[t] + w[t];
+            const std::uint32_t t1 =
+                hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + k[t] + w[t];
             const std::uint32_t t2 =
                 (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
             hh = g;
@@ -116,8 +116,8 @@ void encodeColourOrigin(const std::optional<ColourOrigin>& origin,
     std::fill(out.begin(), out.end(), std::byte{0});
     if (origin) {
         const std::string& sha = origin->configSha256;
-        if (sha.size() != 64 || std::any_of(sha.begin(), sha.end(),
-                                            [](char c) { return hexDigit(c) < 0; })) {
+        if (sha.size() != 64 ||
+            std::any_of(sha.begin(), sha.end(), [](char c) { return hexDigit(c) < 0; })) {
             throw Error("light field file: the OpenColorIO config's SHA-256 '" + sha +
                         "' is not 64 lowercase hex digits");
         }

@@ -19,7 +19,8 @@ std::string_view depthCodecName(DepthCodec c) {
 
 double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d) {
     const glm::ivec2 n = res.samples(v.m);
-    const glm::dvec3 p = facePoint(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
+    const glm::dvec3 p =
+        facePoint(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
     const glm::dvec3 b = facePoint(v.n, {(x + 0.5) / d, (y + 0.5) / d}, box.halfExtents);
     return glm::length(b - p);
 }
@@ -32,7 +33,8 @@ float nearestInTexel(std::span<const float> d, int w, int div, int x, int y) {
     float m = std::numeric_limits<float>::infinity();
     for (int yy = 0; yy < div; ++yy) {
         for (int xx = 0; xx < div; ++xx) {
-            const float v = d[std::size_t(y * div + yy) * std::size_t(w) + std::size_t(x * div + xx)];
+            const float v =
+                d[std::size_t(y * div + yy) * std::size_t(w) + std::size_t(x * div + xx)];
             if (v >= 0.0f && v < m) m = v;
         }
     }
@@ -44,7 +46,8 @@ float nearestInTexel(std::span<const float> d, int w, int div, int x, int y) {
 void encodeDepth(int w, int dr, std::span<const float> d, std::uint16_t* out) {
     for (int y = 0; y < dr; ++y) {
         for (int x = 0; x < dr; ++x) {
-            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] = floatToHalf(nearestInTexel(d, w, w / dr, x, y));
+            out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] =
+                floatToHalf(nearestInTexel(d, w, w / dr, x, y));
         }
     }
 }
@@ -55,8 +58,10 @@ void depthFractions(const Box& box, Resolution res, const ViewId& v, int w, int 
         for (int x = 0; x < dr; ++x) {
             const float m = nearestInTexel(d, w, w / dr, x, y);
             out[std::size_t(y) * std::size_t(dr) + std::size_t(x)] =
-                std::isfinite(m) ? float(std::clamp(double(m) / depthTexelRayLength(box, res, v, x, y, dr), 0.0, 1.0))
-                                 : -1.0f;
+                std::isfinite(m)
+                    ? float(std::clamp(double(m) / depthTexelRayLength(box, res, v, x, y, dr), 0.0,
+                                       1.0))
+                    : -1.0f;
         }
     }
 }
@@ -69,12 +74,17 @@ void encodeDepthBc4(int dr, const float* q, float lo, float hi, std::uint8_t* bl
         for (int bx = 0; bx < dr / 4; ++bx) {
             for (int r = 0; r < 4; ++r) {
                 for (int c = 0; c < 4; ++c) {
-                    const float v = q[std::size_t(4 * by + r) * std::size_t(dr) + std::size_t(4 * bx + c)];
-                    codes[4 * r + c] = v < 0.0f ? 0
-                                                : std::uint8_t(1 + std::clamp(std::lround((double(v) - lo) * scale), 0L, 254L));
+                    const float v =
+                        q[std::size_t(4 * by + r) * std::size_t(dr) + std::size_t(4 * bx + c)];
+                    codes[4 * r + c] =
+                        v < 0.0f
+                            ? 0
+                            : std::uint8_t(
+                                  1 + std::clamp(std::lround((double(v) - lo) * scale), 0L, 254L));
                 }
             }
-            encodeBc4Block(codes, blocks + (std::size_t(by) * std::size_t(dr / 4) + std::size_t(bx)) * 8);
+            encodeBc4Block(codes,
+                           blocks + (std::size_t(by) * std::size_t(dr / 4) + std::size_t(bx)) * 8);
         }
     }
 }
@@ -94,14 +104,17 @@ void decodeViewDepth(const LightFieldFile& f, int g, std::span<float> out) {
     float codes[16];
     for (int by = 0; by < d / 4; ++by) {
         for (int bx = 0; bx < d / 4; ++bx) {
-            decodeBc4Block(blocks.data() + (std::size_t(by) * std::size_t(d / 4) + std::size_t(bx)) * 8, codes);
+            decodeBc4Block(
+                blocks.data() + (std::size_t(by) * std::size_t(d / 4) + std::size_t(bx)) * 8,
+                codes);
             for (int r = 0; r < 4; ++r) {
                 for (int c = 0; c < 4; ++c) {
                     const float code = codes[4 * r + c];
                     if (code == 0.0f) continue;  // nothing hit
                     const int x = 4 * bx + c, y = 4 * by + r;
                     out[std::size_t(y) * std::size_t(d) + std::size_t(x)] =
-                        float((lo + (double(code) - 1.0) * step) * depthTexelRayLength(f.box, f.res, v, x, y, d));
+                        float((lo + (double(code) - 1.0) * step) *
+                              depthTexelRayLength(f.box, f.res, v, x, y, d));
                 }
             }
         }

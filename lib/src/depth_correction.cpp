@@ -16,9 +16,7 @@ namespace {
 class DepthCorrectedSampler : BoxMath, Interpolation {
 public:
     DepthCorrectedSampler(const LightField& lf, Interp mode)
-        : lf_(lf),
-          spatial_(cslf::spatialKernel(mode)),
-          kKernels(int(paperMode(mode))),
+        : lf_(lf), spatial_(cslf::spatialKernel(mode)), kKernels(int(paperMode(mode))),
           uDepthTolerance(depthTolerance(lf.box(), lf.depthResolution())) {}
 
     glm::vec4 operator()(const cslf::RayCoords& c) {
@@ -50,7 +48,8 @@ double depthTolerance(const Box& box, int depthResolution) {
 
 glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords& c, Interp mode) {
     if (!lf.hasDepth()) {
-        throw Error(std::string(interpName(mode)) + " needs the light field's depth, and it has none");
+        throw Error(std::string(interpName(mode)) +
+                    " needs the light field's depth, and it has none");
     }
     return glsl::DepthCorrectedSampler(lf, mode)(c);
 }

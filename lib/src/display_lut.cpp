@@ -9,8 +9,8 @@
 namespace cslf {
 
 float DisplayLut::lattice(float v) const {
-    const float t = (std::log2(std::max(v, 0.0f) + std::exp2(lowStops)) - lowStops) /
-                    (highStops - lowStops);
+    const float t =
+        (std::log2(std::max(v, 0.0f) + std::exp2(lowStops)) - lowStops) / (highStops - lowStops);
     return std::clamp(t, 0.0f, 1.0f) * float(edge - 1);
 }
 
@@ -47,10 +47,9 @@ DisplayLut bakeDisplayLut(const DisplayTransform& transform, int edge) {
     std::vector<float> axis(static_cast<std::size_t>(edge));
     for (int k = 0; k < edge; ++k) {  // the shaper's inverse at each lattice point
         const float t = float(k) / float(edge - 1);
-        axis[std::size_t(k)] =
-            std::max(std::exp2(lut.lowStops + t * (lut.highStops - lut.lowStops)) -
-                         std::exp2(lut.lowStops),
-                     0.0f);
+        axis[std::size_t(k)] = std::max(
+            std::exp2(lut.lowStops + t * (lut.highStops - lut.lowStops)) - std::exp2(lut.lowStops),
+            0.0f);
     }
     Image lattice(edge, edge * edge);  // one image: OCIO's processor takes it in one call
     for (int z = 0; z < edge; ++z) {
@@ -73,8 +72,8 @@ DisplayLut bakeDisplayLut(const DisplayTransform& transform, int edge) {
     std::uniform_real_distribution<float> stops(-12.0f, lut.highStops);
     Image probe(4096, 1);
     for (glm::vec4& p : probe.pixels) {
-        p = glm::vec4(std::exp2(stops(random)), std::exp2(stops(random)),
-                      std::exp2(stops(random)), 1.0f);
+        p = glm::vec4(std::exp2(stops(random)), std::exp2(stops(random)), std::exp2(stops(random)),
+                      1.0f);
     }
     const Image exact = transform.apply(probe);
     std::vector<float> codes;

@@ -241,8 +241,8 @@ OcioShader DisplayTransform::ocioShader(const std::string& functionName) const {
         lut.sampler = sampler;
         lut.dimensions = 3;
         lut.width = lut.height = lut.depth = int(edge);
-        lut.linear = interpolation != OCIO::INTERP_NEAREST &&
-                     interpolation != OCIO::INTERP_TETRAHEDRAL;
+        lut.linear =
+            interpolation != OCIO::INTERP_NEAREST && interpolation != OCIO::INTERP_TETRAHEDRAL;
         const float* values = nullptr;
         desc->get3DTextureValues(i, values);
         lut.values.assign(values, values + std::size_t(edge) * edge * edge * 3);

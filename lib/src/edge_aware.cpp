@@ -15,9 +15,7 @@ namespace {
 class EdgeAwareSampler : BoxMath, Interpolation {
 public:
     explicit EdgeAwareSampler(const LightField& lf)
-        : lf_(lf),
-          kKernels(kBLI),
-          uHalfExtents(lf.box().halfExtents),
+        : lf_(lf), kKernels(kBLI), uHalfExtents(lf.box().halfExtents),
           uDepthTolerance(depthTolerance(lf.box(), lf.depthResolution())) {}
 
     glm::vec4 operator()(const cslf::RayCoords& c) {

@@ -15,7 +15,9 @@ struct Equirect {
 
 glm::dvec2 equirectUv(const glm::dvec3& d) { return glsl::Equirect().equirectUv(d); }
 
-glm::dvec3 equirectDirection(const glm::dvec2& uv) { return glsl::Equirect().equirectDirection(uv); }
+glm::dvec3 equirectDirection(const glm::dvec2& uv) {
+    return glsl::Equirect().equirectDirection(uv);
+}
 
 glm::vec3 EnvironmentMap::radiance(const glm::dvec3& direction) const {
     const glm::dvec2 uv = equirectUv(direction);
@@ -26,7 +28,9 @@ glm::vec3 EnvironmentMap::radiance(const glm::dvec3& direction) const {
     const auto wrap = [&](double x) { return int(x - std::floor(x / width) * width); };
     const auto clampRow = [&](double y) { return int(std::clamp(y, 0.0, double(height - 1))); };
     const int xa = wrap(x0), xb = wrap(x0 + 1.0), ya = clampRow(y0), yb = clampRow(y0 + 1.0);
-    const auto at = [&](int x, int y) { return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; };
+    const auto at = [&](int x, int y) {
+        return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+    };
     return glm::mix(glm::mix(at(xa, ya), at(xb, ya), fx), glm::mix(at(xa, yb), at(xb, yb), fx), fy);
 }
 

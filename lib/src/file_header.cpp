@@ -16,8 +16,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const FileHeader& h) {
     FieldWriter w(b.data());
     forEachHeaderField(h, [&](std::size_t at, std::uint32_t, auto v) { w.put(at, v); });
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
-    encodeHeaderExtension(h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset,
-                                                            kHeaderExtensionSize));
+    encodeHeaderExtension(
+        h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset, kHeaderExtensionSize));
     encodeColourOrigin(h.colourOrigin, std::span<std::byte, kColourOriginSize>(
                                            b.data() + kColourOriginOffset, kColourOriginSize));
     return b;
@@ -25,7 +25,8 @@ std::array<std::byte, kHeaderSize> encodeHeader(const FileHeader& h) {
 
 FileHeader decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSize,
                         const std::string& name) {
-    if (actualSize == 0 || bytes.empty()) fail(name, "empty file, not a .cslf light field (bad magic)");
+    if (actualSize == 0 || bytes.empty())
+        fail(name, "empty file, not a .cslf light field (bad magic)");
     const std::size_t magicHave = std::min(bytes.size(), kMagic.size());
     if (std::memcmp(bytes.data(), kMagic.data(), magicHave) != 0) {
         fail(name, "not a .cslf light field file (bad magic)");
@@ -58,16 +59,16 @@ FileHeader decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSi
         if (version >= since) r.get(at, v);
     });
     if (h.version >= 5) {
-        h.extension = decodeHeaderExtension(
-            std::span<const std::byte, kHeaderExtensionSize>(bytes.data() + kHeaderExtensionOffset,
-                                                             kHeaderExtensionSize),
-            name, h.version);
+        h.extension =
+            decodeHeaderExtension(std::span<const std::byte, kHeaderExtensionSize>(
+                                      bytes.data() + kHeaderExtensionOffset, kHeaderExtensionSize),
+                                  name, h.version);
     }
     if (h.version >= 7) {
-        h.colourOrigin = decodeColourOrigin(
-            std::span<const std::byte, kColourOriginSize>(bytes.data() + kColourOriginOffset,
-                                                          kColourOriginSize),
-            name);
+        h.colourOrigin =
+            decodeColourOrigin(std::span<const std::byte, kColourOriginSize>(
+                                   bytes.data() + kColourOriginOffset, kColourOriginSize),
+                               name);
     }
     validateHeader(h, actualSize, name);
     return h;

@@ -21,7 +21,8 @@ inline constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r'
 // Versions 1 to 4: 256 bytes; version 5 adds the extension; version 6 keeps 5's size;
 // version 7 adds the 256-byte colour origin block (colour_origin_block.h).
 inline constexpr std::size_t kBaseHeaderSize = 256;
-inline constexpr std::size_t kHeaderSize = kBaseHeaderSize + kHeaderExtensionSize + kColourOriginSize;
+inline constexpr std::size_t kHeaderSize =
+    kBaseHeaderSize + kHeaderExtensionSize + kColourOriginSize;
 constexpr std::size_t headerSizeOf(std::uint32_t version) {
     return version >= 7   ? kHeaderSize
            : version >= 5 ? kBaseHeaderSize + kHeaderExtensionSize

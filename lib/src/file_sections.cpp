@@ -14,12 +14,12 @@ std::vector<Section> sectionsOf(const FileHeader& h) {
     std::vector<Section> s{
         {SectionKind::Payload, "payload", "payload", h.payloadOffset, h.payloadSize, h.payloadCrc}};
     if (h.version >= 2) {
-        s.push_back({SectionKind::ViewTable, "view table", "view table", h.tableOffset,
-                     h.tableSize, h.tableCrc});
+        s.push_back({SectionKind::ViewTable, "view table", "view table", h.tableOffset, h.tableSize,
+                     h.tableCrc});
     }
     if (h.depthResolution > 0) {
-        s.push_back({SectionKind::Depth, "depth section", "depth", h.depthOffset, h.depthSize,
-                     h.depthCrc});
+        s.push_back(
+            {SectionKind::Depth, "depth section", "depth", h.depthOffset, h.depthSize, h.depthCrc});
     }
     if (h.environmentWidth > 0) {
         s.push_back({SectionKind::Environment, "environment map", "environment",
@@ -150,7 +150,8 @@ std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, in
     std::uint64_t end = alignUp(kPayloadAlignment + payload) + views * 4;
     if (depthResolution > 0) {
         const std::uint64_t d = std::uint64_t(depthResolution);
-        end = alignUp(end) + views * (depthCodec == DepthCodec::Bc4 ? (d / 4) * (d / 4) * 8 : d * d * 2);
+        end = alignUp(end) +
+              views * (depthCodec == DepthCodec::Bc4 ? (d / 4) * (d / 4) * 8 : d * d * 2);
     }
     if (environmentWidth > 0) {
         const std::uint64_t w = std::uint64_t(environmentWidth);

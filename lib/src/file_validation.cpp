@@ -8,7 +8,9 @@
 
 namespace cslf {
 
-void fail(const std::string& name, const std::string& problem) { throw Error(name + ": " + problem); }
+void fail(const std::string& name, const std::string& problem) {
+    throw Error(name + ": " + problem);
+}
 
 void failIfProblem(const std::string& name, const std::string& problem) {
     if (!problem.empty()) fail(name, problem);
@@ -73,7 +75,8 @@ std::string viewTableProblem(const std::vector<std::uint32_t>& slots, std::uint6
         if (s == kEmptyView || s == kMissingView) continue;
         if (s != next) {
             return "view table entry " + str(g) + " is slot " + str(s) + ", expected slot " +
-                   str(next) + " (slots must be 0, 1, ... in view order, below " + str(stored) + ")";
+                   str(next) + " (slots must be 0, 1, ... in view order, below " + str(stored) +
+                   ")";
         }
         ++next;
     }
@@ -134,7 +137,8 @@ void checkBox(const FileHeader& h, const std::string& name) {
 }
 
 // The atlas: tiles per side, layers and the payload they give.
-void checkAtlas(const FileHeader& h, Codec codec, std::uint64_t actualSize, const std::string& name) {
+void checkAtlas(const FileHeader& h, Codec codec, std::uint64_t actualSize,
+                const std::string& name) {
     const std::uint64_t tilesNeeded = std::max<std::uint64_t>(h.storedViews, 1);
     if (h.tiles < 1 || std::uint64_t(h.tiles) * h.spatial > std::uint64_t(kMaxLayerSize)) {
         fail(name, "bad tiles per side " + str(h.tiles));
@@ -182,8 +186,10 @@ void checkDepthFields(const FileHeader& h, const std::string& name) {
             fail(name, "depth resolution " + str(h.depthResolution) + " is not W, W/2 or W/4");
         }
         const std::uint64_t d = h.depthResolution;
-        if (h.depthEncoding == kDepthHalf && h.depthSize != std::uint64_t(h.storedViews) * d * d * 2) {
-            fail(name, "depth size " + str(h.depthSize) + " is not stored views x resolution^2 x 2");
+        if (h.depthEncoding == kDepthHalf &&
+            h.depthSize != std::uint64_t(h.storedViews) * d * d * 2) {
+            fail(name,
+                 "depth size " + str(h.depthSize) + " is not stored views x resolution^2 x 2");
         }
         if (h.depthEncoding == kDepthBc4) {
             failIfProblem(name, bc4DepthProblem(h.depthResolution));
@@ -295,7 +301,8 @@ void checkConsistent(const LightFieldFile& lf) {
         throw Error(what + "depth size does not match its resolution");
     }
     if (bc4) {
-        if (const std::string p = depthRangeProblem(lf.depthRange[0], lf.depthRange[1]); !p.empty()) {
+        if (const std::string p = depthRangeProblem(lf.depthRange[0], lf.depthRange[1]);
+            !p.empty()) {
             throw Error(what + p);
         }
     }

@@ -9,7 +9,8 @@
 
 namespace cslf {
 
-std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& camera, double x, double y) {
+std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& camera, double x,
+                                      double y) {
     const int depthSide = file.depthResolution;
     if (depthSide == 0) return std::nullopt;
     const glm::dvec3 half = file.box.halfExtents;
@@ -25,9 +26,11 @@ std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& 
     std::vector<float> depth(std::size_t(depthSide) * std::size_t(depthSide));
     decodeViewDepth(file, globalViewIndex(file.res, facePairIndex(c.m, c.n), i, j), depth);
     const auto texel = [&](double st) { return std::clamp(int(st * depthSide), 0, depthSide - 1); };
-    const float distance = depth[std::size_t(texel(c.st.y)) * std::size_t(depthSide) + std::size_t(texel(c.st.x))];
+    const float distance =
+        depth[std::size_t(texel(c.st.y)) * std::size_t(depthSide) + std::size_t(texel(c.st.x))];
     if (!std::isfinite(distance)) return std::nullopt;
-    const glm::dvec3 sample = facePoint(c.m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
+    const glm::dvec3 sample =
+        facePoint(c.m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
     const glm::dvec3 exit = facePoint(c.n, c.st, half);
     const glm::dvec3 surface = sample + double(distance) * glm::normalize(exit - sample);
     return glm::dot(surface - eye, glm::normalize(camera.target - camera.eye));

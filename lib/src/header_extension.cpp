@@ -26,14 +26,14 @@ constexpr std::size_t kCameraShift = 96;   // f64[2], half images
 constexpr std::size_t kCameraEnd = 112;    // version 5: bytes 112..251 are zero
 // Version 6: colour, after the camera.
 constexpr std::size_t kColourEncoding = kCameraEnd;  // u32: ColourEncoding
-constexpr std::size_t kLog2Range = 116;       // f32[2]: low, high stops (log2 only)
-constexpr std::size_t kExposure = 124;        // f32
-constexpr std::size_t kGamma = 128;           // f32
+constexpr std::size_t kLog2Range = 116;              // f32[2]: low, high stops (log2 only)
+constexpr std::size_t kExposure = 124;               // f32
+constexpr std::size_t kGamma = 128;                  // f32
 // Names: UTF-8, NUL-padded, at least one NUL; an empty view transform: none recorded.
 constexpr std::size_t kDisplay = 132, kDisplaySize = 24;
 constexpr std::size_t kView = 156, kViewSize = 40;
 constexpr std::size_t kLook = 196, kLookSize = 56;
-constexpr std::size_t kCrc = 252;          // u32: CRC-32 of bytes 0..251
+constexpr std::size_t kCrc = 252;  // u32: CRC-32 of bytes 0..251
 static_assert(kLook + kLookSize == kCrc);
 
 constexpr std::uint32_t kNoCamera = 0;
@@ -112,7 +112,8 @@ void decodeColour(std::span<const std::byte, kHeaderExtensionSize> in, const std
     }
     if (!(std::abs(c.exposure) <= 32.0f) || !(c.gamma > 0.0f && c.gamma <= 100.0f)) {
         throw Error(name + ": colour management: exposure " + std::to_string(c.exposure) +
-                    " or gamma " + std::to_string(c.gamma) + " out of range (|exposure| <= 32, "
+                    " or gamma " + std::to_string(c.gamma) +
+                    " out of range (|exposure| <= 32, "
                     "0 < gamma <= 100)");
     }
     e.colour = c;

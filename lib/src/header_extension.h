@@ -23,7 +23,7 @@ struct HeaderExtension {
     std::optional<Camera> sceneCamera;
     // Version 6.
     ColourEncoding colourEncoding = ColourEncoding::Srgb;
-    Log2Range log2Range;                  // ColourEncoding::Log2 only
+    Log2Range log2Range;                   // ColourEncoding::Log2 only
     std::optional<ColourSettings> colour;  // none: not recorded (shown as Standard)
 };
 

@@ -107,7 +107,8 @@ std::vector<float> readChannel(const std::filesystem::path& file, const std::str
     const int c = channelIndex(spec, name);
     if (c < 0) {
         std::string names;
-        for (int k = 0; k < spec.nchannels; ++k) names += (k ? ", " : "") + std::string(spec.channel_name(k));
+        for (int k = 0; k < spec.nchannels; ++k)
+            names += (k ? ", " : "") + std::string(spec.channel_name(k));
         throw Error(file.string() + ": no channel " + name + " (it has " + names + ")");
     }
     std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height);

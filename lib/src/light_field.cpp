@@ -31,7 +31,8 @@ LightField::LightField(const Box& box, Resolution res) : box_(box), res_(res) {
     }
     for (int p = 0; p < kFacePairCount; ++p) pairBase_[std::size_t(p)] = pairViewBase(res, p);
     const std::size_t views = static_cast<std::size_t>(viewCount(res));
-    texels_.resize(views * static_cast<std::size_t>(res.spatial) * static_cast<std::size_t>(res.spatial));
+    texels_.resize(views * static_cast<std::size_t>(res.spatial) *
+                   static_cast<std::size_t>(res.spatial));
     states_.assign(views, ViewState::Stored);
 }
 
@@ -68,8 +69,8 @@ void LightField::allocateDepth(int resolution) {
     const int w = res_.spatial;
     if (resolution < 1 || resolution > w || w % resolution != 0 ||
         (w / resolution != 1 && w / resolution != 2 && w / resolution != 4)) {
-        throw Error("depth resolution " + std::to_string(resolution) + " is not W, W/2 or W/4 (W = " +
-                    std::to_string(w) + ")");
+        throw Error("depth resolution " + std::to_string(resolution) +
+                    " is not W, W/2 or W/4 (W = " + std::to_string(w) + ")");
     }
     depthResolution_ = resolution;
     depth_.assign(texels_.size() / (std::size_t(w) * std::size_t(w)) * std::size_t(resolution) *

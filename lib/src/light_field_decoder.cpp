@@ -34,15 +34,19 @@ void decodeView(const LightFieldFile& f, int g, std::span<glm::vec4> out) {
 LightField decodeLightField(const LightFieldFile& f, int threads) {
     LightField lf(f.box, f.res);
     for (int g = 0; g < f.views(); ++g) {
-        if (f.viewState(g) != ViewState::Stored) lf.setViewState(viewOfGlobalIndex(g, f.res), f.viewState(g));
+        if (f.viewState(g) != ViewState::Stored)
+            lf.setViewState(viewOfGlobalIndex(g, f.res), f.viewState(g));
     }
     if (f.depthResolution > 0) lf.allocateDepth(f.depthResolution);  // +inf: nothing hit
-    parallelFor(f.views(), [&](int g) {
-        const ViewId v = viewOfGlobalIndex(g, f.res);
-        decodeView(f, g, lf.view(v));
-        if (f.depthResolution == 0) return;
-        decodeViewDepth(f, g, lf.viewDepth(v));
-    }, threads);
+    parallelFor(
+        f.views(),
+        [&](int g) {
+            const ViewId v = viewOfGlobalIndex(g, f.res);
+            decodeView(f, g, lf.view(v));
+            if (f.depthResolution == 0) return;
+            decodeViewDepth(f, g, lf.viewDepth(v));
+        },
+        threads);
     return lf;
 }
 
@@ -52,7 +56,8 @@ EnvironmentMap decodeEnvironment(const LightFieldFile& f) {
     map.height = f.environmentHeight();
     map.texels.resize(f.environment.size() / 3);
     for (std::size_t k = 0; k < map.texels.size(); ++k) {
-        for (std::size_t c = 0; c < 3; ++c) map.texels[k][int(c)] = halfToFloat(f.environment[3 * k + c]);
+        for (std::size_t c = 0; c < 3; ++c)
+            map.texels[k][int(c)] = halfToFloat(f.environment[3 * k + c]);
     }
     return map;
 }
@@ -60,8 +65,9 @@ EnvironmentMap decodeEnvironment(const LightFieldFile& f) {
 void setEnvironment(LightFieldFile& f, const EnvironmentMap& map) {
     throwIfProblem(environmentSizeProblem(map.width, map.height));
     if (map.texels.size() != std::size_t(map.width) * std::size_t(map.height)) {
-        throw Error("environment map " + std::to_string(map.width) + "x" + std::to_string(map.height) +
-                    " has " + std::to_string(map.texels.size()) + " texels");
+        throw Error("environment map " + std::to_string(map.width) + "x" +
+                    std::to_string(map.height) + " has " + std::to_string(map.texels.size()) +
+                    " texels");
     }
     f.environmentWidth = map.width;
     f.environment.resize(map.texels.size() * 3);
@@ -71,6 +77,5 @@ void setEnvironment(LightFieldFile& f, const EnvironmentMap& map) {
         }
     }
 }
-
 
 }  // namespace cslf

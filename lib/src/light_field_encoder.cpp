@@ -48,7 +48,8 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     // The worst case, every view stored, must fit: the views are encoded before it is known
     // how many are empty.
     const std::uint64_t payloadBytes =
-        layerByteSize(options.codec, std::uint64_t(dense.tilesPerSide) * std::uint64_t(res.spatial)) *
+        layerByteSize(options.codec,
+                      std::uint64_t(dense.tilesPerSide) * std::uint64_t(res.spatial)) *
         std::uint64_t(dense.layers);
     checkPayloadFitsMemory(payloadBytes);
     throwIfProblem(log2CodecProblem(options.colourEncoding, options.codec));
@@ -68,29 +69,33 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         std::vector<float> fraction;  // bc4: depthFractions
     };
     std::vector<EncodedView> encoded(static_cast<std::size_t>(views));
-    parallelFor(views, [&](int g) {
-        EncodedView& e = encoded[std::size_t(g)];
-        if (options.captured && !options.captured(g)) {
-            e.state = kMissingView;
-            return;
-        }
-        thread_local std::vector<glm::vec4> rgba;
-        thread_local std::vector<float> depth;
-        rgba.assign(w2, glm::vec4(0.0f));
-        depth.assign(div > 0 ? w2 : 0, std::numeric_limits<float>::infinity());
-        source(g, rgba, depth);
-        if (isEmptyView(rgba, depth)) return;
-        e.state = 0;
-        e.tile.resize(tileBytes(options.codec, w));
-        encodeTile(options.codec, w, rgba, options.bc1, curve, e.tile.data());
-        if (bc4) {
-            e.fraction.resize(d2);
-            depthFractions(box, res, viewOfGlobalIndex(g, res), w, dr, depth, e.fraction.data());
-        } else if (div > 0) {
-            e.depth.resize(d2);
-            encodeDepth(w, dr, depth, e.depth.data());
-        }
-    }, options.threads);
+    parallelFor(
+        views,
+        [&](int g) {
+            EncodedView& e = encoded[std::size_t(g)];
+            if (options.captured && !options.captured(g)) {
+                e.state = kMissingView;
+                return;
+            }
+            thread_local std::vector<glm::vec4> rgba;
+            thread_local std::vector<float> depth;
+            rgba.assign(w2, glm::vec4(0.0f));
+            depth.assign(div > 0 ? w2 : 0, std::numeric_limits<float>::infinity());
+            source(g, rgba, depth);
+            if (isEmptyView(rgba, depth)) return;
+            e.state = 0;
+            e.tile.resize(tileBytes(options.codec, w));
+            encodeTile(options.codec, w, rgba, options.bc1, curve, e.tile.data());
+            if (bc4) {
+                e.fraction.resize(d2);
+                depthFractions(box, res, viewOfGlobalIndex(g, res), w, dr, depth,
+                               e.fraction.data());
+            } else if (div > 0) {
+                e.depth.resize(d2);
+                encodeDepth(w, dr, depth, e.depth.data());
+            }
+        },
+        options.threads);
     // BC4: the range of the fractions over every view.
     float lo = 1.0f, hi = 0.0f;
     for (const EncodedView& e : encoded) {
@@ -120,7 +125,8 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
     const AtlasLayout layout = chooseAtlasLayout(res, stored);
     f.tilesPerSide = layout.tilesPerSide;
     f.layers = layout.layers;
-    f.layerBytes = static_cast<std::size_t>(layerByteSize(options.codec, std::uint64_t(f.layerSize())));
+    f.layerBytes =
+        static_cast<std::size_t>(layerByteSize(options.codec, std::uint64_t(f.layerSize())));
     f.payload.assign(f.layerBytes * std::size_t(f.layers), std::byte{0});
     const std::size_t blockBytes = bc4 ? d2 / 2 : 0;  // (dr / 4)^2 blocks of 8 bytes
     if (bc4) {
@@ -129,25 +135,30 @@ LightFieldFile encodeViews(const Box& box, Resolution res, const EncodeOptions& 
         f.depth.resize(std::size_t(stored) * d2);
     }
     // Pass 2: each stored tile into its slot's place in the atlas, its depth at its slot.
-    parallelFor(views, [&](int g) {
-        EncodedView& e = encoded[std::size_t(g)];
-        if (f.viewState(g) != ViewState::Stored) return;
-        const TileLocation t = f.tile(g);
-        const TileRows r = tileRows(f, t);
-        CSLF_CHECK_EQ(e.tile.size(), r.rows * r.rowBytes);
-        std::byte* layer = f.layer(t.layer).data() + r.first;
-        for (std::size_t row = 0; row < r.rows; ++row) {
-            std::copy_n(e.tile.data() + row * r.rowBytes, r.rowBytes, layer + row * r.layerRowBytes);
-        }
-        if (bc4) {
-            encodeDepthBc4(dr, e.fraction.data(), lo, hi,
-                           f.depthBlocks.data() + std::size_t(f.viewSlots[std::size_t(g)]) * blockBytes);
-        } else {
-            std::copy(e.depth.begin(), e.depth.end(),
-                      f.depth.begin() + std::ptrdiff_t(f.viewSlots[std::size_t(g)] * d2));
-        }
-        e = EncodedView{};
-    }, options.threads);
+    parallelFor(
+        views,
+        [&](int g) {
+            EncodedView& e = encoded[std::size_t(g)];
+            if (f.viewState(g) != ViewState::Stored) return;
+            const TileLocation t = f.tile(g);
+            const TileRows r = tileRows(f, t);
+            CSLF_CHECK_EQ(e.tile.size(), r.rows * r.rowBytes);
+            std::byte* layer = f.layer(t.layer).data() + r.first;
+            for (std::size_t row = 0; row < r.rows; ++row) {
+                std::copy_n(e.tile.data() + row * r.rowBytes, r.rowBytes,
+                            layer + row * r.layerRowBytes);
+            }
+            if (bc4) {
+                encodeDepthBc4(
+                    dr, e.fraction.data(), lo, hi,
+                    f.depthBlocks.data() + std::size_t(f.viewSlots[std::size_t(g)]) * blockBytes);
+            } else {
+                std::copy(e.depth.begin(), e.depth.end(),
+                          f.depth.begin() + std::ptrdiff_t(f.viewSlots[std::size_t(g)] * d2));
+            }
+            e = EncodedView{};
+        },
+        options.threads);
     return f;
 }
 
@@ -163,22 +174,25 @@ LightFieldFile encodeLightField(const LightField& lf, Codec codec, int threads,
     options.depthDivisor = lf.hasDepth() ? lf.spatial() / lf.depthResolution() : 0;
     const Resolution res = lf.resolution();
     const int w = lf.spatial(), div = options.depthDivisor;
-    options.captured = [&](int g) { return lf.viewState(viewOfGlobalIndex(g, res)) != ViewState::Missing; };
-    return encodeViews(lf.box(), lf.resolution(), options,
-                       [&](int g, std::span<glm::vec4> rgba, std::span<float> depth) {
-                           const ViewId v = viewOfGlobalIndex(g, res);
-                           const auto view = lf.view(v);
-                           std::copy(view.begin(), view.end(), rgba.begin());
-                           if (div == 0) return;
-                           // Each depth texel stands for its div x div pixels.
-                           const auto d = lf.viewDepth(v);
-                           for (int y = 0; y < w; ++y) {
-                               for (int x = 0; x < w; ++x) {
-                                   depth[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
-                                       d[std::size_t(y / div) * std::size_t(w / div) + std::size_t(x / div)];
-                               }
-                           }
-                       });
+    options.captured = [&](int g) {
+        return lf.viewState(viewOfGlobalIndex(g, res)) != ViewState::Missing;
+    };
+    return encodeViews(
+        lf.box(), lf.resolution(), options,
+        [&](int g, std::span<glm::vec4> rgba, std::span<float> depth) {
+            const ViewId v = viewOfGlobalIndex(g, res);
+            const auto view = lf.view(v);
+            std::copy(view.begin(), view.end(), rgba.begin());
+            if (div == 0) return;
+            // Each depth texel stands for its div x div pixels.
+            const auto d = lf.viewDepth(v);
+            for (int y = 0; y < w; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    depth[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                        d[std::size_t(y / div) * std::size_t(w / div) + std::size_t(x / div)];
+                }
+            }
+        });
 }
 
 }  // namespace cslf

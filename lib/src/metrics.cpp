@@ -106,8 +106,8 @@ double ssimOfLuma(const Image& a, const Image& b, bool encode) {
                 }
             }
             const double vx = sxx - mx * mx, vy = syy - my * my, cxy = sxy - mx * my;
-            total += ((2 * mx * my + c1) * (2 * cxy + c2)) /
-                     ((mx * mx + my * my + c1) * (vx + vy + c2));
+            total +=
+                ((2 * mx * my + c1) * (2 * cxy + c2)) / ((mx * mx + my * my + c1) * (vx + vy + c2));
             ++windows;
         }
     }
@@ -121,8 +121,8 @@ std::vector<bool> objectMask(const Image& truth) {
     return mask;
 }
 
-std::vector<bool> edgeBand(const std::vector<float>& depth, int width, int height, double relativeStep,
-                           int radius) {
+std::vector<bool> edgeBand(const std::vector<float>& depth, int width, int height,
+                           double relativeStep, int radius) {
     if (width < 1 || height < 1 || depth.size() != std::size_t(width) * std::size_t(height)) {
         throw Error("edge band: the depth map is not width x height");
     }
@@ -170,16 +170,19 @@ double phantomShare(const Image& render, const Image& truth, double threshold) {
         if (truth.pixels[k].a > 0.0f) continue;
         ++background;
         const glm::vec4& r = render.pixels[k];
-        bool drawn = r.a > float(threshold);  // in the image's own precision: 0.05f is not over 0.05
+        bool drawn =
+            r.a > float(threshold);  // in the image's own precision: 0.05f is not over 0.05
         for (int c = 0; c < 3 && !drawn; ++c) {
             drawn = std::abs(double(srgbEncode(r[c])) - srgbEncode(truth.pixels[k][c])) > threshold;
         }
         phantoms += drawn;
     }
-    return background == 0 ? std::numeric_limits<double>::quiet_NaN() : double(phantoms) / double(background);
+    return background == 0 ? std::numeric_limits<double>::quiet_NaN()
+                           : double(phantoms) / double(background);
 }
 
-ImageErrors measureErrors(const Image& render, const Image& truth, const std::vector<float>& truthDepth) {
+ImageErrors measureErrors(const Image& render, const Image& truth,
+                          const std::vector<float>& truthDepth) {
     requireSameSize(render, truth);
     ImageErrors e;
     e.psnr = psnr(render, truth);
@@ -204,7 +207,8 @@ Image errorPicture(const Image& render, const Image& truth, float gain) {
             const glm::vec4 &t = truth.at(x, y), &r = render.at(x, y);
             glm::vec4 d(0.0f, 0.0f, 0.0f, 1.0f);
             for (int c = 0; c < 3; ++c) {
-                d[c] = srgbDecode(std::min(1.0f, gain * std::abs(srgbEncode(r[c]) - srgbEncode(t[c]))));
+                d[c] = srgbDecode(
+                    std::min(1.0f, gain * std::abs(srgbEncode(r[c]) - srgbEncode(t[c]))));
             }
             out.at(x, y) = glm::vec4(glm::vec3(t), 1.0f);
             out.at(w + x, y) = glm::vec4(glm::vec3(r), 1.0f);

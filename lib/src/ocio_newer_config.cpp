@@ -74,9 +74,11 @@ OCIO::ConstConfigRcPtr loadOcioConfig(const std::filesystem::path& path,
     std::string list;
     for (const std::string& s : missing) list += (list.empty() ? "" : ", ") + s;
     notes.push_back(path.string() + ": " + was + " read as " + libraryProfile() +
-                    " by OpenColorIO " + OCIO::GetVersion() + "; " + std::to_string(missing.size()) +
+                    " by OpenColorIO " + OCIO::GetVersion() + "; " +
+                    std::to_string(missing.size()) +
                     " built-in transforms it lacks are left out (views that need them cannot "
-                    "be shown): " + list);
+                    "be shown): " +
+                    list);
     return config;
 }
 

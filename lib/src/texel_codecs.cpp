@@ -39,7 +39,8 @@ void putHalf(std::byte* p, float v) {
 }
 
 float getHalf(const std::byte* p) {
-    return halfToFloat(static_cast<std::uint16_t>(std::uint16_t(p[0]) | (std::uint16_t(p[1]) << 8)));
+    return halfToFloat(
+        static_cast<std::uint16_t>(std::uint16_t(p[0]) | (std::uint16_t(p[1]) << 8)));
 }
 
 }  // namespace
@@ -61,7 +62,8 @@ void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc
         case Codec::Rgba16f:
             for (std::size_t p = 0; p < px.size(); ++p) {
                 const glm::vec4& v = px[p];
-                for (int c = 0; c < 3; ++c) putHalf(out + 8 * p + 2 * std::size_t(c), sanitizeColour(v[c], 65504.0f));
+                for (int c = 0; c < 3; ++c)
+                    putHalf(out + 8 * p + 2 * std::size_t(c), sanitizeColour(v[c], 65504.0f));
                 putHalf(out + 8 * p + 6, sanitizeColour(v.a, 1.0f));
             }
             break;
@@ -80,7 +82,8 @@ void encodeTile(Codec codec, int w, std::span<const glm::vec4> px, Bc1Encoder bc
                             o[3] = unorm8(v.a);
                         }
                     }
-                    const std::size_t block = std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
+                    const std::size_t block =
+                        std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
                     encodeBc1Block(rgba, reinterpret_cast<std::uint8_t*>(out + block * 8), bc1);
                 }
             }
@@ -97,9 +100,9 @@ void decodeTile(Codec codec, int w, const std::byte* in, const TexelCurve& curve
         case Codec::Rgba8:
             for (std::size_t p = 0; p < out.size(); ++p) {
                 const std::byte* t = in + 4 * p;
-                out[p] = glm::vec4(curve.decode8(std::uint8_t(t[0])),
-                                   curve.decode8(std::uint8_t(t[1])),
-                                   curve.decode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
+                out[p] =
+                    glm::vec4(curve.decode8(std::uint8_t(t[0])), curve.decode8(std::uint8_t(t[1])),
+                              curve.decode8(std::uint8_t(t[2])), float(t[3]) / 255.0f);
             }
             break;
         case Codec::Rgba16f:
@@ -112,12 +115,14 @@ void decodeTile(Codec codec, int w, const std::byte* in, const TexelCurve& curve
             std::uint8_t rgba[64];
             for (int by = 0; by < w / 4; ++by) {
                 for (int bx = 0; bx < w / 4; ++bx) {
-                    const std::size_t block = std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
+                    const std::size_t block =
+                        std::size_t(by) * std::size_t(w / 4) + std::size_t(bx);
                     decodeBc1Block(reinterpret_cast<const std::uint8_t*>(in + block * 8), rgba);
                     for (int r = 0; r < 4; ++r) {
                         for (int c = 0; c < 4; ++c) {
                             const std::uint8_t* p = rgba + 4 * (4 * r + c);
-                            out[std::size_t(4 * by + r) * std::size_t(w) + std::size_t(4 * bx + c)] =
+                            out[std::size_t(4 * by + r) * std::size_t(w) +
+                                std::size_t(4 * bx + c)] =
                                 glm::vec4(curve.decode8(p[0]), curve.decode8(p[1]),
                                           curve.decode8(p[2]), float(p[3]) / 255.0f);
                         }

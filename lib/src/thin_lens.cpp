@@ -8,7 +8,8 @@
 namespace cslf {
 
 double apertureRadiusForFStop(const Camera& camera, double fStop) {
-    if (!(std::isfinite(fStop) && fStop > 0.0)) throw Error("depth of field: the f-stop must be > 0");
+    if (!(std::isfinite(fStop) && fStop > 0.0))
+        throw Error("depth of field: the f-stop must be > 0");
     const double tanHalfV = std::tan(glm::radians(camera.fovDeg) * 0.5);
     const double aspect = double(camera.width) / double(camera.height);
     const double focalLength = 0.5 * 0.036 / (tanHalfV * std::max(aspect, 1.0));  // metres
@@ -45,12 +46,14 @@ Camera lensSampleCamera(const Camera& camera, const ThinLens& lens, int k) {
     c.target += offset;
     // Rays from the moved eye meet the pinhole's on the focus plane: the image shifts by the
     // offset over the focus distance, in units of the basis' right and up.
-    c.shift -= glm::dvec2(a / (lens.focusDistance * rightLength), b / (lens.focusDistance * upLength));
+    c.shift -=
+        glm::dvec2(a / (lens.focusDistance * rightLength), b / (lens.focusDistance * upLength));
     return c;
 }
 
 std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples) {
-    if (samples < 1 || samples > 4096) throw Error("depth of field: lens samples must be in 1..4096");
+    if (samples < 1 || samples > 4096)
+        throw Error("depth of field: lens samples must be in 1..4096");
     std::vector<Camera> cameras;
     for (int k = 0; k < samples; ++k) cameras.push_back(lensSampleCamera(camera, lens, k));
     return cameras;

@@ -19,11 +19,11 @@ void writeName(std::byte* out, std::size_t size, const std::string& text, const 
 bool validUtf8(const std::string& s) {
     for (std::size_t k = 0; k < s.size();) {
         const auto b = static_cast<unsigned char>(s[k]);
-        const std::size_t n = b < 0x80          ? 1
-                              : (b >> 5) == 6   ? 2
-                              : (b >> 4) == 14  ? 3
-                              : (b >> 3) == 30  ? 4
-                                                : 0;
+        const std::size_t n = b < 0x80         ? 1
+                              : (b >> 5) == 6  ? 2
+                              : (b >> 4) == 14 ? 3
+                              : (b >> 3) == 30 ? 4
+                                               : 0;
         if (n == 0 || k + n > s.size()) return false;
         std::uint32_t cp = n == 1 ? b : b & (0x7Fu >> n);
         for (std::size_t i = 1; i < n; ++i) {

@@ -12,9 +12,7 @@ vec3 faceNormal(int f) {
 vec3 faceU(int f) {
     return f < 2 ? vec3(0.0, f == 0 ? 1.0 : -1.0, 0.0) : vec3(f == 2 ? -1.0 : 1.0, 0.0, 0.0);
 }
-vec3 faceV(int f) {
-    return f < 4 ? vec3(0.0, 0.0, 1.0) : vec3(0.0, f == 4 ? 1.0 : -1.0, 0.0);
-}
+vec3 faceV(int f) { return f < 4 ? vec3(0.0, 0.0, 1.0) : vec3(0.0, f == 4 ? 1.0 : -1.0, 0.0); }
 
 // The ordered face pairs (m, n), m != n, numbered 0..29.
 int facePairIndex(int m, int n) { return 5 * m + (n < m ? n : n - 1); }
@@ -65,9 +63,9 @@ BoxHit intersectBox(vec3 o, vec3 d, vec3 halfExtents) {
     r.entry = vec3(0.0);
     r.exit = vec3(0.0);
     bvec3 flat_ = equal(d, vec3(0.0));
-    bool outsideAFlatSlab = any(bvec3(flat_.x && abs(o.x) > halfExtents.x,
-                                      flat_.y && abs(o.y) > halfExtents.y,
-                                      flat_.z && abs(o.z) > halfExtents.z));
+    bool outsideAFlatSlab =
+        any(bvec3(flat_.x && abs(o.x) > halfExtents.x, flat_.y && abs(o.y) > halfExtents.y,
+                  flat_.z && abs(o.z) > halfExtents.z));
     bool unusable = any(isnan(o)) || any(isinf(o)) || any(isnan(d)) || any(isinf(d));
     if (outsideAFlatSlab || unusable || all(flat_)) return r;
     vec3 safeD = mix(d, vec3(1.0), flat_);

@@ -82,7 +82,8 @@ vec4 depthCorrectedSample(RayCoords c, vec3 halfExtents) {
             int pair = facePairIndex(c.m, r.ok ? r.n : c.n);
             vec2 st = r.ok ? r.st : c.st;
             real d = depthAt(pair, i, j, st);
-            bool consistent = surface ? abs(d - length(x - p)) <= uDepthTolerance : !isFiniteDepth(d);
+            bool consistent =
+                surface ? abs(d - length(x - p)) <= uDepthTolerance : !isFiniteDepth(d);
             real w = tu.weight[ta] * tv.weight[tb];
             real share = max(w, 0.0);
             vec4 colour = sampleView(pair, i, j, st);
@@ -96,7 +97,8 @@ vec4 depthCorrectedSample(RayCoords c, vec3 halfExtents) {
             }
         }
     }
-    return disagreeingWeight == 0.0 ? everyTap
-         : (agreeingWeight >= disagreeingWeight ? agreeing / agreeingWeight
-                                                : disagreeing / disagreeingWeight);
+    return disagreeingWeight == 0.0
+               ? everyTap
+               : (agreeingWeight >= disagreeingWeight ? agreeing / agreeingWeight
+                                                      : disagreeing / disagreeingWeight);
 }

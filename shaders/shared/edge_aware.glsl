@@ -29,11 +29,11 @@ struct EdgeRay {
 // Step 2's verdicts of the four taps on one candidate.
 struct Verdicts {
     real consistent, free_;  // C and F
-    bool empty;               // a tap sees nothing through X, or its depth holds X, its colour not
-    vec4 w;                   // w_k of the consistent taps, 0 elsewhere
-    vec4 col[4];              // their colours where their rays through X leave
-    bvec4 occluded;           // the taps that see a surface nearer than X
-    bvec4 past;               // the taps that see a surface past X
+    bool empty;              // a tap sees nothing through X, or its depth holds X, its colour not
+    vec4 w;                  // w_k of the consistent taps, 0 elsewhere
+    vec4 col[4];             // their colours where their rays through X leave
+    bvec4 occluded;          // the taps that see a surface nearer than X
+    bvec4 past;              // the taps that see a surface past X
 };
 
 real weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, real total) {

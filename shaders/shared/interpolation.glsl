@@ -21,8 +21,9 @@ real bsplineWeight(real d) {
 
 // The kernel a paper mode (kNNI .. kCBSI) filters the angular (u, v) grid with.
 int angularKernel(int paperMode) {
-    return paperMode <= kLI ? kNearest
-         : (paperMode == kBLI ? kLinear : (paperMode == kBCI ? kKeys : kBSpline));
+    return paperMode <= kLI
+               ? kNearest
+               : (paperMode == kBLI ? kLinear : (paperMode == kBCI ? kKeys : kBSpline));
 }
 
 // And the spatial (s, t) grid: nearest for NNI, bilinear for the others.
@@ -33,7 +34,7 @@ struct Taps1D {
     int count;
     ivec4 index;  // clamped to the grid
     vec4 weight;
-    real base;    // floor(a) before clamping: the first tap is at base (linear), base - 1 (cubic)
+    real base;  // floor(a) before clamping: the first tap is at base (linear), base - 1 (cubic)
 };
 
 // The taps of a kernel at grid coordinate a, clamped to the grid's edge.

@@ -46,8 +46,8 @@ void writeTruth(const fs::path& file, const Image& im, const std::vector<float>&
         data.push_back(z[k]);
     }
     auto out = OIIO::ImageOutput::create(file.string());
-    ASSERT_TRUE(out && out->open(file.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data.data()) &&
-                out->close());
+    ASSERT_TRUE(out && out->open(file.string(), spec) &&
+                out->write_image(OIIO::TypeDesc::FLOAT, data.data()) && out->close());
 }
 
 TEST(CompareCli, ReportsObjectEdgeAndPhantomErrorsAgainstATruthWithDepth) {
@@ -72,8 +72,8 @@ TEST(CompareCli, ReportsObjectEdgeAndPhantomErrorsAgainstATruthWithDepth) {
     }
     writeTruth(dir / "truth.exr", truth, z);
     writeExr(dir / "render.exr", render);
-    const Result r = runCompare(q(dir / "truth.exr") + " " + q(dir / "render.exr") + " --error-pictures " +
-                                q(dir / "errors"));
+    const Result r = runCompare(q(dir / "truth.exr") + " " + q(dir / "render.exr") +
+                                " --error-pictures " + q(dir / "errors"));
     ASSERT_EQ(r.status, 0) << r.output;
     const nlohmann::json j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
     const ImageErrors e = measureErrors(render, truth, z);

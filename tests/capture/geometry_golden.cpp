@@ -51,8 +51,8 @@ json grid(const cslf::Box& box, int angular, int spatial) {
         for (int j = 0; j < s.y; ++j) {
             for (int i = 0; i < s.x; ++i) {
                 const glm::dvec2 uv(cslf::cellCentre(i, s.x), cslf::cellCentre(j, s.y));
-                points.push_back({{"i", i}, {"j", j},
-                                  {"point", vec(cslf::facePoint(f, uv, box.halfExtents))}});
+                points.push_back(
+                    {{"i", i}, {"j", j}, {"point", vec(cslf::facePoint(f, uv, box.halfExtents))}});
             }
         }
         faces.push_back({{"samples", json::array({s.x, s.y})}, {"points", points}});
@@ -63,13 +63,19 @@ json grid(const cslf::Box& box, int angular, int spatial) {
         const glm::ivec2 s = res.samples(fp.m);
         for (int j = 0; j < s.y; j += std::max(1, s.y - 1)) {
             for (int i = 0; i < s.x; i += std::max(1, s.x - 1)) {
-                views.push_back({{"m", fp.m}, {"i", i}, {"j", j}, {"n", fp.n},
+                views.push_back({{"m", fp.m},
+                                 {"i", i},
+                                 {"j", j},
+                                 {"n", fp.n},
                                  {"index", cslf::globalViewIndex(res, p, i, j)}});
             }
         }
     }
-    return {{"half_extents", vec(box.halfExtents)}, {"angular", angular},
-            {"view_count", cslf::viewCount(res)}, {"faces", faces}, {"views", views}};
+    return {{"half_extents", vec(box.halfExtents)},
+            {"angular", angular},
+            {"view_count", cslf::viewCount(res)},
+            {"faces", faces},
+            {"views", views}};
 }
 
 // Rays from points on the box (box local) to their (m, u, v, n, s, t).
@@ -78,15 +84,23 @@ json rays(const glm::dvec3& half) {
                                  {-0.2 * half.x, -half.y, 0.7 * half.z},
                                  {0.45 * half.x, 0.05 * half.y, half.z},
                                  {-half.x, -0.9 * half.y, -0.95 * half.z}};
-    const glm::dvec3 directions[] = {{-1.0, 0.2, 0.1}, {0.1, 1.0, -0.3}, {-0.2, 0.3, -1.0},
-                                     {1.0, 0.9, 0.8}, {-0.6, -0.05, 0.02}};
+    const glm::dvec3 directions[] = {{-1.0, 0.2, 0.1},
+                                     {0.1, 1.0, -0.3},
+                                     {-0.2, 0.3, -1.0},
+                                     {1.0, 0.9, 0.8},
+                                     {-0.6, -0.05, 0.02}};
     json out = json::array();
     for (const glm::dvec3& o : starts) {
         for (const glm::dvec3& d : directions) {
             const auto c = cslf::rayCoordsFromBoxPoint(o, d, half);
             if (!c) continue;  // leaves the box where it starts
-            out.push_back({{"origin", vec(o)}, {"direction", vec(d)}, {"m", c->m},
-                           {"u", c->uv.x}, {"v", c->uv.y}, {"n", c->n}, {"s", c->st.x},
+            out.push_back({{"origin", vec(o)},
+                           {"direction", vec(d)},
+                           {"m", c->m},
+                           {"u", c->uv.x},
+                           {"v", c->uv.y},
+                           {"n", c->n},
+                           {"s", c->st.x},
                            {"t", c->st.y}});
         }
     }

@@ -18,8 +18,8 @@ TEST(Camera, CentralPixelLooksAtTheTargetAndRowZeroIsOnTop) {
     c.fovDeg = 90;
     EXPECT_EQ(glm::normalize(c.rayDirection(1, 1)), glm::dvec3(0, 1, 0));
     const glm::dvec3 top = c.rayDirection(1, 0);
-    EXPECT_GT(top.z, 0.0);  // row 0 is up (+Z)
-    EXPECT_NEAR(top.z, 2.0 / 3.0, 1e-12);  // tan(45 deg) * (1 - 2 * 0.5 / 3)
+    EXPECT_GT(top.z, 0.0);                   // row 0 is up (+Z)
+    EXPECT_NEAR(top.z, 2.0 / 3.0, 1e-12);    // tan(45 deg) * (1 - 2 * 0.5 / 3)
     EXPECT_GT(c.rayDirection(2, 1).x, 0.0);  // column 2 is right (+X when looking along +Y)
 }
 
@@ -30,9 +30,9 @@ std::filesystem::path writeTemp(const std::string& name, const std::string& text
 }
 
 TEST(Camera, LoadsAndSavesTheViewsFormat) {
-    const auto p = writeTemp("cslf_views_ok.json",
-                             R"({"views":[{"eye":[1,2,3],"target":[0,0,0],"up":[0,0,1],)"
-                             R"("fov_deg":30,"width":64,"height":32}]})");
+    const auto p =
+        writeTemp("cslf_views_ok.json", R"({"views":[{"eye":[1,2,3],"target":[0,0,0],"up":[0,0,1],)"
+                                        R"("fov_deg":30,"width":64,"height":32}]})");
     const auto cams = loadCameras(p);
     ASSERT_EQ(cams.size(), 1u);
     EXPECT_EQ(cams[0].eye, glm::dvec3(1, 2, 3));

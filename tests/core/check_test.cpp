@@ -20,7 +20,8 @@ TEST(CheckDeathTest, ComparisonPrintsWhereTheExpressionAndBothValues) {
                  "check_test\\.cpp:[0-9]+: check failed: tiles \\* tiles == layers \\+ 5 with "
                  "tiles \\* tiles = 9, layers \\+ 5 = 7");
     const std::uint8_t small = 7;
-    EXPECT_DEATH(CSLF_CHECK_GT(small, 8), "small > 8 with small = 7, 8 = 8");  // a number, not a char
+    EXPECT_DEATH(CSLF_CHECK_GT(small, 8),
+                 "small > 8 with small = 7, 8 = 8");  // a number, not a char
     EXPECT_DEATH(CSLF_CHECK(tiles < layers), "check failed: tiles < layers");
 }
 

@@ -20,7 +20,8 @@ LightField randomLightFieldSeeingNothing(Resolution res) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> c(0.0f, 1.0f);
     for (int g = 0; g < viewCount(res); ++g) {
-        for (glm::vec4& t : lf.view(viewOfGlobalIndex(g, res))) t = {c(rng), c(rng), c(rng), c(rng)};
+        for (glm::vec4& t : lf.view(viewOfGlobalIndex(g, res)))
+            t = {c(rng), c(rng), c(rng), c(rng)};
     }
     lf.allocateDepth(res.spatial);
     return lf;
@@ -34,7 +35,8 @@ TEST(DepthCorrection, WhereNothingIsHitItIsThePapersInterpolation) {
         const FacePair fp = facePairOf(k % kFacePairCount);
         const RayCoords c{fp.m, {u(rng), u(rng)}, fp.n, {u(rng), u(rng)}};
         for (Interp mode : kAllInterps) {
-            const glm::vec4 paper = lf.sample(c, mode), corrected = lf.sample(c, depthCorrected(mode));
+            const glm::vec4 paper = lf.sample(c, mode),
+                            corrected = lf.sample(c, depthCorrected(mode));
             for (int ch = 0; ch < 4; ++ch) {
                 EXPECT_NEAR(corrected[ch], paper[ch], 1e-6) << interpName(mode) << " ray " << k;
             }
@@ -49,9 +51,12 @@ TEST(DepthCorrection, CapturedRaysReproduceTheirColourUnderTheInterpolatingModes
     for (int p = 0; p < kFacePairCount; ++p) {
         const FacePair fp = facePairOf(p);
         for (int k = 0; k < 10; ++k) {
-            const int i = (k * 3 + p) % n, j = (k + 2 * p) % n, x = (k * 5 + p) % w, y = (k * 7 + 3 * p) % w;
-            const RayCoords c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
-                                      {cellCentre(x, w), cellCentre(y, w)}};
+            const int i = (k * 3 + p) % n, j = (k + 2 * p) % n, x = (k * 5 + p) % w,
+                      y = (k * 7 + 3 * p) % w;
+            const RayCoords c{fp.m,
+                              {cellCentre(i, n), cellCentre(j, n)},
+                              fp.n,
+                              {cellCentre(x, w), cellCentre(y, w)}};
             const glm::vec4 stored = lf.texel(p, i, j, x, y);
             for (Interp mode : {Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI}) {
                 const glm::vec4 got = lf.sample(c, mode);

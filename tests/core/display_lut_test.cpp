@@ -67,9 +67,10 @@ void expectWithinTolerance(const DisplayTransform& t) {
     for (const glm::vec3& c : colours) {
         const glm::vec3 exact = glm::clamp(t.apply(c), 0.0f, 1.0f);
         const glm::vec3 baked = glm::clamp(lut.lookup(c * t.exposureScale()), 0.0f, 1.0f);
-        const double e = 255.0 * double(glm::max(glm::abs(exact - baked).x,
-                                                 glm::max(glm::abs(exact - baked).y,
-                                                          glm::abs(exact - baked).z)));
+        const double e =
+            255.0 *
+            double(glm::max(glm::abs(exact - baked).x,
+                            glm::max(glm::abs(exact - baked).y, glm::abs(exact - baked).z)));
         sum += e;
         errors.push_back(e);
         if (e > worst) {
@@ -80,10 +81,11 @@ void expectWithinTolerance(const DisplayTransform& t) {
     const double mean = sum / double(colours.size());
     std::sort(errors.begin(), errors.end());
     const double p999 = errors[errors.size() * 999 / 1000];
-    std::printf("%-12s look %-14s %zu colours: max %.2f codes (at %.3g %.3g %.3g), 99.9 %% "
-                "%.2f, mean %.3f\n",
-                t.settings().view.c_str(), t.settings().look.c_str(), colours.size(), worst,
-                worstAt.r, worstAt.g, worstAt.b, p999, mean);
+    std::printf(
+        "%-12s look %-14s %zu colours: max %.2f codes (at %.3g %.3g %.3g), 99.9 %% "
+        "%.2f, mean %.3f\n",
+        t.settings().view.c_str(), t.settings().look.c_str(), colours.size(), worst, worstAt.r,
+        worstAt.g, worstAt.b, p999, mean);
     EXPECT_LE(worst, kMaxCodes) << t.settings().view;
     EXPECT_LE(p999, DisplayLut::kFaithfulCodes) << t.settings().view;
     EXPECT_LE(mean, kMeanCodes) << t.settings().view;
@@ -94,8 +96,8 @@ TEST(DisplayLut, StandardBuiltInIsWithinTolerance) {
 }
 
 TEST(DisplayLut, ExposureIsNotBakedIn) {
-    const DisplayTransform plain = DisplayTransform::load({"sRGB", "Standard", "None", 0, 1}, {},
-                                                          false);
+    const DisplayTransform plain =
+        DisplayTransform::load({"sRGB", "Standard", "None", 0, 1}, {}, false);
     const DisplayTransform bright =
         DisplayTransform::load({"sRGB", "Standard", "None", 2.5f, 1}, {}, false);
     const DisplayLut a = bakeDisplayLut(plain), b = bakeDisplayLut(bright);

@@ -158,8 +158,8 @@ TEST(DisplayTransform, Blender50ConfigDownConvertedShowsWhatBlender50Saves) {
             }
         }
         EXPECT_LT(worst, 1e-4) << c["view"] << " " << c["look"];
-        std::printf("%s, %s: max |cslf - Blender 5.0| %.2g\n",
-                    std::string(c["view"]).c_str(), std::string(c["look"]).c_str(), worst);
+        std::printf("%s, %s: max |cslf - Blender 5.0| %.2g\n", std::string(c["view"]).c_str(),
+                    std::string(c["look"]).c_str(), worst);
     }
     try {
         DisplayTransform::load(view("ACES 2.0"), {config}, true);

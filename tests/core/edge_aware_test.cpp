@@ -63,8 +63,9 @@ TEST(EdgeAware, NoPhantomsAgainstAnOpenBackgroundAndNoLossToDbli) {
         const auto scene = makeAnalyticScene(name);
         const LightField lf = captureAnalytic(*scene, scene->box(), {8, 32});
         const Score d = score(lf, *scene, Interp::DBLI), e = score(lf, *scene, Interp::EBLI);
-        std::printf("%-6s DBLI %.2f dB, %d phantom px of %d background; EBLI %.2f dB, %d phantom px\n", name,
-                    d.db, d.phantoms, d.background, e.db, e.phantoms);
+        std::printf(
+            "%-6s DBLI %.2f dB, %d phantom px of %d background; EBLI %.2f dB, %d phantom px\n",
+            name, d.db, d.phantoms, d.background, e.db, e.phantoms);
         EXPECT_GT(d.background, 1000);
         EXPECT_LE(e.phantoms, d.phantoms) << name;
         EXPECT_GT(e.db, d.db - 0.3) << name;
@@ -76,10 +77,11 @@ TEST(EdgeAware, Bc4DepthKeepsTheSilhouettes) {
     const auto scene = makeAnalyticScene("matte");
     const LightField exact = captureAnalytic(*scene, scene->box(), {8, 32});
     const Score reference = score(exact, *scene, Interp::EBLI);
-    const LightField bc4 = decodeLightField(encodeLightField(exact, Codec::Rgba16f, 0, DepthCodec::Bc4));
+    const LightField bc4 =
+        decodeLightField(encodeLightField(exact, Codec::Rgba16f, 0, DepthCodec::Bc4));
     const Score s = score(bc4, *scene, Interp::EBLI);
-    std::printf("matte EBLI: float depth %.2f dB, %d phantoms; bc4 depth %.2f dB, %d phantoms\n", reference.db,
-                reference.phantoms, s.db, s.phantoms);
+    std::printf("matte EBLI: float depth %.2f dB, %d phantoms; bc4 depth %.2f dB, %d phantoms\n",
+                reference.db, reference.phantoms, s.db, s.phantoms);
     EXPECT_GT(s.db, reference.db - 0.5);
     EXPECT_LE(s.phantoms, reference.phantoms + reference.background / 1000);
 }

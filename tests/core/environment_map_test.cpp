@@ -21,14 +21,14 @@ void expectUv(glm::dvec3 d, double u, double v) {
 }
 
 TEST(EquirectUv, AxesFollowBlendersEnvironmentTexture) {
-    expectUv({1, 0, 0}, 0.5, 0.5);     // the map's centre looks along +X
-    expectUv({0, 1, 0}, 0.25, 0.5);    // +Y a quarter to the left
+    expectUv({1, 0, 0}, 0.5, 0.5);   // the map's centre looks along +X
+    expectUv({0, 1, 0}, 0.25, 0.5);  // +Y a quarter to the left
     expectUv({0, -1, 0}, 0.75, 0.5);
-    expectUv({-1, 0, 0}, 0.0, 0.5);    // the seam: atan2(0, -1) = pi
-    expectUv({0, 0, 1}, 0.5, 1.0);     // the poles: u is 0.5 where atan2 is undefined
+    expectUv({-1, 0, 0}, 0.0, 0.5);  // the seam: atan2(0, -1) = pi
+    expectUv({0, 0, 1}, 0.5, 1.0);   // the poles: u is 0.5 where atan2 is undefined
     expectUv({0, 0, -1}, 0.5, 0.0);
     expectUv({0, 0, 1e-300}, 0.5, 1.0);
-    expectUv({3, 3, 0}, 0.375, 0.5);   // length does not matter
+    expectUv({3, 3, 0}, 0.375, 0.5);  // length does not matter
     expectUv({1, 0, 1}, 0.5, 0.75);
 }
 
@@ -74,12 +74,13 @@ TEST(EnvironmentMap, BilinearLikeGlRepeatingInUClampedInV) {
 
 TEST(EnvironmentMap, FiniteOnHardDirections) {
     const EnvironmentMap m = analyticSky(64);
-    for (const glm::dvec3 d : {glm::dvec3(0, 0, 1), glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0),
-                               glm::dvec3(-1, -1e-17, 0), glm::dvec3(-1, 1e-17, 0),
-                               glm::dvec3(1e-300, 0, 0), glm::dvec3(0, 1e-300, -1e-300),
-                               glm::dvec3(1e300, 1e300, 1e300)}) {
+    for (const glm::dvec3 d :
+         {glm::dvec3(0, 0, 1), glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0),
+          glm::dvec3(-1, -1e-17, 0), glm::dvec3(-1, 1e-17, 0), glm::dvec3(1e-300, 0, 0),
+          glm::dvec3(0, 1e-300, -1e-300), glm::dvec3(1e300, 1e300, 1e300)}) {
         const glm::vec3 c = m.radiance(d);
-        for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(c[k]) && c[k] >= 0.0f) << d.x << d.y << d.z;
+        for (int k = 0; k < 3; ++k)
+            EXPECT_TRUE(std::isfinite(c[k]) && c[k] >= 0.0f) << d.x << d.y << d.z;
     }
     EXPECT_EQ(m.radiance(glm::dvec3(std::nan(""), 0.0, 1.0)), glm::vec3(0.0f));
     // Both sides of the seam read the same texels.

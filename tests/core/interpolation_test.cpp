@@ -26,8 +26,8 @@ TEST(Kernels, KeysInterpolatesAndTheBSplineSmooths) {
     EXPECT_EQ(keysWeight(0.0), 1.0);
     EXPECT_EQ(keysWeight(1.0), 0.0);
     EXPECT_EQ(keysWeight(2.0), 0.0);
-    EXPECT_DOUBLE_EQ(keysWeight(0.5), 0.5625);    // Catmull-Rom at a half: 9/16
-    EXPECT_DOUBLE_EQ(keysWeight(1.5), -0.0625);   // and its negative lobe: -1/16
+    EXPECT_DOUBLE_EQ(keysWeight(0.5), 0.5625);   // Catmull-Rom at a half: 9/16
+    EXPECT_DOUBLE_EQ(keysWeight(1.5), -0.0625);  // and its negative lobe: -1/16
     EXPECT_DOUBLE_EQ(bsplineWeight(0.0), 2.0 / 3.0);
     EXPECT_DOUBLE_EQ(bsplineWeight(1.0), 1.0 / 6.0);
     EXPECT_EQ(bsplineWeight(2.0), 0.0);
@@ -37,12 +37,12 @@ TEST(Kernels, KeysInterpolatesAndTheBSplineSmooths) {
 TEST(Kernels, NearestRoundsHalvesUpAndEverythingClampsToTheEdge) {
     EXPECT_EQ(taps1D(Kernel1D::Nearest, 0.5, 4).index[0], 1);
     EXPECT_EQ(taps1D(Kernel1D::Nearest, 0.4999, 4).index[0], 0);
-    EXPECT_EQ(taps1D(Kernel1D::Nearest, -0.5, 4).index[0], 0);   // u = 0
-    EXPECT_EQ(taps1D(Kernel1D::Nearest, 3.5, 4).index[0], 3);    // u = 1
-    const auto lin = taps1D(Kernel1D::Linear, -0.25, 4);         // before sample 0
+    EXPECT_EQ(taps1D(Kernel1D::Nearest, -0.5, 4).index[0], 0);  // u = 0
+    EXPECT_EQ(taps1D(Kernel1D::Nearest, 3.5, 4).index[0], 3);   // u = 1
+    const auto lin = taps1D(Kernel1D::Linear, -0.25, 4);        // before sample 0
     EXPECT_EQ(lin.index[0], 0);
     EXPECT_EQ(lin.index[1], 0);
-    const auto cubic = taps1D(Kernel1D::BSpline, 3.25, 4);       // past the last sample
+    const auto cubic = taps1D(Kernel1D::BSpline, 3.25, 4);  // past the last sample
     EXPECT_EQ(cubic.index[0], 2);
     EXPECT_EQ(cubic.index[1], 3);
     EXPECT_EQ(cubic.index[2], 3);
@@ -64,7 +64,8 @@ LightField randomLightField(Resolution res) {
         const FacePair fp = facePairOf(p);
         for (int j = 0; j < res.angular; ++j) {
             for (int i = 0; i < res.angular; ++i) {
-                for (glm::vec4& t : lf.view({fp.m, i, j, fp.n})) t = {c(rng), c(rng), c(rng), c(rng)};
+                for (glm::vec4& t : lf.view({fp.m, i, j, fp.n}))
+                    t = {c(rng), c(rng), c(rng), c(rng)};
             }
         }
     }
@@ -75,11 +76,11 @@ LightField randomLightField(Resolution res) {
 RayCoords castSampleRay(const LightField& lf, int pair, int i, int j, int x, int y) {
     const FacePair fp = facePairOf(pair);
     const int n = lf.angular(), w = lf.spatial();
-    const RayCoords c{fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n,
-                              {cellCentre(x, w), cellCentre(y, w)}};
+    const RayCoords c{
+        fp.m, {cellCentre(i, n), cellCentre(j, n)}, fp.n, {cellCentre(x, w), cellCentre(y, w)}};
     const auto seg = segmentOf(c, lf.box().halfExtents);
-    const auto r = classifyRay(seg.from - (seg.to - seg.from), seg.to - seg.from,
-                               lf.box().halfExtents);
+    const auto r =
+        classifyRay(seg.from - (seg.to - seg.from), seg.to - seg.from, lf.box().halfExtents);
     EXPECT_EQ(r.kind, RayClass::Hit);
     return r.coords;
 }

@@ -89,7 +89,8 @@ TEST(Metrics, MaskedPsnrCountsOnlyTheIncludedPixels) {
     b.pixels[15] = glm::vec4(1.0f);  // off by 0.5, but excluded
     include[15] = false;
     // 8 of the 15 included pixels off by 0.1 in each channel: MSE = 0.01 * 8 / 15.
-    EXPECT_NEAR(psnr(a, b, include), -10.0 * std::log10(0.01 * 8.0 / 15.0), 1e-4);  // float sRGB round trip
+    EXPECT_NEAR(psnr(a, b, include), -10.0 * std::log10(0.01 * 8.0 / 15.0),
+                1e-4);  // float sRGB round trip
     EXPECT_LT(psnr(a, b), psnr(a, b, include));
     EXPECT_TRUE(std::isinf(psnr(a, b, std::vector<bool>(16, false))));
     EXPECT_THROW(psnr(a, b, std::vector<bool>(15, true)), std::runtime_error);
@@ -106,7 +107,9 @@ std::vector<float> halfPlane(int w, int h, int split, float z) {
     return d;
 }
 
-std::size_t count(const std::vector<bool>& m) { return std::size_t(std::count(m.begin(), m.end(), true)); }
+std::size_t count(const std::vector<bool>& m) {
+    return std::size_t(std::count(m.begin(), m.end(), true));
+}
 
 TEST(Metrics, ObjectMaskIsTruthAlphaAboveZero) {
     Image t(3, 1, glm::vec4(0.0f));
@@ -136,7 +139,7 @@ TEST(Metrics, EdgeBandStepIsRelativeToDepth) {
         for (int y = 0; y < 4; ++y) d[std::size_t(y) * 4 + 3] = 1.04f * z;
         EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 0)), 0u) << z;
         for (int y = 0; y < 4; ++y) d[std::size_t(y) * 4 + 3] = 1.06f * z;
-        EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 0)), 8u) << z;  // columns 2 and 3
+        EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 0)), 8u) << z;   // columns 2 and 3
         EXPECT_EQ(count(edgeBand(d, 4, 4, 0.05, 1)), 12u) << z;  // and column 1
     }
 }
@@ -148,7 +151,8 @@ TEST(Metrics, PhantomsAreBackgroundPixelsTheRenderDrawsOn) {
     Image truth(4, 4, glm::vec4(0.0f)), render(4, 4, glm::vec4(0.0f));
     for (int k = 8; k < 16; ++k) {
         truth.pixels[std::size_t(k)] = glm::vec4(0.3f, 0.3f, 0.3f, 1.0f);
-        render.pixels[std::size_t(k)] = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);  // wrong, but not a phantom
+        render.pixels[std::size_t(k)] =
+            glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);  // wrong, but not a phantom
     }
     render.pixels[0].a = 0.1f;
     render.pixels[1] = glm::vec4(glm::vec3(encodedAs(0.04f)), 0.0f);

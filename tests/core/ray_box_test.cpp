@@ -120,14 +120,14 @@ TEST(RayBox, FloatRoundedInputsOfTheStableStepAgreeWithDouble) {
     int compared = 0;
     for (int k = 0; k < 2000; ++k) {
         const double a = 0.618 * k, b = 0.414 * k;
-        const glm::dvec3 eye = 1e5 * glm::dvec3(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b),
-                                                std::sin(b));
+        const glm::dvec3 eye =
+            1e5 * glm::dvec3(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), std::sin(b));
         const glm::dvec3 aim(0.9 * std::sin(1.3 * k), 0.9 * std::cos(0.7 * k), 0.9 * std::sin(k));
         const auto d = classifyRay(eye, aim - eye, half);
         if (d.kind != RayClass::Hit) continue;
         const BoxHit fromEye = intersectBox(eye, aim - eye, half);
-        const auto f = rayCoordsFromBoxPoint(glm::vec3(fromEye.entry), glm::vec3(aim - eye),
-                                             glm::vec3(half));
+        const auto f =
+            rayCoordsFromBoxPoint(glm::vec3(fromEye.entry), glm::vec3(aim - eye), glm::vec3(half));
         ASSERT_TRUE(f.has_value());
         EXPECT_EQ(f->m, d.coords.m);
         EXPECT_EQ(f->n, d.coords.n);

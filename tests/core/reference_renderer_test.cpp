@@ -19,8 +19,8 @@ const glm::vec3 kBackground(0.1f, 0.2f, 0.3f);
 // Novel views outside the unit box, none of them at a sample point.
 std::vector<Camera> novelViews(const Box& box, int size) {
     std::vector<Camera> views;
-    for (glm::dvec3 dir : {glm::dvec3(3.1, -2.4, 1.3), glm::dvec3(-2.2, -2.9, 0.7),
-                           glm::dvec3(0.4, 3.3, 2.1)}) {
+    for (glm::dvec3 dir :
+         {glm::dvec3(3.1, -2.4, 1.3), glm::dvec3(-2.2, -2.9, 0.7), glm::dvec3(0.4, 3.3, 2.1)}) {
         Camera c;
         c.eye = box.center + dir;
         c.target = box.center;
@@ -83,7 +83,8 @@ TEST(ReferenceRenderer, DepthCorrectedModesBeatThePapersOnMatteAndGlossy) {
                 for (const Camera& c : views) {
                     const Image truth = renderAnalytic(*scene, c, kBackground);
                     paper += psnr(renderReference(lf, c, mode, kBackground).image, truth);
-                    corrected += psnr(renderReference(lf, c, depthCorrected(mode), kBackground).image, truth);
+                    corrected += psnr(
+                        renderReference(lf, c, depthCorrected(mode), kBackground).image, truth);
                 }
                 paper /= double(views.size());
                 corrected /= double(views.size());
@@ -91,8 +92,10 @@ TEST(ReferenceRenderer, DepthCorrectedModesBeatThePapersOnMatteAndGlossy) {
                             res.angular, res.spatial, std::string(interpName(mode)).c_str(), paper,
                             corrected);
                 // Measured: +0.8 (NNI, LI at N = 4) to +3.7 dB (CBSI at N = 8).
-                const double gain = paperMode(mode) == Interp::NNI || paperMode(mode) == Interp::LI ? 0.5 : 2.0;
-                EXPECT_GT(corrected, paper + gain) << name << " N=" << res.angular << " " << interpName(mode);
+                const double gain =
+                    paperMode(mode) == Interp::NNI || paperMode(mode) == Interp::LI ? 0.5 : 2.0;
+                EXPECT_GT(corrected, paper + gain)
+                    << name << " N=" << res.angular << " " << interpName(mode);
             }
         }
     }
@@ -103,8 +106,8 @@ TEST(ReferenceRenderer, AngularAndSpatialResolutionEachReduceTheError) {
     const double coarseAngular = meanPsnr(*scene, {4, 48}, Interp::BLI, 64);
     const double fineAngular = meanPsnr(*scene, {12, 48}, Interp::BLI, 64);
     const double coarseSpatial = meanPsnr(*scene, {12, 12}, Interp::BLI, 64);
-    std::printf("glossy BLI: N4W48 %.2f N12W48 %.2f N12W12 %.2f dB\n", coarseAngular,
-                fineAngular, coarseSpatial);
+    std::printf("glossy BLI: N4W48 %.2f N12W48 %.2f N12W12 %.2f dB\n", coarseAngular, fineAngular,
+                coarseSpatial);
     EXPECT_GT(fineAngular, coarseAngular + 1.0);
     EXPECT_GT(fineAngular, coarseSpatial + 1.0);
 }
@@ -117,42 +120,43 @@ TEST(ReferenceRenderer, AngularAndSpatialResolutionEachReduceTheError) {
 TEST(ReferenceRenderer, CameraPathHasNoHolesWhereTheSceneIs) {
     const auto scene = makeAnalyticScene("matte-offset");
     const LightField lf = captureAnalytic(*scene, scene->box(), {8, 32});
-    for (auto [mode, allowedHoles] : {std::pair{Interp::BLI, 0}, std::pair{Interp::DBLI, 0},
-                                      std::pair{Interp::DBCI, 1}}) {
-    int checked = 0, partial = 0, holes = 0;
-    for (int k = 0; k < 8; ++k) {
-        const double a = 2.0 * M_PI * k / 8.0;
-        Camera c;
-        c.eye = scene->box().center + glm::dvec3(3.0 * std::cos(a), 3.0 * std::sin(a), 1.0 + 0.2 * k);
-        c.target = scene->box().center;
-        c.width = c.height = 64;
-        const Image truth = renderAnalytic(*scene, c, kBackground);
-        const Rendering r = renderReference(lf, c, mode, kBackground);
-        ASSERT_FALSE(r.eyeInside);
-        // Pixels whose whole 9x9 neighbourhood sees the scene are covered, with finite colour.
-        // Angular blending softens silhouettes over a few pixels (neighbouring samples are
-        // 0.25 m apart at N = 8), so coverage there is partial; a hole is coverage below 0.5.
-        constexpr int kMargin = 4;
-        for (int y = kMargin; y < c.height - kMargin; ++y) {
-            for (int x = kMargin; x < c.width - kMargin; ++x) {
-                bool interior = true;
-                for (int dy = -kMargin; dy <= kMargin; ++dy)
-                    for (int dx = -kMargin; dx <= kMargin; ++dx)
-                        interior &= truth.at(x + dx, y + dy).a == 1.0f;
-                if (!interior) continue;
-                const glm::vec4 p = r.image.at(x, y);
-                ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b));
-                holes += p.a <= 0.5f;
-                partial += p.a < 0.999f;
-                ++checked;
+    for (auto [mode, allowedHoles] :
+         {std::pair{Interp::BLI, 0}, std::pair{Interp::DBLI, 0}, std::pair{Interp::DBCI, 1}}) {
+        int checked = 0, partial = 0, holes = 0;
+        for (int k = 0; k < 8; ++k) {
+            const double a = 2.0 * M_PI * k / 8.0;
+            Camera c;
+            c.eye = scene->box().center +
+                    glm::dvec3(3.0 * std::cos(a), 3.0 * std::sin(a), 1.0 + 0.2 * k);
+            c.target = scene->box().center;
+            c.width = c.height = 64;
+            const Image truth = renderAnalytic(*scene, c, kBackground);
+            const Rendering r = renderReference(lf, c, mode, kBackground);
+            ASSERT_FALSE(r.eyeInside);
+            // Pixels whose whole 9x9 neighbourhood sees the scene are covered, with finite colour.
+            // Angular blending softens silhouettes over a few pixels (neighbouring samples are
+            // 0.25 m apart at N = 8), so coverage there is partial; a hole is coverage below 0.5.
+            constexpr int kMargin = 4;
+            for (int y = kMargin; y < c.height - kMargin; ++y) {
+                for (int x = kMargin; x < c.width - kMargin; ++x) {
+                    bool interior = true;
+                    for (int dy = -kMargin; dy <= kMargin; ++dy)
+                        for (int dx = -kMargin; dx <= kMargin; ++dx)
+                            interior &= truth.at(x + dx, y + dy).a == 1.0f;
+                    if (!interior) continue;
+                    const glm::vec4 p = r.image.at(x, y);
+                    ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b));
+                    holes += p.a <= 0.5f;
+                    partial += p.a < 0.999f;
+                    ++checked;
+                }
             }
         }
-    }
-    EXPECT_GT(checked, 8 * 300);
-    std::printf("%s: %d of %d interior pixels partially covered, %d of them half or less\n",
-                std::string(interpName(mode)).c_str(), partial, checked, holes);
-    EXPECT_LT(partial, checked / 20) << interpName(mode);
-    EXPECT_LE(holes, allowedHoles) << interpName(mode);
+        EXPECT_GT(checked, 8 * 300);
+        std::printf("%s: %d of %d interior pixels partially covered, %d of them half or less\n",
+                    std::string(interpName(mode)).c_str(), partial, checked, holes);
+        EXPECT_LT(partial, checked / 20) << interpName(mode);
+        EXPECT_LE(holes, allowedHoles) << interpName(mode);
     }
 }
 
@@ -205,10 +209,11 @@ TEST(ReferenceRenderer, RaysOfMissingViewsAreUncoveredAndCounted) {
     int uncovered = 0;
     for (int y = 0; y < c.height; ++y) {
         for (int x = 0; x < c.width; ++x) {
-            const ClassifiedRay ray =
-                classifyRay(c.eye - full.box().center, c.rayDirection(x, y), full.box().halfExtents);
+            const ClassifiedRay ray = classifyRay(c.eye - full.box().center, c.rayDirection(x, y),
+                                                  full.box().halfExtents);
             const bool expectUncovered = ray.kind == RayClass::Hit && !sparse.covers(ray.coords);
-            const bool nearestMissing = ray.kind == RayClass::Hit && ray.coords.m == 3 && ray.coords.n == 2 &&
+            const bool nearestMissing = ray.kind == RayClass::Hit && ray.coords.m == 3 &&
+                                        ray.coords.n == 2 &&
                                         std::floor(ray.coords.uv.x * 4) == 1.0;  // nearest i = 1
             EXPECT_EQ(expectUncovered, nearestMissing) << x << " " << y;
             if (expectUncovered) {
@@ -216,7 +221,8 @@ TEST(ReferenceRenderer, RaysOfMissingViewsAreUncoveredAndCounted) {
                 EXPECT_EQ(b.image.at(x, y), glm::vec4(kBackground, kUncoveredAlpha));
                 EXPECT_TRUE(isUncovered(b.image.at(x, y)));
             } else {
-                EXPECT_EQ(b.image.at(x, y), a.image.at(x, y)) << x << " " << y;  // NNI reads one view
+                EXPECT_EQ(b.image.at(x, y), a.image.at(x, y))
+                    << x << " " << y;  // NNI reads one view
             }
         }
     }

@@ -23,10 +23,12 @@ TEST(SampleGrids, ProportionalToTheBoxsSides) {
     EXPECT_EQ(s[NegY], glm::ivec2(8, 2));
     EXPECT_EQ(s[PosZ], glm::ivec2(8, 4));
     EXPECT_EQ(s[NegZ], glm::ivec2(8, 4));
-    for (const glm::ivec2& c : proportionalFaceSamples({{5, 5, 5}, {3, 3, 3}}, 7)) EXPECT_EQ(c, glm::ivec2(7));
+    for (const glm::ivec2& c : proportionalFaceSamples({{5, 5, 5}, {3, 3, 3}}, 7))
+        EXPECT_EQ(c, glm::ivec2(7));
     // floor(x + 0.5) rounds halves up (2.5 -> 3), and no face gets fewer than one.
     EXPECT_EQ(proportionalFaceSamples({{0, 0, 0}, {1.0, 0.625, 0.001}}, 4)[PosX], glm::ivec2(3, 1));
-    const Resolution res = withFaceSamples(proportionalFaceSamples({{0, 0, 0}, {2.0, 1.0, 0.5}}, 8), 16);
+    const Resolution res =
+        withFaceSamples(proportionalFaceSamples({{0, 0, 0}, {2.0, 1.0, 0.5}}, 8), 16);
     EXPECT_EQ(res.angular, 8);
     EXPECT_FALSE(res.uniform());
     EXPECT_TRUE((Resolution{8, 16}).uniform());
@@ -41,7 +43,8 @@ TEST(SampleGrids, ProportionalToTheBoxsSides) {
 }
 
 TEST(SampleGrids, GlobalIndicesNumberEveryViewOnce) {
-    const Resolution res = withFaceSamples(proportionalFaceSamples({{0, 0, 0}, {2.0, 1.0, 0.5}}, 8), 4);
+    const Resolution res =
+        withFaceSamples(proportionalFaceSamples({{0, 0, 0}, {2.0, 1.0, 0.5}}, 8), 4);
     // 2 faces x 5 pairs x (8 + 16 + 32) views.
     ASSERT_EQ(viewCount(res), 10 * (8 + 16 + 32));
     std::set<int> seen;
@@ -73,18 +76,22 @@ TEST(SampleGrids, CapturedRaysComeBackExactlyOnPerFaceGrids) {
     const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 6), 8);
     const LightField lf = captureAnalytic(*scene, scene->box(), res);
     int checked = 0;
-    for (const ViewId v : {ViewId{0, 1, 0, 3}, ViewId{2, 5, 1, 4}, ViewId{5, 2, 1, 1}, ViewId{4, 3, 1, 0}}) {
+    for (const ViewId v :
+         {ViewId{0, 1, 0, 3}, ViewId{2, 5, 1, 4}, ViewId{5, 2, 1, 1}, ViewId{4, 3, 1, 0}}) {
         const glm::ivec2 n = res.samples(v.m);
         ASSERT_LT(v.i, n.x);
         ASSERT_LT(v.j, n.y);
         for (const glm::ivec2 xy : {glm::ivec2(1, 2), glm::ivec2(6, 5), glm::ivec2(3, 3)}) {
-            RayCoords c{v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, v.n,
-                                {cellCentre(xy.x, 8), cellCentre(xy.y, 8)}};
+            RayCoords c{v.m,
+                        {cellCentre(v.i, n.x), cellCentre(v.j, n.y)},
+                        v.n,
+                        {cellCentre(xy.x, 8), cellCentre(xy.y, 8)}};
             const glm::vec4 texel = lf.view(v)[std::size_t(xy.y * 8 + xy.x)];
             for (Interp mode : {Interp::NNI, Interp::LI, Interp::BLI, Interp::BCI, Interp::DNNI,
                                 Interp::DLI, Interp::DBLI, Interp::DBCI}) {
                 const glm::vec4 got = lf.sample(c, mode);
-                EXPECT_LT(glm::length(got - texel), 1e-5f) << interpName(mode) << " m" << v.m << " n" << v.n;
+                EXPECT_LT(glm::length(got - texel), 1e-5f)
+                    << interpName(mode) << " m" << v.m << " n" << v.n;
             }
             ++checked;
         }

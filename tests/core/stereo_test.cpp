@@ -34,7 +34,8 @@ double ndcX(const Camera& c, const glm::dvec3& p) {
 }
 
 TEST(Stereo, EyesSitHalfTheInterocularDistanceEitherSideAlongTheCameraRight) {
-    for (const auto mode : {StereoConvergence::OffAxis, StereoConvergence::Parallel, StereoConvergence::ToeIn}) {
+    for (const auto mode :
+         {StereoConvergence::OffAxis, StereoConvergence::Parallel, StereoConvergence::ToeIn}) {
         StereoSettings s;
         s.convergence = mode;
         const auto [l, r] = stereoEyes(centreCamera(), s);
@@ -48,7 +49,7 @@ TEST(Stereo, EyesSitHalfTheInterocularDistanceEitherSideAlongTheCameraRight) {
 
 TEST(Stereo, OffAxisAndToeInEyesMeetOnTheConvergencePlaneParallelOnesDoNot) {
     const Camera c = centreCamera();
-    const glm::dvec3 onPlane = c.eye + glm::dvec3(0.0, 1.95, 0.0);   // Blender's default distance
+    const glm::dvec3 onPlane = c.eye + glm::dvec3(0.0, 1.95, 0.0);  // Blender's default distance
     const glm::dvec3 beyond = c.eye + glm::dvec3(0.0, 6.0, 0.0);
     StereoSettings s;
     for (const auto mode : {StereoConvergence::OffAxis, StereoConvergence::ToeIn}) {
@@ -75,7 +76,8 @@ TEST(Stereo, OffAxisAndToeInEyesMeetOnTheConvergencePlaneParallelOnesDoNot) {
 }
 
 TEST(Stereo, FramesHoldTheEyesWhereTheLayoutSays) {
-    Image left(3, 2, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f)), right(3, 2, glm::vec4(0.7f, 0.8f, 0.9f, 0.5f));
+    Image left(3, 2, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f)),
+        right(3, 2, glm::vec4(0.7f, 0.8f, 0.9f, 0.5f));
     left.at(0, 0) = glm::vec4(1.0f);
     const Image sbs = composeStereo(StereoLayout::SideBySide, left, right);
     ASSERT_EQ(glm::ivec2(sbs.width, sbs.height), glm::ivec2(6, 2));
@@ -116,7 +118,9 @@ TEST(Orbit, EvenlySpacedFromTheFrontLookingAtTheCentreWithTheBoxInView) {
     s.arcDeg = 90.0;
     s.frames = 5;
     const std::vector<Camera> swing = orbitPath(box, s);
-    const auto azimuth = [&](const Camera& c) { return std::atan2(c.eye.y - box.center.y, c.eye.x - box.center.x); };
+    const auto azimuth = [&](const Camera& c) {
+        return std::atan2(c.eye.y - box.center.y, c.eye.x - box.center.x);
+    };
     EXPECT_NEAR(azimuth(swing[0]), glm::radians(-90.0 - 45.0), 1e-12);
     EXPECT_NEAR(azimuth(swing[2]), glm::radians(-90.0), 1e-12);
     EXPECT_NEAR(azimuth(swing[4]), glm::radians(-90.0 + 45.0), 1e-12);

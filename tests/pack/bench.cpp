@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
     if (argc > 5) writeCapture(argv[5], lf);
     const Image ref = asImage(lf);
     const double mpix = double(lf.texelCount()) / 1e6;
-    std::printf("scene %s N=%d W=%d: %d views, %.2f Mpixel, threads %d\n", sceneName.c_str(), n,
-                w, viewCount(lf.resolution()), mpix, threads);
+    std::printf("scene %s N=%d W=%d: %d views, %.2f Mpixel, threads %d\n", sceneName.c_str(), n, w,
+                viewCount(lf.resolution()), mpix, threads);
     std::printf("%-22s %10s %12s %9s %10s %7s %7s %10s\n", "codec", "encode s", "Mpixel/s",
                 "PSNR dB", "bytes", "stored", "empty", "saved");
     struct Run {
@@ -48,18 +48,20 @@ int main(int argc, char** argv) {
         Bc1Encoder enc;
     };
     for (Run r : {Run{Codec::Rgba16f, Bc1Encoder::Squish}, Run{Codec::Rgba8, Bc1Encoder::Squish},
-                  Run{Codec::Bc1, Bc1Encoder::Squish}, Run{Codec::Bc1, Bc1Encoder::SquishIter}, Run{Codec::Bc1, Bc1Encoder::Stb}}) {
+                  Run{Codec::Bc1, Bc1Encoder::Squish}, Run{Codec::Bc1, Bc1Encoder::SquishIter},
+                  Run{Codec::Bc1, Bc1Encoder::Stb}}) {
         EncodeOptions o;
         o.codec = r.codec;
         o.threads = threads;
         o.bc1 = r.enc;
         const auto t0 = std::chrono::steady_clock::now();
-        const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
-            [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+        const LightFieldFile f = encodeViews(
+            lf.box(), lf.resolution(), o, [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
                 const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
                 std::copy(v.begin(), v.end(), rgba.begin());
             });
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t bytes = serializeLightFieldFile(f).size();
         const double db = psnr(ref, asImage(decodeLightField(f)));
         std::string name(codecName(r.codec));

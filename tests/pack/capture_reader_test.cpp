@@ -48,7 +48,8 @@ std::string openError(const fs::path& dir) {
     return "";
 }
 
-std::string readError(const fs::path& dir, bool sanitize = false, CaptureStats* statsOut = nullptr) {
+std::string readError(const fs::path& dir, bool sanitize = false,
+                      CaptureStats* statsOut = nullptr) {
     try {
         CaptureReadOptions o;
         o.sanitize = sanitize;
@@ -66,11 +67,11 @@ std::string readError(const fs::path& dir, bool sanitize = false, CaptureStats* 
 }
 
 // Expect `error` to start with `file` and contain `problem`.
-#define EXPECT_ERROR(error, file, problem)                                            \
-    do {                                                                              \
-        const std::string e_ = (error);                                               \
-        EXPECT_EQ(e_.rfind((file).string() + ": ", 0), 0u) << e_;                     \
-        EXPECT_NE(e_.find(problem), std::string::npos) << e_;                         \
+#define EXPECT_ERROR(error, file, problem)                        \
+    do {                                                          \
+        const std::string e_ = (error);                           \
+        EXPECT_EQ(e_.rfind((file).string() + ": ", 0), 0u) << e_; \
+        EXPECT_NE(e_.find(problem), std::string::npos) << e_;     \
     } while (0)
 
 TEST(CaptureReader, CapturedPairsAndWorldColourAreChecked) {
@@ -79,13 +80,16 @@ TEST(CaptureReader, CapturedPairsAndWorldColourAreChecked) {
     json j = good;
     j["captured_pairs"] = json::array({0, 0});
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs[1]\": pair 0 is listed twice");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"captured_pairs[1]\": pair 0 is listed twice");
     j["captured_pairs"] = json::array();
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs\" must be an array of 1 to 30");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"captured_pairs\" must be an array of 1 to 30");
     j["captured_pairs"] = json::array({30});
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"captured_pairs[0]\" is 30, outside 0..29");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"captured_pairs[0]\" is 30, outside 0..29");
     j["captured_pairs"] = json::array({1, 2});  // the manifest still lists pair 0's views
     saveManifest(dir, j);
     EXPECT_ERROR(openError(dir), dir / "manifest.json",
@@ -103,7 +107,8 @@ TEST(CaptureReader, CapturedPairsAndWorldColourAreChecked) {
     j = good;
     j["world_colour"] = json::array({0.1, -1.0, 0.2});
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"world_colour\" must be null or an array of 3 finite numbers >= 0");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"world_colour\" must be null or an array of 3 finite numbers >= 0");
     j["world_colour"] = nullptr;
     saveManifest(dir, j);
     EXPECT_EQ(openCapture(dir).background, glm::vec3(0.0f));
@@ -139,8 +144,8 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
     const EnvironmentMap m = readCaptureEnvironment(cap, {}, stats);
     ASSERT_EQ(m.width, 8);
     ASSERT_EQ(m.height, 4);
-    EXPECT_EQ(m.texels[0], glm::vec3(0.0f, 3.0f, 0.5f));            // row 0: the EXR's bottom row
-    EXPECT_EQ(m.texels[3 * 8 + 5], glm::vec3(5.0f, 0.0f, 0.5f));    // row 3: its top row
+    EXPECT_EQ(m.texels[0], glm::vec3(0.0f, 3.0f, 0.5f));          // row 0: the EXR's bottom row
+    EXPECT_EQ(m.texels[3 * 8 + 5], glm::vec3(5.0f, 0.0f, 0.5f));  // row 3: its top row
     // Straight up reads the EXR's top row.
     EXPECT_EQ(m.radiance({0, 0, 1}).y, 0.0f);
 
@@ -152,7 +157,8 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
         readCaptureEnvironment(openCapture(dir), {}, stats);
         ADD_FAILURE() << "NaN accepted";
     } catch (const Error& e) {
-        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "non-finite value at pixel (2, 1)");
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr",
+                     "non-finite value at pixel (2, 1)");
     }
     CaptureReadOptions sanitize;
     sanitize.sanitize = true;
@@ -166,7 +172,8 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
         readCaptureEnvironment(openCapture(dir), {}, stats);
         ADD_FAILURE() << "wrong size accepted";
     } catch (const Error& e) {
-        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "environment map is 16x8, the manifest says 8x4");
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr",
+                     "environment map is 16x8, the manifest says 8x4");
     }
     {  // a cropped EXR: 8 x 4 of data inside a 16 x 4 display window
         OIIO::ImageSpec spec(8, 4, 3, OIIO::TypeDesc::FLOAT);
@@ -181,7 +188,8 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
         readCaptureEnvironment(openCapture(dir), {}, stats);
         ADD_FAILURE() << "cropped map accepted";
     } catch (const Error& e) {
-        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr", "data window differs from the display window");
+        EXPECT_ERROR(std::string(e.what()), dir / "environment.exr",
+                     "data window differs from the display window");
     }
     fs::remove(dir / "environment.exr");
     EXPECT_ERROR(openError(dir), dir / "environment.exr", "environment map is missing");
@@ -190,7 +198,8 @@ TEST(CaptureReader, EnvironmentMapReadsWithRowZeroAtTheBottom) {
     EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"environment\" is 8x8, not W x W/2");
     j["environment"] = "environment.exr";
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"environment\" must be null or an object");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"environment\" must be null or an object");
     j["environment"] = nullptr;
     saveManifest(dir, j);
     EXPECT_TRUE(openCapture(dir).environmentFile.empty());
@@ -213,14 +222,17 @@ TEST(CaptureReader, PerFaceSampleGridsRoundTripAndAreChecked) {
     json j = good;
     j["face_samples"][2] = json::array({5, 2});
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"face_samples[2][0]\" is 5, outside 1..4");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"face_samples[2][0]\" is 5, outside 1..4");
     j["face_samples"] = json::array({json::array({2, 2})});
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "\"face_samples\" must be an array of 6 [Nu, Nv] pairs");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "\"face_samples\" must be an array of 6 [Nu, Nv] pairs");
     j = good;
     j["face_samples"][0] = json::array({1, 2});  // the manifest still lists m0_i1_j*
     saveManifest(dir, j);
-    EXPECT_ERROR(openError(dir), dir / "manifest.json", "lists 200 views, more than the 190 of an N = 4 capture on these face_samples");
+    EXPECT_ERROR(openError(dir), dir / "manifest.json",
+                 "lists 200 views, more than the 190 of an N = 4 capture on these face_samples");
     j = good;
     j.erase("face_samples");  // read as 4 x 4 everywhere: the manifest lists too few views
     saveManifest(dir, j);
@@ -371,7 +383,9 @@ TEST(CaptureReader, BadViewImages) {
         EXPECT_ERROR(readError(dir), v, "wrong channel set (R,G,B)");
     }
     // truncated EXR
-    test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + std::ptrdiff_t(original.size() / 2)));
+    test::writeBytes(
+        v, std::vector<std::byte>(original.begin(),
+                                  original.begin() + std::ptrdiff_t(original.size() / 2)));
     EXPECT_ERROR(readError(dir), v, "truncated");
     // header only
     test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + 40));
@@ -413,23 +427,27 @@ void addRecords(const fs::path& dir, json command = nullptr) {
 
 TEST(CaptureReader, Crc32IsZlibs) {
     const std::string s = "123456789";
-    EXPECT_EQ(crc32(std::span<const std::byte>(reinterpret_cast<const std::byte*>(s.data()), s.size())),
-              0xCBF43926u);
+    EXPECT_EQ(
+        crc32(std::span<const std::byte>(reinterpret_cast<const std::byte*>(s.data()), s.size())),
+        0xCBF43926u);
 }
 
 TEST(CaptureReader, DamagedViewsAreRefusedWithTheRepairCommand) {
     const fs::path dir = makeCapture(scratchDir());
-    addRecords(dir, {{"scene", "/work/scenes/my scene.blend"}, {"blender", "4.5"},
+    addRecords(dir, {{"scene", "/work/scenes/my scene.blend"},
+                     {"blender", "4.5"},
                      {"options", {"--angular", "2", "--spatial", "8", "--pairs=-Y:+Y"}}});
     EXPECT_EQ(readError(dir), "");
-    const std::string repair = "to repair: ./cslf capture '/work/scenes/my scene.blend' -o " + dir.string() +
+    const std::string repair = "to repair: ./cslf capture '/work/scenes/my scene.blend' -o " +
+                               dir.string() +
                                " --blender 4.5 --angular 2 --spatial 8 --pairs=-Y:+Y --verify";
     const fs::path v = dir / "views" / "m3_i1_j0_n2.exr";
     const auto original = test::readBytes(v);
     // overwritten with seven bytes (a failed copy): found from its size, before any pixel is read
     test::writeBytes(v, std::vector<std::byte>(7, std::byte(0x41)));
     EXPECT_ERROR(openError(dir), v,
-                 "damaged view: the file is 7 bytes, the manifest records " + std::to_string(original.size()));
+                 "damaged view: the file is 7 bytes, the manifest records " +
+                     std::to_string(original.size()));
     EXPECT_NE(openError(dir).find(repair), std::string::npos) << openError(dir);
     // truncated
     test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + 100));
@@ -449,8 +467,10 @@ TEST(CaptureReader, DamagedViewsAreRefusedWithTheRepairCommand) {
     // several of another size: counted
     fs::resize_file(dir / "views" / "m0_i0_j0_n1.exr", 3);
     fs::resize_file(dir / "views" / "m5_i1_j1_n4.exr", 3);
-    EXPECT_NE(openError(dir).find("(2 of 120 view files have another size than the manifest records)"),
-              std::string::npos) << openError(dir);
+    EXPECT_NE(
+        openError(dir).find("(2 of 120 view files have another size than the manifest records)"),
+        std::string::npos)
+        << openError(dir);
     // a record of the wrong type is a manifest error
     json j = loadManifest(dir);
     j["views"][3]["crc32"] = "beef";
@@ -464,9 +484,11 @@ TEST(CaptureReader, WithoutARecordedCommandTheRepairIsTheGeneralForm) {
     const fs::path v = dir / "views" / "m0_i1_j1_n5.exr";
     test::writeBytes(v, std::vector<std::byte>(7));
     EXPECT_ERROR(openError(dir), v, "damaged view: the file is 7 bytes");
-    EXPECT_NE(openError(dir).find("to repair: run the capture again with --verify: ./cslf capture SCENE -o " +
-                                  dir.string() + " --verify with the options it was made with"),
-              std::string::npos) << openError(dir);
+    EXPECT_NE(openError(dir).find(
+                  "to repair: run the capture again with --verify: ./cslf capture SCENE -o " +
+                  dir.string() + " --verify with the options it was made with"),
+              std::string::npos)
+        << openError(dir);
     // a capture without records (older, or unpacked): the image's own checks, with the hint
     makeCapture(dir);
     test::writeBytes(v, std::vector<std::byte>(7));

@@ -59,12 +59,15 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
     const LightField& lf = analyticLightField(kRes);
     for (const char* codec : {"bc1", "rgba8", "rgba16f"}) {
         const fs::path out = dir / (std::string(codec) + ".cslf");
-        Result r = runPack(q(cap) + " -o " + q(out) + " --codec " + codec + " --threads 2 --depth full");
+        Result r =
+            runPack(q(cap) + " -o " + q(out) + " --codec " + codec + " --threads 2 --depth full");
         ASSERT_EQ(r.status, 0) << r.output;
         EXPECT_NE(r.output.find("Mpixel/s"), std::string::npos) << r.output;
         EXPECT_NE(r.output.find("packed 120 views of 8x8"), std::string::npos) << r.output;
-        EXPECT_NE(r.output.find("views: 96 stored, 24 empty (not stored), 0 missing (not captured)\n"),
-                  std::string::npos) << r.output;
+        EXPECT_NE(
+            r.output.find("views: 96 stored, 24 empty (not stored), 0 missing (not captured)\n"),
+            std::string::npos)
+            << r.output;
         EXPECT_NE(r.output.find("\nsaved "), std::string::npos) << r.output;
 
         r = runPack("info " + q(out));
@@ -74,7 +77,9 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "views"), "120");
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
-        EXPECT_EQ(infoField(r.output, "format").rfind("cslf version 7, " + std::to_string(fs::file_size(out)) + " bytes", 0), 0u)
+        EXPECT_EQ(infoField(r.output, "format")
+                      .rfind("cslf version 7, " + std::to_string(fs::file_size(out)) + " bytes", 0),
+                  0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");
         EXPECT_EQ(infoField(r.output, "empty views"), "24");
@@ -122,9 +127,13 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
     const fs::path def = dir / "default.cslf";
     ASSERT_EQ(runPack(q(cap) + " -o " + q(def)).status, 0);
     EXPECT_EQ(readLightFieldFile(def).codec, Codec::Bc1);
-    ASSERT_EQ(runPack("pack " + q(cap) + " -o " + q(dir / "nodepth.cslf") + " --depth none").status, 0);
+    ASSERT_EQ(runPack("pack " + q(cap) + " -o " + q(dir / "nodepth.cslf") + " --depth none").status,
+              0);
     EXPECT_EQ(readLightFieldFile(dir / "nodepth.cslf").depthResolution, 0);
-    ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "quarter.cslf") + " --depth quarter --bc1-encoder stb").status, 0);
+    ASSERT_EQ(
+        runPack(q(cap) + " -o " + q(dir / "quarter.cslf") + " --depth quarter --bc1-encoder stb")
+            .status,
+        0);
     EXPECT_EQ(readLightFieldFile(dir / "quarter.cslf").depthResolution, 2);
     ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "default.cslf")).status, 0);
     EXPECT_EQ(readLightFieldFile(dir / "default.cslf").depthResolution, 4);  // auto: W/2
@@ -157,13 +166,17 @@ TEST(Cli, EnvironmentMapIsPackedShownAndUnpacked) {
 
     Result r = runPack(q(cap) + " -o " + q(dir / "sky.cslf") + " --codec rgba8");
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("environment map 32x16, RGB half float, 3.0 KiB"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("environment map 32x16, RGB half float, 3.0 KiB"), std::string::npos)
+        << r.output;
     r = runPack("info " + q(dir / "sky.cslf"));
-    EXPECT_EQ(infoField(r.output, "environment"), "32x16 equirectangular, RGB half float, 3072 bytes") << r.output;
+    EXPECT_EQ(infoField(r.output, "environment"),
+              "32x16 equirectangular, RGB half float, 3072 bytes")
+        << r.output;
     const LightFieldFile f = readLightFieldFile(dir / "sky.cslf");
     const EnvironmentMap packed = decodeEnvironment(f), sky = analyticSky(32);
     for (std::size_t k = 0; k < sky.texels.size(); ++k) {
-        for (int c = 0; c < 3; ++c) ASSERT_NEAR(packed.texels[k][c], sky.texels[k][c], 1e-3f * sky.texels[k][c]);
+        for (int c = 0; c < 3; ++c)
+            ASSERT_NEAR(packed.texels[k][c], sky.texels[k][c], 1e-3f * sky.texels[k][c]);
     }
     // Unpacked, it is a capture again, and packs into the same file.
     ASSERT_EQ(runPack("unpack " + q(dir / "sky.cslf") + " -o " + q(dir / "un")).status, 0);
@@ -181,8 +194,11 @@ TEST(Cli, SceneCameraIsPackedShownAndUnpacked) {
     EXPECT_EQ(infoField(runPack("info " + q(dir / "none.cslf")).output, "scene camera"), "none");
     json man;
     std::ifstream(cap / "manifest.json") >> man;
-    const json camera = {{"eye", {0.5, -4.0, 0.25}}, {"target", {0.0, 0.0, 0.125}},
-                         {"up", {0.0, 0.0, 1.0}}, {"fov_deg", 37.5}, {"width", 320},
+    const json camera = {{"eye", {0.5, -4.0, 0.25}},
+                         {"target", {0.0, 0.0, 0.125}},
+                         {"up", {0.0, 0.0, 1.0}},
+                         {"fov_deg", 37.5},
+                         {"width", 320},
                          {"height", 240}};
     man["scene"] = {{"name", "Scene"}, {"camera", camera}};
     std::ofstream(cap / "manifest.json") << man.dump(1);
@@ -202,7 +218,8 @@ TEST(Cli, SceneCameraIsPackedShownAndUnpacked) {
     man["scene"]["camera"]["fov_deg"] = 0;
     std::ofstream(cap / "manifest.json") << man.dump(1);
     expectPackFails(q(cap) + " -o " + q(dir / "bad" / "bad.cslf"), dir / "bad",
-                    (cap / "manifest.json").string(), "\"scene.camera\": fov_deg must be in (0, 180)");
+                    (cap / "manifest.json").string(),
+                    "\"scene.camera\": fov_deg must be in (0, 180)");
 }
 
 // The colour management: from the manifest's "render.colour_management" into the file
@@ -218,16 +235,20 @@ TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
     json man;
     std::ifstream(cap / "manifest.json") >> man;
     man["render"] = {{"colour_management",
-                      {{"display_device", "sRGB"}, {"view_transform", "Filmic"},
-                       {"look", "Medium High Contrast"}, {"exposure", 0.5}, {"gamma", 1.0},
+                      {{"display_device", "sRGB"},
+                       {"view_transform", "Filmic"},
+                       {"look", "Medium High Contrast"},
+                       {"exposure", 0.5},
+                       {"gamma", 1.0},
                        {"ocio_config", "/nowhere/config.ocio"}}}};
     std::ofstream(cap / "manifest.json") << man.dump(1);
     const fs::path out = dir / "filmic.cslf";
     r = runPack(q(cap) + " -o " + q(out) + " --log2-white 16");
     ASSERT_EQ(r.status, 0) << r.output;
-    const std::string shown = "log2 codes over [-8, 4.00035238] stops (white 16), view transform "
-                              "Filmic, look Medium High Contrast, exposure +0.5 EV, gamma 1, "
-                              "display sRGB; its OpenColorIO config not recorded";
+    const std::string shown =
+        "log2 codes over [-8, 4.00035238] stops (white 16), view transform "
+        "Filmic, look Medium High Contrast, exposure +0.5 EV, gamma 1, "
+        "display sRGB; its OpenColorIO config not recorded";
     EXPECT_EQ(infoField(r.output, "colour"), shown) << r.output;
     EXPECT_EQ(infoField(runPack("info " + q(out)).output, "colour"), shown);
     ASSERT_EQ(runPack("unpack " + q(out) + " -o " + q(dir / "unpacked")).status, 0);
@@ -239,11 +260,13 @@ TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
     EXPECT_EQ(infoField(r.output, "colour"), shown);
     r = runPack(q(cap) + " -o " + q(dir / "srgb.cslf") + " --colour-encoding srgb");
     EXPECT_EQ(infoField(r.output, "colour").rfind("sRGB codes of [0, 1], view transform Filmic", 0),
-              0u) << r.output;
+              0u)
+        << r.output;
     r = runPack(q(cap) + " -o " + q(dir / "half.cslf") + " --codec rgba16f --colour-encoding log2");
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("--colour-encoding log2 is for rgba8 and bc1; rgba16f stays linear"),
-              std::string::npos) << r.output;
+              std::string::npos)
+        << r.output;
 
     // the config's identity (format version 7): packed, shown, unpacked, packed again
     const std::string sha = std::string(32, 'a') + std::string(32, '0');
@@ -286,7 +309,9 @@ TEST(Cli, ProgressIsALinePerViewWithVerboseAndSilentOnAPipe) {
     Result r = runPack(q(cap) + " -o " + q(dir / "a.cslf") + " --verbose");
     ASSERT_EQ(r.status, 0) << r.output;
     std::size_t lines = 0;
-    for (std::size_t at = r.output.find("packing m"); at != std::string::npos; at = r.output.find("\npacking m", at + 1)) ++lines;
+    for (std::size_t at = r.output.find("packing m"); at != std::string::npos;
+         at = r.output.find("\npacking m", at + 1))
+        ++lines;
     EXPECT_EQ(lines, 120u) << r.output;
     EXPECT_NE(r.output.find("packing m0_i0_j0_n1 ("), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(" of 120 views, "), std::string::npos) << r.output;
@@ -305,17 +330,21 @@ TEST(Cli, PerFaceSampleGridsArePackedAndShown) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("packed 200 views of 8x8 (N=4"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("sample grids: +X 2x2, -X 2x2, +Y 4x2, -Y 4x2, +Z 4x2, -Z 4x2\n"),
-              std::string::npos) << r.output;
+              std::string::npos)
+        << r.output;
     r = runPack("info " + q(dir / "wide.cslf"));
-    EXPECT_EQ(infoField(r.output, "sample grids"), "+X 2x2, -X 2x2, +Y 4x2, -Y 4x2, +Z 4x2, -Z 4x2");
+    EXPECT_EQ(infoField(r.output, "sample grids"),
+              "+X 2x2, -X 2x2, +Y 4x2, -Y 4x2, +Z 4x2, -Z 4x2");
     EXPECT_EQ(infoField(r.output, "views"), "200");  // 5 x (2 x 4 + 4 x 8)
     ASSERT_EQ(runPack("unpack " + q(dir / "wide.cslf") + " -o " + q(dir / "un")).status, 0);
     EXPECT_EQ(openCapture(dir / "un").res.samples(2), glm::ivec2(4, 2));
     ASSERT_EQ(runPack(q(dir / "un") + " -o " + q(dir / "again.cslf") + " --codec rgba8").status, 0);
-    EXPECT_EQ(readLightFieldFile(dir / "again.cslf").payload, readLightFieldFile(dir / "wide.cslf").payload);
+    EXPECT_EQ(readLightFieldFile(dir / "again.cslf").payload,
+              readLightFieldFile(dir / "wide.cslf").payload);
     // A uniform file says so.
     ASSERT_EQ(runPack(q(makeCapture(dir / "uniform")) + " -o " + q(dir / "u.cslf")).status, 0);
-    EXPECT_EQ(infoField(runPack("info " + q(dir / "u.cslf")).output, "sample grids"), "2x2 on every face");
+    EXPECT_EQ(infoField(runPack("info " + q(dir / "u.cslf")).output, "sample grids"),
+              "2x2 on every face");
 }
 
 TEST(Cli, BadCapturesFailCleanly) {
@@ -356,7 +385,9 @@ TEST(Cli, BadCapturesFailCleanly) {
     expectPackFails(pack, out, v.string(), "view is 4x4, the manifest says 8x8");
     writeCaptureView(v, 8, std::vector<glm::vec4>(64), {}, true);
     expectPackFails(pack, out, v.string(), "no Z");
-    test::writeBytes(v, std::vector<std::byte>(original.begin(), original.begin() + std::ptrdiff_t(original.size() * 2 / 3)));
+    test::writeBytes(
+        v, std::vector<std::byte>(original.begin(),
+                                  original.begin() + std::ptrdiff_t(original.size() * 2 / 3)));
     expectPackFails(pack, out, v.string(), "truncated");
     std::vector<glm::vec4> px(64, glm::vec4(0.5f));
     px[17].r = std::numeric_limits<float>::quiet_NaN();
@@ -365,7 +396,9 @@ TEST(Cli, BadCapturesFailCleanly) {
     // --sanitize packs it with a counted warning, and no NaN reaches the file.
     Result r = runPack(pack + " --sanitize --codec rgba16f");
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("warning: --sanitize replaced 1 NaN/Inf colour values by 0"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("warning: --sanitize replaced 1 NaN/Inf colour values by 0"),
+              std::string::npos)
+        << r.output;
     const LightField lf = decodeLightField(readLightFieldFile(out / "scene.cslf"));
     EXPECT_EQ(lf.view({4, 1, 1, 0})[17].r, 0.0f);
     fs::remove(out / "scene.cslf");
@@ -373,7 +406,9 @@ TEST(Cli, BadCapturesFailCleanly) {
     writeCaptureView(v, 8, px, std::vector<float>(64, 1.0f), true);
     r = runPack(pack);
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("warning: clamped 1 negative colour/alpha values to 0"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("warning: clamped 1 negative colour/alpha values to 0"),
+              std::string::npos)
+        << r.output;
     fs::remove(out / "scene.cslf");
     test::writeBytes(v, original);
 
@@ -384,8 +419,8 @@ TEST(Cli, BadCapturesFailCleanly) {
     EXPECT_EQ(runPack(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8").status, 0);
     fs::remove(out / "six.cslf");
     // Depth wanted, none there.
-    expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8 --depth full", out,
-                    "m0_i0_j0_n1.exr", "no Z channel");
+    expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8 --depth full",
+                    out, "m0_i0_j0_n1.exr", "no Z channel");
     // Output directory missing.
     expectPackFails(pack + "x/y.cslf", out, "y.cslf", "cannot open for writing");
     // Bad command lines exit non-zero too.
@@ -408,14 +443,17 @@ TEST(Cli, DamagedViewIsRefusedWithTheRepairCommand) {
         v["bytes"] = b.size();
         v["crc32"] = crc32(b);
     }
-    j["command"] = {{"scene", "/s/scene.blend"}, {"blender", nullptr}, {"options", {"--angular", "2"}}};
+    j["command"] = {
+        {"scene", "/s/scene.blend"}, {"blender", nullptr}, {"options", {"--angular", "2"}}};
     std::ofstream(cap / "manifest.json") << j.dump();
     const std::string pack = q(cap) + " -o " + q(out / "scene.cslf");
     const fs::path v = cap / "views" / "m2_i0_j1_n3.exr";
     const auto original = test::readBytes(v);
-    const std::string repair = "to repair: ./cslf capture /s/scene.blend -o " + cap.string() + " --angular 2 --verify";
+    const std::string repair =
+        "to repair: ./cslf capture /s/scene.blend -o " + cap.string() + " --angular 2 --verify";
     test::writeBytes(v, std::vector<std::byte>(7));
-    expectPackFails(pack, out, v.string(), "damaged view: the file is 7 bytes, the manifest records");
+    expectPackFails(pack, out, v.string(),
+                    "damaged view: the file is 7 bytes, the manifest records");
     expectPackFails(pack, out, v.string(), repair);
     auto bad = original;
     bad[bad.size() - 20] ^= std::byte(0x10);
@@ -439,12 +477,15 @@ TEST(Cli, FullDiskLeavesNoHalfWrittenOutput) {
     if (std::system(("mount -t tmpfs -o size=16k tmpfs " + q(mnt) + " 2>/dev/null").c_str()) != 0) {
         GTEST_SKIP() << "cannot mount a tmpfs here";
     }
-    const std::string pack = q(cap) + " -o " + q(mnt / "scene.cslf") + " --codec rgba16f --depth full";
+    const std::string pack =
+        q(cap) + " -o " + q(mnt / "scene.cslf") + " --codec rgba16f --depth full";
     const Result r = runPack(pack);
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("cslf-pack: error: " + (mnt / "scene.cslf").string() +
-                            ": cannot write: no space left on the device: the file system of " + mnt.string() +
-                            " has "), std::string::npos) << r.output;
+                            ": cannot write: no space left on the device: the file system of " +
+                            mnt.string() + " has "),
+              std::string::npos)
+        << r.output;
     EXPECT_NE(r.output.find(" bytes free, the file needs "), std::string::npos) << r.output;
     EXPECT_EQ(entries(mnt), 0u) << "a half-written output was left";
     EXPECT_EQ(std::system(("mount -o remount,size=4m " + q(mnt)).c_str()), 0);
@@ -474,7 +515,8 @@ TEST(Cli, BadPackedFilesFailCleanly) {
     b[5000] ^= std::byte{4};
     test::writeBytes(f, b);
     expectPackFails("info " + q(f), out, f.string(), "payload checksum mismatch");
-    expectPackFails("unpack " + q(f) + " -o " + q(out / "views"), out, f.string(), "payload checksum mismatch");
+    expectPackFails("unpack " + q(f) + " -o " + q(out / "views"), out, f.string(),
+                    "payload checksum mismatch");
     expectPackFails("info " + q(dir / "none.cslf"), out, "none.cslf", "no such file");
 }
 
@@ -492,7 +534,8 @@ TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
     LightField lf = analyticLightField(kRes);
     for (int g = 0; g < viewCount(kRes); ++g) {
         const int pair = g / 4;
-        if (pair != facePairIndex(3, 2) && pair != facePairIndex(0, 1) && pair != facePairIndex(4, 5)) {
+        if (pair != facePairIndex(3, 2) && pair != facePairIndex(0, 1) &&
+            pair != facePairIndex(4, 5)) {
             lf.setViewState(viewOfGlobalIndex(g, test::uniformGrid(2)), ViewState::Missing);
         }
     }
@@ -507,13 +550,16 @@ TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
     const LightFieldFile f = readLightFieldFile(out);
     int empty = 0;
     for (int g = 0; g < f.views(); ++g) {
-        const bool captured = lf.viewState(viewOfGlobalIndex(g, test::uniformGrid(2))) != ViewState::Missing;
+        const bool captured =
+            lf.viewState(viewOfGlobalIndex(g, test::uniformGrid(2))) != ViewState::Missing;
         EXPECT_EQ(f.viewState(g) == ViewState::Missing, !captured) << g;
         empty += f.viewState(g) == ViewState::Empty;
     }
-    EXPECT_NE(r.output.find("views: " + std::to_string(12 - empty) + " stored, " + std::to_string(empty) +
-                            " empty (not stored), 108 missing (not captured)\n"),
-              std::string::npos) << r.output;
+    EXPECT_NE(
+        r.output.find("views: " + std::to_string(12 - empty) + " stored, " + std::to_string(empty) +
+                      " empty (not stored), 108 missing (not captured)\n"),
+        std::string::npos)
+        << r.output;
     EXPECT_EQ(f.background, glm::vec3(0.25f, 0.5f, 0.75f));
     r = runPack("info " + q(out));
     ASSERT_EQ(r.status, 0) << r.output;
@@ -524,7 +570,8 @@ TEST(Cli, CaptureOfSomePairsPacksTheOthersMissing) {
     ASSERT_EQ(r.status, 0) << r.output;
     const Capture back = openCapture(un);
     EXPECT_EQ(back.background, glm::vec3(0.25f, 0.5f, 0.75f));
-    for (int g = 0; g < viewCount(kRes); ++g) EXPECT_EQ(back.captured(g), f.viewState(g) != ViewState::Missing) << g;
+    for (int g = 0; g < viewCount(kRes); ++g)
+        EXPECT_EQ(back.captured(g), f.viewState(g) != ViewState::Missing) << g;
     EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.exr"));
     EXPECT_FALSE(fs::exists(un / "views" / "m1_i0_j0_n0.png"));
     const LightField unpacked = readCapture(un);

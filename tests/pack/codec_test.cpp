@@ -31,8 +31,8 @@ TEST(Half, KnownValuesAndRounding) {
     EXPECT_EQ(floatToHalf(1.0f), 0x3c00);
     EXPECT_EQ(floatToHalf(-2.0f), 0xc000);
     EXPECT_EQ(floatToHalf(65504.0f), 0x7bff);
-    EXPECT_EQ(floatToHalf(65519.0f), 0x7bff);   // rounds down to the largest finite half
-    EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);   // rounds up to inf
+    EXPECT_EQ(floatToHalf(65519.0f), 0x7bff);  // rounds down to the largest finite half
+    EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);  // rounds up to inf
     EXPECT_EQ(floatToHalf(1e30f), 0x7c00);
     EXPECT_EQ(floatToHalf(std::numeric_limits<float>::infinity()), 0x7c00);
     EXPECT_EQ(floatToHalf(-std::numeric_limits<float>::infinity()), 0xfc00);
@@ -79,7 +79,8 @@ TEST(Crc32, StandardCheckValueAndIncremental) {
     std::vector<std::byte> big(1000);
     for (std::size_t k = 0; k < big.size(); ++k) big[k] = std::byte(k * 7 + 3);
     std::uint32_t bytewise = 0;
-    for (std::size_t k = 0; k < big.size(); ++k) bytewise = crc32(std::span(big).subspan(k, 1), bytewise);
+    for (std::size_t k = 0; k < big.size(); ++k)
+        bytewise = crc32(std::span(big).subspan(k, 1), bytewise);
     EXPECT_EQ(crc32(big), bytewise);
 }
 
@@ -88,22 +89,26 @@ TEST(Bc1, DecodesFourAndThreeColourBlocks) {
     const std::uint8_t four[8] = {0xff, 0xff, 0x00, 0x00, 0b11100100, 0, 0, 0};
     std::uint8_t out[64];
     decodeBc1Block(four, out);
-    EXPECT_EQ(out[0], 255); EXPECT_EQ(out[3], 255);
-    EXPECT_EQ(out[4], 0);   EXPECT_EQ(out[7], 255);
-    EXPECT_EQ(out[8], 170); EXPECT_EQ(out[12], 85);
+    EXPECT_EQ(out[0], 255);
+    EXPECT_EQ(out[3], 255);
+    EXPECT_EQ(out[4], 0);
+    EXPECT_EQ(out[7], 255);
+    EXPECT_EQ(out[8], 170);
+    EXPECT_EQ(out[12], 85);
     EXPECT_EQ(out[16 * 4 - 4], 255);  // last pixel: index 0
     // c0 = black <= c1 = white: 3-colour mode, index 3 transparent black.
     const std::uint8_t three[8] = {0x00, 0x00, 0xff, 0xff, 0b11100100, 0, 0, 0};
     decodeBc1Block(three, out);
     EXPECT_EQ(out[0], 0);
     EXPECT_EQ(out[4], 255);
-    EXPECT_EQ(out[8], 128); EXPECT_EQ(out[11], 255);
-    EXPECT_EQ(out[12], 0); EXPECT_EQ(out[15], 0);
+    EXPECT_EQ(out[8], 128);
+    EXPECT_EQ(out[11], 255);
+    EXPECT_EQ(out[12], 0);
+    EXPECT_EQ(out[15], 0);
 }
 
 TEST(Bc1, EveryEncoderKeepsTransparencyAndColours) {
-    for (Bc1Encoder e : {Bc1Encoder::Squish, Bc1Encoder::SquishIter,
-                         Bc1Encoder::Stb}) {
+    for (Bc1Encoder e : {Bc1Encoder::Squish, Bc1Encoder::SquishIter, Bc1Encoder::Stb}) {
         std::uint8_t px[64];
         for (int p = 0; p < 16; ++p) {
             const bool clear = p % 5 == 0;
@@ -168,7 +173,8 @@ TEST(Bc4, DecodesEightAndSixValueBlocks) {
     block[0] = 60;
     block[1] = 200;
     decodeBc4Block(block, v);
-    for (int k = 2; k < 6; ++k) EXPECT_NEAR(v[k], ((6 - k) * 60.0 + (k - 1) * 200.0) / 5.0, 1e-4) << k;
+    for (int k = 2; k < 6; ++k)
+        EXPECT_NEAR(v[k], ((6 - k) * 60.0 + (k - 1) * 200.0) / 5.0, 1e-4) << k;
     EXPECT_EQ(v[6], 0.0f);
     EXPECT_EQ(v[7], 255.0f);
 }

@@ -136,7 +136,8 @@ TEST(ColourEncoding, ReaderRefusesBadColourFields) {
     };
     const auto f32 = [](float v) { return std::bit_cast<std::uint32_t>(v); };
     EXPECT_EQ(edited(368, 7), "scene.cslf: unknown colour encoding 7");
-    EXPECT_EQ(edited(352, 1), "scene.cslf: scene camera fields given without a camera");  // the shift
+    EXPECT_EQ(edited(352, 1),
+              "scene.cslf: scene camera fields given without a camera");  // the shift
     EXPECT_NE(
         edited(372, f32(5.0f)).find("log2 colour range [5.000000, 4.000000] is not low < high"),
         std::string::npos)
@@ -229,16 +230,15 @@ TEST(ColourOrigin, RoundTripsAndVersion6StillReads) {
         serializeLightFieldFile(f);
         FAIL() << "no error";
     } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "light field file: the OpenColorIO config's SHA-256 "
-                                         "'not a hash' is not 64 lowercase hex digits");
+        EXPECT_EQ(std::string(e.what()),
+                  "light field file: the OpenColorIO config's SHA-256 "
+                  "'not a hash' is not 64 lowercase hex digits");
     }
 }
 
 TEST(ColourOrigin, Sha256OfAFileIsTheStandardOne) {
     const std::filesystem::path p = std::filesystem::temp_directory_path() / "cslf_sha256.txt";
-    {
-        std::ofstream(p, std::ios::binary) << "abc";
-    }
+    { std::ofstream(p, std::ios::binary) << "abc"; }
     EXPECT_EQ(sha256OfFile(p), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
     {
         std::ofstream(p, std::ios::binary) << std::string(1000, 'a');  // several blocks

@@ -21,12 +21,13 @@ protected:
         o.codec = Codec::Bc1;
         o.depthDivisor = 2;
         const std::vector<float> depth = test::syntheticDepth(lf);
-        good = serializeLightFieldFile(encodeViews(lf.box(), lf.resolution(), o,
-            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
-                std::copy(v.begin(), v.end(), rgba.begin());
-                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
-            }));
+        good = serializeLightFieldFile(
+            encodeViews(lf.box(), lf.resolution(), o,
+                        [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
+                            std::copy(v.begin(), v.end(), rgba.begin());
+                            std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+                        }));
         ASSERT_EQ(parseError(good), "");
     }
     std::vector<std::byte> good;
@@ -35,7 +36,8 @@ protected:
 // BC4 depth's header fields (version 4): range, size, resolution, and no BC4 before version 4.
 TEST(CorruptBc4, DepthFieldsAreChecked) {
     const LightField& lf = analyticLightField({2, 8});
-    const std::vector<std::byte> good = serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2, DepthCodec::Bc4));
+    const std::vector<std::byte> good =
+        serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2, DepthCodec::Bc4));
     ASSERT_EQ(parseError(good), "");
     constexpr std::size_t kDepthEncoding = 132, kRangeLow = 244, kRangeHigh = 248;
     const auto withFloat = [&](std::size_t at, float v) {
@@ -46,8 +48,10 @@ TEST(CorruptBc4, DepthFieldsAreChecked) {
     };
     EXPECT_NE(parseError(withFloat(kRangeLow, -0.5f)).find("bad depth range"), std::string::npos);
     EXPECT_NE(parseError(withFloat(kRangeHigh, 1.5f)).find("bad depth range"), std::string::npos);
-    EXPECT_NE(parseError(withFloat(kRangeHigh, std::nanf(""))).find("bad depth range"), std::string::npos);
-    EXPECT_NE(parseError(withFloat(kRangeLow, 0.99f)).find("bad depth range"), std::string::npos);  // low > high
+    EXPECT_NE(parseError(withFloat(kRangeHigh, std::nanf(""))).find("bad depth range"),
+              std::string::npos);
+    EXPECT_NE(parseError(withFloat(kRangeLow, 0.99f)).find("bad depth range"),
+              std::string::npos);  // low > high
     auto b = good;
     put64(b, kDepthSize, get64(good, kDepthSize) * 4);  // what binary16 would take
     fixHeaderCrc(b);
@@ -66,25 +70,30 @@ TEST(CorruptBc4, DepthFieldsAreChecked) {
     EncodeOptions o;
     o.depthDivisor = 4;  // 8 / 4 = 2 texels per side
     o.depthCodec = DepthCodec::Bc4;
-    EXPECT_THROW(encodeViews(lf.box(), lf.resolution(), o, [](int, std::span<glm::vec4>, std::span<float>) {}), Error);
+    EXPECT_THROW(encodeViews(lf.box(), lf.resolution(), o,
+                             [](int, std::span<glm::vec4>, std::span<float>) {}),
+                 Error);
     // Binary16 files keep zeros in the range's bytes.
-    const std::vector<std::byte> half = serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2));
+    const std::vector<std::byte> half =
+        serializeLightFieldFile(encodeLightField(lf, Codec::Bc1, 2));
     EXPECT_EQ(test::get32(half, kRangeLow), 0u);
     auto h = half;
     put32(h, kRangeLow, std::bit_cast<std::uint32_t>(0.25f));
     fixHeaderCrc(h);
-    EXPECT_NE(parseError(h).find("depth range given without bc4 depth"), std::string::npos) << parseError(h);
+    EXPECT_NE(parseError(h).find("depth range given without bc4 depth"), std::string::npos)
+        << parseError(h);
 }
 
 TEST_F(Corrupt, TruncatedAnywhere) {
-    for (std::size_t n : {std::size_t(0), std::size_t(5), std::size_t(8), std::size_t(100),
-                          std::size_t(255), std::size_t(256), std::size_t(4096),
-                          good.size() / 2, good.size() - 1}) {
+    for (std::size_t n :
+         {std::size_t(0), std::size_t(5), std::size_t(8), std::size_t(100), std::size_t(255),
+          std::size_t(256), std::size_t(4096), good.size() / 2, good.size() - 1}) {
         const std::vector<std::byte> b(good.begin(), good.begin() + std::ptrdiff_t(n));
         const std::string e = parseError(b);
         EXPECT_NE(e.find("scene.cslf: "), std::string::npos) << n << ": " << e;
         EXPECT_TRUE(e.find("truncated") != std::string::npos ||
-                    (n == 0 && e.find("bad magic") != std::string::npos)) << n << ": " << e;
+                    (n == 0 && e.find("bad magic") != std::string::npos))
+            << n << ": " << e;
     }
     std::vector<std::byte> longer = good;
     longer.push_back(std::byte{0});
@@ -176,7 +185,8 @@ TEST_F(Corrupt, FileReaderGivesTheSameErrorsAndNamesTheFile) {
         FAIL();
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find((dir / "cut.cslf").string() + ": truncated"),
-                  std::string::npos) << e.what();
+                  std::string::npos)
+            << e.what();
     }
     b = good;
     put64(b, kPayloadSize, 1ull << 40);

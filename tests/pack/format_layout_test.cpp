@@ -26,7 +26,8 @@ TEST(AtlasLayout, FollowsTheFormula) {
     EXPECT_EQ(a.tilesPerSide, 11);
     EXPECT_EQ(a.layers, 1);
     EXPECT_THROW(chooseAtlasLayout({8, 8193}, viewCount({8, 8193})), Error);
-    EXPECT_THROW(chooseAtlasLayout({64, 4096}, viewCount({64, 4096})), Error);  // 122880 views, 4 per layer
+    EXPECT_THROW(chooseAtlasLayout({64, 4096}, viewCount({64, 4096})),
+                 Error);  // 122880 views, 4 per layer
     EXPECT_THROW(chooseAtlasLayout({0, 4}, viewCount({0, 4})), Error);
     EXPECT_THROW(chooseAtlasLayout({1025, 4}, viewCount({1025, 4})), Error);
 }
@@ -52,9 +53,10 @@ TEST(AtlasLayout, ViewsSitInTheirSlotsTiles) {
         for (int y : {0, 3, 7}) {
             for (int x : {0, 5, 7}) {
                 const glm::vec4 v = lf.view(id)[std::size_t(y) * 8 + std::size_t(x)];
-                const std::byte* p = f.payload.data() +
-                                     ((std::size_t(tileRow) * 8 + std::size_t(y)) * side +
-                                      std::size_t(tileCol) * 8 + std::size_t(x)) * 4;
+                const std::byte* p =
+                    f.payload.data() + ((std::size_t(tileRow) * 8 + std::size_t(y)) * side +
+                                        std::size_t(tileCol) * 8 + std::size_t(x)) *
+                                           4;
                 EXPECT_EQ(std::uint8_t(p[0]), srgbEncode8(v.r)) << g;
                 EXPECT_EQ(std::uint8_t(p[3]), unorm8(v.a)) << g;
             }

@@ -78,10 +78,12 @@ TEST(RoundTrip, Bc1AbovePsnrThresholdAndKeepsOneBitAlpha) {
     // header; then the view table (480 x 4 bytes) at the next multiple of 4096; then, at the
     // next, the stored views' depth from the analytic scene: 32 x 32 halves each.
     const LightFieldFile enc = encodeLightField(lf, Codec::Bc1, 2);
-    const std::uint64_t t = std::uint64_t(chooseAtlasLayout(lf.resolution(), enc.storedViews()).tilesPerSide);
+    const std::uint64_t t =
+        std::uint64_t(chooseAtlasLayout(lf.resolution(), enc.storedViews()).tilesPerSide);
     const std::uint64_t payloadEnd = 4096u + (t * 32 / 4) * (t * 32 / 4) * 8;
     const std::uint64_t tableEnd = (payloadEnd + 4095) / 4096 * 4096 + 480 * 4;
-    EXPECT_EQ(rt.bytes, (tableEnd + 4095) / 4096 * 4096 + std::uint64_t(enc.storedViews()) * 32 * 32 * 2);
+    EXPECT_EQ(rt.bytes,
+              (tableEnd + 4095) / 4096 * 4096 + std::uint64_t(enc.storedViews()) * 32 * 32 * 2);
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
         const ViewId id = viewOfGlobalIndex(g, test::uniformGrid(4));
         const auto a = lf.view(id), b = rt.decoded.view(id);
@@ -107,8 +109,8 @@ TEST(RoundTrip, Bc1StbEncoderAlsoAboveThreshold) {
     o.codec = Codec::Bc1;
     o.bc1 = Bc1Encoder::Stb;
     o.threads = 2;
-    const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
-        [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+    const LightFieldFile f = encodeViews(
+        lf.box(), lf.resolution(), o, [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
             const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(4)));
             std::copy(v.begin(), v.end(), rgba.begin());
         });
@@ -132,12 +134,13 @@ TEST(RoundTrip, DepthSectionAtEachResolution) {
         EncodeOptions o;
         o.codec = Codec::Rgba8;
         o.depthDivisor = div;
-        const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
-            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
-                std::copy(v.begin(), v.end(), rgba.begin());
-                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
-            });
+        const LightFieldFile f =
+            encodeViews(lf.box(), lf.resolution(), o,
+                        [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
+                            std::copy(v.begin(), v.end(), rgba.begin());
+                            std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+                        });
         const LightFieldFile back = parseLightFieldFile(serializeLightFieldFile(f), "mem");
         ASSERT_EQ(back.depthResolution, 8 / div);
         const std::vector<float> d = decodeDepth(back);
@@ -148,7 +151,8 @@ TEST(RoundTrip, DepthSectionAtEachResolution) {
                     float m = std::numeric_limits<float>::infinity();
                     for (int yy = 0; yy < div; ++yy)
                         for (int xx = 0; xx < div; ++xx)
-                            m = std::min(m, depth[std::size_t(g) * 64 + std::size_t((y * div + yy) * 8 + x * div + xx)]);
+                            m = std::min(m, depth[std::size_t(g) * 64 +
+                                                  std::size_t((y * div + yy) * 8 + x * div + xx)]);
                     const float got = d[std::size_t(g * dr * dr + y * dr + x)];
                     if (std::isinf(m)) {
                         EXPECT_TRUE(std::isinf(got));
@@ -172,12 +176,13 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
         o.codec = Codec::Bc1;
         o.depthDivisor = div;
         o.depthCodec = DepthCodec::Bc4;
-        const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
-            [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-                const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
-                std::copy(v.begin(), v.end(), rgba.begin());
-                std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
-            });
+        const LightFieldFile f =
+            encodeViews(lf.box(), lf.resolution(), o,
+                        [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
+                            std::copy(v.begin(), v.end(), rgba.begin());
+                            std::copy_n(depth.begin() + std::ptrdiff_t(g) * 64, 64, d.begin());
+                        });
         const std::vector<std::byte> bytes = serializeLightFieldFile(f);
         const LightFieldFile back = parseLightFieldFile(bytes, "mem");
         EXPECT_EQ(back.formatVersion, kLightFieldFileVersion);
@@ -187,7 +192,8 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
         EXPECT_EQ(back.depthRange, f.depthRange);
         EXPECT_TRUE(back.depth.empty());
         const int dr = 8 / div;
-        EXPECT_EQ(back.depthBlocks.size(), std::size_t(back.storedViews()) * std::size_t(dr * dr / 2));
+        EXPECT_EQ(back.depthBlocks.size(),
+                  std::size_t(back.storedViews()) * std::size_t(dr * dr / 2));
         EXPECT_GE(back.depthRange[0], 0.0f);
         EXPECT_LT(back.depthRange[0], back.depthRange[1]);
         EXPECT_LE(back.depthRange[1], 1.0f);
@@ -208,7 +214,9 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
                         float m = std::numeric_limits<float>::infinity();
                         for (int yy = 0; yy < div; ++yy)
                             for (int xx = 0; xx < div; ++xx)
-                                m = std::min(m, depth[std::size_t(g) * 64 + std::size_t((y * div + yy) * 8 + x * div + xx)]);
+                                m = std::min(m,
+                                             depth[std::size_t(g) * 64 +
+                                                   std::size_t((y * div + yy) * 8 + x * div + xx)]);
                         const float got = d[std::size_t(g * dr * dr + y * dr + x)];
                         EXPECT_EQ(decoded.viewDepth(v)[std::size_t(y * dr + x)], got);
                         if (std::isinf(m)) {
@@ -218,7 +226,8 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
                             continue;
                         }
                         EXPECT_TRUE(std::isfinite(got)) << g;
-                        const double length = depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
+                        const double length =
+                            depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
                         q[p] = std::min(double(m) / length, 1.0);
                         lo = std::min(lo, q[p]);
                         hi = std::max(hi, q[p]);
@@ -230,8 +239,11 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
                     for (int p = 0; p < 16; ++p) {
                         if (q[p] < 0.0) continue;
                         const int x = 4 * bx + p % 4, y = 4 * by + p / 4;
-                        const double length = depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
-                        const double error = std::abs(d[std::size_t(g * dr * dr + y * dr + x)] / length - q[p]) / code;
+                        const double length =
+                            depthTexelRayLength(lf.box(), lf.resolution(), v, x, y, dr);
+                        const double error =
+                            std::abs(d[std::size_t(g * dr * dr + y * dr + x)] / length - q[p]) /
+                            code;
                         const double allowed = 0.5 * (hi - lo) / code / (hole ? 5.0 : 7.0) + 1.0;
                         EXPECT_LE(error, allowed) << g << " " << x << " " << y;
                     }
@@ -239,8 +251,8 @@ TEST(RoundTrip, Bc4DepthSectionAtFullAndHalfResolution) {
             }
         }
         EXPECT_GT(finite, 0);
-        std::printf("bc4 depth at W/%d: worst error %.2f codes of the ray (%.2e of its length)\n", div, worst,
-                    worst * code);
+        std::printf("bc4 depth at W/%d: worst error %.2f codes of the ray (%.2e of its length)\n",
+                    div, worst, worst * code);
     }
 }
 
@@ -285,11 +297,13 @@ TEST(Encode, NanNegativeAndHdrValuesAreClampedNeverStored) {
     for (Codec c : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
         EncodeOptions o;
         o.codec = c;
-        const LightFieldFile f = encodeViews(Box{}, {1, 4}, o, [&](int, std::span<glm::vec4> p, std::span<float>) {
-            for (std::size_t k = 0; k < p.size(); ++k) {
-                p[k] = k % 3 == 0 ? glm::vec4(nan, -1.0f, 1e9f, 1.0f) : glm::vec4(0.5f, 2.0f, -0.0f, 1.0f);
-            }
-        });
+        const LightFieldFile f =
+            encodeViews(Box{}, {1, 4}, o, [&](int, std::span<glm::vec4> p, std::span<float>) {
+                for (std::size_t k = 0; k < p.size(); ++k) {
+                    p[k] = k % 3 == 0 ? glm::vec4(nan, -1.0f, 1e9f, 1.0f)
+                                      : glm::vec4(0.5f, 2.0f, -0.0f, 1.0f);
+                }
+            });
         const LightField lf = decodeLightField(f);
         for (int g = 0; g < f.views(); ++g) {
             for (const glm::vec4& v : lf.view(viewOfGlobalIndex(g, test::uniformGrid(1)))) {

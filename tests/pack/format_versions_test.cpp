@@ -87,7 +87,8 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     b = good;
     put32(b, kEnvHeight, 16);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("environment map 16x16 is not W x W/2"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("environment map 16x16 is not W x W/2"), std::string::npos)
+        << parseError(b);
     b = good;
     put32(b, kEnvHeight, 0x80000008u);  // twice it wraps to 16 in 32 bits: still refused
     fixHeaderCrc(b);
@@ -96,7 +97,8 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     put32(b, kEnvWidth, 2);
     put32(b, kEnvHeight, 1);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("environment map 2x1 is not W x W/2 with W even, 4..8192"), std::string::npos)
+    EXPECT_NE(parseError(b).find("environment map 2x1 is not W x W/2 with W even, 4..8192"),
+              std::string::npos)
         << parseError(b);
     b = good;
     put32(b, kEnvEncoding, 7);
@@ -109,16 +111,20 @@ TEST(Environment, CorruptSectionsAreRejectedWithTheirProblem) {
     b = good;
     put64(b, kEnvOffset, get64(b, kEnvOffset) + (1u << 20));
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("truncated: the environment map"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("truncated: the environment map"), std::string::npos)
+        << parseError(b);
     b = good;
     put64(b, kEnvOffset, 4096);  // over the payload
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("environment offset 4096 is not aligned to 4096 after the other sections"),
-              std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find(
+                  "environment offset 4096 is not aligned to 4096 after the other sections"),
+              std::string::npos)
+        << parseError(b);
     b = good;
     put32(b, kEnvWidth, 0);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("environment section given without an environment width"), std::string::npos);
+    EXPECT_NE(parseError(b).find("environment section given without an environment width"),
+              std::string::npos);
 }
 
 // The scene camera (version 5): the header extension, bytes 256..511 with their own CRC.
@@ -164,29 +170,37 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     };
     b = good;
     b[300] ^= std::byte{0x01};
-    EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("scene.cslf: header extension checksum mismatch"),
+              std::string::npos)
+        << parseError(b);
     EXPECT_NE(edited(256, 7).find("unknown scene camera kind 7"), std::string::npos);
     // byte 400 is inside version 6's display name (388..411), after its NUL
     EXPECT_NE(edited(400, 1).find("display has bytes after its terminating NUL"), std::string::npos)
         << edited(400, 1);
-    EXPECT_NE(edited(352 + 4, 0x7FF80000).find("scene camera: shift must be finite"), std::string::npos)
+    EXPECT_NE(edited(352 + 4, 0x7FF80000).find("scene camera: shift must be finite"),
+              std::string::npos)
         << edited(352 + 4, 0x7FF80000);  // a NaN shift
-    EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"), std::string::npos);
-    EXPECT_NE(edited(344 + 4, 0).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos)
+    EXPECT_NE(edited(260, 0).find("scene camera: width and height must be in 1..16384"),
+              std::string::npos);
+    EXPECT_NE(edited(344 + 4, 0).find("scene camera: fov_deg must be in (0, 180)"),
+              std::string::npos)
         << edited(344 + 4, 0);  // the high word of 37.25: 0 makes a tiny fov
     b = good;
     std::copy(b.begin() + 296, b.begin() + 320, b.begin() + 272);  // eye := target
     test::fixExtensionCrc(b);
-    EXPECT_NE(parseError(b).find("scene camera: eye and target coincide"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("scene camera: eye and target coincide"), std::string::npos)
+        << parseError(b);
     auto noCamera = none;
     put32(noCamera, 264, 5);  // a height without a camera
     test::fixExtensionCrc(noCamera);
-    EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"), std::string::npos);
+    EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"),
+              std::string::npos);
     // Version 7 with version 4's header size, and a file that ends inside the extension.
     b = good;
     put32(b, 12, 256);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("bad header size 256 (version 7 has 768)"), std::string::npos) << parseError(b);
+    EXPECT_NE(parseError(b).find("bad header size 256 (version 7 has 768)"), std::string::npos)
+        << parseError(b);
     const std::vector<std::byte> cut(good.begin(), good.begin() + 300);
     EXPECT_NE(parseError(cut).find("truncated"), std::string::npos) << parseError(cut);
     // The writer refuses a camera that the reader would refuse.
@@ -195,7 +209,9 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
         serializeLightFieldFile(f);
         ADD_FAILURE() << "a 180-degree camera was written";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("scene camera: fov_deg must be in (0, 180)"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("scene camera: fov_deg must be in (0, 180)"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -212,7 +228,8 @@ TEST(RoundTrip, PerFaceSampleGrids) {
     EXPECT_EQ(test::get32(bytes, kFaceSamples), 2u | (2u << 16));      // +X: 2 x 2
     EXPECT_EQ(test::get32(bytes, kFaceSamples + 8), 6u | (2u << 16));  // +Y: 6 x 2
     const LightFieldFile back = parseLightFieldFile(bytes, "grids.cslf");
-    for (int face = 0; face < kFaceCount; ++face) EXPECT_EQ(back.res.samples(face), res.samples(face));
+    for (int face = 0; face < kFaceCount; ++face)
+        EXPECT_EQ(back.res.samples(face), res.samples(face));
     const LightField decoded = decodeLightField(back, 2);
     for (int g = 0; g < viewCount(res); g += 7) {
         const ViewId v = viewOfGlobalIndex(g, res);
@@ -222,19 +239,24 @@ TEST(RoundTrip, PerFaceSampleGrids) {
         }
     }
     // A uniform file leaves the bytes zero, as versions 1 and 2 had them.
-    const auto uniform = serializeLightFieldFile(encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2));
-    for (std::size_t k = kFaceSamples; k < kFaceSamples + 24; ++k) EXPECT_EQ(uniform[k], std::byte{0});
+    const auto uniform =
+        serializeLightFieldFile(encodeLightField(analyticLightField({2, 8}), Codec::Rgba8, 2));
+    for (std::size_t k = kFaceSamples; k < kFaceSamples + 24; ++k)
+        EXPECT_EQ(uniform[k], std::byte{0});
 
     // Grids the header cannot mean.
     auto bad = bytes;
     put32(bad, kFaceSamples, 7u | (2u << 16));  // Nu = 7 > N = 6
     fixHeaderCrc(bad);
-    EXPECT_NE(parseError(bad).find("face +X's sample grid 7x2 is not within 1..6 (N) on both sides"),
-              std::string::npos) << parseError(bad);
+    EXPECT_NE(
+        parseError(bad).find("face +X's sample grid 7x2 is not within 1..6 (N) on both sides"),
+        std::string::npos)
+        << parseError(bad);
     bad = bytes;
     put32(bad, kFaceSamples + 4, 0u | (2u << 16));
     fixHeaderCrc(bad);
-    EXPECT_NE(parseError(bad).find("face -X's sample grid 0x2"), std::string::npos) << parseError(bad);
+    EXPECT_NE(parseError(bad).find("face -X's sample grid 0x2"), std::string::npos)
+        << parseError(bad);
     bad = bytes;
     put32(bad, 64, 7);  // N = 7, but no face has 7
     fixHeaderCrc(bad);

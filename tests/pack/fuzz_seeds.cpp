@@ -19,16 +19,19 @@ int main(int argc, char** argv) {
             o.threads = 1;
             o.captured = [](int g) { return g % 7 != 3; };
             // Depth at W/4 goes with per-face grids of 1 to 2 samples a side.
-            const cslf::Resolution res = div == 4 ? cslf::withFaceSamples({{{1, 2}, {2, 1}, {1, 1}, {2, 2}, {1, 2}, {2, 1}}}, 4)
-                                                  : cslf::Resolution{1, 4};
+            const cslf::Resolution res =
+                div == 4
+                    ? cslf::withFaceSamples({{{1, 2}, {2, 1}, {1, 1}, {2, 2}, {1, 2}, {2, 1}}}, 4)
+                    : cslf::Resolution{1, 4};
             auto f = cslf::encodeViews(cslf::Box{}, res, o,
-                [](int g, std::span<glm::vec4> p, std::span<float> d) {
-                    if (g % 5 == 1) return;  // empty
-                    for (std::size_t i = 0; i < p.size(); ++i) {
-                        p[i] = glm::vec4(float(g) / 30.0f, float(i) / 16.0f, 0.5f, i % 3 ? 1.0f : 0.0f);
-                        if (!d.empty()) d[i] = float(i);
-                    }
-                });
+                                       [](int g, std::span<glm::vec4> p, std::span<float> d) {
+                                           if (g % 5 == 1) return;  // empty
+                                           for (std::size_t i = 0; i < p.size(); ++i) {
+                                               p[i] = glm::vec4(float(g) / 30.0f, float(i) / 16.0f,
+                                                                0.5f, i % 3 ? 1.0f : 0.0f);
+                                               if (!d.empty()) d[i] = float(i);
+                                           }
+                                       });
             if (div == 1) {  // a 4 x 2 environment map
                 cslf::EnvironmentMap sky;
                 sky.width = 4;
@@ -50,7 +53,8 @@ int main(int argc, char** argv) {
                 f.colourOrigin = cslf::ColourOrigin{std::string(64, 'e'), "", "RRT version ut33",
                                                     "5.0.1 (build a3db93c5b259)"};
             }
-            cslf::writeLightFieldFile(std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
+            cslf::writeLightFieldFile(
+                std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);
         }
     }
     return 0;

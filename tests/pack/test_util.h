@@ -37,8 +37,8 @@ struct CommandResult {
 
 // Runs `exe args` through the shell (args as written on a command line).
 inline CommandResult runCommand(const std::string& exe, const std::string& args) {
-    const fs::path log = fs::temp_directory_path() /
-                         ("cslf_cli_" + std::to_string(::getpid()) + ".log");
+    const fs::path log =
+        fs::temp_directory_path() / ("cslf_cli_" + std::to_string(::getpid()) + ".log");
     const std::string cmd = exe + " " + args + " > '" + log.string() + "' 2>&1";
     const int raw = std::system(cmd.c_str());
     std::ifstream in(log);
@@ -51,8 +51,8 @@ inline CommandResult runCommand(const std::string& exe, const std::string& args)
 // This process's scratch root, removed at exit unless CSLF_KEEP_TEST_FILES is set.
 inline const fs::path& scratchRoot() {
     struct Root {
-        fs::path path = fs::temp_directory_path() /
-                        ("cslf_pack_tests_" + std::to_string(::getpid()));
+        fs::path path =
+            fs::temp_directory_path() / ("cslf_pack_tests_" + std::to_string(::getpid()));
         ~Root() {
             std::error_code ignored;
             if (!std::getenv("CSLF_KEEP_TEST_FILES")) fs::remove_all(path, ignored);
@@ -93,8 +93,9 @@ inline std::vector<float> syntheticDepth(const LightField& lf) {
     for (int g = 0; g < viewCount(lf.resolution()); ++g) {
         const auto v = lf.view(viewOfGlobalIndex(g, lf.resolution()));
         for (std::size_t p = 0; p < w2; ++p) {
-            d[std::size_t(g) * w2 + p] = v[p].a > 0.0f ? 0.5f + 0.001f * float(g) + 0.01f * float(p % std::size_t(w))
-                                                        : std::numeric_limits<float>::infinity();
+            d[std::size_t(g) * w2 + p] =
+                v[p].a > 0.0f ? 0.5f + 0.001f * float(g) + 0.01f * float(p % std::size_t(w))
+                              : std::numeric_limits<float>::infinity();
         }
     }
     return d;

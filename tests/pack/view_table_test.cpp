@@ -48,11 +48,11 @@ LightFieldFile matteBc1WithDepth() {
     o.codec = Codec::Bc1;
     o.depthDivisor = 1;
     return encodeViews(lf.box(), lf.resolution(), o,
-        [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-            const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
-            std::copy(v.begin(), v.end(), rgba.begin());
-            std::copy_n(depth.begin() + std::ptrdiff_t(g) * 16, 16, d.begin());
-        });
+                       [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                           const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
+                           std::copy(v.begin(), v.end(), rgba.begin());
+                           std::copy_n(depth.begin() + std::ptrdiff_t(g) * 16, 16, d.begin());
+                       });
 }
 
 void expectSamePixels(const LightField& a, const LightField& b) {
@@ -73,8 +73,10 @@ TEST(VersionOne, FixturesDecodeLikeTheSameLightFieldInTheCurrentVersion) {
         for (int g = 0; g < 120; ++g) EXPECT_EQ(f->viewSlots[std::size_t(g)], std::uint32_t(g));
         EXPECT_EQ(f->background, glm::vec3(0.0f));
     }
-    const LightFieldFile rgba8Now = parseLightFieldFile(serializeLightFieldFile(encodeLightField(matte(), Codec::Rgba8)), "v3");
-    const LightFieldFile bc1Now = parseLightFieldFile(serializeLightFieldFile(matteBc1WithDepth()), "v3");
+    const LightFieldFile rgba8Now =
+        parseLightFieldFile(serializeLightFieldFile(encodeLightField(matte(), Codec::Rgba8)), "v3");
+    const LightFieldFile bc1Now =
+        parseLightFieldFile(serializeLightFieldFile(matteBc1WithDepth()), "v3");
     EXPECT_EQ(rgba8Now.formatVersion, kLightFieldFileVersion);
     EXPECT_EQ(rgba8Now.storedViews(), 88);  // the matte scene at N = 2 has 32 empty views
     EXPECT_EQ(bc1Now.storedViews(), 88);
@@ -108,7 +110,8 @@ TEST(EmptyViews, AreNotStoredAndReadAsTransparentBlack) {
     while (f.viewState(last) != ViewState::Stored) --last;
     ASSERT_EQ(f.viewSlots[std::size_t(last)], 87u);
     const glm::vec4 v = lf.view(viewOfGlobalIndex(last, test::uniformGrid(2)))[1 * 4 + 2];
-    const std::byte* t = f.payload.data() + ((8 * 4 + 1) * std::size_t(f.layerSize()) + 7 * 4 + 2) * 4;
+    const std::byte* t =
+        f.payload.data() + ((8 * 4 + 1) * std::size_t(f.layerSize()) + 7 * 4 + 2) * 4;
     EXPECT_EQ(std::uint8_t(t[0]), srgbEncode8(v.r));
     EXPECT_EQ(std::uint8_t(t[3]), unorm8(v.a));
     const std::vector<std::byte> bytes = serializeLightFieldFile(f);
@@ -135,15 +138,16 @@ TEST(EmptyViews, MeansZeroAfterTheClampAndNoFiniteDepth) {
     o.depthDivisor = 1;
     // g 0: NaN and negative only (stored as 0: empty); 1: one tiny alpha (stored); 2: zero
     // colour but one finite depth (stored); 3: zero colour, NaN and negative depth (empty).
-    const LightFieldFile f = encodeViews(Box{}, {1, 4}, o, [&](int g, std::span<glm::vec4> p, std::span<float> d) {
-        for (std::size_t k = 0; k < p.size(); ++k) {
-            p[k] = g == 0 ? glm::vec4(nan, -1.0f, -0.0f, -2.0f) : glm::vec4(0.0f);
-            d[k] = g == 3 ? (k % 2 ? nan : -1.0f) : std::numeric_limits<float>::infinity();
-        }
-        if (g == 1) p[5].a = 1e-30f;
-        if (g == 2) d[7] = 3.0f;
-        if (g >= 4) p[0] = glm::vec4(0.5f);
-    });
+    const LightFieldFile f =
+        encodeViews(Box{}, {1, 4}, o, [&](int g, std::span<glm::vec4> p, std::span<float> d) {
+            for (std::size_t k = 0; k < p.size(); ++k) {
+                p[k] = g == 0 ? glm::vec4(nan, -1.0f, -0.0f, -2.0f) : glm::vec4(0.0f);
+                d[k] = g == 3 ? (k % 2 ? nan : -1.0f) : std::numeric_limits<float>::infinity();
+            }
+            if (g == 1) p[5].a = 1e-30f;
+            if (g == 2) d[7] = 3.0f;
+            if (g >= 4) p[0] = glm::vec4(0.5f);
+        });
     EXPECT_EQ(f.viewState(0), ViewState::Empty);
     EXPECT_EQ(f.viewState(1), ViewState::Stored);
     EXPECT_EQ(f.viewState(2), ViewState::Stored);
@@ -163,8 +167,8 @@ TEST(MissingViews, AreMarkedAndNeverAskedFor) {
     const int missingPair = facePairIndex(3, 2);  // -Y -> +Y
     o.captured = [&](int g) { return g / 4 != missingPair; };
     std::atomic<int> asked{0}, askedMissing{0};
-    const LightFieldFile f = encodeViews(lf.box(), lf.resolution(), o,
-        [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+    const LightFieldFile f = encodeViews(
+        lf.box(), lf.resolution(), o, [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
             ++asked;
             askedMissing += g / 4 == missingPair;
             const auto v = lf.view(viewOfGlobalIndex(g, test::uniformGrid(2)));
@@ -198,7 +202,8 @@ TEST(EmptyViews, NoStoredViewAtAllIsOneZeroTile) {
     o.codec = Codec::Bc1;
     o.depthDivisor = 2;
     o.captured = [](int g) { return g % 2 == 0; };
-    const LightFieldFile f = encodeViews(Box{}, {1, 4}, o, [](int, std::span<glm::vec4>, std::span<float>) {});
+    const LightFieldFile f =
+        encodeViews(Box{}, {1, 4}, o, [](int, std::span<glm::vec4>, std::span<float>) {});
     EXPECT_EQ(f.storedViews(), 0);
     EXPECT_EQ(f.tilesPerSide, 1);
     EXPECT_EQ(f.layers, 1);
@@ -234,16 +239,19 @@ TEST_F(BadTable, ChecksumSlotsAndCountsAreChecked) {
     put32(b, table, 1);
     put32(b, table + 4, 0);
     fixTableCrc(b);
-    EXPECT_EQ(parseError(b), "scene.cslf: view table entry 0 is slot 1, expected slot 0 (slots "
-                             "must be 0, 1, ... in view order, below 88)");
+    EXPECT_EQ(parseError(b),
+              "scene.cslf: view table entry 0 is slot 1, expected slot 0 (slots "
+              "must be 0, 1, ... in view order, below 88)");
     b = good;
     put32(b, table + 4, 0xFFFFFFFDu);  // neither a slot in range nor empty / missing
     fixTableCrc(b);
-    EXPECT_NE(parseError(b).find("view table entry 1 is slot 4294967293, expected slot 1"), std::string::npos);
+    EXPECT_NE(parseError(b).find("view table entry 1 is slot 4294967293, expected slot 1"),
+              std::string::npos);
     b = good;
     put32(b, table + 4, kMissingView);  // 87 slots left, but they are numbered 0, 2, 3, ...
     fixTableCrc(b);
-    EXPECT_NE(parseError(b).find("view table entry 2 is slot 2, expected slot 1"), std::string::npos);
+    EXPECT_NE(parseError(b).find("view table entry 2 is slot 2, expected slot 1"),
+              std::string::npos);
     b = good;
     put32(b, kStoredViews, 87);  // the layout and depth sizes still follow 88
     fixHeaderCrc(b);
@@ -251,7 +259,8 @@ TEST_F(BadTable, ChecksumSlotsAndCountsAreChecked) {
     b = good;
     put32(b, kStoredViews, 121);
     fixHeaderCrc(b);
-    EXPECT_EQ(parseError(b), "scene.cslf: stored view count 121 is more than the 120 views of the light field");
+    EXPECT_EQ(parseError(b),
+              "scene.cslf: stored view count 121 is more than the 120 views of the light field");
 }
 
 TEST_F(BadTable, SectionSizesOffsetsAndBackgroundAreChecked) {
@@ -268,7 +277,8 @@ TEST_F(BadTable, SectionSizesOffsetsAndBackgroundAreChecked) {
     fixHeaderCrc(b);
     EXPECT_NE(parseError(b).find("is not aligned to 4096 after the payload"), std::string::npos);
     b = good;
-    put32(b, kBackground + 4, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN()));
+    put32(b, kBackground + 4,
+          std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN()));
     fixHeaderCrc(b);
     EXPECT_EQ(parseError(b), "scene.cslf: bad background colour (must be finite and >= 0)");
 }

@@ -97,16 +97,18 @@ void expectAgreement(const ColourSettings& wanted,
             EXPECT_EQ(gpu.pixels[k].a, linear.pixels[k].a);
         }
         if (!pass.lut().inShader()) {  // every frame through the pass, OCIO's own code
-            std::printf("%-12s %+.0f EV: brightest %.3g, OpenColorIO's GLSL pass: max |GPU - "
-                        "CPU| %.3f codes\n",
-                        s.view.c_str(), exposure, brightest, maxCodes(gpuPass, cpu));
+            std::printf(
+                "%-12s %+.0f EV: brightest %.3g, OpenColorIO's GLSL pass: max |GPU - "
+                "CPU| %.3f codes\n",
+                s.view.c_str(), exposure, brightest, maxCodes(gpuPass, cpu));
             EXPECT_LT(maxCodes(gpuPass, cpu), kOcioCodes) << s.view << " " << exposure;
             continue;
         }
         const double exact = maxCodes(gpu, cpu), baked = maxCodes(gpu, table);
-        std::printf("%-12s %+.0f EV: brightest %.3g, max |GPU - CPU| %.2f codes (exact), %.2f "
-                    "(the table on the CPU), pass against in-shader %.2g\n",
-                    s.view.c_str(), exposure, brightest, exact, baked, maxCodes(gpu, gpuPass));
+        std::printf(
+            "%-12s %+.0f EV: brightest %.3g, max |GPU - CPU| %.2f codes (exact), %.2f "
+            "(the table on the CPU), pass against in-shader %.2g\n",
+            s.view.c_str(), exposure, brightest, exact, baked, maxCodes(gpu, gpuPass));
         EXPECT_LT(exact, kExactCodes) << s.view << " " << exposure;
         EXPECT_LT(baked, kTableCodes) << s.view << " " << exposure;
         // the same function of the same values: the pass and the shader agree to rounding

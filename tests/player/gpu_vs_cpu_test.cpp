@@ -1,5 +1,6 @@
 // The shader against the CPU reference, pixel for pixel, per mode (the paper's and the
-// depth-corrected ones), on analytic light fields and the hard cases: axis-aligned, edge and corner eyes, far and near eyes, an off-origin box.
+// depth-corrected ones), on analytic light fields and the hard cases: axis-aligned, edge and corner
+// eyes, far and near eyes, an off-origin box.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -77,7 +78,8 @@ ImageTolerance modeTolerance(Interp mode, double threshold = kPixelTolerance) {
 ImageComparison expectAgrees(const std::string& what, const Image& gpu, const Image& cpu,
                              const Camera& c, const Box& box, const ImageTolerance& t) {
     const auto borderOrOutline = [&](int x, int y) {
-        return x == 0 || y == 0 || x == c.width - 1 || y == c.height - 1 || onBoxOutline(c, box, x, y);
+        return x == 0 || y == 0 || x == c.width - 1 || y == c.height - 1 ||
+               onBoxOutline(c, box, x, y);
     };
     ImageComparison r;
     EXPECT_TRUE(test::imagesMatch(what, cpu, gpu, t, borderOrOutline, &r));
@@ -91,23 +93,24 @@ void expectAgreement(const std::string& sceneName, Resolution res, const Camera&
     const auto scene = makeAnalyticScene(sceneName);
     const LightField lf = captureAnalytic(*scene, scene->box(), res);
     for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
-    const GpuLightField gpuLf(lf, layout);
-    const std::string what = label + (layout == GpuLayout::Atlas ? "/atlas" : "/volume");
-    LightFieldRenderer renderer;
-    OffscreenTarget target(camera.width, camera.height);
-    for (Interp mode : kEveryInterp) {
-        target.bind();
-        ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
-        const Image gpu = target.read();
-        const Image cpu = renderReference(lf, camera, mode, kBackground).image;
-        const ImageComparison r = expectAgrees(what + "_" + std::string(interpName(mode)), gpu, cpu,
-                                               camera, lf.box(), modeTolerance(mode));
-        std::printf("%-14s %-5s compared %5d px, max error %.2e, %d over %.0e, %d non-finite, "
-                    "%d at or over %.0e\n",
-                    what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                    r.failed, kPixelTolerance, r.nonFinite, r.hardFailed, kCrackError);
-        EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
-    }
+        const GpuLightField gpuLf(lf, layout);
+        const std::string what = label + (layout == GpuLayout::Atlas ? "/atlas" : "/volume");
+        LightFieldRenderer renderer;
+        OffscreenTarget target(camera.width, camera.height);
+        for (Interp mode : kEveryInterp) {
+            target.bind();
+            ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, kBackground));
+            const Image gpu = target.read();
+            const Image cpu = renderReference(lf, camera, mode, kBackground).image;
+            const ImageComparison r = expectAgrees(what + "_" + std::string(interpName(mode)), gpu,
+                                                   cpu, camera, lf.box(), modeTolerance(mode));
+            std::printf(
+                "%-14s %-5s compared %5d px, max error %.2e, %d over %.0e, %d non-finite, "
+                "%d at or over %.0e\n",
+                what.c_str(), std::string(interpName(mode)).c_str(), r.compared, r.maxError,
+                r.failed, kPixelTolerance, r.nonFinite, r.hardFailed, kCrackError);
+            EXPECT_GT(r.compared, camera.width * camera.height / 10) << what;
+        }
     }
 }
 
@@ -156,8 +159,10 @@ TEST_F(GpuVsCpu, ShiftedCameraIsTheMatchingHalfOfAWiderOne) {
             for (int x = 0; x < half.width; ++x) {
                 const glm::vec4 dg = glm::abs(gpuHalf.at(x, y) - gpuWide.at(x0 + x, y));
                 const glm::vec4 dc = glm::abs(cpuHalf.at(x, y) - cpuWide.at(x0 + x, y));
-                gpuMax = std::max<double>(gpuMax, std::max(std::max(dg.r, dg.g), std::max(dg.b, dg.a)));
-                cpuMax = std::max<double>(cpuMax, std::max(std::max(dc.r, dc.g), std::max(dc.b, dc.a)));
+                gpuMax =
+                    std::max<double>(gpuMax, std::max(std::max(dg.r, dg.g), std::max(dg.b, dg.a)));
+                cpuMax =
+                    std::max<double>(cpuMax, std::max(std::max(dc.r, dc.g), std::max(dc.b, dc.a)));
             }
         }
         // The same rays up to rounding (the CPU in double); the GPU rasterises the box
@@ -168,8 +173,9 @@ TEST_F(GpuVsCpu, ShiftedCameraIsTheMatchingHalfOfAWiderOne) {
             expectAgrees(shift.x > 0 ? "shifted_right" : "shifted_left", gpuHalf, cpuHalf, half,
                          lf.box(), modeTolerance(Interp::BLI));
         EXPECT_GT(outline.compared, half.width * half.height / 10);
-        std::printf("shift %+.0f: CPU half against wide max %.2e, GPU %.2e; GPU against CPU max %.2e\n",
-                    shift.x, cpuMax, gpuMax, outline.maxError);
+        std::printf(
+            "shift %+.0f: CPU half against wide max %.2e, GPU %.2e; GPU against CPU max %.2e\n",
+            shift.x, cpuMax, gpuMax, outline.maxError);
     }
 }
 
@@ -210,7 +216,8 @@ TEST_F(GpuVsCpu, PerFaceSampleGrids) {
     ASSERT_EQ(res.samples(2), glm::ivec2(6, 2));
     ASSERT_EQ(res.samples(5), glm::ivec2(6, 2));
     expectAgreement("glossy-wide", res, lookingAt({2.2, -4.6, 1.6}, {0, 0, -0.1}, 55), "grids");
-    expectAgreement("glossy-wide", res, lookingAt({6.0, 0.2, -0.15}, {0, 0.2, -0.15}, 40), "grids-axis");
+    expectAgreement("glossy-wide", res, lookingAt({6.0, 0.2, -0.15}, {0, 0.2, -0.15}, 40),
+                    "grids-axis");
 }
 
 TEST_F(GpuVsCpu, OffOriginBox) {
@@ -222,8 +229,8 @@ TEST_F(GpuVsCpu, OffOriginBox) {
 // Draws each mode from a packed file in each layout that can hold it, and hands the GPU's
 // image and the CPU reference's rendering of the file's own decode to check.
 template <typename Check>
-void forEachLayoutAndMode(const LightFieldFile& file, const Camera& camera, std::span<const Interp> modes,
-                          const Check& check) {
+void forEachLayoutAndMode(const LightFieldFile& file, const Camera& camera,
+                          std::span<const Interp> modes, const Check& check) {
     const LightField decoded = decodeLightField(file);
     for (GpuLayout layout : {GpuLayout::Atlas, GpuLayout::Volume}) {
         if (layout == GpuLayout::Volume &&
@@ -251,15 +258,19 @@ TEST_F(GpuVsCpu, PackedFilesAgreeWithTheirCpuDecode) {
     const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
     for (Codec codec : {Codec::Rgba8, Codec::Bc1, Codec::Rgba16f}) {
         const LightFieldFile file = encodeLightField(lf, codec);
-        forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
-                                                             const Rendering& cpu) {
-            const ImageComparison r = expectAgrees(
-                std::string(codecName(codec)) + "_" + layoutName(layout) + "_" + std::string(interpName(mode)),
-                gpu, cpu.image, camera, lf.box(), modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
-            std::printf("%-8s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
-                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
-                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.failed);
-        });
+        forEachLayoutAndMode(
+            file, camera, kEveryInterp,
+            [&](GpuLayout layout, Interp mode, const Image& gpu, const Rendering& cpu) {
+                const ImageComparison r =
+                    expectAgrees(std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
+                                     std::string(interpName(mode)),
+                                 gpu, cpu.image, camera, lf.box(),
+                                 modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
+                std::printf("%-8s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
+                            std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
+                            std::string(interpName(mode)).c_str(), r.compared, r.maxError,
+                            r.failed);
+            });
     }
 }
 
@@ -279,32 +290,34 @@ TEST_F(GpuVsCpu, Log2CodesAgreeWithTheirCpuDecode) {
     const Camera camera = lookingAt({2.7, -2.6, 1.1}, {0, 0, 0}, 45);
     const Interp modes[] = {Interp::NNI, Interp::BLI, Interp::CBSI, Interp::DBLI, Interp::EBLI};
     for (Codec codec : {Codec::Rgba8, Codec::Bc1}) {
-        const LightFieldFile file =
-            encodeLightField(lf, codec, 0, DepthCodec::Bc4, ColourEncoding::Log2,
-                             log2RangeForWhite(16.0f));
-        forEachLayoutAndMode(file, camera, modes, [&](GpuLayout, Interp mode, const Image& gpu,
-                                                      const Rendering& cpu) {
-            // relative: the error of a code grows with its value
-            Image g = gpu, c = cpu.image;
-            float brightest = 0.0f;
-            for (std::size_t k = 0; k < g.pixels.size(); ++k) {
-                for (int ch = 0; ch < 3; ++ch) {
-                    brightest = std::max(brightest, c.pixels[k][ch]);
-                    const float scale = 1.0f / std::max(1.0f, c.pixels[k][ch]);
-                    g.pixels[k][ch] *= scale;
-                    c.pixels[k][ch] *= scale;
+        const LightFieldFile file = encodeLightField(
+            lf, codec, 0, DepthCodec::Bc4, ColourEncoding::Log2, log2RangeForWhite(16.0f));
+        forEachLayoutAndMode(
+            file, camera, modes,
+            [&](GpuLayout, Interp mode, const Image& gpu, const Rendering& cpu) {
+                // relative: the error of a code grows with its value
+                Image g = gpu, c = cpu.image;
+                float brightest = 0.0f;
+                for (std::size_t k = 0; k < g.pixels.size(); ++k) {
+                    for (int ch = 0; ch < 3; ++ch) {
+                        brightest = std::max(brightest, c.pixels[k][ch]);
+                        const float scale = 1.0f / std::max(1.0f, c.pixels[k][ch]);
+                        g.pixels[k][ch] *= scale;
+                        c.pixels[k][ch] *= scale;
+                    }
                 }
-            }
-            const double oneCode = std::exp2(12.0 / 255.0) - 1.0;
-            const ImageComparison r = expectAgrees(
-                "log2_" + std::string(codecName(codec)) + "_" + std::string(interpName(mode)), g, c,
-                camera, lf.box(), modeTolerance(mode, kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0)));
-            std::printf("log2 %-6s %-5s compared %5d px, brightest %.2f, max relative error %.2e, "
-                        "%d over tolerance\n", std::string(codecName(codec)).c_str(),
-                        std::string(interpName(mode)).c_str(), r.compared, brightest, r.maxError,
-                        r.failed);
-            EXPECT_GT(brightest, 4.0f);
-        });
+                const double oneCode = std::exp2(12.0 / 255.0) - 1.0;
+                const ImageComparison r = expectAgrees(
+                    "log2_" + std::string(codecName(codec)) + "_" + std::string(interpName(mode)),
+                    g, c, camera, lf.box(),
+                    modeTolerance(mode, kPixelTolerance + (codec == Codec::Bc1 ? oneCode : 0.0)));
+                std::printf(
+                    "log2 %-6s %-5s compared %5d px, brightest %.2f, max relative error %.2e, "
+                    "%d over tolerance\n",
+                    std::string(codecName(codec)).c_str(), std::string(interpName(mode)).c_str(),
+                    r.compared, brightest, r.maxError, r.failed);
+                EXPECT_GT(brightest, 4.0f);
+            });
     }
 }
 
@@ -318,17 +331,21 @@ TEST_F(GpuVsCpu, Bc4DepthAgreesWithItsCpuDecode) {
     for (Codec codec : {Codec::Rgba8, Codec::Bc1}) {
         const LightFieldFile file = encodeLightField(lf, codec, 0, DepthCodec::Bc4);
         ASSERT_EQ(file.depthCodec, DepthCodec::Bc4);
-        forEachLayoutAndMode(file, camera, modes, [&](GpuLayout layout, Interp mode, const Image& gpu,
-                                                      const Rendering& cpu) {
-            const ImageComparison r = expectAgrees(
-                "bc4_depth_" + std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
-                    std::string(interpName(mode)),
-                gpu, cpu.image, camera, lf.box(), modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
-            std::printf("bc4 depth %-6s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, %d cracks\n",
-                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
-                        std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.failed,
-                        r.hardFailed);
-        });
+        forEachLayoutAndMode(
+            file, camera, modes,
+            [&](GpuLayout layout, Interp mode, const Image& gpu, const Rendering& cpu) {
+                const ImageComparison r =
+                    expectAgrees("bc4_depth_" + std::string(codecName(codec)) + "_" +
+                                     layoutName(layout) + "_" + std::string(interpName(mode)),
+                                 gpu, cpu.image, camera, lf.box(),
+                                 modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
+                std::printf(
+                    "bc4 depth %-6s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, "
+                    "%d cracks\n",
+                    std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
+                    std::string(interpName(mode)).c_str(), r.compared, r.maxError, r.failed,
+                    r.hardFailed);
+            });
     }
 }
 
@@ -345,14 +362,14 @@ TEST_F(GpuVsCpu, EdgeAwareHardCases) {
         const auto check = [&](GpuLayout layout, Interp mode, const Image& gpu,
                                const Rendering& cpu) {
             const ImageComparison r =
-                expectAgrees(name + "_" + layoutName(layout) + "_" + std::string(interpName(mode)), gpu,
-                             cpu.image, camera, scene->box(),
+                expectAgrees(name + "_" + layoutName(layout) + "_" + std::string(interpName(mode)),
+                             gpu, cpu.image, camera, scene->box(),
                              modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
-            std::printf("%-11s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, "
-                        "%d cracks\n",
-                        name.c_str(), layoutName(layout).c_str(),
-                        std::string(interpName(mode)).c_str(), r.compared, r.maxError,
-                        r.failed, r.hardFailed);
+            std::printf(
+                "%-11s %-6s %-5s compared %5d px, max error %.2e, %d over tolerance, "
+                "%d cracks\n",
+                name.c_str(), layoutName(layout).c_str(), std::string(interpName(mode)).c_str(),
+                r.compared, r.maxError, r.failed, r.hardFailed);
         };
         forEachLayoutAndMode(file, camera, modes, check);
     }
@@ -363,18 +380,21 @@ TEST_F(GpuVsCpu, EdgeAwareHardCases) {
 TEST_F(GpuVsCpu, PackedFilesOnPerFaceGrids) {
     const auto scene = makeAnalyticScene("glossy-wide");
     const Resolution res = withFaceSamples(proportionalFaceSamples(scene->box(), 5), 16);
-    const LightFieldFile file = encodeLightField(captureAnalytic(*scene, scene->box(), res), Codec::Rgba8);
+    const LightFieldFile file =
+        encodeLightField(captureAnalytic(*scene, scene->box(), res), Codec::Rgba8);
     ASSERT_FALSE(file.res.uniform());
     const Camera camera = lookingAt({-2.9, -4.1, 2.0}, {0, 0, -0.2}, 60);
-    forEachLayoutAndMode(file, camera, kEveryInterp, [&](GpuLayout layout, Interp mode, const Image& gpu,
-                                                         const Rendering& cpu) {
-        const ImageComparison r =
-            expectAgrees("grids_rgba8_" + layoutName(layout) + "_" + std::string(interpName(mode)), gpu,
-                         cpu.image, camera, file.box, modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
-        std::printf("grids rgba8 %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
-                    layoutName(layout).c_str(), std::string(interpName(mode)).c_str(),
-                    r.compared, r.maxError, r.failed);
-    });
+    forEachLayoutAndMode(
+        file, camera, kEveryInterp,
+        [&](GpuLayout layout, Interp mode, const Image& gpu, const Rendering& cpu) {
+            const ImageComparison r = expectAgrees(
+                "grids_rgba8_" + layoutName(layout) + "_" + std::string(interpName(mode)), gpu,
+                cpu.image, camera, file.box, modeTolerance(mode, kPixelTolerance + 2.0 / 255.0));
+            std::printf(
+                "grids rgba8 %-6s %-5s compared %5d px, max error %.2e, %d over tolerance\n",
+                layoutName(layout).c_str(), std::string(interpName(mode)).c_str(), r.compared,
+                r.maxError, r.failed);
+        });
 }
 
 // Empty views (not stored; the matte scene has whole views that see nothing) and missing
@@ -393,8 +413,8 @@ TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
         EncodeOptions o;
         o.codec = codec;
         o.captured = captured;
-        const LightFieldFile file = encodeViews(lf.box(), res, o,
-            [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+        const LightFieldFile file =
+            encodeViews(lf.box(), res, o, [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
                 const auto v = lf.view(viewOfGlobalIndex(g, res));
                 std::copy(v.begin(), v.end(), rgba.begin());
             });
@@ -405,22 +425,24 @@ TEST_F(GpuVsCpu, SparseFilesAndMissingViewsAgreeUncoveredPixelsIncluded) {
         }
         EXPECT_GT(empty, 0) << codecName(codec);
         EXPECT_EQ(missing, 10);
-        forEachLayoutAndMode(file, camera, kAllInterps, [&](GpuLayout layout, Interp mode, const Image& gpu,
-                                                            const Rendering& cpu) {
-            int gpuUncovered = 0;
-            for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
-            const ImageComparison r = expectAgrees(
-                "sparse_" + std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
-                    std::string(interpName(mode)),
-                gpu, cpu.image, camera, lf.box(), flipsOnly(kPixelTolerance + 2.0 / 255.0));
-            std::printf("sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
-                        "max error %.2e, %d over tolerance\n",
-                        std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
-                        std::string(interpName(mode)).c_str(), file.storedViews(), empty,
-                        cpu.uncoveredPixels, gpuUncovered, r.maxError, r.failed);
-            EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
-            EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
-        });
+        forEachLayoutAndMode(
+            file, camera, kAllInterps,
+            [&](GpuLayout layout, Interp mode, const Image& gpu, const Rendering& cpu) {
+                int gpuUncovered = 0;
+                for (const glm::vec4& p : gpu.pixels) gpuUncovered += isUncovered(p);
+                const ImageComparison r = expectAgrees(
+                    "sparse_" + std::string(codecName(codec)) + "_" + layoutName(layout) + "_" +
+                        std::string(interpName(mode)),
+                    gpu, cpu.image, camera, lf.box(), flipsOnly(kPixelTolerance + 2.0 / 255.0));
+                std::printf(
+                    "sparse %-8s %-6s %-4s %4d stored, %d empty, %d uncovered px (gpu %d), "
+                    "max error %.2e, %d over tolerance\n",
+                    std::string(codecName(codec)).c_str(), layoutName(layout).c_str(),
+                    std::string(interpName(mode)).c_str(), file.storedViews(), empty,
+                    cpu.uncoveredPixels, gpuUncovered, r.maxError, r.failed);
+                EXPECT_GT(cpu.uncoveredPixels, camera.width * camera.height / 40);
+                EXPECT_LE(std::abs(gpuUncovered - cpu.uncoveredPixels), kFlippedShare * r.compared);
+            });
     }
 }
 
@@ -460,8 +482,9 @@ TEST_F(GpuVsCpu, DepthCorrectedModesWithoutDepthSayWhatIsMissing) {
         renderer.draw(gpuLf, c, Interp::DBLI, kBackground);
         FAIL() << "no error";
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "DBLI needs the light field's depth, and it has none "
-                               "(pack with --depth full, half or quarter)");
+        EXPECT_STREQ(e.what(),
+                     "DBLI needs the light field's depth, and it has none "
+                     "(pack with --depth full, half or quarter)");
     }
     EXPECT_TRUE(renderer.draw(gpuLf, c, Interp::BLI, kBackground));
 }
@@ -493,12 +516,14 @@ TEST_F(GpuVsCpu, EnvironmentMapBehindAndThroughTheBox) {
             ASSERT_TRUE(renderer.draw(gpuLf, camera, mode, GpuBackground(gpuSky)));
             const Image gpu = target.read();
             const Image cpu = renderReference(decoded, camera, mode, Background(sky)).image;
-            const ImageComparison r = expectAgrees(std::string(name) + "_" + std::string(interpName(mode)),
-                                                   gpu, cpu, camera, lf.box(), modeTolerance(mode));
+            const ImageComparison r =
+                expectAgrees(std::string(name) + "_" + std::string(interpName(mode)), gpu, cpu,
+                             camera, lf.box(), modeTolerance(mode));
             int skyPixels = 0;
             for (const glm::vec4& p : cpu.pixels) skyPixels += p.a == 0.0f;
-            std::printf("%-7s %-5s compared %5d px (%d sky), max error %.2e, %d over tolerance\n", name,
-                        std::string(interpName(mode)).c_str(), r.compared, skyPixels, r.maxError, r.failed);
+            std::printf("%-7s %-5s compared %5d px (%d sky), max error %.2e, %d over tolerance\n",
+                        name, std::string(interpName(mode)).c_str(), r.compared, skyPixels,
+                        r.maxError, r.failed);
             EXPECT_GT(skyPixels, camera.width * camera.height / 10) << name;
         }
     }
@@ -511,7 +536,8 @@ TEST_F(GpuVsCpu, EnvironmentMapBehindAndThroughTheBox) {
     none.failThreshold = kPixelTolerance;
     none.allowNonFinite = true;
     expectAgrees("inside", target.read(),
-                 renderReference(decoded, inside, Interp::BLI, Background(sky)).image, inside, lf.box(), none);
+                 renderReference(decoded, inside, Interp::BLI, Background(sky)).image, inside,
+                 lf.box(), none);
 }
 
 TEST_F(GpuVsCpu, EyeInsideTheBoxDrawsOnlyTheBackground) {

@@ -26,16 +26,18 @@ std::string q(const fs::path& p) {
 double meanAbsoluteDifference(const Image& a, const Image& b) {
     double sum = 0.0;
     for (std::size_t k = 0; k < a.pixels.size(); ++k) {
-        for (int c = 0; c < 3; ++c) sum += std::abs(double(a.pixels[k][c]) - double(b.pixels[k][c]));
+        for (int c = 0; c < 3; ++c)
+            sum += std::abs(double(a.pixels[k][c]) - double(b.pixels[k][c]));
     }
     return sum / double(3 * a.pixels.size());
 }
 
 Image playFirstFrame(const fs::path& file, const fs::path& shot, const std::string& extra = "") {
     const test::CommandResult r = test::runCommand(
-        "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(file) +
-                        " --interp BLI --no-overlay --frames 3 --width 320 --height 240 --screenshot " +
-                        q(shot) + extra);
+        "xvfb-run",
+        "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(file) +
+            " --interp BLI --no-overlay --frames 3 --width 320 --height 240 --screenshot " +
+            q(shot) + extra);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("start view: "), std::string::npos) << r.output;
     return readImage(shot);
@@ -69,7 +71,8 @@ TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
     writeLightFieldFile(dir / "plain.cslf", f);
 
     const test::CommandResult r = test::runCommand(
-        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI -o " + q(dir / "render"));
+        CSLF_RENDER_EXE,
+        q(dir / "camera.cslf") + " --views scene --interp BLI -o " + q(dir / "render"));
     ASSERT_EQ(r.status, 0) << r.output;
     const Image expected = readImage(dir / "render" / "view_000_BLI.png");
     const Image played = playFirstFrame(dir / "camera.cslf", dir / "camera.png");
@@ -84,8 +87,10 @@ TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
     const test::CommandResult none = test::runCommand(
         CSLF_RENDER_EXE, q(dir / "plain.cslf") + " --views scene -o " + q(dir / "x"));
     EXPECT_EQ(none.status, 1);
-    EXPECT_NE(none.output.find("plain.cslf: --views scene: the light field records no scene camera"),
-              std::string::npos) << none.output;
+    EXPECT_NE(
+        none.output.find("plain.cslf: --views scene: the light field records no scene camera"),
+        std::string::npos)
+        << none.output;
 }
 
 // --record-path: the walk, 30 views a second from the first frame, each the camera of its
@@ -96,7 +101,8 @@ TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
     const Camera c = sceneCamera();
     const test::CommandResult r = test::runCommand(
         "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
-                        " --frames 12 --width 320 --height 240 --record-path " + q(dir / "walk.json"));
+                        " --frames 12 --width 320 --height 240 --record-path " +
+                        q(dir / "walk.json"));
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("recorded the walk: "), std::string::npos) << r.output;
     nlohmann::json walk;
@@ -110,11 +116,13 @@ TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
         EXPECT_EQ(v.width, 320);
     }
     const test::CommandResult video = test::runCommand(
-        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "walk.json") + " --width 640 --video " +
-                             q(dir / "walk.mp4"));
+        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "walk.json") +
+                             " --width 640 --video " + q(dir / "walk.mp4"));
     ASSERT_EQ(video.status, 0) << video.output;
-    EXPECT_NE(video.output.find(": " + std::to_string(views.size()) + " frames of 640x480 at 30 fps"),
-              std::string::npos) << video.output;
+    EXPECT_NE(
+        video.output.find(": " + std::to_string(views.size()) + " frames of 640x480 at 30 fps"),
+        std::string::npos)
+        << video.output;
 }
 
 // The player's stereo draws both eyes into the window as cslf-render composes them: side by
@@ -127,10 +135,11 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
         Camera eye = c;
         if (layout == "sbs") eye.width = 160;
         saveCameras(dir / "eye.json", {eye});
-        const std::string stereo = " --stereo " + layout + " --interocular 0.3 --convergence-distance 3";
+        const std::string stereo =
+            " --stereo " + layout + " --interocular 0.3 --convergence-distance 3";
         const test::CommandResult r = test::runCommand(
-            CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "eye.json") + " --interp BLI" + stereo +
-                                 " -o " + q(dir / layout));
+            CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "eye.json") +
+                                 " --interp BLI" + stereo + " -o " + q(dir / layout));
         ASSERT_EQ(r.status, 0) << r.output;
         const Image expected = readImage(dir / layout / "view_000_BLI.png");
         const Image played = playFirstFrame(dir / "camera.cslf", dir / (layout + ".png"), stereo);
@@ -138,7 +147,8 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
         const double same = meanAbsoluteDifference(played, expected);
         const Image mono = playFirstFrame(dir / "camera.cslf", dir / (layout + "_mono.png"));
         const double other = meanAbsoluteDifference(mono, expected);  // stereo is not mono
-        std::printf("%s: the window against cslf-render %.5f, the mono window %.5f\n", layout.c_str(), same, other);
+        std::printf("%s: the window against cslf-render %.5f, the mono window %.5f\n",
+                    layout.c_str(), same, other);
         EXPECT_LT(same, 0.002) << layout;
         EXPECT_GT(other, 4.0 * same + 0.004) << layout;
     }
@@ -151,22 +161,26 @@ TEST(Player, DepthOfFieldConvergesToCslfRendersKSampleImage) {
     writeCameraFile(dir, 32);
     const std::string lens = " --aperture 0.2 --focus-distance 1.5";
     const test::CommandResult r = test::runCommand(
-        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --lens-samples 8" + lens + " -o " +
-                             q(dir / "render"));
+        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --lens-samples 8" +
+                             lens + " -o " + q(dir / "render"));
     ASSERT_EQ(r.status, 0) << r.output;
     const Image expected = readImage(dir / "render" / "view_000_BLI.png");
-    const Image afterThree = playFirstFrame(dir / "camera.cslf", dir / "dof3.png", lens);  // 3 frames
+    const Image afterThree =
+        playFirstFrame(dir / "camera.cslf", dir / "dof3.png", lens);  // 3 frames
     // --frames 8: frames 0..7, lens points 0..7
     const test::CommandResult eight = test::runCommand(
-        "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
-                        " --interp BLI --no-overlay --frames 8 --width 320 --height 240 --screenshot " +
-                        q(dir / "dof8.png") + lens);
+        "xvfb-run",
+        "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
+            " --interp BLI --no-overlay --frames 8 --width 320 --height 240 --screenshot " +
+            q(dir / "dof8.png") + lens);
     ASSERT_EQ(eight.status, 0) << eight.output;
     const double same = meanAbsoluteDifference(readImage(dir / "dof8.png"), expected);
     const double three = meanAbsoluteDifference(afterThree, expected);
-    const double pinhole = meanAbsoluteDifference(playFirstFrame(dir / "camera.cslf", dir / "pin.png"), expected);
-    std::printf("against 8 lens samples: the window after 8 frames %.5f, after 3 %.5f, the pinhole %.5f\n", same,
-                three, pinhole);
+    const double pinhole =
+        meanAbsoluteDifference(playFirstFrame(dir / "camera.cslf", dir / "pin.png"), expected);
+    std::printf(
+        "against 8 lens samples: the window after 8 frames %.5f, after 3 %.5f, the pinhole %.5f\n",
+        same, three, pinhole);
     EXPECT_LT(same, 0.002);
     EXPECT_GT(three, 2.0 * same);
     EXPECT_GT(pinhole, 4.0 * same);

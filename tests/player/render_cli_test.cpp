@@ -22,7 +22,9 @@ std::string q(const fs::path& p) {  // built by append: GCC 12 warns falsely on 
     return s;
 }
 
-test::CommandResult render(const std::string& args) { return test::runCommand(CSLF_RENDER_EXE, args); }
+test::CommandResult render(const std::string& args) {
+    return test::runCommand(CSLF_RENDER_EXE, args);
+}
 
 Camera viewCamera() {
     Camera c;
@@ -57,7 +59,8 @@ TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
     const std::string scene = " --analytic glossy --angular 5 --spatial 16 --interp BLI,DBLI";
     for (const char* backend : {"gpu", "cpu"}) {
         const std::string b = std::string(" --backend ") + backend;
-        test::CommandResult r = render("--views " + q(dir / "eyes.json") + scene + b + " -o " + q(dir / "mono"));
+        test::CommandResult r =
+            render("--views " + q(dir / "eyes.json") + scene + b + " -o " + q(dir / "mono"));
         ASSERT_EQ(r.status, 0) << r.output;
         for (const char* mode : {"BLI", "DBLI"}) {
             const Image l = readImage(dir / "mono" / ("view_000_" + std::string(mode) + ".exr"));
@@ -74,7 +77,9 @@ TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
                     ASSERT_EQ(frame.width, 128) << what;
                     EXPECT_EQ(maxDifference(frame, 0, 0, l), 0.0) << what;
                     EXPECT_EQ(maxDifference(frame, 64, 0, rr), 0.0) << what;
-                    EXPECT_NE(r.output.find("128x48 sbs " + std::string(backend)), std::string::npos) << r.output;
+                    EXPECT_NE(r.output.find("128x48 sbs " + std::string(backend)),
+                              std::string::npos)
+                        << r.output;
                 } else if (std::string(layout) == "ou") {
                     ASSERT_EQ(frame.height, 96) << what;
                     EXPECT_EQ(maxDifference(frame, 0, 0, l), 0.0) << what;
@@ -90,9 +95,11 @@ TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
             }
         }
     }
-    const test::CommandResult bad = render("--views " + q(dir / "view.json") + scene + " --stereo sbs --truth analytic -o " + q(dir / "x"));
+    const test::CommandResult bad = render("--views " + q(dir / "view.json") + scene +
+                                           " --stereo sbs --truth analytic -o " + q(dir / "x"));
     EXPECT_EQ(bad.status, 1);
-    EXPECT_NE(bad.output.find("--truth compares mono views: leave out --stereo"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("--truth compares mono views: leave out --stereo"), std::string::npos)
+        << bad.output;
 }
 
 double meanDifference(const Image& a, const Image& b) {
@@ -111,15 +118,17 @@ TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
     c.height = 96;
     saveCameras(dir / "view.json", {c});
     const double toObject = glm::length(c.target - c.eye);  // the glossy scene's sphere
-    const std::string base = "--views " + q(dir / "view.json") + " --analytic glossy --angular 6 --spatial 32 --interp BLI";
+    const std::string base = "--views " + q(dir / "view.json") +
+                             " --analytic glossy --angular 6 --spatial 32 --interp BLI";
     ASSERT_EQ(render(base + " -o " + q(dir / "pinhole")).status, 0);
     test::CommandResult r = render(base + " --aperture 0 --focus-distance 2 -o " + q(dir / "zero"));
     ASSERT_EQ(r.status, 0) << r.output;
     const Image pinhole = readImage(dir / "pinhole" / "view_000_BLI.exr");
     EXPECT_EQ(maxDifference(readImage(dir / "zero" / "view_000_BLI.exr"), 0, 0, pinhole), 0.0);
     const auto focused = [&](double distance, const std::string& name) {
-        const test::CommandResult f = render(base + " --aperture 0.15 --lens-samples 24 --focus-distance " +
-                                             std::to_string(distance) + " -o " + q(dir / name));
+        const test::CommandResult f =
+            render(base + " --aperture 0.15 --lens-samples 24 --focus-distance " +
+                   std::to_string(distance) + " -o " + q(dir / name));
         EXPECT_EQ(f.status, 0) << f.output;
         return readImage(dir / name / "view_000_BLI.exr");
     };
@@ -127,31 +136,39 @@ TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
     // The object on the focus plane keeps the pinhole's detail: it differs from the pinhole
     // image far less than the same view focused in front of it, which blurs everything.
     const double dObject = meanDifference(onObject, pinhole), dNear = meanDifference(near, pinhole);
-    std::printf("mean difference from the pinhole: focused on the object %.5f, focused at 0.3 x %.5f\n",
-                dObject, dNear);
+    std::printf(
+        "mean difference from the pinhole: focused on the object %.5f, focused at 0.3 x %.5f\n",
+        dObject, dNear);
     EXPECT_LT(dObject, 0.25 * dNear);
     r = render(base + " --fstop 2.8 -o " + q(dir / "x"));
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.output.find("depth of field needs --focus-distance"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("depth of field needs --focus-distance"), std::string::npos)
+        << r.output;
 }
 
 // What ffprobe says of a video's first stream: "codec width height frames".
 std::string probe(const fs::path& video) {
-    return test::runCommand("ffprobe", "-v error -count_frames -select_streams v:0 -show_entries "
-                                       "stream=codec_name,width,height,nb_read_frames -of csv=p=0 " + q(video))
+    return test::runCommand("ffprobe",
+                            "-v error -count_frames -select_streams v:0 -show_entries "
+                            "stream=codec_name,width,height,nb_read_frames -of csv=p=0 " +
+                                q(video))
         .output;
 }
 
 TEST(RenderCli, OrbitVideosReadBackWithTheirFrameCountAndSize) {
     const fs::path dir = test::scratchDir();
     const std::string scene = " --analytic matte --angular 4 --spatial 16";
-    test::CommandResult r = render(scene + " --orbit 12 --width 96 --height 64 --video " + q(dir / "orbit.mp4"));
+    test::CommandResult r =
+        render(scene + " --orbit 12 --width 96 --height 64 --video " + q(dir / "orbit.mp4"));
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("wrote " + (dir / "orbit.mp4").string() + ": 12 frames of 96x64 at 30 fps, H.264, BLI"),
-              std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("wrote " + (dir / "orbit.mp4").string() +
+                            ": 12 frames of 96x64 at 30 fps, H.264, BLI"),
+              std::string::npos)
+        << r.output;
     EXPECT_EQ(probe(dir / "orbit.mp4"), "h264,96,64,12\n");
     // stereo, two modes (a file each), an odd size (padded to even for H.264's 4:2:0)
-    r = render(scene + " --orbit 5 --width 47 --height 31 --stereo sbs --interp BLI,NNI --fps 24 --video " +
+    r = render(scene +
+               " --orbit 5 --width 47 --height 31 --stereo sbs --interp BLI,NNI --fps 24 --video " +
                q(dir / "pair.mp4"));
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(probe(dir / "pair_BLI.mp4"), "h264,94,32,5\n");
@@ -159,7 +176,8 @@ TEST(RenderCli, OrbitVideosReadBackWithTheirFrameCountAndSize) {
     // a folder that does not exist: an error naming the file, nothing left behind
     r = render(scene + " --orbit 3 --width 32 --height 32 --video " + q(dir / "missing" / "o.mp4"));
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_NE(r.output.find((dir / "missing" / "o.mp4").string() + ": ffmpeg"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find((dir / "missing" / "o.mp4").string() + ": ffmpeg"), std::string::npos)
+        << r.output;
     std::size_t left = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++left;
     EXPECT_EQ(left, 3u);  // orbit.mp4, pair_BLI.mp4, pair_NNI.mp4: no temporaries

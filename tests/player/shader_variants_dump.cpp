@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     write("display_transform.frag", cslf::displayFragmentSource());
     write("background_display.frag", cslf::backgroundFragmentSource(true));
     for (const cslf::LightFieldVariant& v : cslf::allLightFieldVariants()) {
-        write("light_field_" + std::to_string(written) + ".frag", cslf::lightFieldFragmentSource(v));
+        write("light_field_" + std::to_string(written) + ".frag",
+              cslf::lightFieldFragmentSource(v));
     }
     std::printf("%d shaders in %s\n", written, dir.c_str());
     return 0;

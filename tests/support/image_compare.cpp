@@ -40,7 +40,8 @@ ImageComparison compareImages(const Image& expected, const Image& actual, const 
         for (int x = 0; x < actual.width; ++x) {
             if (ignore && ignore(x, y)) continue;
             const glm::vec4 a = actual.at(x, y);
-            if (!(std::isfinite(a.r) && std::isfinite(a.g) && std::isfinite(a.b) && std::isfinite(a.a))) {
+            if (!(std::isfinite(a.r) && std::isfinite(a.g) && std::isfinite(a.b) &&
+                  std::isfinite(a.a))) {
                 ++r.nonFinite;
                 continue;
             }
@@ -68,10 +69,15 @@ namespace {
 std::string artifactName(const std::string& name) {
     std::string s = name;
     if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
-        s = std::string(info->test_suite_name()).append(".").append(info->name()).append("_").append(name);
+        s = std::string(info->test_suite_name())
+                .append(".")
+                .append(info->name())
+                .append("_")
+                .append(name);
     }
     for (char& c : s) {
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_')) c = '_';
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_'))
+            c = '_';
     }
     return s;
 }
@@ -81,7 +87,8 @@ Image differenceImage(const Image& expected, const Image& actual, double maxErro
     Image diff(actual.width, actual.height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     for (std::size_t k = 0; k < diff.pixels.size(); ++k) {
         const glm::vec4 d = glm::abs(actual.pixels[k] - expected.pixels[k]) * scale;
-        for (int c = 0; c < 3; ++c) diff.pixels[k][c] = std::isnan(d[c]) ? 1.0f : std::min(d[c], 1.0f);
+        for (int c = 0; c < 3; ++c)
+            diff.pixels[k][c] = std::isnan(d[c]) ? 1.0f : std::min(d[c], 1.0f);
     }
     return diff;
 }
@@ -100,9 +107,9 @@ Image differenceImage(const Image& expected, const Image& actual, double maxErro
     writeExr(e, expected);
     writeExr(a, actual);
     writeDisplayPng(d, differenceImage(expected, actual, r.maxError));
-    return ::testing::AssertionFailure() << name << ": images differ: " << r.summary(t) << "\n  "
-                                         << e.string() << "\n  " << a.string() << "\n  "
-                                         << d.string();
+    return ::testing::AssertionFailure()
+           << name << ": images differ: " << r.summary(t) << "\n  " << e.string() << "\n  "
+           << a.string() << "\n  " << d.string();
 }
 
 }  // namespace cslf::test

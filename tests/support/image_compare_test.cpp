@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 Image ramp() {
     Image img(8, 4);
     for (int y = 0; y < img.height; ++y) {
-        for (int x = 0; x < img.width; ++x) img.at(x, y) = glm::vec4(x / 8.0f, y / 4.0f, 0.5f, 1.0f);
+        for (int x = 0; x < img.width; ++x)
+            img.at(x, y) = glm::vec4(x / 8.0f, y / 4.0f, 0.5f, 1.0f);
     }
     return img;
 }
@@ -49,7 +50,8 @@ TEST(ImageCompare, CountsPixelsOverEachThresholdAndLeavesOutIgnoredOnes) {
 }
 
 TEST(ImageCompare, MatchingImagesPassAndWriteNothing) {
-    const fs::path dir = fs::temp_directory_path() / ("cslf_image_compare_pass_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("cslf_image_compare_pass_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     ::setenv("CSLF_TEST_ARTIFACTS", dir.c_str(), 1);
     Image actual = ramp();
@@ -63,7 +65,8 @@ TEST(ImageCompare, MatchingImagesPassAndWriteNothing) {
 }
 
 TEST(ImageCompare, AFailureWritesExpectedActualAndDifferenceAndNamesThem) {
-    const fs::path dir = fs::temp_directory_path() / ("cslf_image_compare_fail_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("cslf_image_compare_fail_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     ::setenv("CSLF_TEST_ARTIFACTS", dir.c_str(), 1);
     Image actual = ramp();
@@ -74,7 +77,9 @@ TEST(ImageCompare, AFailureWritesExpectedActualAndDifferenceAndNamesThem) {
     const ::testing::AssertionResult match = imagesMatch("ramp 5,1", ramp(), actual, t, {}, &r);
     ASSERT_FALSE(match);
     EXPECT_EQ(r.failed, 1);
-    const std::string base = (dir / "ImageCompare.AFailureWritesExpectedActualAndDifferenceAndNamesThem_ramp_5_1").string();
+    const std::string base =
+        (dir / "ImageCompare.AFailureWritesExpectedActualAndDifferenceAndNamesThem_ramp_5_1")
+            .string();
     const std::string message = match.message();
     for (const std::string suffix : {"_expected.exr", "_actual.exr", "_diff.png"}) {
         EXPECT_TRUE(fs::exists(base + suffix)) << base + suffix;

@@ -30,9 +30,9 @@ std::uint32_t crc32(std::span<const std::byte> data, std::uint32_t crc = 0);
 // codes, alpha linear) into 8 bytes. Pixels with alpha < 128 become transparent black (the
 // block then uses BC1's 3-colour mode); the others are opaque.
 enum class Bc1Encoder {
-    Squish,       // libsquish, cluster fit, colour weighted by alpha (the default)
-    SquishIter,   // libsquish iterative cluster fit: slowest
-    Stb,          // stb_dxt high quality for opaque blocks; squish for blocks with transparency
+    Squish,      // libsquish, cluster fit, colour weighted by alpha (the default)
+    SquishIter,  // libsquish iterative cluster fit: slowest
+    Stb,         // stb_dxt high quality for opaque blocks; squish for blocks with transparency
 };
 std::string_view bc1EncoderName(Bc1Encoder e);
 void encodeBc1Block(const std::uint8_t* rgba64, std::uint8_t* block8, Bc1Encoder encoder);

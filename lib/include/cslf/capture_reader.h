@@ -56,15 +56,13 @@ struct Capture {
     std::optional<ColourSettings> colour;
     std::filesystem::path ocioConfig;
     std::optional<ColourOrigin> colourOrigin;  // the config's hash, name, Blender build
-    std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
-                                     // a pair not captured has an empty file name
+    std::vector<CaptureView> views;            // by global view index g (sample_grid.h); a view of
+                                               // a pair not captured has an empty file name
     // How to repair a damaged or missing view: the capture command with --verify, from the
     // manifest's "command" when it has one (captureRepairCommand). Ends every view error.
     std::string repair;
 
-    bool captured(int g) const {
-        return pairCaptured[std::size_t(pairOfGlobalIndex(g, res))];
-    }
+    bool captured(int g) const { return pairCaptured[std::size_t(pairOfGlobalIndex(g, res))]; }
 };
 
 // Pixel values the capture reader does not pass on as they are. Negative RGBA and alpha
@@ -107,8 +105,8 @@ LightField readCapture(const std::filesystem::path& dir, const CaptureReadOption
 
 // Writes one view EXR: channels R, G, B, A (and Z when depth is not empty), `half` or float
 // pixels, zip compression; atomically.
-void writeCaptureView(const std::filesystem::path& file, int width,
-                      std::span<const glm::vec4> rgba, std::span<const float> depth, bool half);
+void writeCaptureView(const std::filesystem::path& file, int width, std::span<const glm::vec4> rgba,
+                      std::span<const float> depth, bool half);
 
 // Writes a complete capture directory: views/NAME.exr for every view that is not Missing and
 // manifest.json (with "complete": true, and "captured_pairs" when some pairs are Missing; a

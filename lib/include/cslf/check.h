@@ -44,19 +44,19 @@ template <class A, class B>
 
 }  // namespace cslf::check_detail
 
-#define CSLF_CHECK(cond)                                                  \
-    do {                                                                  \
+#define CSLF_CHECK(cond)                                                    \
+    do {                                                                    \
         if (!(cond)) ::cslf::check_detail::fail(__FILE__, __LINE__, #cond); \
     } while (false)
 
-#define CSLF_CHECK_OP_(a, b, op)                                                           \
-    do {                                                                                   \
-        const auto& cslf_check_a_ = (a);                                                   \
-        const auto& cslf_check_b_ = (b);                                                   \
-        if (!(cslf_check_a_ op cslf_check_b_)) {                                           \
-            ::cslf::check_detail::failCompare(__FILE__, __LINE__, #a " " #op " " #b, #a,   \
-                                              cslf_check_a_, #b, cslf_check_b_);           \
-        }                                                                                  \
+#define CSLF_CHECK_OP_(a, b, op)                                                         \
+    do {                                                                                 \
+        const auto& cslf_check_a_ = (a);                                                 \
+        const auto& cslf_check_b_ = (b);                                                 \
+        if (!(cslf_check_a_ op cslf_check_b_)) {                                         \
+            ::cslf::check_detail::failCompare(__FILE__, __LINE__, #a " " #op " " #b, #a, \
+                                              cslf_check_a_, #b, cslf_check_b_);         \
+        }                                                                                \
     } while (false)
 
 #define CSLF_CHECK_EQ(a, b) CSLF_CHECK_OP_(a, b, ==)

@@ -18,11 +18,12 @@ inline void addColourFlags(CLI::App& app, ColourFlags& f) {
     app.add_option_function<std::string>(
         "--look", [&f](const std::string& v) { f.look = v; },
         "the view transform's look, e.g. 'AgX - Punchy', or None; default: the file's");
-    app.add_option_function<float>("--exposure", [&f](float v) { f.exposure = v; },
-                                   "exposure in stops before the view transform")
+    app.add_option_function<float>(
+           "--exposure", [&f](float v) { f.exposure = v; },
+           "exposure in stops before the view transform")
         ->check(CLI::Range(-32.0f, 32.0f));
-    app.add_option_function<float>("--gamma", [&f](float v) { f.gamma = v; },
-                                   "display gamma after it (Blender's Gamma)")
+    app.add_option_function<float>(
+           "--gamma", [&f](float v) { f.gamma = v; }, "display gamma after it (Blender's Gamma)")
         ->check(CLI::Range(0.01f, 100.0f));
     app.add_option_function<std::string>(
         "--display", [&f](const std::string& v) { f.display = v; },

@@ -19,8 +19,8 @@ glm::dvec2 equirectUv(const glm::dvec3& direction);
 glm::dvec3 equirectDirection(const glm::dvec2& uv);
 
 struct EnvironmentMap {
-    int width = 0;   // 0: no map
-    int height = 0;  // width / 2
+    int width = 0;                  // 0: no map
+    int height = 0;                 // width / 2
     std::vector<glm::vec3> texels;  // linear RGB, row-major, row 0 at v smallest
 
     bool empty() const { return width == 0; }

@@ -13,6 +13,7 @@ namespace cslf {
 
 // None where the file has no depth, the ray misses the box or the eye is inside it, or the
 // view sees nothing there. (x, y): the pixel, row 0 on top, as Camera::rayDirection takes it.
-std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& camera, double x, double y);
+std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& camera, double x,
+                                      double y);
 
 }  // namespace cslf

@@ -17,8 +17,16 @@ namespace cslf {
 // edge-aware BLI (lib/include/cslf/edge_aware.h): one surface's views per pixel at occlusion
 // edges, no alignment where the aligned views disagree.
 enum class Interp {
-    NNI = kNNI, LI = kLI, BLI = kBLI, BCI = kBCI, CBSI = kCBSI,
-    DNNI = kDNNI, DLI = kDLI, DBLI = kDBLI, DBCI = kDBCI, DCBSI = kDCBSI,
+    NNI = kNNI,
+    LI = kLI,
+    BLI = kBLI,
+    BCI = kBCI,
+    CBSI = kCBSI,
+    DNNI = kDNNI,
+    DLI = kDLI,
+    DBLI = kDBLI,
+    DBCI = kDBCI,
+    DCBSI = kDCBSI,
     EBLI = kEBLI
 };
 inline constexpr std::array<Interp, 5> kAllInterps = {Interp::NNI, Interp::LI, Interp::BLI,
@@ -26,8 +34,8 @@ inline constexpr std::array<Interp, 5> kAllInterps = {Interp::NNI, Interp::LI, I
 inline constexpr std::array<Interp, 5> kDepthCorrectedInterps = {
     Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI};
 inline constexpr std::array<Interp, kInterpCount> kEveryInterp = {
-    Interp::NNI,  Interp::LI,  Interp::BLI,  Interp::BCI,  Interp::CBSI,
-    Interp::DNNI, Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI, Interp::EBLI};
+    Interp::NNI, Interp::LI,   Interp::BLI,  Interp::BCI,   Interp::CBSI, Interp::DNNI,
+    Interp::DLI, Interp::DBLI, Interp::DBCI, Interp::DCBSI, Interp::EBLI};
 
 // DNNI .. DCBSI (not EBLI).
 constexpr bool isDepthCorrected(Interp mode) {
@@ -38,7 +46,7 @@ constexpr bool isEdgeAware(Interp mode) { return mode == Interp::EBLI; }
 constexpr bool needsDepth(Interp mode) { return isDepthCorrected(mode) || isEdgeAware(mode); }
 // The paper's mode whose kernels a mode uses: itself, or the mode it depth-corrects (EBLI: BLI).
 constexpr Interp paperMode(Interp mode) {
-    return isEdgeAware(mode)       ? Interp::BLI
+    return isEdgeAware(mode)        ? Interp::BLI
            : isDepthCorrected(mode) ? static_cast<Interp>(static_cast<int>(mode) - 5)
                                     : mode;
 }

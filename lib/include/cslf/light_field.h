@@ -1,6 +1,6 @@
 // An in-memory cube surface light field: for each ordered face pair (m, n), face m's
-// Nu x Nv grid of views (N x N on uniform grids), each W x W premultiplied scene-linear RGBA pixels (docs/conventions.md), and
-// optionally each view's depth map.
+// Nu x Nv grid of views (N x N on uniform grids), each W x W premultiplied scene-linear RGBA pixels
+// (docs/conventions.md), and optionally each view's depth map.
 #pragma once
 
 #include <array>
@@ -71,14 +71,17 @@ public:
 private:
     std::size_t texelIndex(int pair, int i, int j, int x, int y) const {
         const std::size_t w = static_cast<std::size_t>(res_.spatial);
-        return (viewIndex(pair, i, j) * w + static_cast<std::size_t>(y)) * w + static_cast<std::size_t>(x);
+        return (viewIndex(pair, i, j) * w + static_cast<std::size_t>(y)) * w +
+               static_cast<std::size_t>(x);
     }
 
     std::size_t viewIndex(int pair, int i, int j) const {  // the global view index g
         return static_cast<std::size_t>(pairBase_[std::size_t(pair)] +
                                         j * res_.samples(facePairOf(pair).m).x + i);
     }
-    std::size_t viewIndex(const ViewId& v) const { return viewIndex(facePairIndex(v.m, v.n), v.i, v.j); }
+    std::size_t viewIndex(const ViewId& v) const {
+        return viewIndex(facePairIndex(v.m, v.n), v.i, v.j);
+    }
 
     Box box_;
     Resolution res_;

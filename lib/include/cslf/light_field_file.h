@@ -73,8 +73,8 @@ std::uint64_t layerByteSize(Codec codec, std::uint64_t size);
 
 // Bytes of the file of a light field with every view stored (and the same environment map):
 // what empty and missing views save against.
-std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth = 0,
-                            DepthCodec depthCodec = DepthCodec::Half);
+std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution,
+                            int environmentWidth = 0, DepthCodec depthCodec = DepthCodec::Half);
 
 struct TileLocation {
     int layer = 0;
@@ -204,6 +204,5 @@ void setEnvironment(LightFieldFile& file, const EnvironmentMap& map);
 
 // Decodes one view (W*W pixels) into out; zeros for an empty or missing view.
 void decodeView(const LightFieldFile& file, int g, std::span<glm::vec4> out);
-
 
 }  // namespace cslf

@@ -62,7 +62,8 @@ struct ImageErrors {
 };
 // All of the above. `render` and `truth` are both composited over the same background (their
 // alpha kept: the coverage); `truthDepth` is the truth's Z channel (width x height).
-ImageErrors measureErrors(const Image& render, const Image& truth, const std::vector<float>& truthDepth);
+ImageErrors measureErrors(const Image& render, const Image& truth,
+                          const std::vector<float>& truthDepth);
 
 // The error picture: truth | render | gain * |render - truth| side by side (3 width x height),
 // all three on sRGB-encoded values (the difference per channel, clamped to 1), stored as the

@@ -19,10 +19,10 @@ inline constexpr float kUncoveredAlpha = -1.0f;
 constexpr bool isUncovered(const glm::vec4& pixel) { return pixel.a < -0.5f; }
 
 struct Rendering {
-    Image image;             // rgb composited over the background; alpha = coverage, or -1
-                             // where the ray is uncovered (docs/conventions.md)
-    bool eyeInside = false;  // the eye is inside the box: image is all background
-    int uncoveredPixels = 0; // rays whose nearest angular sample's view is Missing
+    Image image;              // rgb composited over the background; alpha = coverage, or -1
+                              // where the ray is uncovered (docs/conventions.md)
+    bool eyeInside = false;   // the eye is inside the box: image is all background
+    int uncoveredPixels = 0;  // rays whose nearest angular sample's view is Missing
 };
 
 // Every pixel over the world's radiance along its ray (a colour or the environment map).

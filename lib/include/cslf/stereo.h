@@ -14,7 +14,8 @@ namespace cslf {
 
 // Blender's convergence modes (CameraStereoData.convergence_mode).
 enum class StereoConvergence {
-    OffAxis,   // parallel eyes, frustums shifted to meet on the convergence plane (Blender's default)
+    OffAxis,   // parallel eyes, frustums shifted to meet on the convergence plane (Blender's
+               // default)
     Parallel,  // parallel eyes, no convergence
     ToeIn,     // eyes turned to look at the point at the convergence distance
 };
@@ -33,7 +34,8 @@ struct StereoSettings {
 };
 
 std::optional<StereoLayout> parseStereoLayout(std::string_view name);  // sbs, ou, anaglyph
-std::optional<StereoConvergence> parseStereoConvergence(std::string_view name);  // offaxis, parallel, toe-in
+std::optional<StereoConvergence> parseStereoConvergence(
+    std::string_view name);  // offaxis, parallel, toe-in
 std::string_view stereoLayoutName(StereoLayout layout);
 
 // The left and right eyes of `centre`: each moved by half the interocular distance along the
