@@ -6,35 +6,21 @@
 #include "cslf/error.h"
 #include "cslf/light_field.h"
 #include "cslf/shader_interface.h"
+#include "light_field_reads.h"
 
 namespace cslf {
 namespace glsl {
 namespace {
 
-// The host of shaders/shared/depth_correction.glsl on the CPU: what the shader reads from its
-// uniforms and textures, read from the light field, under the shader's names.
-class DepthCorrectedSampler : BoxMath, Interpolation {
+class DepthCorrectedSampler : LightFieldReads {
 public:
-    DepthCorrectedSampler(const LightField& lf, Interp mode)
-        : lf_(lf), spatial_(cslf::spatialKernel(mode)), kKernels(int(paperMode(mode))),
-          uDepthTolerance(depthTolerance(lf.box(), lf.depthResolution())) {}
+    DepthCorrectedSampler(const LightField& lf, Interp mode) : LightFieldReads(lf, mode) {}
 
     glm::vec4 operator()(const cslf::RayCoords& c) {
-        return glm::vec4(depthCorrectedSample({true, c.m, c.uv, c.n, c.st}, lf_.box().halfExtents));
+        return glm::vec4(depthCorrectedSample({true, c.m, c.uv, c.n, c.st}, uHalfExtents));
     }
 
 private:
-    ivec2 faceSamples(int m) const { return lf_.samples(m); }
-    real depthAt(int pair, int i, int j, vec2 st) const { return lf_.depthAt(pair, i, j, st); }
-    vec4 sampleView(int pair, int i, int j, vec2 st) const {
-        return lf_.sampleView(pair, i, j, st, spatial_);
-    }
-
-    const LightField& lf_;
-    const Kernel1D spatial_;
-    const int kKernels;
-    const real uDepthTolerance;
-
 #include "shared/depth_correction.glsl"
 };
 

@@ -4,36 +4,21 @@
 #include "cslf/error.h"
 #include "cslf/light_field.h"
 #include "cslf/shader_interface.h"
+#include "light_field_reads.h"
 
 namespace cslf {
 namespace glsl {
 namespace {
 
-// The host of shaders/shared/edge_aware.glsl (over depth_correction.glsl) on the CPU: what the
-// shader reads from its uniforms and textures, read from the light field, under the shader's
-// names. EBLI filters like BLI.
-class EdgeAwareSampler : BoxMath, Interpolation {
+class EdgeAwareSampler : LightFieldReads {
 public:
-    explicit EdgeAwareSampler(const LightField& lf)
-        : lf_(lf), kKernels(kBLI), uHalfExtents(lf.box().halfExtents),
-          uDepthTolerance(depthTolerance(lf.box(), lf.depthResolution())) {}
+    explicit EdgeAwareSampler(const LightField& lf) : LightFieldReads(lf, Interp::EBLI) {}
 
     glm::vec4 operator()(const cslf::RayCoords& c) {
         return glm::vec4(edgeAwareSample({true, c.m, c.uv, c.n, c.st}, uHalfExtents));
     }
 
 private:
-    ivec2 faceSamples(int m) const { return lf_.samples(m); }
-    real depthAt(int pair, int i, int j, vec2 st) const { return lf_.depthAt(pair, i, j, st); }
-    vec4 sampleView(int pair, int i, int j, vec2 st) const {
-        return lf_.sampleView(pair, i, j, st, Kernel1D::Linear);
-    }
-
-    const LightField& lf_;
-    const int kKernels;
-    const vec3 uHalfExtents;
-    const real uDepthTolerance;
-
 #include "shared/depth_correction.glsl"
 #include "shared/edge_aware.glsl"
 };
