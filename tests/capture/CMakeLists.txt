@@ -114,7 +114,7 @@ if(CSLF_CAPTURE_PYTHON)
       set_tests_properties(capture.${engine}.${_name} PROPERTIES
                            LABELS "blender;blender-${engine}" TIMEOUT 480 SKIP_RETURN_CODE 77
                            ENVIRONMENT "${_env};CSLF_PACK=$<TARGET_FILE:cslf-pack>;\
-CSLF_RENDER=$<TARGET_FILE:cslf-render>")
+CSLF_RENDER=$<TARGET_FILE:cslf-render>;CSLF_BPY_HOME=${_bpy_home}")
     endforeach()
   endforeach()
 endif()

@@ -136,10 +136,10 @@ class Builds(unittest.TestCase):
         p = run([pack, out, "-o", packed])
         self.assertIn("sha256 %s of Blender %s" % (cm["ocio_config_sha256"], cm["blender_build"]),
                       p.stdout)
-        # an official build's config is found under its bpy home (.../bpy-X.Y/bin/blender)
-        home = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(BLENDER))))
+        # an official build's config is found under the bpy home the tests run with (ctest
+        # gives it; BLENDER is a wrapper outside it)
         r = run([render, packed, "--orbit", "1", "--size", "16", "--interp", "BLI", "-o",
-                 os.path.join(self.tmp, "graded_frames")], env={"CSLF_BPY_HOME": home})
+                 os.path.join(self.tmp, "graded_frames")])
         self.assertIn("view transform: %s, look %s, exposure +0.75 EV, gamma 1.25, display sRGB (%s"
                       % (view, look, config), r.stdout)
         self.assertNotIn("warning", r.stderr)
