@@ -17,7 +17,7 @@ add_executable(cslf_core_tests
   environment_map_test.cpp
   sample_grid_test.cpp
 )
-target_link_libraries(cslf_core_tests PRIVATE cslf::cslf GTest::gtest_main cslf_warnings)
+target_link_libraries(cslf_core_tests PRIVATE cslf::cslf cslf_test_support GTest::gtest_main cslf_warnings)
 target_compile_definitions(cslf_core_tests PRIVATE
                            CSLF_CORE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 gtest_discover_tests(cslf_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -10,16 +10,12 @@
 #include "cslf/colour_choice.h"
 #include "cslf/colour_origin.h"
 #include "cslf/ocio_config.h"
+#include "blender_configs.h"
 
 namespace cslf {
 namespace {
 
-std::filesystem::path officialConfig(const std::string& version) {
-    for (const auto& p : blenderConfigCandidates({})) {
-        if (p.string().find("/bpy/" + version + "/") != std::string::npos) return p;
-    }
-    return {};
-}
+using test::officialConfig;
 
 LightFieldFile agxFile(const std::string& sha) {
     LightFieldFile f;

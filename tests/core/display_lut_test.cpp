@@ -16,25 +16,19 @@
 #include "cslf/display_lut.h"
 #include "cslf/display_transform.h"
 #include "cslf/ocio_config.h"
+#include "blender_configs.h"
 
 namespace cslf {
 namespace {
+
+using test::kDebianConfig;
+using test::officialConfig;
 
 // The table's tolerance against the exact transform, in codes of an 8-bit display (255 per
 // unit): the largest error anywhere (at kinks of the transform between lattice points: a
 // channel clipped to 0 or 1 by the display's gamut), the 99.9th percentile and the mean.
 constexpr double kMaxCodes = 10.0;
 constexpr double kMeanCodes = 0.25;
-
-const std::filesystem::path kDebianConfig =
-    "/usr/share/blender/datafiles/colormanagement/config.ocio";
-
-std::filesystem::path officialConfig(const std::string& version) {
-    for (const auto& p : blenderConfigCandidates({})) {
-        if (p.string().find("/bpy/" + version + "/") != std::string::npos) return p;
-    }
-    return {};
-}
 
 // Scene-linear colours a render holds: greys, primaries and secondaries at every brightness,
 // and random colours spread evenly in stops from 2^-12 to 16 times white.

@@ -15,20 +15,13 @@
 #include "cslf/error.h"
 #include "cslf/image.h"
 #include "cslf/ocio_config.h"
+#include "blender_configs.h"
 
 namespace cslf {
 namespace {
 
-const std::filesystem::path kDebianConfig =
-    "/usr/share/blender/datafiles/colormanagement/config.ocio";
-
-// The candidate config of Blender X.Y (the bpy module's), or empty.
-std::filesystem::path officialConfig(const std::string& version) {
-    for (const auto& p : blenderConfigCandidates({})) {
-        if (p.string().find("/bpy/" + version + "/") != std::string::npos) return p;
-    }
-    return {};
-}
+using test::kDebianConfig;
+using test::officialConfig;
 
 ColourSettings view(const std::string& name, const std::string& look = "None",
                     float exposure = 0.0f, float gamma = 1.0f) {

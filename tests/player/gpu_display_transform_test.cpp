@@ -16,9 +16,13 @@
 #include "display_pass.h"
 #include "egl_context.h"
 #include "light_field_renderer.h"
+#include "blender_configs.h"
 
 namespace cslf {
 namespace {
+
+using test::kDebianConfig;
+using test::officialConfig;
 
 // The table inside the light field's shader, against the exact transform: the table's own
 // tolerance (tests/core/display_lut_test.cpp: 10 codes of an 8-bit display at most, at kinks)
@@ -118,16 +122,6 @@ void expectAgreement(const ColourSettings& wanted,
         }
     }
 }
-
-std::filesystem::path officialConfig(const std::string& version) {
-    for (const auto& p : blenderConfigCandidates({})) {
-        if (p.string().find("/bpy/" + version + "/") != std::string::npos) return p;
-    }
-    return {};
-}
-
-const std::filesystem::path kDebianConfig =
-    "/usr/share/blender/datafiles/colormanagement/config.ocio";
 
 TEST_F(GpuVsCpuViewTransform, StandardBuiltIn) {
     expectAgreement({"sRGB", "Standard", "None", 0, 1}, {});
