@@ -39,7 +39,8 @@ namespace {
 struct Options {
     std::filesystem::path scene;  // .cslf; empty: analytic
     std::string analytic = "matte";
-    std::string codec;  // analytic only: store through this codec first
+    std::string codec;           // analytic only: store through this codec first
+    std::string depth = "full";  // analytic only: and its depth so
     std::string layout = "auto";
     int angular = 8;
     int spatial = 32;
@@ -121,9 +122,12 @@ int run(const Options& o) {
         codec = parseCodec(o.codec);
         if (!codec) throw Error("unknown codec '" + o.codec + "' (rgba8, bc1, rgba16f)");
     }
-    const LightFieldSource source = o.scene.empty()
-                                        ? analyticSource(o.analytic, {o.angular, o.spatial}, codec)
-                                        : fileSource(o.scene);
+    const auto depth = parseAnalyticDepth(o.depth);
+    if (!depth)
+        throw Error("unknown --depth '" + o.depth + "' (full, half, quarter, bc4, bc4-half)");
+    const LightFieldSource source =
+        o.scene.empty() ? analyticSource(o.analytic, {o.angular, o.spatial}, codec, *depth)
+                        : fileSource(o.scene);
     // --views scene: the camera the file recorded (version 5), as the player starts from it.
     std::vector<Camera> cameras;
     if ((o.orbit.frames > 0) == !o.views.empty()) throw Error("give either --views or --orbit");
@@ -453,6 +457,9 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     app.add_option("--codec", o.codec,
                    "analytic scene: store through this codec first (rgba8, bc1, rgba16f)");
+    app.add_option("--depth", o.depth,
+                   "analytic scene with --codec: its depth as cslf-pack stores it: full (default), "
+                   "half, quarter (binary16 at W, W/2, W/4), bc4, bc4-half (BC4 at W, W/2)");
     app.add_option(
            "--layout", o.layout,
            "GPU layout: auto (volume unless block-compressed), atlas (the paper's way), volume")

@@ -2,6 +2,7 @@
 // positions, in every layout, on the GPU and the CPU; and turntable videos that FFmpeg reads
 // back with the frame count and size asked for.
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -184,6 +185,41 @@ TEST(RenderCli, OrbitVideosReadBackWithTheirFrameCountAndSize) {
     r = render(scene + " -o " + q(dir / "x"));
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("give either --views or --orbit"), std::string::npos) << r.output;
+}
+
+// --depth stores an analytic scene's depth as cslf-pack would: the GPU's depth bytes are those
+// of the codec at its resolution (BC4 at W/2: a sixteenth of binary16 at W), and the renders
+// differ where depth matters (DBLI) but not where it does not (BLI).
+TEST(RenderCli, AnalyticDepthIsStoredAsThePackerStoresIt) {
+    const fs::path dir = test::scratchDir();
+    const std::string scene =
+        " --analytic matte --codec bc1 --angular 4 --spatial 32 --orbit 1 --width 48 --height 48"
+        " --interp BLI,DBLI";
+    std::map<std::string, nlohmann::json> reports;
+    for (const char* depth : {"full", "bc4-half"}) {
+        const fs::path out = dir / depth;
+        const test::CommandResult r = render(scene + " --depth " + depth + " -o " + q(out) +
+                                             " --json " + q(out / "report.json"));
+        ASSERT_EQ(r.status, 0) << r.output;
+        std::ifstream f(out / "report.json");
+        reports[depth] = nlohmann::json::parse(f);
+    }
+    // the same views stored (empty ones are not), 32 x 32 x 2 bytes against 16 x 16 / 2 each
+    EXPECT_GT(reports["bc4-half"]["gpu_depth_bytes"].get<long>(), 0);
+    EXPECT_EQ(reports["full"]["gpu_depth_bytes"].get<long>(),
+              16 * reports["bc4-half"]["gpu_depth_bytes"].get<long>());
+    const auto difference = [&](const char* mode) {
+        const std::string name = std::string("view_000_") + mode + ".exr";
+        const Image a = readImage(dir / "full" / name), b = readImage(dir / "bc4-half" / name);
+        return maxDifference(a, 0, 0, b);
+    };
+    EXPECT_EQ(difference("BLI"), 0.0);
+    EXPECT_GT(difference("DBLI"), 0.01);
+    const test::CommandResult bad = render(scene + " --depth eighth -o " + q(dir / "bad"));
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.output.find("unknown --depth 'eighth' (full, half, quarter, bc4, bc4-half)"),
+              std::string::npos)
+        << bad.output;
 }
 
 }  // namespace
