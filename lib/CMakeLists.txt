@@ -43,6 +43,7 @@ add_library(cslf
   src/stereo.cpp
   src/texel_codecs.cpp
   src/thin_lens.cpp
+  src/view_filter.cpp
   src/camera_path.cpp
 )
 add_library(cslf::cslf ALIAS cslf)

@@ -22,6 +22,7 @@
 #include "cslf/ocio_config.h"
 #include "cslf/parallel.h"
 #include "cslf/progress_line.h"
+#include "cslf/view_filter.h"
 
 namespace fs = std::filesystem;
 using namespace cslf;
@@ -80,11 +81,40 @@ ViewCounts countViews(const LightFieldFile& f) {
     return c;
 }
 
+// The capture read whole into a light field with depth at W, through the cross-view filter.
+template <class ReadView>
+LightField filterCapture(const Capture& cap, const ReadView& readView, int threads) {
+    if (!cap.hasDepth)
+        throw Error(cap.dir.string() + ": --filter-views needs the views' Z channel");
+    LightField lf(cap.box, cap.res);
+    lf.allocateDepth(cap.res.spatial);
+    parallelFor(
+        viewCount(cap.res),
+        [&](int g) {
+            const ViewId v = viewOfGlobalIndex(g, cap.res);
+            if (!cap.captured(g)) {
+                lf.setViewState(v, ViewState::Missing);
+                return;
+            }
+            readView(g, lf.view(v), lf.viewDepth(v));
+        },
+        threads);
+    ViewFilterOptions options;
+    options.threads = threads;
+    ViewFilterStats stats;
+    LightField filtered = filterViews(lf, options, &stats);
+    std::printf("cross-view filter: %lld opaque texels, on average %.1f neighbours' samples each\n",
+                static_cast<long long>(stats.texels),
+                stats.texels ? double(stats.neighbours) / double(stats.texels) : 0.0);
+    return filtered;
+}
+
 struct PackArgs {
     std::string dir, output, codec = "bc1", bc1Encoder = "squish", depth = "auto";
     int threads = 0;
     bool sanitize = false;
-    bool verbose = false;  // a line per view instead of the terminal's progress line
+    bool filterViews = false;  // the cross-view filter (cslf/view_filter.h) before encoding
+    bool verbose = false;      // a line per view instead of the terminal's progress line
     std::string colourEncoding = "auto";
     float log2White = 0.0f;  // 0: where the capture's view transform reaches white
 };
@@ -208,14 +238,26 @@ int runPack(const PackArgs& a) {
     int captured = 0;
     for (int g = 0; g < viewCount(cap.res); ++g) captured += cap.captured(g) ? 1 : 0;
     std::optional<ProgressLine> progress(std::in_place, "packing", "views", captured, a.verbose);
-    LightFieldFile f = encodeViews(
-        cap.box, cap.res, opt, [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
-            const auto t0 = Clock::now();
-            readCaptureView(cap, g, rgba, d, ropt, stats);
-            readNs +=
-                std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-            progress->step(viewName(viewOfGlobalIndex(g, cap.res)));
-        });
+    const auto readView = [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+        const auto t0 = Clock::now();
+        readCaptureView(cap, g, rgba, d, ropt, stats);
+        readNs += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+        progress->step(viewName(viewOfGlobalIndex(g, cap.res)));
+    };
+    LightFieldFile f;
+    if (a.filterViews) {
+        // Every view in memory first (20 bytes a texel): the filter reads each view's
+        // neighbours; then encoded from the filtered views.
+        const LightField filtered = filterCapture(cap, readView, a.threads);
+        f = encodeViews(cap.box, cap.res, opt,
+                        [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
+                            const ViewId v = viewOfGlobalIndex(g, cap.res);
+                            std::ranges::copy(filtered.view(v), rgba.begin());
+                            if (!d.empty()) std::ranges::copy(filtered.viewDepth(v), d.begin());
+                        });
+    } else {
+        f = encodeViews(cap.box, cap.res, opt, readView);
+    }
     progress.reset();  // the line is cleared before the summary
     f.background = cap.background;
     f.sceneCamera = cap.sceneCamera;
@@ -442,6 +484,10 @@ int main(int argc, char** argv) {
     packCmd->add_flag(
         "--sanitize", pack.sanitize,
         "replace NaN/Inf colours by 0 and bad depths by +inf (counted) instead of failing");
+    packCmd->add_flag("--filter-views", pack.filterViews,
+                      "the cross-view filter: each opaque texel averaged with what the "
+                      "neighbouring sample points see at its surface point, where they agree "
+                      "(capture noise; docs/format.md); reads every view into memory first");
     packCmd->add_flag("--verbose", pack.verbose,
                       "a line per view read (a terminal otherwise shows one progress line)");
 

@@ -14,6 +14,7 @@ add_executable(cslf_core_tests
   display_transform_test.cpp
   edge_aware_test.cpp
   edge_aware_hard_cases_test.cpp
+  view_filter_test.cpp
   environment_map_test.cpp
   sample_grid_test.cpp
 )

@@ -137,6 +137,18 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
     EXPECT_EQ(readLightFieldFile(dir / "quarter.cslf").depthResolution, 2);
     ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "default.cslf")).status, 0);
     EXPECT_EQ(readLightFieldFile(dir / "default.cslf").depthResolution, 4);  // auto: W/2
+    // --filter-views: the same views and depth, the colour filtered (view_filter_test.cpp
+    // measures what it does), which it says
+    const Result filtered =
+        runPack(q(cap) + " -o " + q(dir / "filtered.cslf") + " --codec rgba16f --filter-views");
+    ASSERT_EQ(filtered.status, 0) << filtered.output;
+    EXPECT_NE(filtered.output.find("cross-view filter: "), std::string::npos) << filtered.output;
+    ASSERT_EQ(runPack(q(cap) + " -o " + q(dir / "plain.cslf") + " --codec rgba16f").status, 0);
+    const LightFieldFile a = readLightFieldFile(dir / "filtered.cslf");
+    const LightFieldFile b = readLightFieldFile(dir / "plain.cslf");
+    EXPECT_EQ(a.views(), b.views());
+    EXPECT_EQ(a.depthBlocks, b.depthBlocks);
+    EXPECT_NE(a.payload, b.payload);
 }
 
 // Runs cslf-pack expecting failure: exit 1, `file` and `problem` in the message, and no
@@ -421,6 +433,9 @@ TEST(Cli, BadCapturesFailCleanly) {
     // Depth wanted, none there.
     expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8 --depth full",
                     out, "m0_i0_j0_n1.exr", "no Z channel");
+    // The cross-view filter needs the views' depth too.
+    expectPackFails(q(dir / "six") + " -o " + q(out / "six.cslf") + " --codec rgba8 --filter-views",
+                    out, (dir / "six").string(), "--filter-views needs the views' Z channel");
     // Output directory missing.
     expectPackFails(pack + "x/y.cslf", out, "y.cslf", "cannot open for writing");
     // Bad command lines exit non-zero too.
