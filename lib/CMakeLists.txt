@@ -5,6 +5,8 @@ add_library(cslf
   src/analytic_scene.cpp
   src/atlas_layout.cpp
   src/atomic_file.cpp
+  src/baked_view.cpp
+  src/baked_view_section.cpp
   src/block_codec.cpp
   src/capture_exr.cpp
   src/capture_manifest.cpp

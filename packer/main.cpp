@@ -129,6 +129,22 @@ std::string colourText(const LightFieldFile& f) {
            o.configSha256 + (o.blenderBuild.empty() ? "" : " of Blender " + o.blenderBuild);
 }
 
+// "baked view: ACES 2.0 (display sRGB, look None, gamma 1), 65^3 table on log2 stops
+// [-12.5, 16.1], baked by PyOpenColorIO 2.4.2, 0.81 codes from it (99.9th percentile), N bytes"
+// (format version 8); "" without one
+std::string bakedViewText(const LightFieldFile& f) {
+    if (!f.bakedView) return "";
+    const BakedView& b = *f.bakedView;
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "baked view: %s (display %s, look %s, gamma %.3g), %d^3 table on log2 stops "
+                  "[%.9g, %.9g], baked by %s, %.3g codes from it (99.9th percentile), %zu bytes",
+                  b.settings.view.c_str(), b.settings.display.c_str(), b.settings.look.c_str(),
+                  b.settings.gamma, b.table.edge, b.table.lowStops, b.table.highStops,
+                  b.bakedWith.c_str(), b.table.probeErrorCodes, b.table.values.size() * 12);
+    return text;
+}
+
 // rgba8 / bc1 colour codes: auto takes log2 when the capture shows the scene through a view
 // transform other than Standard (its highlights above 1 stay visible), else sRGB; log2's white
 // is where that transform reaches display white (docs/format.md, "Colour encodings").
@@ -149,6 +165,10 @@ void chooseColourEncoding(const PackArgs& a, const Capture& cap, EncodeOptions& 
         if (t.settings().view == cap.colour->view) {
             white = t.sceneWhite();
             from = "where " + cap.colour->view + " of " + t.config().string() + " reaches white";
+        } else if (cap.bakedView && cap.bakedView->shows(*cap.colour)) {
+            white =
+                DisplayTransform::fromBaked(*cap.bakedView, cap.colour->exposure, {}).sceneWhite();
+            from = "where the table of " + cap.colour->view + " baked at capture reaches white";
         } else {
             for (const std::string& n : t.notes()) std::cerr << "cslf-pack: note: " << n << "\n";
         }
@@ -221,6 +241,7 @@ int runPack(const PackArgs& a) {
     f.sceneCamera = cap.sceneCamera;
     f.colour = cap.colour;
     f.colourOrigin = cap.colourOrigin;
+    f.bakedView = cap.bakedView;
     if (!environment.empty()) setEnvironment(f, environment);
     const double encodeWall = secondsSince(encodeStart);
     const auto writeStart = Clock::now();
@@ -265,6 +286,7 @@ int runPack(const PackArgs& a) {
                     f.environmentHeight(), bytesText(f.environment.size() * 2).c_str());
     }
     std::printf("%s\n%s\n", sceneCameraText(f).c_str(), colourText(f).c_str());
+    if (f.bakedView) std::printf("%s\n", bakedViewText(f).c_str());
     const ViewCounts n = countViews(f);
     const std::uint64_t dense =
         denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
@@ -329,6 +351,7 @@ int runInfo(const std::string& file) {
     std::printf("bits per texel: %.3f (%.1fx smaller than rgba16f views)\n",
                 double(f.payload.size()) * 8.0 / (raw / 8.0), raw / double(f.payload.size()));
     std::printf("%s\n%s\n", sceneCameraText(f).c_str(), colourText(f).c_str());
+    if (f.bakedView) std::printf("%s\n", bakedViewText(f).c_str());
     std::printf("checksums: ok\n");
     return 0;
 }
@@ -387,6 +410,12 @@ int runUnpack(const std::string& file, const std::string& dir, bool png, int thr
             cm["ocio_config_name"] = f.colourOrigin->configName;
             cm["ocio_config_description"] = f.colourOrigin->configDescription;
             cm["blender_build"] = f.colourOrigin->blenderBuild;
+        }
+        if (f.bakedView) {
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            extra["render"]["colour_management"]["baked_view"] =
+                writeCaptureBakedView(dir, *f.bakedView);
         }
     }
     if (f.environmentWidth > 0) {

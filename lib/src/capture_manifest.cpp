@@ -1,6 +1,7 @@
 #include "cslf/capture_reader.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +113,63 @@ glm::dvec3 vec3Field(const fs::path& file, const json& box, const std::string& k
 
 namespace {
 
+// "render.colour_management.baked_view" (docs/capture.md, "Baked view"): the recorded view
+// transform baked by the capture into FILE, edge^3 little-endian float32 RGB (red fastest),
+// on the shaper low_stops..high_stops; the file's size and SHA-256 are checked.
+BakedView readBakedView(const fs::path& mf, const json& b, const Capture& cap) {
+    const std::string key = "\"render.colour_management.baked_view";
+    if (!b.is_object()) fail(mf, key + "\" must be an object, got " + typeName(b));
+    const auto field = [&](const char* name) -> const json& {
+        const auto it = b.find(name);
+        if (it == b.end()) fail(mf, key + "\" has no \"" + name + "\"");
+        return *it;
+    };
+    const auto number = [&](const char* name) {
+        const json& v = field(name);
+        if (!v.is_number() || !std::isfinite(v.get<double>())) {
+            fail(mf, key + "." + name + "\" must be a finite number, got " + typeName(v));
+        }
+        return v.get<double>();
+    };
+    const auto text = [&](const char* name) {
+        const json& v = field(name);
+        if (!v.is_string()) fail(mf, key + "." + name + "\" must be a string, got " + typeName(v));
+        return v.get<std::string>();
+    };
+    BakedView baked;
+    baked.settings = *cap.colour;
+    baked.settings.exposure = 0.0f;
+    baked.bakedWith = text("baked_with");
+    baked.table.edge = int(integerIn(mf, field("edge"), "render.colour_management.baked_view.edge",
+                                     kMinBakedEdge, kMaxBakedEdge));
+    baked.table.lowStops = float(number("low_stops"));
+    baked.table.highStops = float(number("high_stops"));
+    baked.table.probeErrorCodes = float(number("probe_error_codes"));
+    const fs::path file = cap.dir / fs::path(text("file"));
+    const std::size_t e = std::size_t(baked.table.edge), bytes = e * e * e * 12;
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) fail(file, "the baked view table is missing");
+    if (fs::file_size(file, ec) != bytes) {
+        fail(file, "the baked view table is " + std::to_string(fs::file_size(file, ec)) +
+                       " bytes; a lattice of edge " + std::to_string(e) + " has " +
+                       std::to_string(bytes) + " (edge^3 RGB float32)");
+    }
+    if (sha256OfFile(file) != text("sha256")) {
+        fail(file, "the baked view table's SHA-256 is not the manifest's (corrupt or replaced)");
+    }
+    std::ifstream in(file, std::ios::binary);
+    std::vector<float> values(e * e * e * 3);
+    in.read(reinterpret_cast<char*>(values.data()), std::streamsize(bytes));
+    if (!in) fail(file, "cannot read the baked view table");
+    static_assert(std::endian::native == std::endian::little, "the table is little-endian float32");
+    baked.table.values.resize(e * e * e);
+    for (std::size_t k = 0; k < baked.table.values.size(); ++k) {
+        baked.table.values[k] = glm::vec3(values[3 * k], values[3 * k + 1], values[3 * k + 2]);
+    }
+    if (const std::string p = bakedViewProblem(baked); !p.empty()) fail(file, p);
+    return baked;
+}
+
 // "render.colour_management" (docs/capture.md): the names as strings, exposure and gamma as
 // numbers; a capture made before it was recorded has none of it.
 void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
@@ -154,6 +212,9 @@ void readColourManagement(const fs::path& mf, const json& cm, Capture& cap) {
         cap.colourOrigin =
             ColourOrigin{sha, text("ocio_config_name", ""), text("ocio_config_description", ""),
                          text("blender_build", text("blender_version", ""))};
+    }
+    if (const auto it = cm.find("baked_view"); it != cm.end() && !it->is_null()) {
+        cap.bakedView = readBakedView(mf, *it, cap);
     }
 }
 

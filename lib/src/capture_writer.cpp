@@ -2,6 +2,9 @@
 // writes (docs/capture.md).
 #include "cslf/capture_reader.h"
 
+#include <bit>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "capture_exr.h"
@@ -37,6 +40,27 @@ void writeEnvironmentExr(const fs::path& file, const EnvironmentMap& map) {
                  "cannot write the environment map: " + (out ? out->geterror() : OIIO::geterror()));
         }
     });
+}
+
+nlohmann::json writeCaptureBakedView(const fs::path& dir, const BakedView& baked) {
+    if (const std::string p = bakedViewProblem(baked); !p.empty()) throw Error(p);
+    const fs::path file = dir / "baked_view.f32";
+    static_assert(std::endian::native == std::endian::little, "the table is little-endian float32");
+    writeAtomically(file, [&](const fs::path& temp) {
+        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(baked.table.values.data()),
+                  std::streamsize(baked.table.values.size() * sizeof(glm::vec3)));
+        out.close();
+        if (!out) fail(file, "cannot write the baked view table");
+    });
+    return {{"file", file.filename().string()},
+            {"edge", baked.table.edge},
+            {"low_stops", baked.table.lowStops},
+            {"high_stops", baked.table.highStops},
+            {"probe_error_codes", baked.table.probeErrorCodes},
+            {"baked_with", baked.bakedWith},
+            {"sha256", sha256OfFile(file)},
+            {"bytes", baked.table.values.size() * sizeof(glm::vec3)}};
 }
 
 void writeCaptureView(const fs::path& file, int width, std::span<const glm::vec4> rgba,

@@ -32,12 +32,29 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
             return sha256OfFile(c) == origin->configSha256;
         });
     }
+    // the table the capture baked, where this OpenColorIO cannot build the view itself
+    const BakedView* baked =
+        file && file->bakedView && file->bakedView->shows(s) ? &*file->bakedView : nullptr;
     DisplayTransform t =
-        DisplayTransform::load(s, configs, flags.view || !flags.ocioConfig.empty());
+        DisplayTransform::load(s, configs, !baked && (flags.view || !flags.ocioConfig.empty()));
+    if (baked && t.settings().view != s.view) {
+        for (const std::string& n : t.notes()) {
+            if (n.find("showing Standard") == std::string::npos) {
+                std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
+            }
+        }
+        t = DisplayTransform::fromBaked(*baked, s.exposure, configs);
+        std::fprintf(stderr,
+                     "%s: note: showing '%s' through the %d^3 table %s baked at capture "
+                     "(%.2g codes from it at the 99.9th percentile)\n",
+                     program.c_str(), s.view.c_str(), baked->table.edge, baked->bakedWith.c_str(),
+                     baked->table.probeErrorCodes);
+    }
     for (const std::string& n : t.notes()) {
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
     }
-    if (origin && (t.config().empty() || sha256OfFile(t.config()) != origin->configSha256)) {
+    if (origin && !t.baked() &&
+        (t.config().empty() || sha256OfFile(t.config()) != origin->configSha256)) {
         std::fprintf(
             stderr,
             "%s: warning: the light field was captured with the OpenColorIO config of "
@@ -53,7 +70,9 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
                  "view transform: %s, look %s, exposure %+.2f EV, gamma %.2f, display %s (%s%s)\n",
                  t.settings().view.c_str(), t.settings().look.c_str(), t.settings().exposure,
                  t.settings().gamma, t.settings().display.c_str(),
-                 t.config().empty() ? "built-in sRGB, no config" : t.config().c_str(),
+                 t.baked()            ? "the table baked at capture"
+                 : t.config().empty() ? "built-in sRGB, no config"
+                                      : t.config().c_str(),
                  recorded ? ", as the file records it" : "");
     return t;
 }

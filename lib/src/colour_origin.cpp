@@ -79,8 +79,11 @@ constexpr std::size_t kSha256 = 0;  // 32 bytes; all zero: no colour origin reco
 constexpr std::size_t kName = 32, kNameSize = 64;
 constexpr std::size_t kDescription = 96, kDescriptionSize = 64;
 constexpr std::size_t kBuild = 160, kBuildSize = 64;
-constexpr std::size_t kCrc = 252;  // u32: CRC-32 of bytes 0..251; 224..251 are zero
-constexpr std::size_t kUsedEnd = kBuild + kBuildSize;
+// Version 8: the baked view section's u64 offset, u64 size and u32 CRC (zero in version 7)
+constexpr std::size_t kBakedOffset = 224, kBakedSize = 232, kBakedCrc = 240;
+constexpr std::size_t kCrc = 252;  // u32: CRC-32 of bytes 0..251; the others are zero
+constexpr std::size_t kNamesEnd = kBuild + kBuildSize;
+constexpr std::size_t kUsedEnd = kBakedCrc + 4;
 
 int hexDigit(char c) {
     if (c >= '0' && c <= '9') return c - '0';
@@ -111,9 +114,13 @@ std::string utf8Prefix(const std::string& text, std::size_t bytes) {
     return text.substr(0, n);
 }
 
-void encodeColourOrigin(const std::optional<ColourOrigin>& origin,
+void encodeColourOrigin(const std::optional<ColourOrigin>& origin, const BakedViewPlace& baked,
                         std::span<std::byte, kColourOriginSize> out) {
     std::fill(out.begin(), out.end(), std::byte{0});
+    FieldWriter w(out.data());
+    w.u64(kBakedOffset, baked.offset);
+    w.u64(kBakedSize, baked.size);
+    w.u32(kBakedCrc, baked.crc);
     if (origin) {
         const std::string& sha = origin->configSha256;
         if (sha.size() != 64 ||
@@ -130,11 +137,12 @@ void encodeColourOrigin(const std::optional<ColourOrigin>& origin,
                   "OpenColorIO config description");
         writeName(out.data() + kBuild, kBuildSize, origin->blenderBuild, "Blender build");
     }
-    FieldWriter(out.data()).u32(kCrc, crc32(std::span<const std::byte>(out.data(), kCrc)));
+    w.u32(kCrc, crc32(std::span<const std::byte>(out.data(), kCrc)));
 }
 
 std::optional<ColourOrigin> decodeColourOrigin(std::span<const std::byte, kColourOriginSize> in,
-                                               const std::string& name) {
+                                               const std::string& name, std::uint32_t version,
+                                               BakedViewPlace& baked) {
     if (kVerifyChecksums &&
         FieldReader(in.data()).u32(kCrc) != crc32(std::span<const std::byte>(in.data(), kCrc))) {
         throw Error(name + ": colour origin checksum mismatch (corrupt file)");
@@ -143,9 +151,13 @@ std::optional<ColourOrigin> decodeColourOrigin(std::span<const std::byte, kColou
         return std::all_of(in.begin() + std::ptrdiff_t(from), in.begin() + std::ptrdiff_t(to),
                            [](std::byte b) { return b == std::byte{0}; });
     };
-    if (!zero(kUsedEnd, kCrc)) throw Error(name + ": colour origin: reserved bytes are not zero");
+    const std::size_t usedEnd = version >= 8 ? kUsedEnd : kNamesEnd;
+    if (!zero(usedEnd, kCrc)) throw Error(name + ": colour origin: reserved bytes are not zero");
+    const FieldReader r(in.data());
+    baked = version >= 8 ? BakedViewPlace{r.u64(kBakedOffset), r.u64(kBakedSize), r.u32(kBakedCrc)}
+                         : BakedViewPlace{};
     if (zero(kSha256, kSha256 + 32)) {
-        if (!zero(0, kCrc)) {
+        if (!zero(0, kNamesEnd)) {
             throw Error(name + ": colour origin: names without the config's SHA-256");
         }
         return std::nullopt;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include "cslf/baked_view.h"
+#include "cslf/display_lut.h"
 #include "cslf/error.h"
 #include "ocio_newer_config.h"
 
@@ -19,6 +22,7 @@ struct DisplayTransform::State {
     OCIO::ConstConfigRcPtr config;
     OCIO::ConstProcessorRcPtr processor;
     OCIO::ConstCPUProcessorRcPtr cpu;
+    std::optional<BakedView> baked;  // then no processor: the table is the transform
 };
 
 namespace {
@@ -144,7 +148,34 @@ DisplayTransform DisplayTransform::load(const ColourSettings& wanted,
     return DisplayTransform(std::move(state));
 }
 
+DisplayTransform DisplayTransform::fromBaked(const BakedView& baked, float exposure,
+                                             const std::vector<std::filesystem::path>& configs) {
+    auto state = std::make_shared<State>();
+    state->baked = baked;
+    state->settings = baked.settings;
+    state->settings.exposure = exposure;
+    for (const auto& path : configs) {
+        try {
+            state->config = loadOcioConfig(path, state->notes);
+            state->path = path;
+            break;
+        } catch (const OCIO::Exception& e) {
+            state->notes.push_back(path.string() + ": " + e.what());
+        }
+    }
+    return DisplayTransform(std::move(state));
+}
+
+const BakedView* DisplayTransform::baked() const {
+    return state_->baked ? &*state_->baked : nullptr;
+}
+
 DisplayTransform DisplayTransform::with(const ColourSettings& settings) const {
+    if (state_->baked && state_->baked->shows(settings)) {
+        auto state = std::make_shared<State>(*state_);
+        state->settings.exposure = settings.exposure;
+        return DisplayTransform(std::move(state));
+    }
     DisplayTransform t = load(
         settings,
         state_->path.empty() ? std::vector<std::filesystem::path>{} : std::vector{state_->path},
@@ -157,8 +188,15 @@ const std::filesystem::path& DisplayTransform::config() const { return state_->p
 const std::vector<std::string>& DisplayTransform::notes() const { return state_->notes; }
 
 std::vector<std::string> DisplayTransform::views() const {
-    if (state_->path.empty()) return {"Standard"};
-    return viewsOf(*state_->config, state_->settings.display);
+    std::vector<std::string> views = state_->config
+                                         ? viewsOf(*state_->config, state_->settings.display)
+                                         : std::vector<std::string>{};
+    if (state_->path.empty() && !state_->baked) views = {"Standard"};
+    if (state_->baked &&
+        std::find(views.begin(), views.end(), state_->baked->settings.view) == views.end()) {
+        views.push_back(state_->baked->settings.view);
+    }
+    return views;
 }
 
 float DisplayTransform::exposureScale() const { return std::exp2(state_->settings.exposure); }
@@ -180,6 +218,7 @@ float DisplayTransform::sceneWhite() const {
 
 glm::vec3 DisplayTransform::apply(glm::vec3 linear) const {
     glm::vec3 c = linear * exposureScale();
+    if (state_->baked) return state_->baked->table.lookup(c);
     state_->cpu->applyRGB(&c[0]);
     return c;
 }
@@ -190,7 +229,12 @@ Image DisplayTransform::apply(const Image& linear) const {
     for (std::size_t k = 0; k < linear.pixels.size(); ++k) {
         for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = linear.pixels[k][c] * scale;
     }
-    if (!rgb.empty()) {
+    if (state_->baked) {
+        for (std::size_t k = 0; k < linear.pixels.size(); ++k) {
+            const glm::vec3 c = state_->baked->table.lookup(glm::vec3(linear.pixels[k]) * scale);
+            for (int ch = 0; ch < 3; ++ch) rgb[3 * k + std::size_t(ch)] = c[ch];
+        }
+    } else if (!rgb.empty()) {
         OCIO::PackedImageDesc desc(rgb.data(), linear.width, linear.height, 3);
         state_->cpu->apply(desc);
     }
@@ -202,6 +246,10 @@ Image DisplayTransform::apply(const Image& linear) const {
 }
 
 OcioShader DisplayTransform::ocioShader(const std::string& functionName) const {
+    if (state_->baked) {
+        throw Error("view transform '" + state_->settings.view +
+                    "' is a table baked at capture: OpenColorIO has no shader for it here");
+    }
     auto desc = OCIO::GpuShaderDesc::CreateShaderDesc();
     desc->setLanguage(OCIO::GPU_LANGUAGE_GLSL_4_0);
     desc->setFunctionName(functionName.c_str());

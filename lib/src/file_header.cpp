@@ -18,8 +18,9 @@ std::array<std::byte, kHeaderSize> encodeHeader(const FileHeader& h) {
     w.u32(kHeaderCrcOffset, crc32(std::span<const std::byte>(b.data(), kHeaderCrcOffset)));
     encodeHeaderExtension(
         h.extension, HeaderExtensionBytes(b.data() + kHeaderExtensionOffset, kHeaderExtensionSize));
-    encodeColourOrigin(h.colourOrigin, std::span<std::byte, kColourOriginSize>(
-                                           b.data() + kColourOriginOffset, kColourOriginSize));
+    encodeColourOrigin(
+        h.colourOrigin, h.bakedView,
+        std::span<std::byte, kColourOriginSize>(b.data() + kColourOriginOffset, kColourOriginSize));
     return b;
 }
 
@@ -68,7 +69,7 @@ FileHeader decodeHeader(std::span<const std::byte> bytes, std::uint64_t actualSi
         h.colourOrigin =
             decodeColourOrigin(std::span<const std::byte, kColourOriginSize>(
                                    bytes.data() + kColourOriginOffset, kColourOriginSize),
-                               name);
+                               name, h.version, h.bakedView);
     }
     validateHeader(h, actualSize, name);
     return h;

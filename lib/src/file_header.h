@@ -19,7 +19,8 @@ namespace cslf {
 
 inline constexpr std::array<unsigned char, 8> kMagic = {'C', 'S', 'L', 'F', '\r', '\n', 0x1a, '\n'};
 // Versions 1 to 4: 256 bytes; version 5 adds the extension; version 6 keeps 5's size;
-// version 7 adds the 256-byte colour origin block (colour_origin_block.h).
+// version 7 adds the 256-byte colour origin block (colour_origin_block.h); version 8 keeps 7's
+// size.
 inline constexpr std::size_t kBaseHeaderSize = 256;
 inline constexpr std::size_t kHeaderSize =
     kBaseHeaderSize + kHeaderExtensionSize + kColourOriginSize;
@@ -68,6 +69,8 @@ struct FileHeader {
     HeaderExtension extension;
     // Version 7: which OpenColorIO config the colour names are of.
     std::optional<ColourOrigin> colourOrigin;
+    // Version 8: where the baked view section lies (in the colour origin block).
+    BakedViewPlace bakedView;
 };
 
 // Every field of the base header: field(byte offset, first version that has it, member). H is

@@ -57,6 +57,9 @@ struct FilePieces {
                 case SectionKind::Environment:
                     piece(s.offset, std::span<const std::byte>(sections.environment));
                     break;
+                case SectionKind::BakedView:
+                    piece(s.offset, std::span<const std::byte>(sections.bakedView));
+                    break;
             }
         }
     }

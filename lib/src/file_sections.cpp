@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "baked_view_section.h"
 #include "byte_fields.h"
 #include "checksum_policy.h"
 #include "cslf/block_codec.h"
@@ -24,6 +25,10 @@ std::vector<Section> sectionsOf(const FileHeader& h) {
     if (h.environmentWidth > 0) {
         s.push_back({SectionKind::Environment, "environment map", "environment",
                      h.environmentOffset, h.environmentSize, h.environmentCrc});
+    }
+    if (h.bakedView.size > 0) {
+        s.push_back({SectionKind::BakedView, "baked view section", "baked view", h.bakedView.offset,
+                     h.bakedView.size, h.bakedView.crc});
     }
     return s;
 }
@@ -78,7 +83,8 @@ void decodeViewTable(std::span<const std::byte> bytes, const FileHeader& h, Ligh
 }  // namespace
 
 SectionBytes encodeSections(const LightFieldFile& lf) {
-    return {viewTableBytes(lf.viewSlots), depthBytes(lf), halfBytes(lf.environment)};
+    return {viewTableBytes(lf.viewSlots), depthBytes(lf), halfBytes(lf.environment),
+            lf.bakedView ? encodeBakedView(*lf.bakedView) : std::vector<std::byte>{}};
 }
 
 FileHeader makeHeader(const LightFieldFile& lf, const SectionBytes& sections) {
@@ -134,6 +140,10 @@ FileHeader makeHeader(const LightFieldFile& lf, const SectionBytes& sections) {
         h.environmentSize = sections.environment.size();
         h.environmentCrc = crc32(sections.environment);
         end = h.environmentOffset + h.environmentSize;
+    }
+    if (lf.bakedView) {
+        h.bakedView = {alignUp(end), sections.bakedView.size(), crc32(sections.bakedView)};
+        end = h.bakedView.offset + h.bakedView.size;
     }
     h.fileSize = end;
     return h;
@@ -198,6 +208,7 @@ void decodeSection(const FileHeader& h, const Section& s, std::vector<std::byte>
         case SectionKind::ViewTable: decodeViewTable(bytes, h, f, name); break;
         case SectionKind::Depth: decodeDepthBytes(bytes, f); break;
         case SectionKind::Environment: decodeHalfBytes(bytes, f.environment); break;
+        case SectionKind::BakedView: f.bakedView = decodeBakedView(bytes, name); break;
     }
 }
 

@@ -1,5 +1,5 @@
-// The sections after the header (payload, view table, depth, environment map): where they lie,
-// their bytes, and how a LightFieldFile maps to a header and back.
+// The sections after the header (payload, view table, depth, environment map, baked view): where
+// they lie, their bytes, and how a LightFieldFile maps to a header and back.
 #pragma once
 
 #include <cstddef>
@@ -13,7 +13,7 @@
 
 namespace cslf {
 
-enum class SectionKind { Payload, ViewTable, Depth, Environment };
+enum class SectionKind { Payload, ViewTable, Depth, Environment, BakedView };
 struct Section {
     SectionKind kind;
     const char* name;          // in "cannot read the ..."
@@ -26,10 +26,11 @@ std::vector<Section> sectionsOf(const FileHeader& h);
 
 // A file's section bytes as written, in sectionsOf's order (empty ones left out the same way).
 struct SectionBytes {
-    std::vector<std::byte> table, depth, environment;
+    std::vector<std::byte> table, depth, environment, bakedView;
 };
 SectionBytes encodeSections(const LightFieldFile& lf);
-// The header of lf with its sections laid out: payload, view table, depth, environment, each at
+// The header of lf with its sections laid out: payload, view table, depth, environment, baked
+// view, each at
 // a multiple of 4096. Throws Error when lf is inconsistent.
 FileHeader makeHeader(const LightFieldFile& lf, const SectionBytes& sections);
 

@@ -1,5 +1,7 @@
 #include "file_validation.h"
 
+#include "baked_view_section.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -205,15 +207,15 @@ void checkDepthFields(const FileHeader& h, const std::string& name) {
     }
 }
 
-// The environment section (version 3) follows the last of the others.
-void checkEnvironmentSection(const FileHeader& h, std::uint64_t sectionsEnd,
-                             std::uint64_t actualSize, const std::string& name) {
+// The environment section (version 3) follows the last of the others; returns their end.
+std::uint64_t checkEnvironmentSection(const FileHeader& h, std::uint64_t sectionsEnd,
+                                      std::uint64_t actualSize, const std::string& name) {
     if (h.environmentWidth == 0) {
         if (h.environmentEncoding != kEnvironmentNone || h.environmentHeight != 0 ||
             h.environmentSize != 0 || h.environmentOffset != 0) {
             fail(name, "environment section given without an environment width");
         }
-        return;
+        return sectionsEnd;
     }
     if (h.environmentEncoding != kEnvironmentRgbHalf) {
         fail(name, "unknown environment encoding " + str(h.environmentEncoding));
@@ -224,6 +226,24 @@ void checkEnvironmentSection(const FileHeader& h, std::uint64_t sectionsEnd,
     }
     checkSectionPlace(name, "environment offset", "the environment map", "the other sections",
                       h.environmentOffset, h.environmentSize, sectionsEnd, actualSize);
+    return h.environmentOffset + h.environmentSize;
+}
+
+// The baked view section (version 8) is the last; its own fields are checked when it is read.
+void checkBakedViewSection(const FileHeader& h, std::uint64_t sectionsEnd, std::uint64_t actualSize,
+                           const std::string& name) {
+    const BakedViewPlace& b = h.bakedView;
+    if (b.size == 0) {
+        if (b.offset != 0 || b.crc != 0) fail(name, "baked view section given without a size");
+        return;
+    }
+    if (b.size < kBakedViewFieldsSize || b.size > bakedViewSectionSize(kMaxBakedEdge)) {
+        fail(name, "baked view section size " + str(b.size) + " is not " +
+                       str(kBakedViewFieldsSize) + ".." + str(bakedViewSectionSize(kMaxBakedEdge)) +
+                       " bytes");
+    }
+    checkSectionPlace(name, "baked view offset", "the baked view section", "the other sections",
+                      b.offset, b.size, sectionsEnd, actualSize);
 }
 
 }  // namespace
@@ -274,7 +294,8 @@ void validateHeader(FileHeader& h, std::uint64_t actualSize, const std::string& 
                           h.depthSize, sectionsEnd, actualSize);
         sectionsEnd = h.depthOffset + h.depthSize;
     }
-    checkEnvironmentSection(h, sectionsEnd, actualSize, name);
+    sectionsEnd = checkEnvironmentSection(h, sectionsEnd, actualSize, name);
+    checkBakedViewSection(h, sectionsEnd, actualSize, name);
 }
 
 void checkConsistent(const LightFieldFile& lf) {
@@ -315,6 +336,13 @@ void checkConsistent(const LightFieldFile& lf) {
     }
     if (const std::string p = log2CodecProblem(lf.colourEncoding, lf.codec); !p.empty()) {
         throw Error(what + p);
+    }
+    if (lf.bakedView) {
+        if (!lf.colour || !lf.bakedView->shows(*lf.colour)) {
+            throw Error(what + "the baked view '" + lf.bakedView->settings.view +
+                        "' is not the recorded view transform");
+        }
+        throwIfProblem(bakedViewProblem(*lf.bakedView));
     }
 }
 

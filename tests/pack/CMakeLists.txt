@@ -2,6 +2,7 @@
 # rejections, the capture reader's rejections, and cslf-pack end to end (synthetic capture
 # directories written from analytic light fields, so no Blender is needed).
 add_executable(cslf_pack_tests
+  baked_view_format_test.cpp
   codec_test.cpp
   colour_format_test.cpp
   format_corrupt_test.cpp

@@ -78,7 +78,7 @@ TEST(Cli, PackInfoUnpackRoundTripPerCodec) {
         EXPECT_EQ(infoField(r.output, "codec").rfind(codec, 0), 0u) << r.output;
         // The glossy scene at N = 2 has 24 empty views: 96 stored in 10 x 10 tiles.
         EXPECT_EQ(infoField(r.output, "format")
-                      .rfind("cslf version 7, " + std::to_string(fs::file_size(out)) + " bytes", 0),
+                      .rfind("cslf version 8, " + std::to_string(fs::file_size(out)) + " bytes", 0),
                   0u)
             << r.output;
         EXPECT_EQ(infoField(r.output, "stored views \\(S\\)"), "96");

@@ -80,7 +80,7 @@ TEST(ColourEncoding, FieldsRoundTrip) {
     LightFieldFile f = rampFile(Codec::Bc1, ColourEncoding::Log2, {-8.0f, 4.25f}, 12.0f);
     f.colour = ColourSettings{"sRGB", "AgX", "AgX - Punchy", 0.75f, 1.25f};
     const std::vector<std::byte> bytes = serializeLightFieldFile(f);
-    EXPECT_EQ(test::get32(bytes, 8), 7u);
+    EXPECT_EQ(test::get32(bytes, 8), 8u);
     EXPECT_EQ(test::get32(bytes, 368), 1u);                           // colour_encoding
     EXPECT_EQ(std::bit_cast<float>(test::get32(bytes, 376)), 4.25f);  // log2 high
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(bytes.data() + 412)), "AgX");  // view
@@ -217,7 +217,7 @@ TEST(ColourOrigin, RoundTripsAndVersion6StillReads) {
     test::fixColourOriginCrc(named);
     EXPECT_EQ(parseError(named), "scene.cslf: Blender build is not NUL-terminated");
     auto reserved = bytes;
-    reserved[740] = std::byte{1};
+    reserved[760] = std::byte{1};  // 756..763: reserved (736..755 place the baked view)
     test::fixColourOriginCrc(reserved);
     EXPECT_EQ(parseError(reserved), "scene.cslf: colour origin: reserved bytes are not zero");
     auto noHash = bytes;

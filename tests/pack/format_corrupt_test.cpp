@@ -105,8 +105,8 @@ TEST_F(Corrupt, BadMagicVersionAndChecksums) {
     b[1] = std::byte{'X'};
     EXPECT_NE(parseError(b).find("bad magic"), std::string::npos);
     b = good;
-    put32(b, kVersion, 8);
-    EXPECT_NE(parseError(b).find("unsupported .cslf version 8 (this program reads 1 to 7)"),
+    put32(b, kVersion, 9);
+    EXPECT_NE(parseError(b).find("unsupported .cslf version 9 (this program reads 1 to 8)"),
               std::string::npos);
     b = good;
     b[kAngular] ^= std::byte{1};  // header changed without its CRC

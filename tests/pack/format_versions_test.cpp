@@ -132,7 +132,7 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     LightFieldFile f = encodeLightField(analyticLightField({2, 8}), Codec::Bc1, 2);
     const std::vector<std::byte> none = serializeLightFieldFile(f);
     EXPECT_FALSE(parseLightFieldFile(none, "none.cslf").sceneCamera.has_value());
-    EXPECT_EQ(test::get32(none, 12), 768u);  // header_size (version 7)
+    EXPECT_EQ(test::get32(none, 12), 768u);  // header_size (versions 7 and 8)
     for (std::size_t at = 256; at < 508; ++at) ASSERT_EQ(none[at], std::byte{0}) << at;
 
     Camera c;
@@ -195,11 +195,11 @@ TEST(RoundTrip, SceneCameraInTheHeaderExtension) {
     test::fixExtensionCrc(noCamera);
     EXPECT_NE(parseError(noCamera).find("scene camera fields given without a camera"),
               std::string::npos);
-    // Version 7 with version 4's header size, and a file that ends inside the extension.
+    // Version 8 with version 4's header size, and a file that ends inside the extension.
     b = good;
     put32(b, 12, 256);
     fixHeaderCrc(b);
-    EXPECT_NE(parseError(b).find("bad header size 256 (version 7 has 768)"), std::string::npos)
+    EXPECT_NE(parseError(b).find("bad header size 256 (version 8 has 768)"), std::string::npos)
         << parseError(b);
     const std::vector<std::byte> cut(good.begin(), good.begin() + 300);
     EXPECT_NE(parseError(cut).find("truncated"), std::string::npos) << parseError(cut);

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cslf/baked_view.h"
 #include "cslf/box.h"
 #include "cslf/camera.h"
 #include "cslf/colour_origin.h"
@@ -56,8 +57,11 @@ struct Capture {
     std::optional<ColourSettings> colour;
     std::filesystem::path ocioConfig;
     std::optional<ColourOrigin> colourOrigin;  // the config's hash, name, Blender build
-    std::vector<CaptureView> views;            // by global view index g (sample_grid.h); a view of
-                                               // a pair not captured has an empty file name
+    // "render.colour_management.baked_view": the view transform baked at capture, where the
+    // capture's OpenColorIO is newer than this one (cslf/baked_view.h); none otherwise.
+    std::optional<BakedView> bakedView;
+    std::vector<CaptureView> views;  // by global view index g (sample_grid.h); a view of
+                                     // a pair not captured has an empty file name
     // How to repair a damaged or missing view: the capture command with --verify, from the
     // manifest's "command" when it has one (captureRepairCommand). Ends every view error.
     std::string repair;
@@ -96,6 +100,9 @@ void readCaptureView(const Capture& capture, int g, std::span<glm::vec4> rgba,
 // RGB; non-finite and negative values as for views. Empty when the capture has none.
 EnvironmentMap readCaptureEnvironment(const Capture& capture, const CaptureReadOptions& options,
                                       CaptureStats& stats);
+// Writes a baked view's table as DIR/baked_view.f32 (edge^3 little-endian float32 RGB, red
+// fastest), atomically, and returns its "render.colour_management.baked_view" entry.
+nlohmann::json writeCaptureBakedView(const std::filesystem::path& dir, const BakedView& baked);
 // Writes an environment map as a float RGB EXR, top row first, atomically.
 void writeEnvironmentExr(const std::filesystem::path& file, const EnvironmentMap& map);
 

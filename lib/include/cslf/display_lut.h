@@ -28,6 +28,7 @@ struct DisplayLut {
     float probeErrorCodes = 0.0f;
     static constexpr float kFaithfulCodes = 8.0f;
     bool faithful() const { return probeErrorCodes <= kFaithfulCodes; }
+    bool operator==(const DisplayLut&) const = default;
 
     // What the GPU computes (shaders/display_lut.glsl), on the CPU: the shaper, then trilinear
     // interpolation between the lattice points. `linear` is after exposure.

@@ -1,7 +1,9 @@
 // A Blender view transform as OpenColorIO builds it from a config: scene-linear Rec.709 in,
 // display-referred values out (docs/conventions.md, "Colour"). The CPU applies it through
 // OCIO's CPU processor; the GPU through one table baked from it (cslf/display_lut.h), or,
-// where such a table cannot follow it (False Color's bands), OCIO's own GLSL and LUTs.
+// where such a table cannot follow it (False Color's bands), OCIO's own GLSL and LUTs. A view
+// this OpenColorIO cannot build (Blender 5.0's ACES 2.0, format version 8) comes as the table
+// the capture baked (cslf/baked_view.h), which is then the reference on the CPU too.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +17,8 @@
 #include "cslf/image.h"
 
 namespace cslf {
+
+struct BakedView;
 
 // One lookup table of OCIO's GPU shader, as its GpuShaderDesc hands it over.
 struct OcioLut {
@@ -40,11 +44,16 @@ public:
     // of OCIO's own transforms, no config) and says so in notes().
     static DisplayTransform load(const ColourSettings& wanted,
                                  const std::vector<std::filesystem::path>& configs, bool required);
+    // The baked view at `exposure`: apply() is DisplayLut::lookup of its table. The other views
+    // of its display come from the first of `configs` that loads (views(), with()).
+    static DisplayTransform fromBaked(const BakedView& baked, float exposure,
+                                      const std::vector<std::filesystem::path>& configs);
 
     const ColourSettings& settings() const;
     const std::filesystem::path& config() const;  // empty: the built-in Standard fallback
     const std::vector<std::string>& notes() const;
     std::vector<std::string> views() const;  // the views of the display, config order
+    const BakedView* baked() const;          // null unless made by fromBaked
 
     // The transform of one scene-linear colour (exposure included).
     glm::vec3 apply(glm::vec3 linear) const;
@@ -52,8 +61,10 @@ public:
     Image apply(const Image& linear) const;
     // OCIO's own GPU code for the transform without the exposure (a uniform scale 2^exposure
     // before it), for the transforms a baked table cannot follow (DisplayLut::faithful).
+    // Throws Error for a baked view (its table is all there is).
     OcioShader ocioShader(const std::string& functionName) const;
-    // Same settings and config as `other`, another view/look/exposure/gamma.
+    // Same settings and config as `other`, another view/look/exposure/gamma (the baked view,
+    // where this is one, at another exposure).
     DisplayTransform with(const ColourSettings& settings) const;
 
     float exposureScale() const;  // 2^exposure

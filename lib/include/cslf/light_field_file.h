@@ -18,6 +18,7 @@
 
 #include <glm/glm.hpp>
 
+#include "cslf/baked_view.h"
 #include "cslf/block_codec.h"
 #include "cslf/box.h"
 #include "cslf/camera.h"
@@ -42,7 +43,7 @@ std::string_view codecName(Codec c);
 std::optional<Codec> parseCodec(std::string_view name);  // "rgba8", "bc1", "rgba16f"
 bool isBlockCodec(Codec c);
 
-inline constexpr std::uint32_t kLightFieldFileVersion = 7;  // versions 1 to 6 are still read
+inline constexpr std::uint32_t kLightFieldFileVersion = 8;  // versions 1 to 7 are still read
 inline constexpr std::size_t kPayloadAlignment = 4096;
 
 // View indices and counts: sample_grid.h.
@@ -124,6 +125,9 @@ struct LightFieldFile {
     // Which OpenColorIO config those names are of, and the Blender build (version 7; none in
     // older files and captures that do not record it).
     std::optional<ColourOrigin> colourOrigin;
+    // The recorded view transform baked into a table, where the capture found that an older
+    // OpenColorIO cannot build it (version 8; none otherwise: cslf/baked_view.h).
+    std::optional<BakedView> bakedView;
 
     TexelCurve texelCurve() const;  // of rgba8 / bc1 codes
     int environmentHeight() const { return environmentWidth / 2; }
