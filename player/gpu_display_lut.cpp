@@ -1,11 +1,13 @@
 #include "gpu_display_lut.h"
 
+#include "cslf/baked_view.h"
 #include "cslf/error.h"
 
 namespace cslf {
 
 GpuDisplayLut::GpuDisplayLut(const DisplayTransform& transform)
-    : transform_(transform), table_(bakeDisplayLut(transform)),
+    : transform_(transform),
+      table_(transform.baked() ? transform.baked()->table : bakeDisplayLut(transform)),
       exposureScale_(transform.exposureScale()) {
     const int e = table_.edge;
     glCreateTextures(GL_TEXTURE_3D, 1, &texture_);

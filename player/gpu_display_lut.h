@@ -18,16 +18,18 @@ namespace cslf {
 
 class GpuDisplayLut {
 public:
-    explicit GpuDisplayLut(const DisplayTransform& transform);  // bakes and uploads
+    // Bakes (or takes the table of a view baked at capture) and uploads.
+    explicit GpuDisplayLut(const DisplayTransform& transform);
     ~GpuDisplayLut();
     GpuDisplayLut(const GpuDisplayLut&) = delete;
     GpuDisplayLut& operator=(const GpuDisplayLut&) = delete;
 
     const DisplayTransform& transform() const { return transform_; }
     const DisplayLut& table() const { return table_; }
-    // Whether shaders may take the transform through the table (DisplayLut::faithful); else
-    // every frame goes through OpenColorIO's own GLSL in DisplayPass.
-    bool inShader() const { return table_.faithful(); }
+    // Whether shaders may take the transform through the table (DisplayLut::faithful, or a
+    // view baked at capture: the table is the transform); else every frame goes through
+    // OpenColorIO's own GLSL in DisplayPass.
+    bool inShader() const { return table_.faithful() || transform_.baked(); }
     void setExposure(float stops) { exposureScale_ = std::exp2(stops); }
     float exposureScale() const { return exposureScale_; }
 

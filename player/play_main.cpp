@@ -116,9 +116,12 @@ void colourControls(Colour& colour, float& exposure) {
     if (colour.pass) {
         ImGui::SliderFloat("exposure (EV)", &exposure, -10.0f, 10.0f, "%+.2f");
         const DisplayTransform& t = colour.pass->transform();
-        ImGui::TextDisabled(
-            "look %s, gamma %.2f, %s", t.settings().look.c_str(), t.settings().gamma,
-            t.config().empty() ? "built-in sRGB (no Blender config found)" : t.config().c_str());
+        const std::string from =
+            t.baked()            ? "the table " + t.baked()->bakedWith + " baked at capture"
+            : t.config().empty() ? std::string("built-in sRGB (no Blender config found)")
+                                 : t.config().string();
+        ImGui::TextDisabled("look %s, gamma %.2f, %s", t.settings().look.c_str(),
+                            t.settings().gamma, from.c_str());
     }
     if (!colour.error.empty()) {
         ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%s", colour.error.c_str());

@@ -1,12 +1,15 @@
 // Which config cslf-render and the player show a file's view transform with (colour_choice.h):
 // the one whose SHA-256 the file records (format version 7) first among those found, and a
-// warning, not a failure, when the one shown is another.
+// warning, not a failure, when the one shown is another; and the table the capture baked
+// (format version 8) for a recorded view this OpenColorIO cannot build.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "cslf/baked_view.h"
 #include "cslf/colour_choice.h"
 #include "cslf/colour_origin.h"
 #include "cslf/ocio_config.h"
@@ -49,6 +52,58 @@ TEST(ColourChoice, TheRecordedConfigGoesFirstAndAnotherIsWarnedAbout) {
                        other->config().string() + " is not that config: its 'AgX' may differ"),
               std::string::npos)
         << err;
+    std::fclose(summary);
+}
+
+// Blender 5.0's ACES 2.0 needs OpenColorIO 2.4: the file's baked table stands for it (apply()
+// is its lookup, at the exposure asked for), the other views come from the config, and a view
+// this OpenColorIO can build is not taken from a table even where the file has one.
+TEST(ColourChoice, ABakedViewStandsForOneThisOpenColorIOCannotBuild) {
+    const std::filesystem::path c50 = officialConfig("5.0");
+    if (c50.empty()) GTEST_SKIP() << "Blender 5.0's bpy module is not installed";
+    LightFieldFile f;
+    f.colour = ColourSettings{"sRGB", "ACES 2.0", "None", 1.0f, 1.0f};
+    f.colourOrigin = ColourOrigin{sha256OfFile(c50), "", "", "5.0.1 (build x)"};
+    BakedView baked;
+    baked.settings = {"sRGB", "ACES 2.0", "None", 0.0f, 1.0f};
+    baked.bakedWith = "PyOpenColorIO 2.4.2";
+    baked.table.edge = 2;
+    baked.table.lowStops = -12.5f;
+    baked.table.highStops = 10.0f;
+    for (int k = 0; k < 8; ++k) baked.table.values.emplace_back(k & 1, (k >> 1) & 1, k >> 2);
+    f.bakedView = baked;
+    std::FILE* summary = std::tmpfile();
+    ColourFlags flags;
+    flags.ocioConfig = c50;
+    testing::internal::CaptureStderr();
+    const auto t = chooseDisplayTransform(flags, &f, "test", summary);
+    const std::string err = testing::internal::GetCapturedStderr();
+    ASSERT_TRUE(t.has_value());
+    ASSERT_NE(t->baked(), nullptr) << err;
+    EXPECT_EQ(t->settings().exposure, 1.0f);
+    EXPECT_NE(err.find("lacks the built-in transform 'ACES-OUTPUT"), std::string::npos) << err;
+    EXPECT_NE(err.find("test: note: showing 'ACES 2.0' through the 2^3 table PyOpenColorIO "
+                       "2.4.2 baked at capture"),
+              std::string::npos)
+        << err;
+    EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+    const glm::vec3 c(0.01f, 0.2f, 3.0f);
+    EXPECT_EQ(t->apply(c), baked.table.lookup(2.0f * c));
+    const std::vector<std::string> views = t->views();
+    EXPECT_NE(std::find(views.begin(), views.end(), "AgX"), views.end());
+    EXPECT_NE(std::find(views.begin(), views.end(), "ACES 2.0"), views.end());
+    ColourSettings s = t->settings();
+    s.exposure = -2.0f;
+    EXPECT_EQ(t->with(s).apply(c), baked.table.lookup(0.25f * c));
+    s.view = "AgX";  // from the config, exactly
+    EXPECT_EQ(t->with(s).baked(), nullptr);
+    EXPECT_EQ(t->with(s).config(), c50);
+
+    f.colour->view = f.bakedView->settings.view = "AgX";  // a view 2.1 builds: no table
+    testing::internal::CaptureStderr();
+    const auto agx = chooseDisplayTransform(flags, &f, "test", summary);
+    testing::internal::GetCapturedStderr();
+    EXPECT_EQ(agx->baked(), nullptr);
     std::fclose(summary);
 }
 

@@ -1,7 +1,8 @@
 // The view transform on the GPU (its baked table, inside the light field's shader and as the
 // full-screen pass) against OpenColorIO's CPU processor on the same scene-linear frame:
-// Standard (built in), Filmic (Blender 3.4's config), AgX and False Color (4.5's), with
-// exposures that take the frame's values past 1 and far below it.
+// Standard (built in), Filmic (Blender 3.4's config), AgX and False Color (4.5's), and a view
+// baked at capture (format version 8), with exposures that take the frame's values past 1 and
+// far below it.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "cslf/analytic_scene.h"
+#include "cslf/baked_view.h"
+#include "cslf/display_lut.h"
+#include "cslf/error.h"
 #include "cslf/display_transform.h"
 #include "cslf/ocio_config.h"
 #include "display_pass.h"
@@ -65,9 +69,7 @@ double maxCodes(const Image& a, const Image& b) {
     return worst;
 }
 
-void expectAgreement(const ColourSettings& wanted,
-                     const std::vector<std::filesystem::path>& configs) {
-    const DisplayTransform transform = DisplayTransform::load(wanted, configs, !configs.empty());
+void expectAgreement(const DisplayTransform& transform) {
     const auto scene = makeAnalyticScene("glossy");
     const LightField lf = captureAnalytic(*scene, scene->box(), {6, 24});
     const GpuLightField gpuLf(lf, GpuLayout::Atlas);
@@ -123,6 +125,11 @@ void expectAgreement(const ColourSettings& wanted,
     }
 }
 
+void expectAgreement(const ColourSettings& wanted,
+                     const std::vector<std::filesystem::path>& configs) {
+    expectAgreement(DisplayTransform::load(wanted, configs, !configs.empty()));
+}
+
 TEST_F(GpuVsCpuViewTransform, StandardBuiltIn) {
     expectAgreement({"sRGB", "Standard", "None", 0, 1}, {});
 }
@@ -137,6 +144,33 @@ TEST_F(GpuVsCpuViewTransform, AgXAndFalseColorOfBlender45) {
     if (config.empty()) GTEST_SKIP() << "Blender 4.5's bpy module is not in .venv";
     expectAgreement({"sRGB", "AgX", "AgX - Punchy", 0, 1}, {config});
     expectAgreement({"sRGB", "False Color", "None", 0, 1}, {config});
+}
+
+// A view baked at capture: the GPU takes the stored table as it is (not baked again), and the
+// CPU reference is DisplayLut::lookup of it, so the two agree to the filter's tolerance. The
+// table is lib's bake of Filmic with a look (where Debian's Blender is), else of Standard: what
+// matters is that it is the stored one; tests/capture/blender_baked_view_check.py runs a real
+// ACES 2.0 table of Blender 5.0 through cslf-render.
+TEST_F(GpuVsCpuViewTransform, ViewBakedAtCaptureIsTheStoredTable) {
+    const bool filmic = std::filesystem::exists(kDebianConfig);
+    const ColourSettings source =
+        filmic ? ColourSettings{"sRGB", "Filmic", "Medium High Contrast", 0, 1} : ColourSettings{};
+    BakedView baked;
+    baked.settings = {"sRGB", "ACES 2.0 stand-in", "None", 0.0f, 1.0f};
+    baked.bakedWith = "cslf's own bake of " + source.view + " (a stand-in)";
+    baked.table = bakeDisplayLut(
+        DisplayTransform::load(source,
+                               filmic ? std::vector{std::filesystem::path(kDebianConfig)}
+                                      : std::vector<std::filesystem::path>{},
+                               filmic));
+    const DisplayTransform transform = DisplayTransform::fromBaked(baked, 0.0f, {});
+    ASSERT_NE(transform.baked(), nullptr);
+    EXPECT_EQ(transform.settings().view, "ACES 2.0 stand-in");
+    EXPECT_THROW(transform.ocioShader("f"), Error);
+    const GpuDisplayLut lut(transform);
+    EXPECT_TRUE(lut.inShader());
+    EXPECT_EQ(lut.table(), baked.table);
+    expectAgreement(transform);
 }
 
 }  // namespace
