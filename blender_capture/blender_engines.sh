@@ -22,11 +22,31 @@ bpy_dir() { echo "$CSLF_BPY_HOME/bpy-$1"; }
 
 is_official_version() { [[ "$1" =~ ^[0-9]+\.[0-9]+$ ]]; }
 
+# A build whose OpenColorIO config is newer than the players' OpenColorIO (2.1, Debian's) has
+# its view transform baked at capture (cslf_capture/baked_view.py, PLAYER_OCIO), which needs
+# OpenColorIO's Python binding: the bpy module bundles the library but not the binding, so the
+# `opencolorio` wheel of the build's own library version (bpy/lib/libOpenColorIO.so.X.Y) goes
+# into its environment. Returns 1 when it should be there and cannot be installed.
+install_ocio_binding() {
+  local dir=$1 config profile lib
+  config=$(ls "$dir"/lib/python3*/site-packages/bpy/*/datafiles/colormanagement/config.ocio \
+           2>/dev/null | head -n 1)
+  [ -n "$config" ] || return 0
+  profile=$(sed -n 's/^ocio_profile_version:[ \t]*\([0-9.]*\).*/\1/p' "$config" | head -n 1)
+  awk -v p="${profile:-0}" 'BEGIN { split(p, v, "."); exit !(v[1] > 2 || (v[1] == 2 && v[2] > 1)) }' \
+    || return 0
+  "$dir/bin/python" -c "import PyOpenColorIO" 2>/dev/null && return 0
+  lib=$(ls "$dir"/lib/python3*/site-packages/bpy/lib/libOpenColorIO.so.* 2>/dev/null | head -n 1)
+  lib=${lib##*.so.}
+  echo "cslf setup: installing OpenColorIO's Python binding (opencolorio==${lib:-2.4}.*) into $dir" >&2
+  "$dir/bin/pip" install -q --disable-pip-version-check "opencolorio==${lib:-2.4}.*" >&2
+}
+
 # Installs Blender X.Y from the package index into its virtual environment. The wrapper is
 # written last, so an interrupted install is redone from scratch.
 install_bpy() {
   local version=$1 dir; dir=$(bpy_dir "$1")
-  [ -x "$dir/bin/blender" ] && return 0
+  [ -x "$dir/bin/blender" ] && { install_ocio_binding "$dir"; return; }
   command -v "$BPY_PYTHON" >/dev/null || { echo "cslf: Blender $version needs $BPY_PYTHON" >&2; return 1; }
   echo "cslf setup: installing Blender $version (the official bpy module, about 1 GB) into $dir" >&2
   rm -rf "$dir"
@@ -36,6 +56,7 @@ install_bpy() {
     echo "cslf: could not install bpy $version from the Python package index" >&2
     return 1
   fi
+  install_ocio_binding "$dir" || { rm -rf "$dir"; echo "cslf: could not install opencolorio" >&2; return 1; }
   # the wrapper that makes the module answer Blender's command line
   printf '#!/bin/sh\nexec "%s/bin/python" "%s/bpy_blender.py" "$@"\n' "$dir" "$BLENDER_ENGINES_DIR" \
     >"$dir/bin/blender.tmp"

@@ -14,8 +14,8 @@ import time
 
 import bpy
 
-from . import (blender_cameras, blender_scene, exr, exr_writer, geometry, integrity, manifest,
-               render, tiled_camera, tiled_views)
+from . import (baked_view, blender_cameras, blender_scene, exr, exr_writer, geometry, integrity,
+               manifest, render, tiled_camera, tiled_views)
 from .depth import ray_factor_grid, to_ray_depth
 from .errors import CaptureError, DiskFullError
 from .timing import format_eta, parse_blender_time
@@ -88,6 +88,16 @@ class Capture:
             "camera": "off-axis perspective, lens 50 mm, sensor scaled, shift in units of the "
                       "fitted dimension",
         }
+        # the view transform as a table, where the players' OpenColorIO cannot build it
+        os.makedirs(self.outdir, exist_ok=True)
+        cm = render_info["colour_management"]
+        cm["baked_view"] = baked_view.write(self.outdir, cm)
+        if cm["baked_view"] is not None:
+            self.log("cslf capture: the view transform '%s' (config profile %s) is baked into "
+                     "%s for players with OpenColorIO %d.%d (%s, %.2g codes from it)"
+                     % (cm["view_transform"], cm.get("ocio_profile_version"), baked_view.FILE,
+                        baked_view.PLAYER_OCIO[0], baked_view.PLAYER_OCIO[1],
+                        cm["baked_view"]["baked_with"], cm["baked_view"]["probe_error_codes"]))
         self.tiled = self._tiled_camera()
         render_info["camera_path"] = "per-view" if self.tiled is None else "tiled"
         path = bpy.data.filepath

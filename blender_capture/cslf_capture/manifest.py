@@ -266,7 +266,7 @@ def settings_of(man):
         if isinstance(cm, dict):
             for k in ("ocio_config", "ocio_config_sha256", "ocio_config_name",
                       "ocio_config_description", "ocio_profile_version", "blender_version",
-                      "blender_build"):
+                      "blender_build", "baked_view"):
                 cm.pop(k, None)
     # the scene's file name may differ between machines; its hash may not
     if isinstance(s.get("scene"), dict):
@@ -461,6 +461,7 @@ def merge(indirs, outdir, move=False, log=print):
         views.append(nv)
     out["views"] = views
     env = _merge_environment(env_src, outdir, move)
+    _merge_baked_view(parts[0][0], ref, outdir)
     out["complete"] = True
     write_atomic(os.path.join(outdir, MANIFEST), out)
     log("cslf capture: merged %d views%s from %d manifest(s) into %s"
@@ -497,3 +498,19 @@ def _merge_environment(src, outdir, move):
             shutil.copyfile(src, tmp)
         os.replace(tmp, dst)
     return True
+
+
+def _merge_baked_view(src_dir, ref, outdir):
+    """Copy the baked view table (baked_view.py) of the first part into outdir, when the
+    capture has one: every shard bakes the same view of the same config."""
+    baked = ((ref.get("render") or {}).get("colour_management") or {}).get("baked_view")
+    if not baked:
+        return
+    src, dst = os.path.join(src_dir, baked["file"]), os.path.join(outdir, baked["file"])
+    if not os.path.exists(src):
+        raise ManifestError("%s: the baked view table is missing (run or resume that capture)"
+                            % src)
+    if os.path.abspath(src) != os.path.abspath(dst):
+        tmp = dst + ".tmp"
+        shutil.copyfile(src, tmp)
+        os.replace(tmp, dst)

@@ -20,7 +20,7 @@ if(CSLF_CAPTURE_PYTHON)
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_budget
            WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.ocio_identity
-           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_ocio_identity
+           COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_ocio_identity test_baked_view_rule
            WORKING_DIRECTORY ${_dir})
   add_test(NAME capture.unit.tiled
            COMMAND ${CSLF_CAPTURE_PYTHON} -m unittest -v test_tiled
@@ -96,7 +96,8 @@ set(_groups test_capture_views.Marker test_capture_views.NearEdge test_capture_v
             test_reliability.Reliability test_capture_views.Pairs test_environment.Environment
             test_budget_capture.Budget test_truth.Truth test_examples.Examples
             test_builds.Builds test_driver.Driver test_addon.Addon test_addon.Extension
-            test_addon.AddonGui test_tiled_capture.TiledCamera test_tiled_capture.CameraPath)
+            test_addon.AddonGui test_tiled_capture.TiledCamera test_tiled_capture.CameraPath
+            test_baked_view.BakedView)
 if(CSLF_CAPTURE_PYTHON)
   foreach(engine ${_engines})
     set(_exe "${_engine_${engine}}")

@@ -11,8 +11,9 @@ from unit_helpers import HERE
 
 PACKAGE = os.path.join(HERE, "..", "..", "blender_capture", "cslf_capture")
 # the pure-Python part: unit-tested without Blender, shared with the merge and the tests
-BPY_FREE = ("budget", "depth", "errors", "exr", "exr_writer", "geometry", "integrity", "limits",
-            "manifest", "ocio_identity", "programs", "settings", "tiled_views", "timing")
+BPY_FREE = ("baked_view", "budget", "depth", "errors", "exr", "exr_writer", "geometry",
+            "integrity", "limits", "manifest", "ocio_identity", "programs", "settings",
+            "tiled_views", "timing")
 # the Blender part: scene, capture session, budget session, truth renders, the add-on
 BLENDER_PART = ("addon", "blender_cameras", "blender_scene", "budget_session", "capture_session",
                 "render", "tiled_camera", "truth")
