@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include "cslf/baked_view.h"
 #include "cslf/colour_origin.h"
 #include "cslf/ocio_config.h"
 
@@ -37,20 +40,25 @@ std::optional<DisplayTransform> chooseDisplayTransform(const ColourFlags& flags,
         file && file->bakedView && file->bakedView->shows(s) ? &*file->bakedView : nullptr;
     DisplayTransform t =
         DisplayTransform::load(s, configs, !baked && (flags.view || !flags.ocioConfig.empty()));
+    std::vector<std::string> notes = t.notes();
     if (baked && t.settings().view != s.view) {
-        for (const std::string& n : t.notes()) {
-            if (n.find("showing Standard") == std::string::npos) {
-                std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
-            }
-        }
+        // why this OpenColorIO cannot build it, then the table instead (not Standard)
+        std::erase_if(notes, [](const std::string& n) {
+            return n.find("showing Standard") != std::string::npos;
+        });
         t = DisplayTransform::fromBaked(*baked, s.exposure, configs);
-        std::fprintf(stderr,
-                     "%s: note: showing '%s' through the %d^3 table %s baked at capture "
-                     "(%.2g codes from it at the 99.9th percentile)\n",
-                     program.c_str(), s.view.c_str(), baked->table.edge, baked->bakedWith.c_str(),
-                     baked->table.probeErrorCodes);
+        for (const std::string& n : t.notes()) {
+            if (std::find(notes.begin(), notes.end(), n) == notes.end()) notes.push_back(n);
+        }
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "showing '%s' through the %d^3 table %s baked at capture (%.2g codes "
+                      "from it at the 99.9th percentile)",
+                      s.view.c_str(), baked->table.edge, baked->bakedWith.c_str(),
+                      baked->table.probeErrorCodes);
+        notes.emplace_back(line);
     }
-    for (const std::string& n : t.notes()) {
+    for (const std::string& n : notes) {
         std::fprintf(stderr, "%s: note: %s\n", program.c_str(), n.c_str());
     }
     if (origin && !t.baked() &&
