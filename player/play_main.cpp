@@ -72,13 +72,15 @@ struct Options {
 // views it offers, and the pass when a view transform is on (colour_choice.h).
 struct Colour {
     DisplayTransform base;
+    std::vector<std::string> views;     // base.views(), once: each is a processor built
     std::unique_ptr<DisplayPass> pass;  // null: off
     std::string error;                  // the last switch that failed, and why
 
     Colour(const Options& o, const LightFieldFile* file)
         : Colour(chooseDisplayTransform(o.colour, file, "cslf-play")) {}
     explicit Colour(std::optional<DisplayTransform> chosen)
-        : base(chosen ? *chosen : DisplayTransform::load({}, blenderConfigCandidates({}), false)) {
+        : base(chosen ? *chosen : DisplayTransform::load({}, blenderConfigCandidates({}), false)),
+          views(base.views()) {
         if (chosen) pass = std::make_unique<DisplayPass>(base);
     }
     // Another view (and look: kept where the config has it for that view, else None).
@@ -102,7 +104,7 @@ void colourControls(Colour& colour, float& exposure) {
     const std::string current = colour.pass ? colour.pass->transform().settings().view : "Off";
     if (ImGui::BeginCombo("view transform", current.c_str())) {
         if (ImGui::Selectable("Off (sRGB curve)", !colour.pass)) colour.pass.reset();
-        for (const std::string& v : colour.base.views()) {
+        for (const std::string& v : colour.views) {
             if (ImGui::Selectable(v.c_str(), colour.pass && v == current)) {
                 // the look where the new view's config has it, else none
                 const std::string look =

@@ -188,10 +188,18 @@ const std::filesystem::path& DisplayTransform::config() const { return state_->p
 const std::vector<std::string>& DisplayTransform::notes() const { return state_->notes; }
 
 std::vector<std::string> DisplayTransform::views() const {
-    std::vector<std::string> views = state_->config
-                                         ? viewsOf(*state_->config, state_->settings.display)
-                                         : std::vector<std::string>{};
-    if (state_->path.empty() && !state_->baked) views = {"Standard"};
+    if (state_->path.empty() && !state_->baked) return {"Standard"};
+    std::vector<std::string> views;
+    if (state_->config) {
+        for (const std::string& v : viewsOf(*state_->config, state_->settings.display)) {
+            try {  // a view that needs a newer OpenColorIO fails here (ocio_newer_config.h)
+                blenderProcessor(state_->config, {state_->settings.display, v, "None", 0, 1});
+                views.push_back(v);
+            } catch (const OCIO::Exception&) {
+                if (state_->baked && v == state_->baked->settings.view) views.push_back(v);
+            }
+        }
+    }
     if (state_->baked &&
         std::find(views.begin(), views.end(), state_->baked->settings.view) == views.end()) {
         views.push_back(state_->baked->settings.view);

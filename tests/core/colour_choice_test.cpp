@@ -90,8 +90,15 @@ TEST(ColourChoice, ABakedViewStandsForOneThisOpenColorIOCannotBuild) {
     const glm::vec3 c(0.01f, 0.2f, 3.0f);
     EXPECT_EQ(t->apply(c), baked.table.lookup(2.0f * c));
     const std::vector<std::string> views = t->views();
-    EXPECT_NE(std::find(views.begin(), views.end(), "AgX"), views.end());
-    EXPECT_NE(std::find(views.begin(), views.end(), "ACES 2.0"), views.end());
+    // the config's views of sRGB, the baked one in its place; without the table, 2.1 offers
+    // all but ACES 2.0
+    const std::vector<std::string> all = {
+        "Standard",   "ACES 1.3",    "ACES 2.0", "Khronos PBR Neutral", "AgX", "Filmic",
+        "Filmic Log", "False Color", "Raw"};
+    EXPECT_EQ(views, all);
+    std::vector<std::string> built = all;
+    std::erase(built, "ACES 2.0");
+    EXPECT_EQ(DisplayTransform::load({"sRGB", "AgX", "None", 0, 1}, {c50}, true).views(), built);
     ColourSettings s = t->settings();
     s.exposure = -2.0f;
     EXPECT_EQ(t->with(s).apply(c), baked.table.lookup(0.25f * c));

@@ -52,8 +52,10 @@ public:
     const ColourSettings& settings() const;
     const std::filesystem::path& config() const;  // empty: the built-in Standard fallback
     const std::vector<std::string>& notes() const;
-    std::vector<std::string> views() const;  // the views of the display, config order
-    const BakedView* baked() const;          // null unless made by fromBaked
+    // The views of the display this OpenColorIO can build, in config order, and the baked
+    // one (in its place, or last).
+    std::vector<std::string> views() const;
+    const BakedView* baked() const;  // null unless made by fromBaked
 
     // The transform of one scene-linear colour (exposure included).
     glm::vec3 apply(glm::vec3 linear) const;
