@@ -10,7 +10,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cslf/baked_view.h"
 #include "cslf/block_codec.h"
+#include "cslf/capture_reader.h"
 #include "cslf/error.h"
 #include "test_util.h"
 
@@ -299,6 +301,52 @@ TEST(Cli, ColourManagementIsPackedShownAndUnpacked) {
                     (cap / "manifest.json").string(),
                     "\"render.colour_management.exposure\" must be a finite number, got "
                     "string \"bright\"");
+}
+
+// A view transform baked at capture (format version 8): packed from the capture's
+// baked_view.f32, shown by info, written back by unpack and packed again alike; a table that
+// is not the manifest's names the file.
+TEST(Cli, BakedViewIsPackedShownUnpackedAndChecked) {
+    const fs::path dir = scratchDir();
+    const fs::path cap = makeCapture(dir / "capture");
+    BakedView baked;
+    baked.settings = {"sRGB", "ACES 2.0", "None", 0.0f, 1.0f};
+    baked.bakedWith = "PyOpenColorIO 2.4.2";
+    baked.table.edge = 3;
+    baked.table.lowStops = -12.5f;
+    baked.table.highStops = 10.5f;
+    baked.table.probeErrorCodes = 3.75f;
+    for (int k = 0; k < 27; ++k) baked.table.values.emplace_back(k / 26.0f);
+    json man;
+    std::ifstream(cap / "manifest.json") >> man;
+    man["render"] = {{"colour_management",
+                      {{"display_device", "sRGB"},
+                       {"view_transform", "ACES 2.0"},
+                       {"look", "None"},
+                       {"exposure", 0.0},
+                       {"gamma", 1.0},
+                       {"baked_view", writeCaptureBakedView(cap, baked)}}}};
+    std::ofstream(cap / "manifest.json") << man.dump(1);
+    const std::string shown =
+        "ACES 2.0 (display sRGB, look None, gamma 1), 3^3 table on log2 stops [-12.5, 10.5], "
+        "baked by PyOpenColorIO 2.4.2, 3.75 codes from it (99.9th percentile), 324 bytes";
+    Result r = runPack(q(cap) + " -o " + q(dir / "aces.cslf") + " --codec rgba16f");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "baked view"), shown) << r.output;
+    EXPECT_EQ(infoField(runPack("info " + q(dir / "aces.cslf")).output, "baked view"), shown);
+    ASSERT_EQ(runPack("unpack " + q(dir / "aces.cslf") + " -o " + q(dir / "unpacked")).status, 0);
+    r = runPack(q(dir / "unpacked") + " -o " + q(dir / "again.cslf") + " --codec rgba16f");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(infoField(r.output, "baked view"), shown) << r.output;
+    EXPECT_EQ(*readLightFieldFile(dir / "again.cslf").bakedView, baked);
+
+    {  // another table than the one the manifest hashed
+        std::fstream f(cap / "baked_view.f32", std::ios::in | std::ios::out | std::ios::binary);
+        f.put('\x01');
+    }
+    expectPackFails(q(cap) + " -o " + q(dir / "bad" / "bad.cslf"), dir / "bad",
+                    (cap / "baked_view.f32").string(),
+                    "the baked view table's SHA-256 is not the manifest's (corrupt or replaced)");
 }
 
 // Progress: --verbose prints a line per view read; on a pipe (as here) without it, no
