@@ -1,6 +1,6 @@
 // Writes small valid .cslf files (every codec, with and without depth (binary16, BC4) and an
-// environment map, uniform and per-face sample grids, every view table entry: stored, empty and
-// missing views) as fuzzer seeds.
+// environment map, uniform and per-face sample grids, colour fields and a baked view (version 8),
+// every view table entry: stored, empty and missing views) as fuzzer seeds.
 #include <cstdio>
 #include <string>
 
@@ -52,6 +52,17 @@ int main(int argc, char** argv) {
                 // version 7's colour origin
                 f.colourOrigin = cslf::ColourOrigin{std::string(64, 'e'), "", "RRT version ut33",
                                                     "5.0.1 (build a3db93c5b259)"};
+            }
+            if (div == 4 && c == cslf::Codec::Rgba16f) {  // version 8's baked view section
+                f.colour = cslf::ColourSettings{"sRGB", "ACES 2.0", "None", 0.0f, 1.0f};
+                cslf::BakedView baked;
+                baked.settings = *f.colour;
+                baked.bakedWith = "PyOpenColorIO 2.4.2";
+                baked.table.edge = 2;
+                baked.table.lowStops = -12.5f;
+                baked.table.highStops = 10.0f;
+                for (int v = 0; v < 8; ++v) baked.table.values.emplace_back(float(v) / 7.0f);
+                f.bakedView = baked;
             }
             cslf::writeLightFieldFile(
                 std::string(argv[1]) + "/seed" + std::to_string(k++) + ".cslf", f);

@@ -30,7 +30,8 @@ SRC=("$ROOT/lib/src/block_codec.cpp" "${LIGHT_FIELD_FILE[@]}"
      "$ROOT/lib/src/depth_correction.cpp" "$ROOT/lib/src/edge_aware.cpp" "$ROOT/lib/src/interpolation.cpp"
      "$ROOT/lib/src/parallel.cpp" "$ROOT/lib/src/sample_grid.cpp"
      "$ROOT/lib/src/header_extension.cpp" "$ROOT/lib/src/camera.cpp" "$ROOT/lib/src/colour_encoding.cpp"
-     "$ROOT/lib/src/utf8_field.cpp" "$ROOT/lib/src/colour_origin.cpp")
+     "$ROOT/lib/src/utf8_field.cpp" "$ROOT/lib/src/colour_origin.cpp"
+     "$ROOT/lib/src/baked_view.cpp" "$ROOT/lib/src/baked_view_section.cpp")
 clang++ "${FLAGS[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_reader.cpp" -lsquish -pthread -o "$OUT/fuzz_reader"
 # Seed writer: same sources without the fuzzer main.
 clang++ -std=c++20 -O1 "${INCLUDES[@]}" "${SRC[@]}" "$ROOT/tests/pack/fuzz_seeds.cpp" \
