@@ -7,12 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "cslf/colour_origin.h"
 #include "cslf/display_lut.h"
 #include "cslf/display_transform.h"
 #include "cslf/ocio_config.h"
@@ -125,6 +128,34 @@ TEST(DisplayLut, FalseColorIsNotFaithful) {
         DisplayTransform::load({"sRGB", "False Color", "None", 0, 1}, {config}, true));
     EXPECT_FALSE(lut.faithful());
     EXPECT_GT(lut.probeErrorCodes, 50.0f);
+}
+
+// The capture bakes a view with PyOpenColorIO (blender_capture/cslf_capture/baked_view.py) on
+// lib's lattice, so that the player's lookup reads it as it reads its own tables: AgX of
+// Blender 5.0's config, which 2.1 builds too, baked by PyOpenColorIO 2.4.2 on 9 points
+// (tests/capture/baked_view_fixture.py), has lib's shaper exactly and lib's values within
+// 1e-4 (measured 2e-5 on 65 points: two OpenColorIO versions' float rounding).
+TEST(DisplayLut, BakedViewOfTheCaptureIsLibsLattice) {
+    const std::filesystem::path config = officialConfig("5.0");
+    if (config.empty()) GTEST_SKIP() << "Blender 5.0's bpy module is not installed";
+    std::ifstream in(std::filesystem::path(CSLF_CORE_FIXTURES) / "baked_view_agx_5.0.json");
+    const nlohmann::json python = nlohmann::json::parse(in);
+    ASSERT_EQ(python["config_sha256"], sha256OfFile(config)) << "another Blender 5.0 config";
+    const DisplayLut lut =
+        bakeDisplayLut(DisplayTransform::load({"sRGB", "AgX", "None", 0, 1}, {config}, true),
+                       python["edge"].get<int>());
+    EXPECT_EQ(lut.lowStops, python["low_stops"].get<float>());
+    EXPECT_EQ(lut.highStops, python["high_stops"].get<float>());
+    ASSERT_EQ(lut.values.size(), python["values"].size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < lut.values.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            worst = std::max(worst, std::abs(double(lut.values[k][c]) -
+                                             python["values"][k][std::size_t(c)].get<double>()));
+        }
+    }
+    EXPECT_LT(worst, 1e-4);
+    std::printf("AgX of Blender 5.0: max |lib's bake - PyOpenColorIO's| %.2g\n", worst);
 }
 
 }  // namespace
