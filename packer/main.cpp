@@ -289,7 +289,8 @@ int runPack(const PackArgs& a) {
     if (f.bakedView) std::printf("%s\n", bakedViewText(f).c_str());
     const ViewCounts n = countViews(f);
     const std::uint64_t dense =
-        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
+        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec,
+                      f.bakedView ? f.bakedView->table.edge : 0);
     std::printf("views: %d stored, %d empty (not stored), %d missing (not captured)\n", n.stored,
                 n.empty, n.missing);
     std::printf("saved %s against storing every view (%s, %.1f%%)\n",
@@ -344,7 +345,8 @@ int runInfo(const std::string& file) {
         std::printf("environment: none (the background colour)\n");
     }
     const std::uint64_t dense =
-        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec);
+        denseFileSize(f.res, f.codec, f.depthResolution, f.environmentWidth, f.depthCodec,
+                      f.bakedView ? f.bakedView->table.edge : 0);
     std::printf("bytes saved against storing every view: %" PRIu64 " of %" PRIu64 "\n",
                 dense - std::min(dense, size), dense);
     const double raw = double(f.views()) * f.res.spatial * f.res.spatial * 8.0;

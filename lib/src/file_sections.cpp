@@ -151,7 +151,7 @@ FileHeader makeHeader(const LightFieldFile& lf, const SectionBytes& sections) {
 
 // makeHeader's layout with every view stored (S = V).
 std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, int environmentWidth,
-                            DepthCodec depthCodec) {
+                            DepthCodec depthCodec, int bakedViewEdge) {
     const std::uint64_t views = std::uint64_t(viewCount(res));
     const AtlasLayout a = chooseAtlasLayout(res, (long long)views);
     const std::uint64_t payload =
@@ -167,6 +167,7 @@ std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution, in
         const std::uint64_t w = std::uint64_t(environmentWidth);
         end = alignUp(end) + w * (w / 2) * 6;
     }
+    if (bakedViewEdge > 0) end = alignUp(end) + bakedViewSectionSize(std::uint64_t(bakedViewEdge));
     return end;
 }
 

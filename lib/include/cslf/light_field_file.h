@@ -72,10 +72,11 @@ AtlasLayout chooseAtlasLayout(Resolution res, long long tiles);
 // Bytes of one layer of `size` x `size` texels in a codec.
 std::uint64_t layerByteSize(Codec codec, std::uint64_t size);
 
-// Bytes of the file of a light field with every view stored (and the same environment map):
-// what empty and missing views save against.
+// Bytes of the file of a light field with every view stored (and the same environment map and
+// baked view lattice edge, 0: none): what empty and missing views save against.
 std::uint64_t denseFileSize(Resolution res, Codec codec, int depthResolution,
-                            int environmentWidth = 0, DepthCodec depthCodec = DepthCodec::Half);
+                            int environmentWidth = 0, DepthCodec depthCodec = DepthCodec::Half,
+                            int bakedViewEdge = 0);
 
 struct TileLocation {
     int layer = 0;
