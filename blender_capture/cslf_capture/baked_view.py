@@ -15,8 +15,6 @@ import os
 
 import numpy as np
 
-from .errors import CaptureError
-
 PLAYER_OCIO = (2, 1)  # Debian 12's libopencolorio-dev, what cslf-play and cslf-render link
 FILE = "baked_view.f32"
 EDGE = 65
@@ -139,20 +137,25 @@ def bake(config_path, display, view, look, gamma, edge=EDGE):
     return table, LOW_STOPS, high, probe_error_codes(cpu, table, edge, LOW_STOPS, high)
 
 
-def write(outdir, colour_management):
+def write(outdir, colour_management, log=print):
     """Bakes the view of colour_management (the manifest's entry) into outdir/FILE when its
-    config needs it; returns the manifest's "baked_view" entry, or None."""
+    config needs it; returns the manifest's "baked_view" entry, or None. Without PyOpenColorIO
+    (an artist's own Blender build) it says what that means and bakes nothing: the players
+    still show every view their OpenColorIO builds, so only views such as ACES 2.0 are lost."""
     cm = colour_management
     if not needed(cm.get("ocio_profile_version", "")):
         return None
     try:
         import PyOpenColorIO as OCIO
     except ImportError as e:
-        raise CaptureError(
-            "the scene's OpenColorIO config is profile %s, newer than the players' OpenColorIO "
-            "%d.%d: its view transform is baked at capture, which needs PyOpenColorIO in this "
-            "Blender's Python (./cslf setup --blender X.Y installs the opencolorio wheel): %s"
-            % (cm.get("ocio_profile_version"), PLAYER_OCIO[0], PLAYER_OCIO[1], e)) from e
+        log("cslf capture: warning: the scene's OpenColorIO config is profile %s, newer than the "
+            "players' OpenColorIO %d.%d, and this Blender's Python has no PyOpenColorIO (%s) to "
+            "bake its view transform '%s' with: players show it only if their OpenColorIO can "
+            "build it (not the ACES 2.0 views); install the opencolorio wheel into this Python "
+            "(./cslf setup --blender X.Y does for the official builds)"
+            % (cm.get("ocio_profile_version"), PLAYER_OCIO[0], PLAYER_OCIO[1], e,
+               cm["view_transform"]))
+        return None
     table, low, high, probe = bake(cm["ocio_config"], cm["display_device"],
                                    cm["view_transform"], cm["look"], float(cm["gamma"]))
     data = np.ascontiguousarray(table, dtype="<f4").tobytes()

@@ -91,7 +91,7 @@ class Capture:
         # the view transform as a table, where the players' OpenColorIO cannot build it
         os.makedirs(self.outdir, exist_ok=True)
         cm = render_info["colour_management"]
-        cm["baked_view"] = baked_view.write(self.outdir, cm)
+        cm["baked_view"] = baked_view.write(self.outdir, cm, self.log)
         if cm["baked_view"] is not None:
             self.log("cslf capture: the view transform '%s' (config profile %s) is baked into "
                      "%s for players with OpenColorIO %d.%d (%s, %.2g codes from it)"

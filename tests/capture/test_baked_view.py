@@ -2,8 +2,9 @@
 'blender'): Blender 5.0's ACES 2.0 needs OpenColorIO 2.4, the players link Debian's 2.1. The
 capture bakes it (blender_capture/cslf_capture/baked_view.py), the packer stores the table
 (format version 8), and cslf-render's display of the light field is held to Blender's own
-display of the same scene-linear render (tests/capture/blender_view_of_exr.py). On builds whose
-config 2.1 reads (Debian's 3.4, 4.5: profile 2) nothing is baked.
+display of the same scene-linear render (tests/capture/blender_view_of_exr.py); without
+PyOpenColorIO the capture warns and bakes nothing. On builds whose config 2.1 reads (Debian's
+3.4, 4.5: profile 2) nothing is baked.
 
 Run one group:  /usr/bin/python3 -m unittest -v test_baked_view.BakedView   (from tests/capture)
 Needs Blender 3.4+ on PATH (or $BLENDER), OpenImageIO + numpy in this Python, and $CSLF_PACK,
@@ -67,6 +68,18 @@ class BakedView(unittest.TestCase):
             self.assertIsNone(cm["baked_view"])
             self.assertFalse(os.path.exists(os.path.join(out, "baked_view.f32")))
             return
+        # without PyOpenColorIO (an artist's own build): captured, nothing baked, said so
+        shadow = os.path.join(self.tmp, "no_ocio")
+        os.makedirs(shadow)
+        with open(os.path.join(shadow, "PyOpenColorIO.py"), "w") as f:
+            f.write("raise ImportError('not in this Python')\n")
+        p = capture(self.blend, os.path.join(self.tmp, "unbaked"), "--angular", "1",
+                    "--spatial", "8", "--samples", "1", "--pairs", "+Z:-Z",
+                    env={"PYTHONPATH": shadow})
+        self.assertIn("this Blender's Python has no PyOpenColorIO (not in this Python) to bake",
+                      p.stdout + p.stderr)
+        cm = mf.read(os.path.join(self.tmp, "unbaked", "manifest.json"))["render"]
+        self.assertIsNone(cm["colour_management"]["baked_view"])
         pack, render = os.environ.get("CSLF_PACK"), os.environ.get("CSLF_RENDER")
         if not (pack and render):
             self.skipTest("CSLF_PACK and CSLF_RENDER (cslf-pack, cslf-render) not given")
