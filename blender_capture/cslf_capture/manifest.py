@@ -415,6 +415,7 @@ def merge(indirs, outdir, move=False, log=print):
         log("cslf capture: merge: %s: damaged (%s); another copy of the view is merged"
             % (path, problem))
     env_src = _environment_source(ref, parts)  # before anything is moved: a failure loses nothing
+    baked_src = _baked_view_source(parts[0][0], ref)
     os.makedirs(os.path.join(outdir, "views"), exist_ok=True)
     out = copy.deepcopy(ref)
     out["shard"] = None
@@ -461,7 +462,7 @@ def merge(indirs, outdir, move=False, log=print):
         views.append(nv)
     out["views"] = views
     env = _merge_environment(env_src, outdir, move)
-    _merge_baked_view(parts[0][0], ref, outdir)
+    _merge_baked_view(baked_src, outdir)
     out["complete"] = True
     write_atomic(os.path.join(outdir, MANIFEST), out)
     log("cslf capture: merged %d views%s from %d manifest(s) into %s"
@@ -500,16 +501,25 @@ def _merge_environment(src, outdir, move):
     return True
 
 
-def _merge_baked_view(src_dir, ref, outdir):
-    """Copy the baked view table (baked_view.py) of the first part into outdir, when the
-    capture has one: every shard bakes the same view of the same config."""
+def _baked_view_source(src_dir, ref):
+    """The baked view table (baked_view.py) to merge when the capture has one: the first
+    part's (every shard bakes the same view of the same config); None when it has none. Raises
+    when it should be there and is not."""
     baked = ((ref.get("render") or {}).get("colour_management") or {}).get("baked_view")
     if not baked:
-        return
-    src, dst = os.path.join(src_dir, baked["file"]), os.path.join(outdir, baked["file"])
+        return None
+    src = os.path.join(src_dir, baked["file"])
     if not os.path.exists(src):
         raise ManifestError("%s: the baked view table is missing (run or resume that capture)"
                             % src)
+    return src
+
+
+def _merge_baked_view(src, outdir):
+    """Copy the baked view table src (None: none) into outdir."""
+    if src is None:
+        return
+    dst = os.path.join(outdir, os.path.basename(src))
     if os.path.abspath(src) != os.path.abspath(dst):
         tmp = dst + ".tmp"
         shutil.copyfile(src, tmp)

@@ -239,6 +239,37 @@ class Manifest(unittest.TestCase):
                 mf.merge([out], out, log=lambda s: None)
                 self.assertTrue(os.path.exists(os.path.join(out, "environment.exr")))
 
+    def test_merge_baked_view(self):
+        # every shard bakes the same table (baked_view.py); the merge copies the first part's
+        box = g.fit_box((-1, -1, -1), (1, 1, 1))
+        baked = {"file": "baked_view.f32", "edge": 65, "sha256": "00"}
+        with tempfile.TemporaryDirectory() as t:
+            dirs = []
+            for k in (1, 2):
+                d = os.path.join(t, "s%d" % k)
+                os.makedirs(os.path.join(d, "views"))
+                render = {"colour_management": {"view_transform": "ACES 2.0",
+                                                "baked_view": dict(baked, sha256=str(k))}}
+                man = mf.new_manifest(box, 1, 8, "float", render, {"sha256": "00"},
+                                      {"k": k, "m": 2}, [3])
+                for v in man["views"]:
+                    with open(os.path.join(d, v["file"]), "w") as f:
+                        f.write(v["name"])
+                mf.write_atomic(os.path.join(d, mf.manifest_name(man["shard"])), man)
+                dirs.append(d)
+            with self.assertRaises(mf.ManifestError) as cm:
+                mf.merge(dirs, os.path.join(t, "bad"), log=lambda s: None)
+            self.assertIn(os.path.join(dirs[0], "baked_view.f32"), str(cm.exception))
+            self.assertIn("the baked view table is missing", str(cm.exception))
+            self.assertFalse(os.path.exists(os.path.join(t, "bad")))  # refused before copying
+            with open(os.path.join(dirs[0], "baked_view.f32"), "w") as f:
+                f.write("table")
+            out = os.path.join(t, "all")
+            res = mf.merge(dirs, out, log=lambda s: None)
+            self.assertEqual(res["render"]["colour_management"]["baked_view"]["sha256"], "1")
+            with open(os.path.join(out, "baked_view.f32")) as f:
+                self.assertEqual(f.read(), "table")
+
     def test_json_is_plain(self):
         man = self._man()
         s = json.dumps(man)
