@@ -15,6 +15,9 @@ import os
 
 import numpy as np
 
+from . import integrity
+from .errors import DiskFullError
+
 PLAYER_OCIO = (2, 1)  # Debian 12's libopencolorio-dev, what cslf-play and cslf-render link
 FILE = "baked_view.f32"
 EDGE = 65
@@ -160,10 +163,16 @@ def write(outdir, colour_management, log=print):
                                    cm["view_transform"], cm["look"], float(cm["gamma"]))
     data = np.ascontiguousarray(table, dtype="<f4").tobytes()
     path = os.path.join(outdir, FILE)
-    tmp = path + ".tmp%d" % os.getpid()
-    with open(tmp, "wb") as f:
-        f.write(data)
-    os.replace(tmp, path)
+    tmp = os.path.join(outdir, ".%s.tmp%d" % (FILE, os.getpid()))  # hidden, as a view's
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except OSError as e:
+        integrity.remove_quietly(tmp)
+        if integrity.is_disk_full(e, outdir, len(data)):
+            raise DiskFullError(integrity.disk_full_message(outdir, path)) from e
+        raise
     return {"file": FILE, "edge": EDGE, "low_stops": low, "high_stops": high,
             "probe_error_codes": round(probe, 4), "baked_with": "PyOpenColorIO " + OCIO.__version__,
             "sha256": hashlib.sha256(data).hexdigest(), "bytes": len(data)}

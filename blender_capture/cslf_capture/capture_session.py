@@ -88,16 +88,6 @@ class Capture:
             "camera": "off-axis perspective, lens 50 mm, sensor scaled, shift in units of the "
                       "fitted dimension",
         }
-        # the view transform as a table, where the players' OpenColorIO cannot build it
-        os.makedirs(self.outdir, exist_ok=True)
-        cm = render_info["colour_management"]
-        cm["baked_view"] = baked_view.write(self.outdir, cm, self.log)
-        if cm["baked_view"] is not None:
-            self.log("cslf capture: the view transform '%s' (config profile %s) is baked into "
-                     "%s for players with OpenColorIO %d.%d (%s, %.2g codes from it)"
-                     % (cm["view_transform"], cm.get("ocio_profile_version"), baked_view.FILE,
-                        baked_view.PLAYER_OCIO[0], baked_view.PLAYER_OCIO[1],
-                        cm["baked_view"]["baked_with"], cm["baked_view"]["probe_error_codes"]))
         self.tiled = self._tiled_camera()
         render_info["camera_path"] = "per-view" if self.tiled is None else "tiled"
         path = bpy.data.filepath
@@ -399,6 +389,18 @@ class Capture:
                 raise
             yield v
 
+    def _bake_view(self):
+        """The view transform as a table, where the players' OpenColorIO cannot build it
+        (baked_view.py): with the complete capture, so that a full disk stops the views first."""
+        cm = self.man["render"]["colour_management"]
+        cm["baked_view"] = baked_view.write(self.outdir, cm, self.log)
+        if cm["baked_view"] is not None:
+            self.log("cslf capture: the view transform '%s' (config profile %s) is baked into "
+                     "%s for players with OpenColorIO %d.%d (%s, %.2g codes from it)"
+                     % (cm["view_transform"], cm.get("ocio_profile_version"), baked_view.FILE,
+                        baked_view.PLAYER_OCIO[0], baked_view.PLAYER_OCIO[1],
+                        cm["baked_view"]["baked_with"], cm["baked_view"]["probe_error_codes"]))
+
     def run(self):
         for _ in self.steps():
             pass
@@ -437,7 +439,10 @@ class Capture:
         for v in self.man["views"]:
             if not v["done"]:
                 integrity.drop_record(v)
-        self.man["complete"] = ndone == self.total and not self.env_todo
+        complete = ndone == self.total and not self.env_todo
+        if complete:
+            self._bake_view()
+        self.man["complete"] = complete
         t = dict(self.man.get("timing") or {})
         if self.env_s is not None:
             t["environment_s"] = round(self.env_s, 3)

@@ -176,7 +176,10 @@ class Reliability(unittest.TestCase):
         assert_records_match(self, out, man)
         self.assertEqual(sorted(os.listdir(os.path.join(out, "views"))),
                          sorted(os.path.basename(v["file"]) for v in man["views"]))
-        self.assertEqual(sorted(os.listdir(out)), ["manifest.json", "views"])
+        # and the view transform's table where the config needs one (Blender 5.0: both bake
+        # the same bytes, each renamed into place)
+        baked = ["baked_view.f32"] if man["render"]["colour_management"]["baked_view"] else []
+        self.assertEqual(sorted(os.listdir(out)), baked + ["manifest.json", "views"])
         pack = os.environ.get("CSLF_PACK")
         if pack:
             run([pack, out, "-o", os.path.join(self.tmp, "two.cslf")])
@@ -190,7 +193,8 @@ class Reliability(unittest.TestCase):
             self.skipTest("needs root to mount a small tmpfs")
         mnt = os.path.join(self.tmp, "small")
         os.makedirs(mnt)
-        r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", mnt],
+        # 8 MiB: once freed, room for Blender 5.0's baked view table too (3.3 MB)
+        r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mnt],
                            stderr=subprocess.PIPE, text=True)
         if r.returncode != 0:
             self.skipTest("cannot mount a tmpfs here: %s" % r.stderr.strip())
