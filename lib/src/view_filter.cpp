@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <vector>
 
 #include "cslf/depth_correction.h"
 #include "cslf/error.h"
@@ -38,6 +39,15 @@ LightField filterViews(const LightField& lf, const ViewFilterOptions& o, ViewFil
             const glm::dvec3 p = samplePoint(lf, v.m, v.i, v.j);
             const auto depth = lf.viewDepth(v);
             auto target = out.view(v);
+            // the neighbours' sample points, (di, dj) at (dj + r) (2r + 1) + di + r
+            const int side = 2 * o.radius + 1;
+            std::vector<glm::dvec3> neighbour(std::size_t(side * side));
+            for (int dj = -o.radius; dj <= o.radius; ++dj) {
+                for (int di = -o.radius; di <= o.radius; ++di) {
+                    neighbour[std::size_t((dj + o.radius) * side + di + o.radius)] =
+                        samplePoint(lf, v.m, v.i + di, v.j + dj);
+                }
+            }
             std::int64_t texels = 0, neighbours = 0;
             for (int y = 0; y < w; ++y) {
                 for (int x = 0; x < w; ++x) {
@@ -55,7 +65,8 @@ LightField filterViews(const LightField& lf, const ViewFilterOptions& o, ViewFil
                             if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= grid.x ||
                                 j >= grid.y)
                                 continue;
-                            const glm::dvec3 q = samplePoint(lf, v.m, i, j);
+                            const glm::dvec3& q =
+                                neighbour[std::size_t((dj + o.radius) * side + di + o.radius)];
                             // the neighbour's ray through the point must leave by face m's
                             // opposite side, as every ray of face m's views does
                             const auto c = rayCoordsFromBoxPoint(q, seen - q, half);
