@@ -60,7 +60,9 @@ class Environment(unittest.TestCase):
         self.assertIn("environment map 64 x 32 (equirectangular, the world only): rendering",
                       self.proc.stdout)
         self.assertRegex(self.proc.stdout, r"environment map done in \d+\.\d+ s")
-        self.assertEqual(sorted(os.listdir(self.out)), [
+        # and the view transform's table where the config needs one (Blender 5.0)
+        baked = ["baked_view.f32"] if man["render"]["colour_management"]["baked_view"] else []
+        self.assertEqual(sorted(os.listdir(self.out)), baked + [
                          "environment.exr", "manifest.json", "views"])
         px, spec = read_exr(os.path.join(self.out, "environment.exr"))
         self.assertEqual((spec.width, spec.height), (64, 32))
