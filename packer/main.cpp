@@ -266,8 +266,8 @@ int runPack(const PackArgs& a) {
     };
     LightFieldFile f;
     if (a.filterViews) {
-        // Every view in memory first (20 bytes a texel): the filter reads each view's
-        // neighbours; then encoded from the filtered views.
+        // Every view in memory first, and its filtered copy (40 bytes a texel): the filter
+        // reads each view's neighbours; then encoded from the filtered views.
         const LightField filtered = filterCapture(cap, readView, a.threads);
         f = encodeViews(cap.box, cap.res, opt,
                         [&](int g, std::span<glm::vec4> rgba, std::span<float> d) {
