@@ -12,8 +12,8 @@ namespace cslf {
 namespace {
 
 glm::dvec3 samplePoint(const LightField& lf, int m, int i, int j) {
-    const glm::dvec2 grid(lf.samples(m));
-    return facePoint(m, (glm::dvec2(i, j) + 0.5) / grid, lf.box().halfExtents);
+    const glm::ivec2 grid = lf.samples(m);
+    return facePoint(m, {cellCentre(i, grid.x), cellCentre(j, grid.y)}, lf.box().halfExtents);
 }
 
 double largestChannel(const glm::dvec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
@@ -55,7 +55,7 @@ LightField filterViews(const LightField& lf, const ViewFilterOptions& o, ViewFil
                     const glm::vec4 own = lf.texel(pair, v.i, v.j, x, y);
                     const double d = depth[k];
                     if (own.a < 1.0f || !std::isfinite(d)) continue;
-                    const glm::dvec3 b = facePoint(v.n, (glm::dvec2(x, y) + 0.5) / double(w), half);
+                    const glm::dvec3 b = facePoint(v.n, {cellCentre(x, w), cellCentre(y, w)}, half);
                     const glm::dvec3 seen = p + d * glm::normalize(b - p);
                     glm::dvec3 sum(own), ownRgb(own);
                     double weights = 1.0;
