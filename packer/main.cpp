@@ -236,10 +236,9 @@ int runPack(const PackArgs& a) {
     else {
         // bc4: BC4 blocks of the distance as a fraction of each texel's ray (docs/format.md), at
         // W (bc4) or W/2 (bc4-half); the others binary16 metres.
-        opt.depthDivisor = a.depth == "full" || a.depth == "bc4"        ? 1
-                           : a.depth == "half" || a.depth == "bc4-half" ? 2
-                                                                        : 4;
-        if (a.depth == "bc4" || a.depth == "bc4-half") opt.depthCodec = DepthCodec::Bc4;
+        const DepthStorage storage = *parseDepthStorage(a.depth);  // CLI11 checked the name
+        opt.depthDivisor = storage.divisor;
+        opt.depthCodec = storage.codec;
         if (!cap.hasDepth) {
             const auto first = std::find_if(cap.views.begin(), cap.views.end(),
                                             [](const CaptureView& v) { return !v.file.empty(); });

@@ -7,17 +7,8 @@ namespace cslf {
 
 LightField LightFieldSource::decoded() const { return file ? decodeLightField(*file) : *exact; }
 
-std::optional<AnalyticDepth> parseAnalyticDepth(const std::string& name) {
-    if (name == "full") return AnalyticDepth{1, DepthCodec::Half};
-    if (name == "half") return AnalyticDepth{2, DepthCodec::Half};
-    if (name == "quarter") return AnalyticDepth{4, DepthCodec::Half};
-    if (name == "bc4") return AnalyticDepth{1, DepthCodec::Bc4};
-    if (name == "bc4-half") return AnalyticDepth{2, DepthCodec::Bc4};
-    return std::nullopt;
-}
-
 LightFieldSource analyticSource(const std::string& name, Resolution res, std::optional<Codec> codec,
-                                AnalyticDepth depth) {
+                                DepthStorage depth) {
     const auto scene = makeAnalyticScene(name);
     if (!codec)
         return {std::nullopt, captureAnalytic(*scene, scene->box(), res), "analytic " + name};

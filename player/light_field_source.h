@@ -21,16 +21,8 @@ struct LightFieldSource {
     LightField decoded() const;  // what the GPU samples, for the CPU reference renderer
 };
 
-// How an analytic scene's depth is stored through a codec, in cslf-pack's words: full, half,
-// quarter (binary16 at W, W/2, W/4), bc4, bc4-half (BC4 blocks at W, W/2).
-struct AnalyticDepth {
-    int divisor = 1;
-    DepthCodec codec = DepthCodec::Half;
-};
-std::optional<AnalyticDepth> parseAnalyticDepth(const std::string& name);
-
 LightFieldSource analyticSource(const std::string& name, Resolution res, std::optional<Codec> codec,
-                                AnalyticDepth depth = {});
+                                DepthStorage depth = {});
 LightFieldSource fileSource(const std::filesystem::path& file);
 
 // The layout a player uses unless told otherwise: volume when uncompressed and within the

@@ -122,7 +122,7 @@ int run(const Options& o) {
         codec = parseCodec(o.codec);
         if (!codec) throw Error("unknown codec '" + o.codec + "' (rgba8, bc1, rgba16f)");
     }
-    const auto depth = parseAnalyticDepth(o.depth);
+    const auto depth = parseDepthStorage(o.depth);
     if (!depth)
         throw Error("unknown --depth '" + o.depth + "' (full, half, quarter, bc4, bc4-half)");
     const LightFieldSource source =

@@ -17,6 +17,15 @@ std::string_view depthCodecName(DepthCodec c) {
     return "?";
 }
 
+std::optional<DepthStorage> parseDepthStorage(std::string_view name) {
+    if (name == "full") return DepthStorage{1, DepthCodec::Half};
+    if (name == "half") return DepthStorage{2, DepthCodec::Half};
+    if (name == "quarter") return DepthStorage{4, DepthCodec::Half};
+    if (name == "bc4") return DepthStorage{1, DepthCodec::Bc4};
+    if (name == "bc4-half") return DepthStorage{2, DepthCodec::Bc4};
+    return std::nullopt;
+}
+
 double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d) {
     const glm::ivec2 n = res.samples(v.m);
     const glm::dvec3 p =

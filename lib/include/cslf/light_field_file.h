@@ -60,6 +60,14 @@ enum class DepthCodec : std::uint32_t {
 };
 std::string_view depthCodecName(DepthCodec c);  // "half", "bc4"
 
+// How a light field's depth is stored, by cslf-pack's --depth names: full, half, quarter
+// (binary16 at W, W/2, W/4), bc4, bc4-half (BC4 blocks at W, W/2); nothing for another name.
+struct DepthStorage {
+    int divisor = 1;  // depth at W / divisor
+    DepthCodec codec = DepthCodec::Half;
+};
+std::optional<DepthStorage> parseDepthStorage(std::string_view name);
+
 struct AtlasLayout {
     int tilesPerSide = 0;  // T
     int layers = 0;        // L
