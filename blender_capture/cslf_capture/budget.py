@@ -29,6 +29,7 @@ W_CHOICES = tuple(2 ** k for k in range(3, 11))   # 8, 16, ..., 1024
 MAX_COUNT = 1024           # the largest sample count on a face axis
 EXITS = 5                  # every sample point of face m has a view toward each of 5 faces
 TIE = 1e-9                 # relative: gains per byte this close are equal
+NO_HIT_DISTANCE = 1e9     # a ray distance at or past this (or +inf) hit nothing
 NOT_COUNTED = ("the environment map (environment.exr, packed as its own section of "
                "width x height x 6 bytes), the 256-byte header and the 4-byte-per-view table")
 
@@ -127,15 +128,20 @@ def _check_measurements(meas):
 
 
 # -- the pilot's measurements -----------------------------------------------------------------
-def measure(half, grids, W, load):
+def measure(half, grids, W, load, load_depth=None):
     """Measure the pilot: half its box's half-extents, grids its six (Nu, Nv), W its views'
     size, load(m, i, j, n) the view's pixels (rows top to bottom, premultiplied linear RGB in
-    the first three channels). Returns {"g_u", "g_v", "d": six numbers each, "g_u_from",
-    "g_v_from": how each g was found}:
+    the first three channels), load_depth(m, i, j, n) its ray distances (W x W, +inf where
+    nothing was hit), or None for views without depth. Returns {"g_u", "g_v", "d": six
+    numbers each, "g_u_from", "g_v_from": how each g was found, "aligned": whether g was
+    measured through the depth}:
 
     - g_f,u: the mean absolute RGB difference between views (i, j, n) and (i + 1, j, n) of
-      face f (same exit face n, same pixel; over all n != f, all such pairs and pixels)
-      divided by the distance of their sample points, L_f,u / Nu_f; g_f,v along v. An axis
+      face f (same exit face n; over all n != f, all such pairs and pixels) divided by the
+      distance of their sample points, L_f,u / Nu_f; g_f,v along v. With depth, what the
+      depth-corrected modes (DBLI, EBLI: the player's with depth) leave: each view's surface
+      points against what the other sees of them, the mean of both ways
+      (aligned_difference); without, the same pixel of both (what BLI interpolates). An axis
       with one sample takes the other axis's value ("v" / "u"), a face with one sample on
       both the mean of the values measured on the other faces ("other faces").
     - d_f: how much detail the views toward face f have: the mean absolute difference of
@@ -157,6 +163,18 @@ def measure(half, grids, W, load):
             cache[key] = np.nan_to_num(a[:, :, :3], nan=0.0, posinf=0.0, neginf=0.0)
         return cache[key]
 
+    depths = {}
+
+    def depth(m, i, j, n):
+        key = (m, i, j, n)
+        if key not in depths:
+            z = np.asarray(load_depth(m, i, j, n), dtype=np.float64).reshape(-1)
+            if z.size != W * W:
+                raise BudgetError("pilot view m%d_i%d_j%d_n%d's depth has %d values, not %d"
+                                  % (m, i, j, n, z.size, W * W))
+            depths[key] = z.reshape(W, W)
+        return depths[key]
+
     g = [[None, None] for _ in range(geometry.NUM_FACES)]
     for f in range(geometry.NUM_FACES):
         nu, nv = grids[f]
@@ -171,7 +189,16 @@ def measure(half, grids, W, load):
                 for j in range(nv - (a == 1)):
                     for i in range(nu - (a == 0)):
                         i2, j2 = (i + 1, j) if a == 0 else (i, j + 1)
-                        diff = np.abs(rgb(f, i, j, n) - rgb(f, i2, j2, n))
+                        if load_depth is None:
+                            diff = np.abs(rgb(f, i, j, n) - rgb(f, i2, j2, n))
+                        else:
+                            def seen(i, j):
+                                return lambda n: (rgb(f, i, j, n), depth(f, i, j, n))
+                            diff = 0.5 * (
+                                aligned_difference(half, grids, W, (f, i, j, n), (f, i2, j2),
+                                                   seen(i, j)(n), seen(i2, j2)) +
+                                aligned_difference(half, grids, W, (f, i2, j2, n), (f, i, j),
+                                                   seen(i2, j2)(n), seen(i, j)))
                         total += float(diff.sum())
                         k += diff.size
             g[f][a] = (total / k) / (sides[a] / count)
@@ -212,7 +239,79 @@ def measure(half, grids, W, load):
         d.append(0.5 * (rate_x + rate_y))
     return {"g_u": [x[0] for x in out_g], "g_v": [x[1] for x in out_g], "d": d,
             "g_u_from": [x[0] for x in g_from], "g_v_from": [x[1] for x in g_from],
+            "aligned": load_depth is not None,
             "units": "radiance (linear RGB, premultiplied) per metre"}
+
+
+def aligned_difference(half, grids, W, view_a, sample_b, a, load_b):
+    """|RGB difference| (W x W x 3) of view_a's pixels (view_a: (m, i, j, n); a: its (rgb,
+    ray distance) arrays) against what sample point sample_b ((m, i, j) of the same face)
+    sees at the same surface points, as the depth-corrected modes reproject a tap: each
+    pixel's point X (its ray at its depth) on the ray from sample_b, which leaves the box
+    through some face n' (n or another); view (sample_b, n') (load_b(n'): its (rgb, ray
+    distance)) is read there bilinearly where its nearest depth holds X (within 5 % of the
+    distance and two pilot texels of the larger face, so that grazing surfaces still pass).
+    Where view_a's pixel sees nothing, 0: what sample_b sees there is its own surface,
+    measured from its side. Where X is hidden from sample_b, the same pixel of both views
+    toward n: the modes fall back to the unaligned taps where depth does not help."""
+    import numpy as np
+
+    m, n = view_a[0], view_a[3]
+    rgb_a, z_a = a
+    ea = np.array(geometry.sample_point_local(half, m, grids, view_a[1], view_a[2]))
+    eb = np.array(geometry.sample_point_local(half, m, grids, sample_b[1], sample_b[2]))
+    h = np.array(half, dtype=np.float64)
+    ray = _face_points(half, n, W) - ea
+    ray /= np.linalg.norm(ray, axis=2, keepdims=True)
+    hit = np.isfinite(z_a) & (z_a < NO_HIT_DISTANCE)
+    X = ea + np.where(hit, z_a, 0.0)[:, :, None] * ray
+    to_x = X - eb
+    dist = np.linalg.norm(to_x, axis=2)
+    hit &= dist > 1e-9
+    # where the ray from sample_b through X leaves the box: the slab method's exit
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_axes = (np.sign(to_x) * h - eb) / to_x
+    t_axes = np.where(np.abs(to_x) > 1e-12, t_axes, np.inf)
+    axis = np.argmin(t_axes, axis=2)
+    t_exit = np.take_along_axis(t_axes, axis[:, :, None], axis=2)[:, :, 0]
+    positive = np.take_along_axis(to_x, axis[:, :, None], axis=2)[:, :, 0] > 0
+    exit_face = 2 * axis + np.where(positive, 0, 1)  # FACES: +X, -X, +Y, -Y, +Z, -Z
+    Q = eb + np.where(np.isfinite(t_exit), t_exit, 0.0)[:, :, None] * to_x
+    tol = 0.05 * dist + 2.0 * 2.0 * float(h.max()) / W
+    rgb_b_n = load_b(n)[0]
+    out = np.abs(rgb_a - rgb_b_n)  # the fallback: the same pixel toward n
+    for exit_n in range(geometry.NUM_FACES):
+        where = hit & (exit_face == exit_n)
+        if exit_n == m or not where.any():
+            continue
+        rgb_b, z_b = load_b(exit_n)
+        U, V = np.array(geometry.face_u(exit_n)), np.array(geometry.face_v(exit_n))
+        hu, hv = geometry.face_extent_uv(half, exit_n)
+        centre = np.array(geometry.face_point_local(half, exit_n, 0.5, 0.5))
+        x = np.clip((0.5 + (Q - centre) @ U / (2 * hu)) * W - 0.5, 0, W - 1)  # centres at
+        y = np.clip((0.5 + (Q - centre) @ V / (2 * hv)) * W - 0.5, 0, W - 1)  # integers
+        xn, yn = np.rint(x).astype(int), np.rint(y).astype(int)
+        seen = where & (np.abs(z_b[yn, xn] - dist) <= tol)
+        x0 = np.clip(np.floor(x).astype(int), 0, max(W - 2, 0))
+        y0 = np.clip(np.floor(y).astype(int), 0, max(W - 2, 0))
+        fx, fy = (x - x0)[:, :, None], (y - y0)[:, :, None]
+        x1, y1 = np.minimum(x0 + 1, W - 1), np.minimum(y0 + 1, W - 1)
+        at = ((1 - fy) * ((1 - fx) * rgb_b[y0, x0] + fx * rgb_b[y0, x1]) +
+              fy * ((1 - fx) * rgb_b[y1, x0] + fx * rgb_b[y1, x1]))
+        out = np.where(seen[:, :, None], np.abs(rgb_a - at), out)
+    return np.where(hit[:, :, None], out, 0.0)
+
+
+def _face_points(half, n, W):
+    """Box-local points of face n at the W x W pixel centres ((s, t) = ((x + 0.5) / W,
+    (y + 0.5) / W), rows y as the views store them)."""
+    import numpy as np
+
+    hu, hv = geometry.face_extent_uv(half, n)
+    s = (np.arange(W) + 0.5) / W
+    return (np.array(geometry.face_point_local(half, n, 0.5, 0.5)) +
+            np.array(geometry.face_u(n)) * ((2 * s - 1) * hu)[None, :, None] +
+            np.array(geometry.face_v(n)) * ((2 * s - 1) * hv)[:, None, None])
 
 
 # -- the predicted error ----------------------------------------------------------------------
@@ -400,7 +499,8 @@ def table(rec):
                 rec["pilot_settings"]["spatial"], rec["pilot_settings"]["spatial"],
                 rec["pilot_settings"]["samples"]),
              "  face       g_u       g_v         d   samples   (g: change per metre between "
-             "sample points; d: detail per metre; radiance/m)"]
+             "sample points%s; d: detail per metre; radiance/m)"
+             % (", through the depth" if m.get("aligned") else "")]
     for f in range(geometry.NUM_FACES):
         nu, nv = ch["face_samples"][f]
         note = []

@@ -204,10 +204,17 @@ class BudgetCapture:
                          "measurements in %s (its plan was for %s)"
                          % (self.plan_path, budget.format_size(old["bytes"])))
             else:
-                def load(m, i, j, n):
+                def path(m, i, j, n):
                     name = manifest.view_file(manifest.view_name(m, i, j, n))
-                    return exr.read_channels(os.path.join(self.pilot_dir, name), "RGB")
-                meas = budget.measure(half, pman["face_samples"], budget.PILOT_W, load)
+                    return os.path.join(self.pilot_dir, name)
+
+                def load(m, i, j, n):
+                    return exr.read_channels(path(m, i, j, n), "RGB")
+
+                def load_depth(m, i, j, n):  # the player's default with depth: DBLI
+                    return exr.read_channels(path(m, i, j, n), "Z")[:, :, 0]
+                meas = budget.measure(half, pman["face_samples"], budget.PILOT_W, load,
+                                      load_depth)
             p = budget.plan(half, meas, self.budget_bytes)
             rec = budget.budget_record(p, meas, settings)
             data = {"format": budget.PLAN_FORMAT, "version": 1, "budget": rec}

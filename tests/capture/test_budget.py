@@ -370,5 +370,83 @@ class Measure(unittest.TestCase):
             b.measure(LONG, self.grids(), 8, lambda m, i, j, n: np.zeros((4, 4, 3)))
 
 
+class MeasureThroughDepth(unittest.TestCase):
+    """g through the pilot's depth: views ray-traced here of one plane inside a cube box."""
+    W = 16
+    PLANE_Z = -0.3
+
+    def views(self, colour):
+        """load, load_depth of the plane z = PLANE_Z: colour(X, ray direction) -> RGB where a
+        view's ray meets it before its exit face, 0 (and depth +inf) where it does not."""
+        import numpy as np
+        grids = g.face_samples(CUBE, 4)
+        W = self.W
+        s = (np.arange(W) + 0.5) / W
+
+        def trace(m, i, j, n):
+            e = np.array(g.sample_point_local(CUBE, m, grids, i, j))
+            hu, hv = g.face_extent_uv(CUBE, n)
+            P = (np.array(g.face_point_local(CUBE, n, 0.5, 0.5)) +
+                 np.array(g.face_u(n)) * ((2 * s - 1) * hu)[None, :, None] +
+                 np.array(g.face_v(n)) * ((2 * s - 1) * hv)[:, None, None])  # rows: t
+            length = np.linalg.norm(P - e, axis=2)
+            d = (P - e) / length[:, :, None]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (self.PLANE_Z - e[2]) / d[:, :, 2]
+            hit = np.isfinite(t) & (t > 0) & (t < length)
+            X = e + np.where(hit, t, 0.0)[:, :, None] * d
+            rgb = np.where(hit[:, :, None], colour(X, d), 0.0)
+            return rgb, np.where(hit, t, np.inf)
+        return grids, (lambda *v: trace(*v)[0]), (lambda *v: trace(*v)[1])
+
+    def both(self, colour):
+        grids, load, load_depth = self.views(colour)
+        raw = b.measure(CUBE, grids, self.W, load)
+        aligned = b.measure(CUBE, grids, self.W, load, load_depth)
+        self.assertFalse(raw["aligned"])
+        self.assertTrue(aligned["aligned"])
+        return raw, aligned
+
+    def test_texture_is_no_angular_change_through_the_depth(self):
+        # a texture fixed on the plane: between sample points the views shift (parallax), and
+        # the depth-corrected modes follow the shift; what is left is resampling the 16 x 16
+        # views (a texture period of about 4 texels)
+        import numpy as np
+
+        def texture(X, d):
+            v = 0.5 + 0.4 * np.sin(2.1 * X[:, :, 0]) * np.cos(1.7 * X[:, :, 1])
+            return np.repeat(v[:, :, None], 3, axis=2)
+        raw, aligned = self.both(texture)
+        for f in range(6):
+            for key in ("g_u", "g_v"):
+                self.assertGreater(raw[key][f], 0.02, (key, f))
+                self.assertLess(aligned[key][f], 0.2 * raw[key][f], (key, f, raw, aligned))
+        self.assertEqual(aligned["d"], raw["d"])  # detail is measured as before
+
+    def test_view_dependent_change_stays(self):
+        # colour by direction only (a mirror-like surface): no alignment removes it (the
+        # same surface point from two sample points differs by the change of direction)
+        def by_direction(X, d):
+            return 0.5 + 0.4 * d
+        raw, aligned = self.both(by_direction)
+        for f in range(6):
+            for key in ("g_u", "g_v"):
+                self.assertGreater(aligned[key][f], 0.25 * raw[key][f], (key, f, raw, aligned))
+                self.assertGreater(aligned[key][f], 0.03, (key, f))
+
+    def test_aligned_difference_of_one_view_with_itself_is_zero(self):
+        import numpy as np
+
+        def texture(X, d):
+            return np.repeat((0.5 + 0.4 * np.sin(3.0 * X[:, :, 0]))[:, :, None], 3, axis=2)
+        grids, load, load_depth = self.views(texture)
+        view = (5, 1, 2, 4)  # from below (-Z) toward the top (+Z): through the plane
+        a = (load(*view), load_depth(*view))
+        diff = b.aligned_difference(CUBE, grids, self.W, view, view[:3], a,
+                                    lambda n: (load(5, 1, 2, n), load_depth(5, 1, 2, n)))
+        self.assertTrue(np.isfinite(a[1]).any())
+        self.assertLess(float(diff.max()), 1e-9)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -90,11 +90,19 @@ class Budget(unittest.TestCase):
         self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), "4")
         # the recorded measurements are those of the pilot's EXRs (measured again here)
 
-        def load(m, i, j, n):
-            px, _ = read_exr(os.path.join(pilot, "views", mf.view_name(m, i, j, n) + ".exr"))
-            return px[:, :, :3]
-        again = bg.measure(pm["box"]["half_extents"], pm["face_samples"], 16, load)
+        def channels(m, i, j, n):
+            px, spec = read_exr(os.path.join(pilot, "views", mf.view_name(m, i, j, n) + ".exr"))
+            return px, list(spec.channelnames)
+
+        def load(*view):
+            return channels(*view)[0][:, :, :3]
+
+        def load_depth(*view):  # measured through the depth, as the capture does
+            px, names = channels(*view)
+            return px[:, :, names.index("Z")]
+        again = bg.measure(pm["box"]["half_extents"], pm["face_samples"], 16, load, load_depth)
         rec = man["budget"]["measurements"]
+        self.assertTrue(rec["aligned"])
         for key in ("g_u", "g_v", "d"):
             for a, b in zip(again[key], rec[key]):
                 self.assertAlmostEqual(a, b, delta=1e-9 * max(1.0, abs(b)), msg=key)
