@@ -124,17 +124,6 @@ def _check_measurements(meas):
         if any(not math.isfinite(x) or x < 0.0 for x in vals):
             raise BudgetError("measurements: %s must be finite and >= 0, not %r" % (key, vals))
         out[key] = vals
-    # the exponent of the angular change and the spacing it was measured at; measurements
-    # without them (older plans, hand-made ones) are first order: alpha 1
-    alpha = meas.get("alpha", [1.0] * geometry.NUM_FACES)
-    if len(alpha) != geometry.NUM_FACES or any(not 0.0 <= float(x) <= 1.0 for x in alpha):
-        raise BudgetError("measurements: alpha must be 6 numbers in [0, 1], not %r" % (alpha,))
-    out["alpha"] = [float(x) for x in alpha]
-    for key in ("spacing_u", "spacing_v"):
-        vals = meas.get(key, [1.0] * geometry.NUM_FACES)
-        if len(vals) != geometry.NUM_FACES or any(not float(x) > 0.0 for x in vals):
-            raise BudgetError("measurements: %s must be 6 numbers > 0, not %r" % (key, vals))
-        out[key] = [float(x) for x in vals]
     return out
 
 
@@ -186,56 +175,33 @@ def measure(half, grids, W, load, load_depth=None):
             depths[key] = z.reshape(W, W)
         return depths[key]
 
-    def mean_difference(f, a, step):
-        """The mean difference of the views of face f's sample points `step` apart along
-        axis a (0: u, 1: v), every exit face n; None where the grid is not that long."""
-        nu, nv = grids[f]
-        if (nu, nv)[a] <= step:
-            return None
-        total, k = 0.0, 0
-        for n in range(geometry.NUM_FACES):
-            if n == f:
-                continue
-            for j in range(nv - step * (a == 1)):
-                for i in range(nu - step * (a == 0)):
-                    i2, j2 = (i + step, j) if a == 0 else (i, j + step)
-                    if load_depth is None:
-                        diff = np.abs(rgb(f, i, j, n) - rgb(f, i2, j2, n))
-                    else:
-                        def seen(i, j):
-                            return lambda n: (rgb(f, i, j, n), depth(f, i, j, n))
-                        diff = 0.5 * (
-                            aligned_difference(half, grids, W, (f, i, j, n), (f, i2, j2),
-                                               seen(i, j)(n), seen(i2, j2)) +
-                            aligned_difference(half, grids, W, (f, i2, j2, n), (f, i, j),
-                                               seen(i2, j2)(n), seen(i, j)))
-                    total += float(diff.sum())
-                    k += diff.size
-        return total / k
-
     g = [[None, None] for _ in range(geometry.NUM_FACES)]
-    exponents = [[] for _ in range(geometry.NUM_FACES)]
-    spacing = [[0.0, 0.0] for _ in range(geometry.NUM_FACES)]
     for f in range(geometry.NUM_FACES):
+        nu, nv = grids[f]
         sides = face_sides(half, f)
-        for a in (0, 1):
-            spacing[f][a] = sides[a] / grids[f][a]
-            near = mean_difference(f, a, 1)
-            if near is None:
+        for a, count in ((0, nu), (1, nv)):
+            if count < 2:
                 continue
-            g[f][a] = near / spacing[f][a]
-            far = mean_difference(f, a, 2)
-            if far is not None and near > 0.0:  # far = near 2^alpha
-                exponents[f].append(min(1.0, max(0.0, math.log2(max(far, 1e-300) / near))))
-    alpha, alpha_from = [], []
-    for f in range(geometry.NUM_FACES):
-        if exponents[f]:
-            alpha.append(sum(exponents[f]) / len(exponents[f]))
-            alpha_from.append("measured")
-            continue
-        others = [x for h in range(geometry.NUM_FACES) if h != f for x in exponents[h]]
-        alpha.append(sum(others) / len(others) if others else 1.0)
-        alpha_from.append("other faces" if others else "first order")
+            total, k = 0.0, 0
+            for n in range(geometry.NUM_FACES):
+                if n == f:
+                    continue
+                for j in range(nv - (a == 1)):
+                    for i in range(nu - (a == 0)):
+                        i2, j2 = (i + 1, j) if a == 0 else (i, j + 1)
+                        if load_depth is None:
+                            diff = np.abs(rgb(f, i, j, n) - rgb(f, i2, j2, n))
+                        else:
+                            def seen(i, j):
+                                return lambda n: (rgb(f, i, j, n), depth(f, i, j, n))
+                            diff = 0.5 * (
+                                aligned_difference(half, grids, W, (f, i, j, n), (f, i2, j2),
+                                                   seen(i, j)(n), seen(i2, j2)) +
+                                aligned_difference(half, grids, W, (f, i2, j2, n), (f, i, j),
+                                                   seen(i2, j2)(n), seen(i, j)))
+                        total += float(diff.sum())
+                        k += diff.size
+            g[f][a] = (total / k) / (sides[a] / count)
     measured = {f: [x for x in g[f] if x is not None] for f in range(geometry.NUM_FACES)}
     g_from = [["measured", "measured"] for _ in range(geometry.NUM_FACES)]
     out_g = [[0.0, 0.0] for _ in range(geometry.NUM_FACES)]
@@ -273,8 +239,7 @@ def measure(half, grids, W, load, load_depth=None):
         d.append(0.5 * (rate_x + rate_y))
     return {"g_u": [x[0] for x in out_g], "g_v": [x[1] for x in out_g], "d": d,
             "g_u_from": [x[0] for x in g_from], "g_v_from": [x[1] for x in g_from],
-            "aligned": load_depth is not None, "alpha": alpha, "alpha_from": alpha_from,
-            "spacing_u": [x[0] for x in spacing], "spacing_v": [x[1] for x in spacing],
+            "aligned": load_depth is not None,
             "units": "radiance (linear RGB, premultiplied) per metre"}
 
 
@@ -350,25 +315,14 @@ def _face_points(half, n, W):
 
 
 # -- the predicted error ----------------------------------------------------------------------
-def _axis_error(half, meas, f, a, count):
-    """Face f's share of E_a along axis a (0: u, 1: v) with `count` samples: A_f / 2 times
-    the change between neighbours at their spacing delta = L / count, g delta1
-    (delta / delta1)^alpha_f from the pilot's spacing delta1 (first order, alpha 1: g delta)."""
-    sides = face_sides(half, f)
-    g = meas[("g_u", "g_v")[a]][f]
-    delta1 = meas[("spacing_u", "spacing_v")[a]][f]
-    delta = sides[a] / count
-    return sides[0] * sides[1] * g * delta1 * (delta / delta1) ** meas["alpha"][f] / 2.0
-
-
 def angular_error(half, meas, grids):
-    """E_a = sum over faces and their axes of _axis_error: first order (alpha 1),
-    sum over faces of A_f (g_f,u L_f,u / Nu_f + g_f,v L_f,v / Nv_f) / 2."""
+    """E_a = sum over faces of A_f (g_f,u L_f,u / Nu_f + g_f,v L_f,v / Nv_f) / 2."""
     meas = _check_measurements(meas)
     e = 0.0
     for f in range(geometry.NUM_FACES):
-        counts = geometry.face_grid(grids, f)
-        e += _axis_error(half, meas, f, 0, counts[0]) + _axis_error(half, meas, f, 1, counts[1])
+        lu, lv = face_sides(half, f)
+        nu, nv = geometry.face_grid(grids, f)
+        e += lu * lv * (meas["g_u"][f] * lu / nu + meas["g_v"][f] * lv / nv) / 2.0
     return e
 
 
@@ -398,15 +352,17 @@ def plan_grids(half, meas, budget, W):
     views = EXITS * nf  # V = 5 * sum of Nu * Nv
     if views * vb > budget:
         return None
+    sides = [face_sides(half, f) for f in range(nf)]
+    # the gain of one more sample along axis a of face f is coef (1/n - 1/(n + 1)), its cost
+    # EXITS * (the other axis's count) * vb bytes
+    coef = [[sides[f][0] * sides[f][1] * meas[key][f] * sides[f][a] / 2.0
+             for a, key in ((0, "g_u"), (1, "g_v"))] for f in range(nf)]
 
-    # the gain of one more sample along axis a of face f is what its error falls by, its
-    # cost EXITS * (the other axis's count) * vb bytes
     def ratio(f, a):
         n = counts[f][a]
         if n >= MAX_COUNT:
             return None
-        gain = _axis_error(half, meas, f, a, n) - _axis_error(half, meas, f, a, n + 1)
-        return gain / (EXITS * counts[f][1 - a] * vb)
+        return coef[f][a] * (1.0 / n - 1.0 / (n + 1)) / (EXITS * counts[f][1 - a] * vb)
 
     ratios = [[ratio(f, a) for a in (0, 1)] for f in range(nf)]  # None: out of the running
     while True:
@@ -488,8 +444,9 @@ def why(half, meas, p):
     if larger is not None:
         # the face whose angular error grows most at 2W
         def face_term(grids, f):
+            lu, lv = face_sides(half, f)
             nu, nv = grids[f]
-            return _axis_error(half, meas, f, 0, nu) + _axis_error(half, meas, f, 1, nv)
+            return lu * lv * (meas["g_u"][f] * lu / nu + meas["g_v"][f] * lv / nv) / 2.0
         f = max(range(geometry.NUM_FACES),
                 key=lambda h: face_term(larger["face_samples"], h)
                 - face_term(best["face_samples"], h))
@@ -541,9 +498,9 @@ def table(rec):
                 view_count(rec["pilot_settings"]["face_samples"]),
                 rec["pilot_settings"]["spatial"], rec["pilot_settings"]["spatial"],
                 rec["pilot_settings"]["samples"]),
-             "  face       g_u       g_v     alpha         d   samples   (g: change per metre "
-             "between sample points%s, growing as spacing^alpha; d: detail per metre; "
-             "radiance/m)" % (", through the depth" if m.get("aligned") else "")]
+             "  face       g_u       g_v         d   samples   (g: change per metre between "
+             "sample points%s; d: detail per metre; radiance/m)"
+             % (", through the depth" if m.get("aligned") else "")]
     for f in range(geometry.NUM_FACES):
         nu, nv = ch["face_samples"][f]
         note = []
@@ -551,12 +508,8 @@ def table(rec):
             src = (m.get(key) or ["measured"] * 6)[f]
             if src != "measured":
                 note.append("g_%s from %s" % (ax, {"u": "g_u", "v": "g_v"}.get(src, src)))
-        alpha_from = (m.get("alpha_from") or ["first order"] * 6)[f]
-        if alpha_from != "measured":
-            note.append("alpha: %s" % alpha_from)
-        lines.append("  %-4s %9.4g %9.4g %9.3g %9.4g   %3d x %-3d%s"
-                     % (geometry.face_name(f), m["g_u"][f], m["g_v"][f],
-                        m.get("alpha", [1.0] * 6)[f], m["d"][f], nu, nv,
+        lines.append("  %-4s %9.4g %9.4g %9.4g   %3d x %-3d%s"
+                     % (geometry.face_name(f), m["g_u"][f], m["g_v"][f], m["d"][f], nu, nv,
                         "  (%s)" % ", ".join(note) if note else ""))
     pe = rec["predicted_error"]
     lines.append("  W = %d, N = %d, %d views: predicted %s of the budget %s (%.1f %%); "

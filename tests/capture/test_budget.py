@@ -245,47 +245,6 @@ class Planner(unittest.TestCase):
         self.assertEqual(b.face_sides(half, 0), (2.0, 1.0))   # +X: u along Y, v along Z
         self.assertEqual(b.face_sides(half, 4), (4.0, 2.0))   # +Z: u along X, v along Y
 
-    def test_formula_with_the_measured_exponent(self):
-        # the change between neighbours at spacing delta: g delta1 (delta / delta1)^alpha,
-        # measured (g, alpha) at the pilot's spacing delta1
-        half = (2.0, 1.0, 0.5)
-        alpha = [0.0, 0.25, 0.5, 0.75, 1.0, 0.3]
-        m = {"g_u": [1, 2, 3, 4, 5, 6], "g_v": [6, 5, 4, 3, 2, 1], "d": [1] * 6,
-             "alpha": alpha, "spacing_u": [0.5] * 6, "spacing_v": [0.25] * 6}
-        grids = [[1, 2], [2, 1], [3, 3], [1, 1], [4, 2], [2, 4]]
-        want = 0.0
-        for f in range(6):
-            lu, lv = b.face_sides(half, f)
-            want += lu * lv * (m["g_u"][f] * 0.5 * (lu / grids[f][0] / 0.5) ** alpha[f] +
-                               m["g_v"][f] * 0.25 * (lv / grids[f][1] / 0.25) ** alpha[f]) / 2
-        self.assertAlmostEqual(b.angular_error(half, m, grids), want, places=12)
-        # alpha 1 is the first-order formula whatever the spacing
-        first = dict(m, alpha=[1.0] * 6)
-        self.assertAlmostEqual(b.angular_error(half, first, grids),
-                               b.angular_error(half, meas(m["g_u"], m["g_v"], m["d"]), grids),
-                               places=12)
-        for bad in ([1.5] * 6, [-0.1] * 6, [0.5] * 5):
-            with self.assertRaises(b.BudgetError):
-                b.angular_error(half, dict(m, alpha=bad), grids)
-
-    def test_changes_that_do_not_shrink_buy_no_samples(self):
-        # alpha 0: views that differ as much one spacing apart as two (noise, a mirror's
-        # reflection jumping): more sample points gain nothing, so the bytes go to W
-        sat = dict(meas([1.0] * 6), alpha=[0.0] * 6, spacing_u=[0.5] * 6, spacing_v=[0.5] * 6)
-        p = b.plan(CUBE, sat, 10 ** 6)
-        self.assertEqual(p["choice"]["face_samples"], [[1, 1]] * 6)
-        self.assertEqual(p["choice"]["W"], max(w for w in b.W_CHOICES
-                                               if 30 * b.view_bytes(w) <= 10 ** 6))
-        # the smaller alpha, the fewer samples and the larger W for the same budget
-        chosen = []
-        for a in (1.0, 0.5, 0.2):
-            m = dict(meas([1.0] * 6, d=[20.0] * 6), alpha=[a] * 6, spacing_u=[0.5] * 6,
-                     spacing_v=[0.5] * 6)
-            ch = b.plan(CUBE, m, 10 ** 7)["choice"]
-            chosen.append((ch["W"], ch["views"]))
-        self.assertEqual(chosen, sorted(chosen), chosen)  # W grows (views fall) as alpha falls
-        self.assertLess(chosen[0][0], chosen[-1][0], chosen)
-
     def test_why_and_record(self):
         half = LONG
         m = meas([1, 1, 30, 30, 2, 2], [1, 1, 30, 30, 2, 2], [50.0] * 6)
@@ -359,33 +318,11 @@ class Measure(unittest.TestCase):
             if nv > 1:
                 self.assertAlmostEqual(r["g_v"][f], 0.3 / (lv / nv), places=5)
             self.assertEqual(r["d"][f], 0.0)
-        # a change linear in the spacing: two spacings apart twice one, alpha 1; measured on
-        # the faces with more than two samples along an axis (4 along u), taken from the other
-        # faces by the rest
-        self.assertEqual(r["alpha_from"], ["other faces"] * 2 + ["measured"] * 4)
-        for f in range(6):
-            self.assertAlmostEqual(r["alpha"][f], 1.0, places=6)  # float32 views
-        self.assertEqual(r["spacing_u"][2], b.face_sides(LONG, 2)[0] / 4)
         # one sample along an axis: the other axis's value
         self.assertEqual(r["g_u"][0], r["g_v"][0])
         self.assertEqual(r["g_u_from"][0], "v")
         self.assertEqual(r["g_v"][4], r["g_u"][4])
         self.assertEqual(r["g_v_from"][4], "u")
-
-    def test_changes_that_do_not_grow_with_the_spacing(self):
-        import numpy as np
-        grids = self.grids()
-        W = self.W
-        # every view its own noise (as a pilot's few samples): two steps apart differ as much
-        # as one, alpha 0 (within the noise of the estimate)
-
-        def load(m, i, j, n):
-            seed = ((m * 8 + i) * 8 + j) * 8 + n
-            return np.random.default_rng(seed).random((W, W, 3)).astype(np.float32)
-        r = b.measure(LONG, grids, W, load)
-        for f in (2, 3, 4, 5):
-            self.assertLess(r["alpha"][f], 0.1, r["alpha"])
-            self.assertGreater(r["g_u"][f], 0.0)
 
     def test_one_sample_on_both_axes(self):
         import numpy as np
