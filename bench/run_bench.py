@@ -42,12 +42,14 @@ PLANS = {
                                         "depth": "quarter"},
                "factors": [("samples x4", {"samples": 64}), ("W x2", {"W": 64}),
                            ("N x2", {"N": 16}),
+                           # the same bytes as the base: fewer sample points, finer views
+                           ("N/2 W x2", {"N": 4, "W": 64}),
                            ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f",
                                                                  {"codec": "rgba16f"}),
                            ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"})],
                # A factor may set N, W, samples, codec, depth or denoise (True: OpenImageDenoise on
                # the captured views, which Debian's Blender 3.4 lacks, so it is not in this list).
-               "modes": ["CBSI", "DBLI"], "views": 4, "view_size": 192,
+               "modes": ["CBSI", "DBLI", "EBLI"], "views": 4, "view_size": 192,
                # the bound's views start from these novel views (the first and the fourth: the
                # front and a high one, whose central rays enter faces away from the geometry)
                "bound_from": [0, 3],
