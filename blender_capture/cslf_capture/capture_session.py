@@ -288,13 +288,10 @@ class Capture:
     # -- the tiled path (tiled_camera.py) --------------------------------------------------
     def _tiled_camera(self):
         """The tiled path's camera (--camera-path tiled, or auto where this Blender has
-        custom cameras and the views are not denoised), else None (the per-view loop)."""
+        custom cameras), else None (the per-view loop)."""
         if self.settings.camera_path == "per-view":
             return None
         ok, why = tiled_camera.available()
-        if ok and self.scene.cycles.use_denoising:
-            ok, why = False, ("denoising is on, and the denoiser would mix neighbouring "
-                              "views of one render")
         if not ok:
             if self.settings.camera_path == "tiled":
                 raise CaptureError("--camera-path tiled: %s; use --camera-path per-view" % why)

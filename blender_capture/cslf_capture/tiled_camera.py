@@ -64,7 +64,7 @@ class TiledCamera:
     def __init__(self, scene, box, grids, W, clip_start, clip_end):
         self.scene, self.box, self.grids, self.W = scene, box, grids, int(W)
         c = scene.cycles
-        self.gap = guard_pixels(c.pixel_filter_type, c.filter_width)
+        self.gap = guard_pixels(c.pixel_filter_type, c.filter_width, c.use_denoising)
         obj = blender_cameras.camera_object(scene, NAME, "CUSTOM")
         cam = obj.data
         cam.clip_start = clip_start

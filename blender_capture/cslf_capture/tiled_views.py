@@ -85,12 +85,19 @@ def filter_reach(filter_type, width):
     return 0.5 * scale * float(width)
 
 
-def guard_pixels(filter_type, width):
+DENOISE_GAP = 16  # px between tiles of a denoised render (see guard_pixels)
+
+
+def guard_pixels(filter_type, width, denoised=False):
     """Gap G between neighbouring tiles so that no sample of a tile's W x W pixels lands in
     the half gap of its neighbour: the last pixel's centre (W - 0.5) plus the reach J must stay
-    below the gap's middle (W + G / 2): G >= 2 J - 1 (0 for a box filter of 1 px or less)."""
+    below the gap's middle (W + G / 2): G >= 2 J - 1 (0 for a box filter of 1 px or less).
+    A denoised render needs more: the denoiser reads a neighbourhood of every pixel, so each
+    tile keeps DENOISE_GAP px of its own frustum's continuation around it (8 px each side)
+    before its neighbour's begins; the test measures what is left of the mixing."""
     reach = filter_reach(filter_type, width)
-    return max(0, int(math.ceil(2.0 * reach - 1.0 - 1e-9)))
+    gap = max(0, int(math.ceil(2.0 * reach - 1.0 - 1e-9)))
+    return max(gap, DENOISE_GAP) if denoised else gap
 
 
 def linear_index(grids, v):

@@ -43,6 +43,10 @@ class Guard(unittest.TestCase):
         self.assertEqual(tc.guard_pixels("BOX", 1.0), 0)
         self.assertEqual(tc.guard_pixels("BOX", 0.01), 0)
         self.assertEqual(tc.guard_pixels("BLACKMAN_HARRIS", 0.01), 0)
+        # a denoised strip: the denoiser's neighbourhood, whatever the filter
+        self.assertEqual(tc.guard_pixels("BLACKMAN_HARRIS", 1.5, denoised=True), tc.DENOISE_GAP)
+        self.assertEqual(tc.guard_pixels("GAUSSIAN", 40.0, denoised=True),
+                         tc.guard_pixels("GAUSSIAN", 40.0))
 
     def test_no_sample_reaches_the_neighbour(self):
         """The last pixel's farthest sample and the next tile's first pixel's farthest sample

@@ -174,17 +174,34 @@ class TiledCamera(unittest.TestCase):
         self.assertEqual(len(os.listdir(os.path.join(mv, "views"))), 3)
         self.assertIn("stopping after 3 views", p.stdout)
 
-    def test_denoising_takes_the_per_view_path(self):
-        out = os.path.join(self.tmp, "denoise")
-        p = capture(self.blend, out, "--angular", "1", "--spatial", "8", "--samples", "1",
-                    "--denoise", "oidn", "--camera-path", "tiled", check=False)
-        self.assertEqual(p.returncode, 1)
-        self.assertIn("--camera-path tiled: denoising is on", p.stderr)
-        p = capture(self.blend, out, "--angular", "1", "--spatial", "8", "--samples", "1",
-                    "--denoise", "oidn", "--max-views", "1")
-        self.assertIn("camera path: per-view (one render per view: denoising is on", p.stdout)
-        self.assertEqual(mf.read(os.path.join(out, "manifest.json"))["render"]["camera_path"],
-                         "per-view")
+    def test_denoised_as_close_to_the_converged_views_as_the_per_view_loop(self):
+        # One denoised render of many views against a render per view, both at 16 samples,
+        # measured against the views at 256 samples without denoising. They differ by more
+        # than another seed does (a 16 x 16 image is all border to the denoiser, a tile has
+        # its frustum's continuation around it), so the test is which is nearer the converged
+        # image, overall and on the views' border pixels, where a neighbouring view mixed in
+        # by the denoiser would show first.
+        px = {}
+        for key, path, args in (("tiled", "tiled", ("--denoise", "oidn")),
+                                ("per-view", "per-view", ("--denoise", "oidn")),
+                                ("converged", "per-view", ("--samples", "256"))):
+            out = os.path.join(self.tmp, "denoised_" + key.replace(" ", "_"))
+            capture(self.blend, out, *self.ARGS, "--seed", "3", "--camera-path", path, *args)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertEqual(man["render"]["camera_path"], path)
+            self.assertEqual(man["render"]["denoising"]["denoised"], key != "converged")
+            views = read_views(out, man)
+            px[key] = np.array([views[n][0] for n in self.names])
+        ref = px["converged"][..., :3]
+        tiled = np.abs(px["tiled"][..., :3] - ref)
+        per_view = np.abs(px["per-view"][..., :3] - ref)
+        edge = np.zeros((16, 16), bool)
+        edge[:, [0, -1]] = edge[[0, -1], :] = True
+        print("\ndenoised, mean |view - 256 samples|: tiled %.5f (border %.5f), per view %.5f "
+              "(border %.5f)" % (tiled.mean(), tiled[:, edge].mean(), per_view.mean(),
+                                 per_view[:, edge].mean()))
+        self.assertLess(tiled.mean(), 1.1 * per_view.mean())
+        self.assertLess(tiled[:, edge].mean(), 1.1 * per_view[:, edge].mean())
 
     def test_tight_box_shards(self):
         """Non-square faces, grids of 1 x 2 .. 4 x 2, shards (every 2nd view of a pair: a
