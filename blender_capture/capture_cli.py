@@ -3,7 +3,7 @@
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
       [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
-      [--depth half|float] [--denoise off|oidn|scene] [--seed S] [--max-views K] \
+      [--depth half|float] [--denoise off|oidn|auto|scene] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
       [--camera-path auto|tiled|per-view] [--verify]
       [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
@@ -29,7 +29,8 @@ from cslf_capture.manifest import DENOISE_MODES  # noqa: E402
 
 DENOISE_HELP = ("off (default): no denoising, whatever the scene says; oidn: OpenImageDenoise "
                 "with albedo and normal passes (official builds; an error where the Blender "
-                "has none); scene: the scene's own setting (recorded in the manifest)")
+                "has none); auto: oidn where the Blender has it, else off (said in the log); "
+                "scene: the scene's own setting (recorded in the manifest)")
 
 
 def parse(argv):
@@ -93,7 +94,7 @@ def parse(argv):
                         "farm runs this once before the shards)")
     c.add_argument("--camera-path", choices=("auto", "tiled", "per-view"), default="auto",
                    help="tiled: many views per render through an OSL custom camera (Blender "
-                        "4.5+, views not denoised); per-view: one render per view; auto "
+                        "4.5+); per-view: one render per view; auto "
                         "(default): tiled where this Blender can")
     c.add_argument("--verify", action="store_true",
                    help="read every finished view back (its checksum, channels and finite "

@@ -58,6 +58,7 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
         ("off", "Off", "No denoising, whatever the scene says"),
         ("oidn", "OpenImageDenoise", "OpenImageDenoise with albedo and normal passes "
                                      "(official builds)"),
+        ("auto", "Auto", "OpenImageDenoise where this Blender has it, else none"),
         ("scene", "Scene", "The scene's own denoising setting")), default="off")
     environment: EnumProperty(
         name="Environment",

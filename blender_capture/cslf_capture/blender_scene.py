@@ -204,13 +204,22 @@ OIDN_SETTINGS = (("denoiser", "OPENIMAGEDENOISE"), ("denoising_input_passes", "R
 
 
 def apply_denoising(scene, mode):
-    """Sets the scene's denoising for --denoise mode (off, oidn, scene) and returns what the
-    views get, for the manifest: {"mode", "denoised", and with denoising the denoiser, its
+    """Sets the scene's denoising for --denoise mode (off, oidn, auto, scene) and returns what
+    the views get, for the manifest: {"mode", "denoised", and with denoising the denoiser, its
     input passes, prefilter and whether it runs on a GPU}."""
     if mode not in DENOISE_MODES:
         raise CaptureError("--denoise must be one of %s, not %r" % (", ".join(DENOISE_MODES), mode))
     c = scene.cycles
-    if mode == "oidn":
+    if mode == "auto":  # oidn where this build has it, else off, saying so
+        if not denoiser_available():
+            print("cslf capture: --denoise auto: this Blender (%s) has no OpenImageDenoise: "
+                  "the views are not denoised" % bpy.app.version_string)
+            c.use_denoising = False
+            return {"mode": mode, "denoised": False}
+        mode_used = "oidn"
+    else:
+        mode_used = mode
+    if mode_used == "oidn":
         if not denoiser_available():
             raise CaptureError("--denoise oidn: this Blender (%s) was built without "
                                "OpenImageDenoise; use an official build (--blender 4.5) or "

@@ -19,7 +19,7 @@ MANIFEST = "manifest.json"
 ENVIRONMENT = "environment.exr"
 ENVIRONMENT_MODES = ("auto", "always", "never")
 # --denoise: none, OpenImageDenoise with albedo and normal passes, or the scene's own setting
-DENOISE_MODES = ("off", "oidn", "scene")
+DENOISE_MODES = ("off", "oidn", "auto", "scene")
 
 
 class ManifestError(CaptureError):

@@ -67,13 +67,20 @@ class Builds(unittest.TestCase):
         out, _ = self._capture("noisy")
         noisy, man = self._floor_view(out)
         self.assertEqual(man["render"]["denoising"], {"mode": "off", "denoised": False})
+        # auto: OpenImageDenoise where the build has it, else none, said in the log
+        out, p = self._capture("auto", "--denoise", "auto")
+        d = mf.read(os.path.join(out, "manifest.json"))["render"]["denoising"]
+        self.assertEqual((d["mode"], d["denoised"]), ("auto", self.features["oidn"]))
         if not self.features["oidn"]:
+            self.assertIn("--denoise auto: this Blender (%d.%d" % tuple(self.features["version"]),
+                          p.stdout)
             p = self._capture("oidn", "--denoise", "oidn", check=False)[1]
             self.assertEqual(p.returncode, 1)
             self.assertIn("--denoise oidn: this Blender (%d.%d" % tuple(self.features["version"]),
                           p.stderr)
             self.assertIn("was built without OpenImageDenoise", p.stderr)
             return
+        self.assertEqual(d["denoiser"], "OPENIMAGEDENOISE")
         out, _ = self._capture("oidn", "--denoise", "oidn")
         clean, man = self._floor_view(out)
         d = man["render"]["denoising"]
