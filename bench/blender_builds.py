@@ -6,7 +6,7 @@
 
 For each build, the Cornell box is captured at N x N samples per face and W x W pixels per view
 with 16 samples (per view, and tiled where the build has custom cameras), 16 samples denoised
-with OpenImageDenoise (where the build has it) and 64 samples; each capture is packed (bc1,
+with OpenImageDenoise (where the build has it; per view and tiled) and 64 samples; each capture is packed (bc1,
 quarter depth) and rendered headless with CBSI and DBLI at novel views, against Cycles truth
 rendered by the same build. Writes report.md and results.json. Every capture is cached in
 --cache, keyed by build and settings.
@@ -27,7 +27,7 @@ MODES = ["CBSI", "DBLI"]
 # (samples, --denoise, --camera-path): the noise term of the error and what the denoiser buys
 # back; the per-view loop against the tiled custom-camera path (where the build has one)
 CAPTURES = [(16, "off", "per-view"), (16, "off", "tiled"), (16, "oidn", "per-view"),
-            (64, "off", "per-view")]
+            (16, "oidn", "tiled"), (64, "off", "per-view")]
 
 
 def log(msg):
