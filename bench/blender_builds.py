@@ -8,8 +8,8 @@ For each build, the Cornell box is captured at N x N samples per face and W x W 
 with 16 samples (per view, and tiled where the build has custom cameras), 16 samples denoised
 with OpenImageDenoise (where the build has it; per view and tiled) and 64 samples; each
 capture is packed (bc1, quarter depth) and rendered headless with CBSI and DBLI at novel
-views, against Cycles truth rendered by the same build. Writes report.md and results.json. Every capture is cached in
---cache, keyed by build and settings.
+views, against Cycles truth rendered by the same build. Writes report.md and results.json.
+Every capture is cached in --cache, keyed by build and settings.
 """
 import argparse
 import json
