@@ -29,7 +29,6 @@ W_CHOICES = tuple(2 ** k for k in range(3, 11))   # 8, 16, ..., 1024
 MAX_COUNT = 1024           # the largest sample count on a face axis
 EXITS = 5                  # every sample point of face m has a view toward each of 5 faces
 TIE = 1e-9                 # relative: gains per byte this close are equal
-NO_HIT_DISTANCE = 1e9     # a ray distance at or past this (or +inf) hit nothing
 NOT_COUNTED = ("the environment map (environment.exr, packed as its own section of "
                "width x height x 6 bytes), the 256-byte header and the 4-byte-per-view table")
 
@@ -175,6 +174,10 @@ def measure(half, grids, W, load, load_depth=None):
             depths[key] = z.reshape(W, W)
         return depths[key]
 
+    def seen(m, i, j):
+        """What sample point (m, i, j) sees toward face n: (rgb, ray distance)."""
+        return lambda n: (rgb(m, i, j, n), depth(m, i, j, n))
+
     g = [[None, None] for _ in range(geometry.NUM_FACES)]
     for f in range(geometry.NUM_FACES):
         nu, nv = grids[f]
@@ -192,13 +195,11 @@ def measure(half, grids, W, load, load_depth=None):
                         if load_depth is None:
                             diff = np.abs(rgb(f, i, j, n) - rgb(f, i2, j2, n))
                         else:
-                            def seen(i, j):
-                                return lambda n: (rgb(f, i, j, n), depth(f, i, j, n))
                             diff = 0.5 * (
                                 aligned_difference(half, grids, W, (f, i, j, n), (f, i2, j2),
-                                                   seen(i, j)(n), seen(i2, j2)) +
+                                                   seen(f, i, j)(n), seen(f, i2, j2)) +
                                 aligned_difference(half, grids, W, (f, i2, j2, n), (f, i, j),
-                                                   seen(i2, j2)(n), seen(i, j)))
+                                                   seen(f, i2, j2)(n), seen(f, i, j)))
                         total += float(diff.sum())
                         k += diff.size
             g[f][a] = (total / k) / (sides[a] / count)
@@ -256,14 +257,16 @@ def aligned_difference(half, grids, W, view_a, sample_b, a, load_b):
     toward n: the modes fall back to the unaligned taps where depth does not help."""
     import numpy as np
 
+    from .depth import NO_HIT, face_pixel_points
+
     m, n = view_a[0], view_a[3]
     rgb_a, z_a = a
     ea = np.array(geometry.sample_point_local(half, m, grids, view_a[1], view_a[2]))
     eb = np.array(geometry.sample_point_local(half, m, grids, sample_b[1], sample_b[2]))
     h = np.array(half, dtype=np.float64)
-    ray = _face_points(half, n, W) - ea
+    ray = face_pixel_points(half, n, W) - ea
     ray /= np.linalg.norm(ray, axis=2, keepdims=True)
-    hit = np.isfinite(z_a) & (z_a < NO_HIT_DISTANCE)
+    hit = np.isfinite(z_a) & (z_a < NO_HIT)
     X = ea + np.where(hit, z_a, 0.0)[:, :, None] * ray
     to_x = X - eb
     dist = np.linalg.norm(to_x, axis=2)
@@ -277,7 +280,7 @@ def aligned_difference(half, grids, W, view_a, sample_b, a, load_b):
     positive = np.take_along_axis(to_x, axis[:, :, None], axis=2)[:, :, 0] > 0
     exit_face = 2 * axis + np.where(positive, 0, 1)  # FACES: +X, -X, +Y, -Y, +Z, -Z
     Q = eb + np.where(np.isfinite(t_exit), t_exit, 0.0)[:, :, None] * to_x
-    tol = 0.05 * dist + 2.0 * 2.0 * float(h.max()) / W
+    tol = 0.05 * dist + 2.0 * (2.0 * float(h.max()) / W)  # two texels of the larger face
     rgb_b_n = load_b(n)[0]
     out = np.abs(rgb_a - rgb_b_n)  # the fallback: the same pixel toward n
     for exit_n in range(geometry.NUM_FACES):
@@ -300,18 +303,6 @@ def aligned_difference(half, grids, W, view_a, sample_b, a, load_b):
               fy * ((1 - fx) * rgb_b[y1, x0] + fx * rgb_b[y1, x1]))
         out = np.where(seen[:, :, None], np.abs(rgb_a - at), out)
     return np.where(hit[:, :, None], out, 0.0)
-
-
-def _face_points(half, n, W):
-    """Box-local points of face n at the W x W pixel centres ((s, t) = ((x + 0.5) / W,
-    (y + 0.5) / W), rows y as the views store them)."""
-    import numpy as np
-
-    hu, hv = geometry.face_extent_uv(half, n)
-    s = (np.arange(W) + 0.5) / W
-    return (np.array(geometry.face_point_local(half, n, 0.5, 0.5)) +
-            np.array(geometry.face_u(n)) * ((2 * s - 1) * hu)[None, :, None] +
-            np.array(geometry.face_v(n)) * ((2 * s - 1) * hv)[:, None, None])
 
 
 # -- the predicted error ----------------------------------------------------------------------

@@ -13,21 +13,26 @@ from . import geometry
 NO_HIT = 1e9  # Cycles writes 1e10 as depth where no sample of a pixel hit anything
 
 
+def face_pixel_points(half, n, W):
+    """W x W x 3 box-local points of face n that the pixels of any view toward n look at
+    (geometry.pixel_st: pixel (x, y) at s = (x + 0.5) / W, t = (y + 0.5) / W, rows as the
+    views store them)."""
+    U = np.array(geometry.face_u(n))
+    V = np.array(geometry.face_v(n))
+    hu, hv = geometry.face_extent_uv(half, n)
+    c = np.array(geometry.face_point_local(half, n, 0.5, 0.5))
+    s = (np.arange(W) + 0.5) / W
+    return (c[None, None, :] + U[None, None, :] * ((2 * s - 1) * hu)[None, :, None]
+            + V[None, None, :] * ((2 * s - 1) * hv)[:, None, None])
+
+
 def ray_factor_grid(box, samples, m, i, j, n, W):
     """Per pixel (rows top to bottom) ratio ray distance / planar depth for view (m,i,j,n);
     samples: the face sample grids (geometry.face_grid)."""
     half = box["half_extents"]
     e = np.array(geometry.sample_point_local(half, m, samples, i, j))
-    U = np.array(geometry.face_u(n))
-    V = np.array(geometry.face_v(n))
-    hu, hv = geometry.face_extent_uv(half, n)
-    c = np.array(geometry.face_point_local(half, n, 0.5, 0.5))
     d = geometry.plane_distance_local(half, e, n)
-    s = (np.arange(W) + 0.5) / W
-    t = (np.arange(W) + 0.5) / W
-    P = (c[None, None, :] + U[None, None, :] * ((2 * s - 1) * hu)[None, :, None]
-         + V[None, None, :] * ((2 * t - 1) * hv)[:, None, None])
-    return np.linalg.norm(P - e, axis=2) / d
+    return np.linalg.norm(face_pixel_points(half, n, W) - e, axis=2) / d
 
 
 def truth_factor_grid(view):
