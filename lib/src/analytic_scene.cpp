@@ -119,9 +119,7 @@ LightField captureAnalytic(const AnalyticScene& scene, const Box& box, Resolutio
         const int j = rows[std::size_t(job)].y;
         const glm::ivec2 n = res.samples(fp.m);
         for (int i = 0; i < n.x; ++i) {
-            const glm::dvec3 from =
-                box.center +
-                facePoint(fp.m, {cellCentre(i, n.x), cellCentre(j, n.y)}, box.halfExtents);
+            const glm::dvec3 from = box.center + samplePoint(fp.m, i, j, n, box.halfExtents);
             auto pixels = lf.view({fp.m, i, j, fp.n});
             auto depth = lf.viewDepth({fp.m, i, j, fp.n});
             for (int y = 0; y < w; ++y) {

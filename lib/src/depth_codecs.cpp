@@ -27,9 +27,7 @@ std::optional<DepthStorage> parseDepthStorage(std::string_view name) {
 }
 
 double depthTexelRayLength(const Box& box, Resolution res, const ViewId& v, int x, int y, int d) {
-    const glm::ivec2 n = res.samples(v.m);
-    const glm::dvec3 p =
-        facePoint(v.m, {cellCentre(v.i, n.x), cellCentre(v.j, n.y)}, box.halfExtents);
+    const glm::dvec3 p = samplePoint(v.m, v.i, v.j, res.samples(v.m), box.halfExtents);
     const glm::dvec3 b = facePoint(v.n, {(x + 0.5) / d, (y + 0.5) / d}, box.halfExtents);
     return glm::length(b - p);
 }

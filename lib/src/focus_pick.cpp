@@ -29,8 +29,7 @@ std::optional<double> focusDistanceAt(const LightFieldFile& file, const Camera& 
     const float distance =
         depth[std::size_t(texel(c.st.y)) * std::size_t(depthSide) + std::size_t(texel(c.st.x))];
     if (!std::isfinite(distance)) return std::nullopt;
-    const glm::dvec3 sample =
-        facePoint(c.m, {cellCentre(i, samples.x), cellCentre(j, samples.y)}, half);
+    const glm::dvec3 sample = samplePoint(c.m, i, j, samples, half);
     const glm::dvec3 exit = facePoint(c.n, c.st, half);
     const glm::dvec3 surface = sample + double(distance) * glm::normalize(exit - sample);
     return glm::dot(surface - eye, glm::normalize(camera.target - camera.eye));

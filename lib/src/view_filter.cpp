@@ -11,11 +11,6 @@
 namespace cslf {
 namespace {
 
-glm::dvec3 samplePoint(const LightField& lf, int m, int i, int j) {
-    const glm::ivec2 grid = lf.samples(m);
-    return facePoint(m, {cellCentre(i, grid.x), cellCentre(j, grid.y)}, lf.box().halfExtents);
-}
-
 double largestChannel(const glm::dvec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
 
 }  // namespace
@@ -36,7 +31,7 @@ LightField filterViews(const LightField& lf, const ViewFilterOptions& o, ViewFil
             if (lf.viewState(v) != ViewState::Stored) return;
             const int pair = facePairIndex(v.m, v.n);
             const glm::ivec2 grid = lf.samples(v.m);
-            const glm::dvec3 p = samplePoint(lf, v.m, v.i, v.j);
+            const glm::dvec3 p = samplePoint(v.m, v.i, v.j, grid, half);
             const auto depth = lf.viewDepth(v);
             auto target = out.view(v);
             // the neighbours' sample points, (di, dj) at (dj + r) (2r + 1) + di + r
@@ -45,7 +40,7 @@ LightField filterViews(const LightField& lf, const ViewFilterOptions& o, ViewFil
             for (int dj = -o.radius; dj <= o.radius; ++dj) {
                 for (int di = -o.radius; di <= o.radius; ++di) {
                     neighbour[std::size_t((dj + o.radius) * side + di + o.radius)] =
-                        samplePoint(lf, v.m, v.i + di, v.j + dj);
+                        samplePoint(v.m, v.i + di, v.j + dj, grid, half);
                 }
             }
             std::int64_t texels = 0, neighbours = 0;

@@ -16,6 +16,12 @@ constexpr T cellCentre(int k, int count) {
     return (T(k) + T(0.5)) / T(count);
 }
 
+// Sample point (i, j) of a face's grid of grid.x x grid.y points, box-local, on face m
+// (docs/conventions.md: the points sit at the cells' centres).
+inline glm::dvec3 samplePoint(int m, int i, int j, glm::ivec2 grid, const glm::dvec3& half) {
+    return facePoint(m, {cellCentre(i, grid.x), cellCentre(j, grid.y)}, half);
+}
+
 // Continuous grid coordinate of x in [0, 1]: cell centre k is at k.
 template <typename T>
 constexpr T gridCoordinate(T x, int count) {
