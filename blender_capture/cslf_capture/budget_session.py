@@ -3,6 +3,7 @@
 docs/capture.md, "Budget"; the measurements and the planner are budget.py's (no bpy).
 """
 
+import functools
 import json
 import os
 import sys
@@ -204,15 +205,16 @@ class BudgetCapture:
                          "measurements in %s (its plan was for %s)"
                          % (self.plan_path, budget.format_size(old["bytes"])))
             else:
-                def path(m, i, j, n):
+                @functools.lru_cache(maxsize=None)  # each view's file read once
+                def channels(m, i, j, n):
                     name = manifest.view_file(manifest.view_name(m, i, j, n))
-                    return os.path.join(self.pilot_dir, name)
+                    return exr.read_channels(os.path.join(self.pilot_dir, name), "RGBZ")
 
                 def load(m, i, j, n):
-                    return exr.read_channels(path(m, i, j, n), "RGB")
+                    return channels(m, i, j, n)[:, :, :3]
 
                 def load_depth(m, i, j, n):  # the player's default with depth: DBLI
-                    return exr.read_channels(path(m, i, j, n), "Z")[:, :, 0]
+                    return channels(m, i, j, n)[:, :, 3]
                 meas = budget.measure(half, pman["face_samples"], budget.PILOT_W, load,
                                       load_depth)
             p = budget.plan(half, meas, self.budget_bytes)
