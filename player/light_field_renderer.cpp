@@ -104,7 +104,8 @@ LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& cam
     if (lf.hasDepth()) {
         u.uDepthResolution = lf.depthResolution();
         u.uDepthTiles = lf.depthTiles();
-        u.uDepthTolerance = float(depthTolerance(lf.box(), lf.depthResolution()));
+        u.uDepthTolerance =
+            float(depthCorrectionTolerance(lf.box(), lf.depthResolution(), res.spatial));
         if (lf.bc4Depth()) {
             const glm::vec2 range = lf.depthRange();  // q = low + (code - 1) step
             u.uDepthRange = {range.x, float((double(range.y) - range.x) / 254.0)};

@@ -32,6 +32,10 @@ double depthTolerance(const Box& box, int depthResolution) {
     return kDepthTolerance * 2.0 * std::max(h.x, std::max(h.y, h.z)) / depthResolution;
 }
 
+double depthCorrectionTolerance(const Box& box, int depthResolution, int spatial) {
+    return depthTolerance(box, std::min(depthResolution, std::max(1, spatial / 2)));
+}
+
 glm::vec4 sampleDepthCorrected(const LightField& lf, const RayCoords& c, Interp mode) {
     if (!lf.hasDepth()) {
         throw Error(std::string(interpName(mode)) +

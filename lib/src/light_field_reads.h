@@ -17,7 +17,7 @@ protected:
     LightFieldReads(const LightField& lf, Interp mode)
         : lf_(lf), spatial_(cslf::spatialKernel(mode)), kKernels(int(paperMode(mode))),
           uHalfExtents(lf.box().halfExtents),
-          uDepthTolerance(depthTolerance(lf.box(), lf.depthResolution())) {}
+          uDepthTolerance(depthCorrectionTolerance(lf.box(), lf.depthResolution(), lf.spatial())) {}
 
     ivec2 faceSamples(int m) const { return lf_.samples(m); }
     real depthAt(int pair, int i, int j, vec2 st) const { return lf_.depthAt(pair, i, j, st); }

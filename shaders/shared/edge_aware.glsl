@@ -34,6 +34,7 @@ struct Verdicts {
     vec4 col[4];             // their colours where their rays through X leave
     bvec4 occluded;          // the taps that see a surface nearer than X
     bvec4 past;              // the taps that see a surface past X
+    vec4 depth;              // d_k: the depth each tap reads through X
 };
 
 real weightedSpread(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 w, real total) {
@@ -74,6 +75,7 @@ Verdicts judge(EdgeRay r, real z, bool relative) {
         int pair = facePairIndex(r.m, q.ok ? q.n : r.n);
         vec2 st = q.ok ? q.st : r.st;
         real d = depthAt(pair, r.ti[k], r.tj[k], st);
+        v.depth[k] = d;
         real e = length(x - r.tp[k]);
         real tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
         real past = kFreeMargin * uDepthTolerance + (relative ? kFreeRelative * e : 0.0);
@@ -215,13 +217,25 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         judged = z[kc];
     }
 
-    // None holds: where some tap sees nothing (on its paper ray or through a candidate), the
+    // None holds. One more candidate: the surface that the heaviest tap seeing past DBLI's
+    // point sees there, refined from that tap. At an outline against nothing, where the
+    // other candidates came from paper rays that meet something else, the ray may meet the
+    // object only there.
+    vec3 x = r.a + z[4] * r.dir;
+    int kp = -1;
+    for (int k = 0; k < 4; ++k) kp = first.past[k] && (kp < 0 || r.tw[k] > r.tw[kp]) ? k : kp;
+    if (kp >= 0) {
+        vec3 seen = r.tp[kp] + first.depth[kp] * normalize(x - r.tp[kp]);
+        real zp = refineFrom(r, kp, onRay(r, seen));
+        Verdicts v = judge(r, zp, !mixed);
+        if (v.consistent > v.free_) return blend(v);
+    }
+    // Still none: where some tap sees nothing (on its paper ray or through a candidate), the
     // ray meets nothing; where taps see a surface past DBLI's point (through a gap no
     // candidate of theirs is seen in), what they see through it; else BLI.
     if (nothing) return vec4(0.0);
     real behind = 0.0;
     vec4 through = vec4(0.0);
-    vec3 x = r.a + z[4] * r.dir;
     for (int k = 0; k < 4; ++k) {
         if (!first.past[k]) continue;
         Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);

@@ -37,6 +37,8 @@ struct Score {
     double db = 0.0;
     int phantoms = 0;    // truth sees nothing (alpha 0), the light field differs by > 0.05
     int background = 0;  // pixels where the truth sees nothing
+    int holes = 0;       // truth sees an object, the light field nothing (alpha < 0.5)
+    int objects = 0;     // pixels where the truth sees an object
 };
 
 Score score(const LightField& lf, const AnalyticScene& scene, Interp mode) {
@@ -47,7 +49,11 @@ Score score(const LightField& lf, const AnalyticScene& scene, Interp mode) {
         const Image image = renderReference(lf, c, mode, kBackground).image;
         s.db += psnr(image, truth) / double(views.size());
         for (std::size_t p = 0; p < truth.pixels.size(); ++p) {
-            if (truth.pixels[p].a != 0.0f) continue;
+            if (truth.pixels[p].a != 0.0f) {
+                ++s.objects;
+                s.holes += image.pixels[p].a < 0.5f;
+                continue;
+            }
             ++s.background;
             const glm::vec4 d = glm::abs(image.pixels[p] - truth.pixels[p]);
             s.phantoms += std::max(std::max(d.r, d.g), d.b) > 0.05f;
@@ -84,6 +90,47 @@ TEST(EdgeAware, Bc4DepthKeepsTheSilhouettes) {
                 reference.db, reference.phantoms, s.db, s.phantoms);
     EXPECT_GT(s.db, reference.db - 0.5);
     EXPECT_LE(s.phantoms, reference.phantoms + reference.background / 1000);
+}
+
+// Sample points half as far apart as the sphere is wide (N = 4): at its outline against
+// nothing the taps' paper rays meet the floor or nothing, DBLI's point and each tap's own
+// candidate lie off the sphere, and the ray's surface is where the taps see past them.
+// Measured: DBLI 26.71 dB, 1480 holes (object pixels left transparent) of 7314; EBLI 27.65,
+// 961; before EBLI tried the surface seen past DBLI's point, 27.04 dB and 1051 holes.
+TEST(EdgeAware, FewerHolesWhereTheTapsSeePastEveryCandidate) {
+    const auto scene = makeAnalyticScene("matte");
+    const LightField lf =
+        decodeLightField(packAnalytic(*scene, {4, 64}, Codec::Rgba16f, 2, DepthCodec::Bc4));
+    const Score d = score(lf, *scene, Interp::DBLI), e = score(lf, *scene, Interp::EBLI);
+    std::printf(
+        "matte N=4: DBLI %.2f dB, %d holes; EBLI %.2f dB, %d holes of %d object px, "
+        "%d phantoms of %d\n",
+        d.db, d.holes, e.db, e.holes, e.objects, e.phantoms, e.background);
+    EXPECT_GT(e.objects, 5000);
+    EXPECT_GT(e.db, d.db + 0.6);
+    EXPECT_LT(e.holes, 0.7 * d.holes);
+    EXPECT_LE(e.phantoms, d.phantoms);
+}
+
+// Depth at W (cslf-pack --depth bc4) places the outlines better than at W / 2 (the packer's
+// default) and must not tear holes for it: the tolerance stays that of W / 2
+// (depthCorrectionTolerance). Measured: at W / 2 27.65 dB, 961 holes, 71 phantoms; at W
+// 27.59, 1058, 47; at W with the tolerance of a depth texel at W (half), 27.01, 1206, 36.
+TEST(EdgeAware, DepthAtWKeepsTheToleranceOfHalfW) {
+    const auto scene = makeAnalyticScene("matte");
+    const Resolution res{4, 64};
+    const Score half = score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 2,
+                                                           DepthCodec::Bc4)),
+                             *scene, Interp::EBLI);
+    const Score full = score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 1,
+                                                           DepthCodec::Bc4)),
+                             *scene, Interp::EBLI);
+    std::printf("matte N=4 EBLI: depth at W/2 %.2f dB, %d holes, %d phantoms; at W %.2f dB, "
+                "%d holes, %d phantoms\n",
+                half.db, half.holes, half.phantoms, full.db, full.holes, full.phantoms);
+    EXPECT_LT(full.phantoms, half.phantoms);
+    EXPECT_LT(full.holes, 1.2 * half.holes);
+    EXPECT_GT(full.db, half.db - 0.2);
 }
 
 }  // namespace

@@ -46,6 +46,13 @@ class LightField;
 // kDepthTolerance in distance units: depth texels of a depth map of D x D over the box's
 // longest side.
 double depthTolerance(const Box& box, int depthResolution);
+// The tolerance of the depth-corrected modes and EBLI, for depth at D and views at W:
+// depthTolerance at the coarser of D and W / 2. A tap's point is placed to a colour texel
+// whatever the depth's resolution, so depth finer than W / 2 (the packer's default) keeps
+// the tolerance of W / 2 and places the surfaces better; measured on the open and glossy
+// scenes with BC4 depth at W: half the tolerance instead tore holes into grazing surfaces
+// and silhouettes (EBLI -1.0 dB on the open scene).
+double depthCorrectionTolerance(const Box& box, int depthResolution, int spatial);
 
 // The colour of the ray c under a depth-corrected mode (isDepthCorrected(mode)). Throws Error
 // if the light field has no depth.
