@@ -119,15 +119,16 @@ TEST(EdgeAware, FewerHolesWhereTheTapsSeePastEveryCandidate) {
 TEST(EdgeAware, DepthAtWKeepsTheToleranceOfHalfW) {
     const auto scene = makeAnalyticScene("matte");
     const Resolution res{4, 64};
-    const Score half = score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 2,
-                                                           DepthCodec::Bc4)),
-                             *scene, Interp::EBLI);
-    const Score full = score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 1,
-                                                           DepthCodec::Bc4)),
-                             *scene, Interp::EBLI);
-    std::printf("matte N=4 EBLI: depth at W/2 %.2f dB, %d holes, %d phantoms; at W %.2f dB, "
-                "%d holes, %d phantoms\n",
-                half.db, half.holes, half.phantoms, full.db, full.holes, full.phantoms);
+    const Score half =
+        score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 2, DepthCodec::Bc4)),
+              *scene, Interp::EBLI);
+    const Score full =
+        score(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 1, DepthCodec::Bc4)),
+              *scene, Interp::EBLI);
+    std::printf(
+        "matte N=4 EBLI: depth at W/2 %.2f dB, %d holes, %d phantoms; at W %.2f dB, "
+        "%d holes, %d phantoms\n",
+        half.db, half.holes, half.phantoms, full.db, full.holes, full.phantoms);
     EXPECT_LT(full.phantoms, half.phantoms);
     EXPECT_LT(full.holes, 1.2 * half.holes);
     EXPECT_GT(full.db, half.db - 0.2);

@@ -30,10 +30,10 @@
 //    more candidate, the surface that the heaviest tap seeing past DBLI's point sees there,
 //    refined from that tap (at an outline against nothing the other candidates may all come
 //    from paper rays that meet something else: tests/core/edge_aware_test.cpp measures the
-//    holes it closes). Still none: where some tap saw
-//    nothing (step 1, or through a candidate), nothing; where taps see a surface past DBLI's
-//    point, what they see through it (a gap, such as a slit, that their own candidates are
-//    not seen through); else plain BLI at (s, t).
+//    holes it closes). Still none: where some tap saw nothing (step 1, or through a
+//    candidate), nothing; where taps see a surface past DBLI's point, what they see through
+//    it (a gap, such as a slit, that their own candidates are not seen through); else plain
+//    BLI at (s, t).
 // 5. View dependence, where every tap agrees: if the aligned colours spread (weighted
 //    variance of rgb) more than kSpreadFloor and every paper ray sees a surface within the
 //    free margin of X (not a grazing face, where they see its front and what is behind), the
