@@ -201,34 +201,38 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         }
         order[rank] = k;
     }
+    // The last candidate, tried when none of those holds: the surface that the heaviest tap
+    // seeing past DBLI's point sees there, refined from that tap. At an outline against
+    // nothing, where the other candidates came from paper rays that meet something else, the
+    // ray may meet the object only there. It is judged in the same loop: on llvmpipe, which
+    // runs every branch for every pixel, a second judge() would cost every pixel.
+    vec3 x = r.a + z[4] * r.dir;
+    int kp = -1;
+    for (int k = 0; k < 4; ++k) kp = first.past[k] && (kp < 0 || r.tw[k] > r.tw[kp]) ? k : kp;
+    int tried = candidates;
+    real zPast = 0.0;
+    if (kp >= 0) {
+        vec3 seen = r.tp[kp] + first.depth[kp] * normalize(x - r.tp[kp]);
+        zPast = refineFrom(r, kp, onRay(r, seen));
+        tried = candidates + 1;
+    }
     bool nothing = mixed || first.empty;
     real judged = -1.0;  // the last candidate that failed: one within tol after it fails too
-    for (int o = 0; o < candidates; ++o) {
-        int kc = order[o];
-        if (kc != 4 && z[kc] - judged <= uDepthTolerance) continue;
+    for (int o = 0; o < tried; ++o) {
+        bool last = o == candidates;
+        int kc = last ? 5 : order[min(o, 4)];
+        real zc = last ? zPast : z[min(kc, 4)];
+        if (kc < 4 && zc - judged <= uDepthTolerance) continue;
         Verdicts v;
         if (kc == 4) {
             v = first;
         } else {
-            v = judge(r, z[kc], !mixed);
+            v = judge(r, zc, !mixed);
         }
         if (v.consistent > v.free_) return blend(v);
+        if (last) break;
         nothing = nothing || v.empty;
-        judged = z[kc];
-    }
-
-    // None holds. One more candidate: the surface that the heaviest tap seeing past DBLI's
-    // point sees there, refined from that tap. At an outline against nothing, where the
-    // other candidates came from paper rays that meet something else, the ray may meet the
-    // object only there.
-    vec3 x = r.a + z[4] * r.dir;
-    int kp = -1;
-    for (int k = 0; k < 4; ++k) kp = first.past[k] && (kp < 0 || r.tw[k] > r.tw[kp]) ? k : kp;
-    if (kp >= 0) {
-        vec3 seen = r.tp[kp] + first.depth[kp] * normalize(x - r.tp[kp]);
-        real zp = refineFrom(r, kp, onRay(r, seen));
-        Verdicts v = judge(r, zp, !mixed);
-        if (v.consistent > v.free_) return blend(v);
+        judged = zc;
     }
     // Still none: where some tap sees nothing (on its paper ray or through a candidate), the
     // ray meets nothing; where taps see a surface past DBLI's point (through a gap no
