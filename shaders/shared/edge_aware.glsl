@@ -220,6 +220,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     real judged = -1.0;  // the last candidate that failed: one within tol after it fails too
     for (int o = 0; o < tried; ++o) {
         bool last = o == candidates;
+        // min(): never out of bounds, also where a compiler evaluates both sides of ?:
         int kc = last ? 5 : order[min(o, 4)];
         real zc = last ? zPast : z[min(kc, 4)];
         if (kc < 4 && zc - judged <= uDepthTolerance) continue;
