@@ -77,10 +77,9 @@ const GlProgram& LightFieldRenderer::program(LightFieldVariant variant) {
 namespace {
 
 // Everything both passes read (shaders/shared/light_field_uniforms.glsl): the camera basis of
-// the per-pixel rays (docs/conventions.md) for a viewport at `origin` (gl_FragCoord counts
-// from the framebuffer's corner), the box, the grids and the codecs' ranges.
+// the per-pixel rays (docs/conventions.md), the box, the grids and the codecs' ranges.
 LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& camera,
-                                      const GpuBackground& world, glm::ivec2 origin) {
+                                      const GpuBackground& world) {
     LightFieldUniforms u{};
     u.uViewProjection = boxLocalViewProjection(camera, lf.box());
     u.uHalfExtents = glm::vec3(lf.box().halfExtents);
@@ -88,8 +87,6 @@ LightFieldUniforms lightFieldUniforms(const GpuLightField& lf, const Camera& cam
     u.uForward = glm::vec3(basis.forward);
     u.uRight = glm::vec3(basis.right);
     u.uUp = glm::vec3(basis.up);
-    u.uViewportSize = glm::vec2(camera.width, camera.height);
-    u.uViewportOrigin = glm::vec2(origin);
     u.uBackground = world.colour;
     const Resolution& res = lf.resolution();
     u.uAngular = res.angular;
@@ -142,7 +139,7 @@ bool LightFieldRenderer::draw(const GpuLightField& lf, const Camera& camera, Int
                               const GpuDisplayLut* display) {
     glViewport(origin.x, origin.y, camera.width, camera.height);
     // the world pass reads the camera basis from them, the light field all of them
-    const LightFieldUniforms uniforms = lightFieldUniforms(lf, camera, world, origin);
+    const LightFieldUniforms uniforms = lightFieldUniforms(lf, camera, world);
     glNamedBufferSubData(uniformBuffer_, 0, sizeof(uniforms), &uniforms);
     glBindBufferBase(GL_UNIFORM_BUFFER, kLightFieldUniformsBinding, uniformBuffer_);
     if (world.environment) {

@@ -36,13 +36,11 @@ static_assert(offsetof(LightFieldUniforms, uUp) == 112);
 static_assert(offsetof(LightFieldUniforms, uDepthResolution) == 124);
 static_assert(offsetof(LightFieldUniforms, uBackground) == 128);
 static_assert(offsetof(LightFieldUniforms, uDepthTiles) == 140);
-static_assert(offsetof(LightFieldUniforms, uViewportSize) == 144);
-static_assert(offsetof(LightFieldUniforms, uViewportOrigin) == 152);
-static_assert(offsetof(LightFieldUniforms, uLog2Range) == 160);
-static_assert(offsetof(LightFieldUniforms, uDepthRange) == 168);
-static_assert(offsetof(LightFieldUniforms, uTiles) == 176);
-static_assert(offsetof(LightFieldUniforms, uFaceSamples) == 192);
-static_assert(offsetof(LightFieldUniforms, uPairs) == 192 + 6 * 16);
-static_assert(sizeof(LightFieldUniforms) == 192 + 36 * 16);
+static_assert(offsetof(LightFieldUniforms, uLog2Range) == 144);
+static_assert(offsetof(LightFieldUniforms, uDepthRange) == 152);
+static_assert(offsetof(LightFieldUniforms, uTiles) == 160);
+static_assert(offsetof(LightFieldUniforms, uFaceSamples) == 176);
+static_assert(offsetof(LightFieldUniforms, uPairs) == 176 + 6 * 16);
+static_assert(sizeof(LightFieldUniforms) == 176 + 36 * 16);
 
 }  // namespace cslf

@@ -5,9 +5,9 @@
 #include "shared/light_field_uniforms.glsl"
 #include "environment.glsl"
 
+in vec2 vNdc;
 out vec4 fragColour;
 
 void main() {
-    vec2 ndc = 2.0 * (gl_FragCoord.xy - uViewportOrigin) / uViewportSize - 1.0;
-    fragColour = vec4(backgroundRadiance(uForward + ndc.x * uRight + ndc.y * uUp), 0.0);
+    fragColour = vec4(backgroundRadiance(uForward + vNdc.x * uRight + vNdc.y * uUp), 0.0);
 }

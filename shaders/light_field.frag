@@ -46,6 +46,7 @@ int pairRowBase(int pair) { return kUniformGrid ? pair * uAngular : uPairs[pair]
 layout(binding = kViewTableUnit) uniform usampler2D uViewTable;
 
 in vec3 vBoxPoint;
+in vec4 vClip;
 flat in int vFace;
 out vec4 fragColour;
 
@@ -157,10 +158,11 @@ vec4 volumeRow(int pair, int j, Taps1D tu, vec2 st, bool nearest) {
 #include "shared/edge_aware.glsl"
 
 void main() {
-    // The ray's direction comes from the camera basis: vBoxPoint - eye would cancel
-    // catastrophically for an eye near the box. Its origin is the rasterised point, exact at
-    // box scale however far the eye, snapped onto its face.
-    vec2 ndc = 2.0 * (gl_FragCoord.xy - uViewportOrigin) / uViewportSize - 1.0;
+    // The ray's direction comes from the camera basis at the pixel's place in the viewport
+    // (vClip: light_field.vert): vBoxPoint - eye would cancel catastrophically for an eye near
+    // the box. Its origin is the rasterised point, exact at box scale however far the eye,
+    // snapped onto its face.
+    vec2 ndc = vClip.xy / vClip.w;
     vec3 d = uForward + ndc.x * uRight + ndc.y * uUp;
     RayCoords c =
         rayCoordsFromBoxPoint(snapToFace(vFace, vBoxPoint, uHalfExtents), d, uHalfExtents);

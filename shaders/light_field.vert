@@ -5,6 +5,10 @@
 #include "shared/light_field_uniforms.glsl"
 
 out vec3 vBoxPoint;
+// The clip position again, for the pixel's ray: gl_FragCoord, which it replaces, came out of
+// Mesa's llvmpipe mirrored in a framebuffer object once the same program had drawn into the
+// window (the player's first frame direct, then depth of field or antialiasing passes).
+out vec4 vClip;
 flat out int vFace;
 
 // Per face (in the face order +X..-Z), two counter-clockwise triangles seen from outside.
@@ -18,4 +22,5 @@ void main() {
     vBoxPoint = corner * uHalfExtents;
     vFace = gl_VertexID / 6;
     gl_Position = uViewProjection * vec4(vBoxPoint, 1.0);
+    vClip = gl_Position;
 }

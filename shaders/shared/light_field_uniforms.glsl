@@ -15,12 +15,10 @@ CSLF_UNIFORM_BLOCK(LightFieldUniforms, kLightFieldUniformsBinding) {
     int uDepthResolution;   // D
     vec3 uBackground;       // the world's colour, where it has no environment map
     int uDepthTiles;        // T: tiles per depth layer side
-    vec2 uViewportSize;
-    vec2 uViewportOrigin;  // the viewport's corner in the framebuffer
-    vec2 uLog2Range;       // rgba8 / bc1 log2 codes: low, high stops
-    vec2 uDepthRange;      // BC4 depth fractions: low, and (high - low) / 254
-    ivec2 uTiles;          // atlas: T x T tiles per layer; volume: tiles across, down
-    ivec2 uUnused;         // std140: the arrays start at a multiple of 16 bytes
+    vec2 uLog2Range;        // rgba8 / bc1 log2 codes: low, high stops
+    vec2 uDepthRange;       // BC4 depth fractions: low, and (high - low) / 254
+    ivec2 uTiles;           // atlas: T x T tiles per layer; volume: tiles across, down
+    ivec2 uUnused;          // std140: the arrays start at a multiple of 16 bytes
     // Per-face grids (docs/conventions.md, "Sample grids"), read only when
     // CSLF_UNIFORM_GRID is 0: face f's Nu x Nv in xy; per pair p: Nu of its entry face, the
     // global index of its first view, and (volume) the tile of its row j = 0.
