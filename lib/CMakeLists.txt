@@ -39,6 +39,7 @@ add_library(cslf
   src/ocio_config.cpp
   src/ocio_newer_config.cpp
   src/parallel.cpp
+  src/pixel_filter.cpp
   src/progress_line.cpp
   src/reference_renderer.cpp
   src/sample_grid.cpp

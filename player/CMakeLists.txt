@@ -36,5 +36,5 @@ target_link_libraries(cslf_gl PUBLIC cslf::cslf PkgConfig::epoxy PRIVATE cslf_wa
 add_executable(cslf-render render_main.cpp video_writer.cpp)
 target_link_libraries(cslf-render PRIVATE cslf_gl CLI11::CLI11 cslf_warnings)
 
-add_executable(cslf-play play_main.cpp path_recorder.cpp stereo_draw.cpp lens_accumulator.cpp)
+add_executable(cslf-play play_main.cpp path_recorder.cpp stereo_draw.cpp pass_accumulator.cpp)
 target_link_libraries(cslf-play PRIVATE cslf_gl glfw PkgConfig::imgui CLI11::CLI11 cslf_warnings)

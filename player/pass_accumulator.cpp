@@ -1,4 +1,4 @@
-#include "lens_accumulator.h"
+#include "pass_accumulator.h"
 
 #include "shader_sources.h"
 
@@ -15,17 +15,17 @@ void makeTarget(int width, int height, GLuint& texture, GLuint& framebuffer) {
 
 }  // namespace
 
-LensAccumulator::LensAccumulator()
+PassAccumulator::PassAccumulator()
     : copy_(std::make_unique<GlProgram>(backgroundVertexSource(), lensAverageFragmentSource())) {
     glCreateVertexArrays(1, &vertexArray_);
 }
 
-LensAccumulator::~LensAccumulator() {
+PassAccumulator::~PassAccumulator() {
     resize(0, 0);
     glDeleteVertexArrays(1, &vertexArray_);
 }
 
-void LensAccumulator::resize(int width, int height) {
+void PassAccumulator::resize(int width, int height) {
     glDeleteFramebuffers(1, &passFramebuffer_);
     glDeleteFramebuffers(1, &meanFramebuffer_);
     glDeleteTextures(1, &passTexture_);
@@ -39,15 +39,17 @@ void LensAccumulator::resize(int width, int height) {
     }
 }
 
-bool LensAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf,
-                           const Camera& camera, const ThinLens& lens, Interp mode,
+bool PassAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf,
+                           const Camera& camera, const ThinLens& lens, bool antialias, Interp mode,
                            const GpuBackground& world, GLuint target) {
     if (camera.width != width_ || camera.height != height_) resize(camera.width, camera.height);
     if (camera != camera_ || lens.apertureRadius != lens_.apertureRadius ||
-        lens.focusDistance != lens_.focusDistance || mode != mode_ || &lf != lightField_) {
+        lens.focusDistance != lens_.focusDistance || antialias != antialias_ || mode != mode_ ||
+        &lf != lightField_) {
         passes_ = 0;
         camera_ = camera;
         lens_ = lens;
+        antialias_ = antialias;
         mode_ = mode;
         lightField_ = &lf;
     }
@@ -55,7 +57,7 @@ bool LensAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf
     glDisable(GL_FRAMEBUFFER_SRGB);  // linear values into the float targets
     if (passes_ < kMaxPasses) {
         glBindFramebuffer(GL_FRAMEBUFFER, passFramebuffer_);
-        drawn = renderer.draw(lf, lensSampleCamera(camera, lens, passes_), mode, world);
+        drawn = renderer.draw(lf, passCamera(camera, lens, antialias, passes_), mode, world);
         // mean_n+1 = mean_n + (pass - mean_n) / (n + 1): blend the pass in with weight 1/(n+1)
         glBindFramebuffer(GL_FRAMEBUFFER, meanFramebuffer_);
         glViewport(0, 0, width_, height_);

@@ -1,33 +1,35 @@
-// Depth of field in the player, progressively: while the camera, lens and mode stand still,
-// each frame renders the next lens point (thin_lens.h) and adds it to a running mean in a
-// float texture, so the image converges to the headless K-sample image after K frames; any
-// change starts again from the pinhole (lens point 0), one pass per frame while moving.
+// Depth of field and antialiasing in the player, progressively: while the camera, lens, mode
+// and filter stand still, each frame renders the next pass (pixel_filter.h: lens point k,
+// pixel offset k) and adds it to a running mean in a float texture, so the image converges to
+// the headless K-pass image after K frames; any change starts again from pass 0 (the pinhole
+// through each pixel's centre), one pass per frame while moving.
 #pragma once
 
 #include <memory>
 
 #include <epoxy/gl.h>
 
-#include "cslf/thin_lens.h"
+#include "cslf/pixel_filter.h"
 #include "gl_program.h"
 #include "light_field_renderer.h"
 
 namespace cslf {
 
-class LensAccumulator {
+class PassAccumulator {
 public:
     static constexpr int kMaxPasses = 256;  // then the image stands
 
-    LensAccumulator();
-    ~LensAccumulator();
-    LensAccumulator(const LensAccumulator&) = delete;
-    LensAccumulator& operator=(const LensAccumulator&) = delete;
+    PassAccumulator();
+    ~PassAccumulator();
+    PassAccumulator(const PassAccumulator&) = delete;
+    PassAccumulator& operator=(const PassAccumulator&) = delete;
 
-    // Renders the next lens point of `camera` into the mean (or starts again when anything
-    // differs from the last call), then draws the mean into framebuffer `target`. Returns
-    // false when the eye is inside the box.
+    // Renders the next pass of `camera` into the mean (or starts again when anything differs
+    // from the last call), then draws the mean into framebuffer `target`. Returns false when
+    // the eye is inside the box.
     bool draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera,
-              const ThinLens& lens, Interp mode, const GpuBackground& world, GLuint target);
+              const ThinLens& lens, bool antialias, Interp mode, const GpuBackground& world,
+              GLuint target);
     int passes() const { return passes_; }  // in the mean now
 
 private:
@@ -39,6 +41,7 @@ private:
     // What the mean was made of: a change starts it again.
     Camera camera_;
     ThinLens lens_;
+    bool antialias_ = false;
     Interp mode_ = Interp::BLI;
     const GpuLightField* lightField_ = nullptr;
 };

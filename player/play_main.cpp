@@ -40,7 +40,7 @@
 #include "light_field_renderer.h"
 #include "light_field_source.h"
 #include "navigation.h"
-#include "lens_accumulator.h"
+#include "pass_accumulator.h"
 #include "path_recorder.h"
 #include "stereo_draw.h"
 #include "view_effect_flags.h"
@@ -58,6 +58,7 @@ struct Options {
     std::filesystem::path recordPath;  // where the walk is written on exit
     StereoFlags stereo;                // start in stereo (V cycles)
     LensFlags lens;                    // start with depth of field (L toggles)
+    bool antialias = true;             // Cycles' pixel filter, pass by pass while still
     int width = 1280;
     int height = 800;
     int frames = 0;  // > 0: render this many frames, screenshot, exit (tests)
@@ -285,7 +286,11 @@ int run(const Options& o) {
         int screenshots = 0;
         std::string loadError;  // the last dropped file that could not be opened, and why
         // Depth of field: L toggles it, a click focuses on the surface under the cursor.
-        LensAccumulator accumulator;
+        // Antialiasing adds one pass a frame while the camera stands still; a moving frame is
+        // the single centre pass, drawn directly at the cost it had without.
+        PassAccumulator accumulator;
+        bool antialias = o.antialias;
+        Camera lastCamera;
         bool dof = o.lens.fStop > 0.0 || o.lens.apertureRadius > 0.0;
         ThinLens lens{o.lens.apertureRadius,
                       o.lens.focusDistance > 0.0
@@ -440,8 +445,12 @@ int run(const Options& o) {
             // a mean (depth of field) or a pair of eyes is transformed after it is made, by
             // the pass (as is every frame of a transform the table cannot follow); a plain
             // frame inside its own shaders
-            const bool averaged = (dof && !stereoLayout && lens.apertureRadius > 0.0) ||
-                                  stereoLayout || (colour->pass && !colour->pass->lut().inShader());
+            const bool lensOn = dof && lens.apertureRadius > 0.0;
+            const bool still = frame > 0 && camera == lastCamera;
+            lastCamera = camera;
+            const bool accumulated = !stereoLayout && (lensOn || (antialias && still));
+            const bool averaged =
+                accumulated || stereoLayout || (colour->pass && !colour->pass->lut().inShader());
             if (colour->pass) colour->pass->setExposure(exposure);
             if (colour->pass && averaged) {
                 colour->pass->bindScene(fbWidth, fbHeight);
@@ -452,9 +461,10 @@ int run(const Options& o) {
                 glBindFramebuffer(GL_FRAMEBUFFER, 0);
                 glEnable(GL_FRAMEBUFFER_SRGB);
             }
-            if (dof && !stereoLayout && lens.apertureRadius > 0.0) {
-                drawn = accumulator.draw(renderer, lf, camera, lens, mode, loaded->background,
-                                         frameTarget);
+            if (accumulated) {
+                const ThinLens shown{lensOn ? lens.apertureRadius : 0.0, lens.focusDistance};
+                drawn = accumulator.draw(renderer, lf, camera, shown, antialias, mode,
+                                         loaded->background, frameTarget);
             } else if (stereoLayout) {
                 stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
@@ -513,10 +523,15 @@ int run(const Options& o) {
                                            "%.3f", ImGuiSliderFlags_Logarithmic)) {
                         lens.focusDistance = focus;
                     }
-                    ImGui::Text("%d of %d lens passes%s", accumulator.passes(),
-                                LensAccumulator::kMaxPasses,
-                                stereoLayout ? " (not in stereo)" : "");
                     if (!focusNote.empty()) ImGui::TextDisabled("%s", focusNote.c_str());
+                }
+                ImGui::Checkbox("antialiasing while still (Cycles' pixel filter)", &antialias);
+                if (accumulated) {
+                    ImGui::Text("%d of %d passes%s", accumulator.passes(),
+                                PassAccumulator::kMaxPasses,
+                                lensOn ? (antialias ? " (lens and pixel)" : " (lens)") : "");
+                } else if (stereoLayout && (dof || antialias)) {
+                    ImGui::TextDisabled("one pass in stereo (no depth of field, no antialiasing)");
                 }
                 if (stereoLayout) {
                     ImGui::Text("stereo %s (V): interocular %.3g, convergence %.3g",
@@ -588,6 +603,10 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     addStereoFlags(app, o.stereo);  // the player starts in stereo with it; V cycles
     addLensFlags(app, o.lens);      // the player starts with depth of field with it; L toggles
+    app.add_flag(
+        "--antialias,!--no-antialias", o.antialias,
+        "while the camera stands still, add one pass a frame through Cycles' pixel "
+        "filter (Blackman-Harris, 1.5 px): after K frames cslf-render --aa K (default on)");
     app.add_option("--record-path", o.recordPath,
                    "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));

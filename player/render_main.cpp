@@ -25,6 +25,7 @@
 #include "cslf/progress_line.h"
 #include "cslf/reference_renderer.h"
 #include "cslf/stereo.h"
+#include "cslf/pixel_filter.h"
 #include "cslf/thin_lens.h"
 #include "cslf/colour_choice.h"
 #include "cslf/colour_flags.h"
@@ -63,6 +64,7 @@ struct Options {
     double fps = 30.0;
     cslf::LensFlags lens;  // depth of field
     int lensSamples = 16;
+    int antialiasSamples = 1;  // --aa K: K pixel filter passes (1: each pixel's centre)
 };
 
 // One rendering of one camera: its image (scene-linear, and through the view transform when
@@ -240,23 +242,25 @@ int run(const Options& o) {
         }
         return shot;
     };
-    // With depth of field: the mean of the lens points' pinhole images; the frame time is
-    // all of theirs (one pass each).
+    // With depth of field or antialiasing: the mean of the passes' pinhole images (lens point
+    // k, pixel offset k: pixel_filter.h); the frame time is all of theirs.
     if ((o.lens.fStop > 0.0 || o.lens.apertureRadius > 0.0) && !(o.lens.focusDistance > 0.0)) {
         throw Error("depth of field needs --focus-distance");
     }
     const auto render = [&](const Camera& c, Interp mode) {
         const double radius =
             o.lens.fStop > 0.0 ? apertureRadiusForFStop(c, o.lens.fStop) : o.lens.apertureRadius;
-        if (!(radius > 0.0)) return renderPinhole(c, mode);
+        const bool dof = radius > 0.0;
+        const int passes = std::max(dof ? o.lensSamples : 1, o.antialiasSamples);
+        if (passes == 1) return renderPinhole(c, mode);
+        const ThinLens lens{radius, dof ? o.lens.focusDistance : 1.0};
         Shot shot;
         double wall = 0.0, gpu = 0.0;
-        for (const Camera& lensPoint :
-             lensSampleCameras(c, {radius, o.lens.focusDistance}, o.lensSamples)) {
-            Shot pass = renderPinhole(lensPoint, mode);
+        for (int k = 0; k < passes; ++k) {
+            Shot pass = renderPinhole(passCamera(c, lens, o.antialiasSamples > 1, k), mode);
             if (shot.image.pixels.empty()) shot.image = Image(pass.image.width, pass.image.height);
             for (std::size_t p = 0; p < pass.image.pixels.size(); ++p) {
-                shot.image.pixels[p] += pass.image.pixels[p] / float(o.lensSamples);
+                shot.image.pixels[p] += pass.image.pixels[p] / float(passes);
             }
             shot.eyeInside = shot.eyeInside || pass.eyeInside;
             wall += median(pass.wall);
@@ -498,6 +502,11 @@ int main(int argc, char** argv) {
     addLensFlags(app, o.lens);
     app.add_option("--lens-samples", o.lensSamples,
                    "depth of field: lens points per pixel (default 16)")
+        ->check(CLI::Range(1, 4096));
+    app.add_option("--aa", o.antialiasSamples,
+                   "antialiasing: K rays per pixel through Cycles' pixel filter (Blackman-Harris, "
+                   "1.5 px), as the truth renders have it; with depth of field each pass is also "
+                   "a lens point (default 1: each pixel's centre)")
         ->check(CLI::Range(1, 4096));
     app.add_option(
         "--video", o.video,

@@ -9,6 +9,7 @@ add_executable(cslf_core_tests
   colour_choice_test.cpp
   stereo_test.cpp
   thin_lens_test.cpp
+  pixel_filter_test.cpp
   depth_correction_test.cpp
   display_lut_test.cpp
   display_transform_test.cpp

@@ -32,15 +32,19 @@ double meanAbsoluteDifference(const Image& a, const Image& b) {
     return sum / double(3 * a.pixels.size());
 }
 
-Image playFirstFrame(const fs::path& file, const fs::path& shot, const std::string& extra = "") {
+// The window's frame after `frames` frames of a still camera.
+Image play(const fs::path& file, const fs::path& shot, int frames, const std::string& extra) {
     const test::CommandResult r = test::runCommand(
-        "xvfb-run",
-        "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(file) +
-            " --interp BLI --no-overlay --frames 3 --width 320 --height 240 --screenshot " +
-            q(shot) + extra);
+        "xvfb-run", "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(file) +
+                        " --interp BLI --no-overlay --frames " + std::to_string(frames) +
+                        " --width 320 --height 240 --screenshot " + q(shot) + extra);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("start view: "), std::string::npos) << r.output;
     return readImage(shot);
+}
+
+Image playFirstFrame(const fs::path& file, const fs::path& shot, const std::string& extra = "") {
+    return play(file, shot, 3, extra);
 }
 
 // The scene camera of these tests: off every axis, not the player's default view of the box,
@@ -75,13 +79,15 @@ TEST(Player, StartsFromTheSceneCameraTheFileRecords) {
         q(dir / "camera.cslf") + " --views scene --interp BLI -o " + q(dir / "render"));
     ASSERT_EQ(r.status, 0) << r.output;
     const Image expected = readImage(dir / "render" / "view_000_BLI.png");
-    const Image played = playFirstFrame(dir / "camera.cslf", dir / "camera.png");
+    // one pass: the antialiasing passes, added while still, are the next test's
+    const Image played = playFirstFrame(dir / "camera.cslf", dir / "camera.png", " --no-antialias");
     ASSERT_EQ(played.width, 320);
     ASSERT_EQ(played.height, 240);
     // Tolerance: sRGB rounding of the window against the PNG (measured 0.00006 on llvmpipe);
     // another view differs by far more (the box view: 0.07).
     EXPECT_LT(meanAbsoluteDifference(played, expected), 0.01);
-    const Image elsewhere = playFirstFrame(dir / "plain.cslf", dir / "plain.png");
+    const Image elsewhere =
+        playFirstFrame(dir / "plain.cslf", dir / "plain.png", " --no-antialias");
     EXPECT_GT(meanAbsoluteDifference(elsewhere, expected), 0.05);
 
     const test::CommandResult none = test::runCommand(
@@ -154,27 +160,24 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
     }
 }
 
-// Depth of field in the window: still, the player adds one lens point a frame, so its frame
-// K is cslf-render's image with K lens samples (the same progressive sequence).
+// Depth of field in the window: still, the player adds one pass a frame, lens point and pixel
+// offset, so its frame K is cslf-render's image with K lens samples and --aa K (the same
+// progressive sequence).
 TEST(Player, DepthOfFieldConvergesToCslfRendersKSampleImage) {
     const fs::path dir = test::scratchDir();
     writeCameraFile(dir, 32);
     const std::string lens = " --aperture 0.2 --focus-distance 1.5";
     const test::CommandResult r = test::runCommand(
-        CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --lens-samples 8" +
-                             lens + " -o " + q(dir / "render"));
+        CSLF_RENDER_EXE, q(dir / "camera.cslf") +
+                             " --views scene --interp BLI --lens-samples 8 --aa 8" + lens + " -o " +
+                             q(dir / "render"));
     ASSERT_EQ(r.status, 0) << r.output;
     const Image expected = readImage(dir / "render" / "view_000_BLI.png");
     const Image afterThree =
         playFirstFrame(dir / "camera.cslf", dir / "dof3.png", lens);  // 3 frames
-    // --frames 8: frames 0..7, lens points 0..7
-    const test::CommandResult eight = test::runCommand(
-        "xvfb-run",
-        "-a -s '-screen 0 1024x768x24' " CSLF_PLAY_EXE " " + q(dir / "camera.cslf") +
-            " --interp BLI --no-overlay --frames 8 --width 320 --height 240 --screenshot " +
-            q(dir / "dof8.png") + lens);
-    ASSERT_EQ(eight.status, 0) << eight.output;
-    const double same = meanAbsoluteDifference(readImage(dir / "dof8.png"), expected);
+    // --frames 8: frames 0..7, passes 0..7
+    const double same =
+        meanAbsoluteDifference(play(dir / "camera.cslf", dir / "dof8.png", 8, lens), expected);
     const double three = meanAbsoluteDifference(afterThree, expected);
     const double pinhole =
         meanAbsoluteDifference(playFirstFrame(dir / "camera.cslf", dir / "pin.png"), expected);
@@ -184,6 +187,35 @@ TEST(Player, DepthOfFieldConvergesToCslfRendersKSampleImage) {
     EXPECT_LT(same, 0.002);
     EXPECT_GT(three, 2.0 * same);
     EXPECT_GT(pinhole, 4.0 * same);
+}
+
+// Antialiasing in the window: a moving frame is one pass through each pixel's centre; still,
+// the player adds one pass of Cycles' pixel filter a frame from the second frame on, so its
+// frame K + 1 is cslf-render --aa K. --no-antialias keeps the one pass.
+TEST(Player, AntialiasingWhileStillConvergesToCslfRendersFilteredImage) {
+    const fs::path dir = test::scratchDir();
+    writeCameraFile(dir, 32);
+    for (const char* aa : {"1", "8"}) {
+        const test::CommandResult r = test::runCommand(
+            CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views scene --interp BLI --aa " + aa +
+                                 " -o " + q(dir / ("render" + std::string(aa))));
+        ASSERT_EQ(r.status, 0) << r.output;
+    }
+    const Image filtered = readImage(dir / "render8" / "view_000_BLI.png");
+    const Image centres = readImage(dir / "render1" / "view_000_BLI.png");
+    const Image nine = play(dir / "camera.cslf", dir / "aa9.png", 9, "");
+    const Image three = play(dir / "camera.cslf", dir / "aa3.png", 3, "");
+    const Image off = play(dir / "camera.cslf", dir / "one9.png", 9, " --no-antialias");
+    const double same = meanAbsoluteDifference(nine, filtered);
+    const double apart = meanAbsoluteDifference(centres, filtered);
+    std::printf(
+        "against --aa 8: the window after 9 frames %.5f, after 3 %.5f, one pass %.5f; "
+        "--no-antialias against one pass %.5f\n",
+        same, meanAbsoluteDifference(three, filtered), apart, meanAbsoluteDifference(off, centres));
+    EXPECT_LT(same, 0.0005);
+    EXPECT_GT(apart, 4.0 * same);
+    EXPECT_GT(meanAbsoluteDifference(three, filtered), 2.0 * same);
+    EXPECT_LT(meanAbsoluteDifference(off, centres), 0.0005);
 }
 
 }  // namespace

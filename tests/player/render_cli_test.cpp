@@ -147,6 +147,33 @@ TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
         << r.output;
 }
 
+// --aa K: one pass is today's image; K passes on the GPU are the CPU reference's K passes
+// (that they are Cycles' filter: tests/core/pixel_filter_test.cpp).
+TEST(RenderCli, AntialiasingPassesAgreeOnGpuAndCpu) {
+    const fs::path dir = test::scratchDir();
+    Camera c = viewCamera();
+    saveCameras(dir / "view.json", {c});
+    const std::string base = "--views " + q(dir / "view.json") +
+                             " --analytic matte --angular 8 --spatial 64 --interp BLI";
+    ASSERT_EQ(render(base + " -o " + q(dir / "one")).status, 0);
+    test::CommandResult r = render(base + " --aa 1 -o " + q(dir / "aa1"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Image one = readImage(dir / "one" / "view_000_BLI.exr");
+    EXPECT_EQ(maxDifference(readImage(dir / "aa1" / "view_000_BLI.exr"), 0, 0, one), 0.0);
+    for (const char* backend : {"gpu", "cpu"}) {
+        r = render(base + " --aa 16 --backend " + backend + " -o " + q(dir / backend));
+        ASSERT_EQ(r.status, 0) << r.output;
+    }
+    const Image gpu = readImage(dir / "gpu" / "view_000_BLI.exr");
+    const Image cpu = readImage(dir / "cpu" / "view_000_BLI.exr");
+    // the GPU-against-CPU tolerance of one pass (gpu_vs_cpu_test.cpp: 4e-3), kept by the mean
+    EXPECT_LT(maxDifference(gpu, 0, 0, cpu), 4e-3);
+    EXPECT_GT(meanDifference(gpu, one), 1e-3);  // the passes moved the outlines
+    r = render(base + " --aa 0 -o " + q(dir / "x"));
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("--aa: Value 0 not in range 1 to 4096"), std::string::npos) << r.output;
+}
+
 // What ffprobe says of a video's first stream: "codec width height frames".
 std::string probe(const fs::path& video) {
     return test::runCommand("ffprobe",
