@@ -256,15 +256,23 @@ int run(const Options& o) {
         const ThinLens lens{radius, dof ? o.lens.focusDistance : 1.0};
         Shot shot;
         double wall = 0.0, gpu = 0.0;
+        std::vector<bool> uncovered;  // in any pass: the mean holds some of the background
         for (int k = 0; k < passes; ++k) {
             Shot pass = renderPinhole(passCamera(c, lens, o.antialiasSamples > 1, k), mode);
-            if (shot.image.pixels.empty()) shot.image = Image(pass.image.width, pass.image.height);
+            if (shot.image.pixels.empty()) {
+                shot.image = Image(pass.image.width, pass.image.height);
+                uncovered.assign(pass.image.pixels.size(), false);
+            }
             for (std::size_t p = 0; p < pass.image.pixels.size(); ++p) {
                 shot.image.pixels[p] += pass.image.pixels[p] / float(passes);
+                uncovered[p] = uncovered[p] || isUncovered(pass.image.pixels[p]);
             }
             shot.eyeInside = shot.eyeInside || pass.eyeInside;
             wall += median(pass.wall);
             gpu += median(pass.gpu);
+        }
+        for (std::size_t p = 0; p < uncovered.size(); ++p) {
+            if (uncovered[p]) shot.image.pixels[p].a = -1.0f;  // docs/conventions.md
         }
         shot.wall = {wall};
         shot.gpu = {gpu};

@@ -8,7 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "../pack/test_util.h"
+#include "cslf/analytic_scene.h"
 #include "cslf/camera_path.h"
+#include "cslf/light_field_file.h"
+#include "cslf/reference_renderer.h"
 #include "cslf/stereo.h"
 
 namespace cslf {
@@ -172,6 +175,48 @@ TEST(RenderCli, AntialiasingPassesAgreeOnGpuAndCpu) {
     r = render(base + " --aa 0 -o " + q(dir / "x"));
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.output.find("--aa: Value 0 not in range 1 to 4096"), std::string::npos) << r.output;
+}
+
+// A light field missing some views: a pixel that any pass leaves uncovered stays uncovered in
+// the mean (its colour holds some of the background), not a covered pixel of mixed colour.
+TEST(RenderCli, PassesKeepUncoveredPixelsUncovered) {
+    const fs::path dir = test::scratchDir();
+    const auto scene = makeAnalyticScene("matte");
+    const Resolution res{5, 20};
+    const LightField lf = captureAnalytic(*scene, scene->box(), res);
+    const int missingPair = facePairIndex(3, 2);  // (-Y, +Y), samples i < 2
+    EncodeOptions options;
+    options.codec = Codec::Rgba8;
+    options.captured = [&](int g) { return !(g / 25 == missingPair && g % 5 < 2); };
+    writeLightFieldFile(dir / "part.cslf",
+                        encodeViews(lf.box(), res, options,
+                                    [&](int g, std::span<glm::vec4> rgba, std::span<float>) {
+                                        const auto v = lf.view(viewOfGlobalIndex(g, res));
+                                        std::copy(v.begin(), v.end(), rgba.begin());
+                                    }));
+    Camera c = viewCamera();
+    c.eye = {0.4, -3.6, 0.5};
+    c.target = {0.0, 0.0, 0.0};
+    saveCameras(dir / "view.json", {c});
+    const std::string base =
+        q(dir / "part.cslf") + " --views " + q(dir / "view.json") + " --interp BLI --backend cpu";
+    for (const char* aa : {"1", "8"}) {
+        const test::CommandResult r = render(base + " --aa " + aa + " -o " + q(dir / aa));
+        ASSERT_EQ(r.status, 0) << r.output;
+    }
+    const Image one = readImage(dir / "1" / "view_000_BLI.exr");
+    const Image eight = readImage(dir / "8" / "view_000_BLI.exr");
+    int inOne = 0, inEight = 0, lost = 0;
+    for (std::size_t p = 0; p < one.pixels.size(); ++p) {
+        inOne += isUncovered(one.pixels[p]);
+        inEight += isUncovered(eight.pixels[p]);
+        lost += isUncovered(one.pixels[p]) && !isUncovered(eight.pixels[p]);
+        EXPECT_TRUE(!isUncovered(eight.pixels[p]) || eight.pixels[p].a == -1.0f);
+    }
+    std::printf("uncovered pixels: one pass %d, the mean of 8 %d\n", inOne, inEight);
+    EXPECT_GT(inOne, 20);
+    EXPECT_EQ(lost, 0);
+    EXPECT_GT(inEight, inOne);  // the filter reaches a pixel's neighbours
 }
 
 // What ffprobe says of a video's first stream: "codec width height frames".
