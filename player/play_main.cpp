@@ -442,9 +442,9 @@ int run(const Options& o) {
             timer.begin();
             bool drawn = false;
             GLuint frameTarget = 0;  // the window, or the view transform's scene-linear frame
-            // a mean (depth of field) or a pair of eyes is transformed after it is made, by
-            // the pass (as is every frame of a transform the table cannot follow); a plain
-            // frame inside its own shaders
+            // a mean (depth of field, antialiasing) or a pair of eyes is transformed after it
+            // is made, by the pass (as is every frame of a transform the table cannot follow);
+            // a plain frame inside its own shaders
             const bool lensOn = dof && lens.apertureRadius > 0.0;
             const bool still = frame > 0 && camera == lastCamera;
             lastCamera = camera;
