@@ -1,6 +1,7 @@
 #include "pass_accumulator.h"
 
 #include "shader_sources.h"
+#include "stereo_draw.h"
 
 namespace cslf {
 
@@ -41,15 +42,17 @@ void PassAccumulator::resize(int width, int height) {
 
 bool PassAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf,
                            const Camera& camera, const ThinLens& lens, bool antialias, Interp mode,
-                           const GpuBackground& world, GLuint target) {
+                           const GpuBackground& world, const std::optional<StereoSettings>& stereo,
+                           GLuint target) {
     if (camera.width != width_ || camera.height != height_) resize(camera.width, camera.height);
     if (camera != camera_ || lens.apertureRadius != lens_.apertureRadius ||
-        lens.focusDistance != lens_.focusDistance || antialias != antialias_ || mode != mode_ ||
-        &lf != lightField_) {
+        lens.focusDistance != lens_.focusDistance || antialias != antialias_ || stereo != stereo_ ||
+        mode != mode_ || &lf != lightField_) {
         passes_ = 0;
         camera_ = camera;
         lens_ = lens;
         antialias_ = antialias;
+        stereo_ = stereo;
         mode_ = mode;
         lightField_ = &lf;
     }
@@ -57,7 +60,9 @@ bool PassAccumulator::draw(LightFieldRenderer& renderer, const GpuLightField& lf
     glDisable(GL_FRAMEBUFFER_SRGB);  // linear values into the float targets
     if (passes_ < kMaxPasses) {
         glBindFramebuffer(GL_FRAMEBUFFER, passFramebuffer_);
-        drawn = renderer.draw(lf, passCamera(camera, lens, antialias, passes_), mode, world);
+        const auto pass = [&](const Camera& c) { return passCamera(c, lens, antialias, passes_); };
+        drawn = stereo ? drawStereo(renderer, lf, camera, mode, world, *stereo, pass)
+                       : renderer.draw(lf, pass(camera), mode, world);
         // mean_n+1 = mean_n + (pass - mean_n) / (n + 1): blend the pass in with weight 1/(n+1)
         glBindFramebuffer(GL_FRAMEBUFFER, meanFramebuffer_);
         glViewport(0, 0, width_, height_);

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include <epoxy/gl.h>
 
 #include "cslf/pixel_filter.h"
+#include "cslf/stereo.h"
 #include "gl_program.h"
 #include "light_field_renderer.h"
 
@@ -24,12 +26,13 @@ public:
     PassAccumulator(const PassAccumulator&) = delete;
     PassAccumulator& operator=(const PassAccumulator&) = delete;
 
-    // Renders the next pass of `camera` into the mean (or starts again when anything differs
-    // from the last call), then draws the mean into framebuffer `target`. Returns false when
-    // the eye is inside the box.
+    // Renders the next pass of `camera` (both eyes of it with `stereo`, each eye's pass as
+    // cslf-render makes it) into the mean, or starts again when anything differs from the
+    // last call, then draws the mean into framebuffer `target`. Returns false when the eye is
+    // inside the box.
     bool draw(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& camera,
               const ThinLens& lens, bool antialias, Interp mode, const GpuBackground& world,
-              GLuint target);
+              const std::optional<StereoSettings>& stereo, GLuint target);
     int passes() const { return passes_; }  // in the mean now
 
 private:
@@ -42,6 +45,7 @@ private:
     Camera camera_;
     ThinLens lens_;
     bool antialias_ = false;
+    std::optional<StereoSettings> stereo_;
     Interp mode_ = Interp::BLI;
     const GpuLightField* lightField_ = nullptr;
 };

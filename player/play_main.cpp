@@ -448,7 +448,8 @@ int run(const Options& o) {
             const bool lensOn = dof && lens.apertureRadius > 0.0;
             const bool still = frame > 0 && camera == lastCamera;
             lastCamera = camera;
-            const bool accumulated = !stereoLayout && (lensOn || (antialias && still));
+            const bool accumulated = lensOn || (antialias && still);
+            if (stereoLayout) stereo.layout = *stereoLayout;
             const bool averaged =
                 accumulated || stereoLayout || (colour->pass && !colour->pass->lut().inShader());
             if (colour->pass) colour->pass->setExposure(exposure);
@@ -463,10 +464,10 @@ int run(const Options& o) {
             }
             if (accumulated) {
                 const ThinLens shown{lensOn ? lens.apertureRadius : 0.0, lens.focusDistance};
-                drawn = accumulator.draw(renderer, lf, camera, shown, antialias, mode,
-                                         loaded->background, frameTarget);
+                drawn = accumulator.draw(
+                    renderer, lf, camera, shown, antialias, mode, loaded->background,
+                    stereoLayout ? std::optional(stereo) : std::nullopt, frameTarget);
             } else if (stereoLayout) {
-                stereo.layout = *stereoLayout;
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
             } else {
                 if (colour->pass) glDisable(GL_FRAMEBUFFER_SRGB);  // display-referred out
@@ -530,8 +531,6 @@ int run(const Options& o) {
                     ImGui::Text("%d of %d passes%s", accumulator.passes(),
                                 PassAccumulator::kMaxPasses,
                                 lensOn ? (antialias ? " (lens and pixel)" : " (lens)") : "");
-                } else if (stereoLayout && (dof || antialias)) {
-                    ImGui::TextDisabled("one pass in stereo (no depth of field, no antialiasing)");
                 }
                 if (stereoLayout) {
                     ImGui::Text("stereo %s (V): interocular %.3g, convergence %.3g",

@@ -5,7 +5,8 @@
 namespace cslf {
 
 bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame,
-                Interp mode, const GpuBackground& world, const StereoSettings& settings) {
+                Interp mode, const GpuBackground& world, const StereoSettings& settings,
+                const std::function<Camera(const Camera&)>& pass) {
     Camera centre = frame;
     glm::ivec2 leftOrigin(0), rightOrigin(0);
     switch (settings.layout) {
@@ -21,7 +22,11 @@ bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Cam
     }
     centre.width = std::max(centre.width, 1);
     centre.height = std::max(centre.height, 1);
-    const auto [left, right] = stereoEyes(centre, settings);
+    auto [left, right] = stereoEyes(centre, settings);
+    if (pass) {
+        left = pass(left);
+        right = pass(right);
+    }
     const bool anaglyph = settings.layout == StereoLayout::Anaglyph;
     if (anaglyph) glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
     const bool leftDrawn = renderer.draw(lf, left, mode, world, leftOrigin);

@@ -3,14 +3,19 @@
 // anaglyph (the left eye into red, the right into green and blue, both full size).
 #pragma once
 
+#include <functional>
+
 #include "cslf/stereo.h"
 #include "light_field_renderer.h"
 
 namespace cslf {
 
 // `frame` is the whole framebuffer's camera; each eye gets its own viewport's size and
-// aspect with frame's vertical field of view. Returns false when either eye is inside the box.
+// aspect with frame's vertical field of view, then `pass` (when given: a pass of depth of
+// field or antialiasing, pixel_filter.h, made of each eye as cslf-render makes it). Returns
+// false when either eye is inside the box.
 bool drawStereo(LightFieldRenderer& renderer, const GpuLightField& lf, const Camera& frame,
-                Interp mode, const GpuBackground& world, const StereoSettings& settings);
+                Interp mode, const GpuBackground& world, const StereoSettings& settings,
+                const std::function<Camera(const Camera&)>& pass = {});
 
 }  // namespace cslf

@@ -132,7 +132,9 @@ TEST(Player, RecordsTheWalkForCslfRenderToRenderAgain) {
 }
 
 // The player's stereo draws both eyes into the window as cslf-render composes them: side by
-// side each eye is half the window (its own aspect), anaglyph both are the whole window.
+// side each eye is half the window (its own aspect), anaglyph both are the whole window. Its
+// antialiasing passes are each eye's, as cslf-render's: after 3 frames (the first drawn
+// directly, then passes 0 and 1) the window is --aa 2.
 TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
     const fs::path dir = test::scratchDir();
     writeCameraFile(dir, 32);
@@ -145,17 +147,26 @@ TEST(Player, StereoInTheWindowIsCslfRendersStereoFrame) {
             " --stereo " + layout + " --interocular 0.3 --convergence-distance 3";
         const test::CommandResult r = test::runCommand(
             CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "eye.json") +
-                                 " --interp BLI" + stereo + " -o " + q(dir / layout));
+                                 " --interp BLI --aa 2" + stereo + " -o " + q(dir / layout));
         ASSERT_EQ(r.status, 0) << r.output;
         const Image expected = readImage(dir / layout / "view_000_BLI.png");
+        const test::CommandResult one = test::runCommand(
+            CSLF_RENDER_EXE, q(dir / "camera.cslf") + " --views " + q(dir / "eye.json") +
+                                 " --interp BLI" + stereo + " -o " + q(dir / (layout + "1")));
+        ASSERT_EQ(one.status, 0) << one.output;
         const Image played = playFirstFrame(dir / "camera.cslf", dir / (layout + ".png"), stereo);
         ASSERT_EQ(played.width, expected.width);
         const double same = meanAbsoluteDifference(played, expected);
+        const double onePass =
+            meanAbsoluteDifference(played, readImage(dir / (layout + "1") / "view_000_BLI.png"));
         const Image mono = playFirstFrame(dir / "camera.cslf", dir / (layout + "_mono.png"));
         const double other = meanAbsoluteDifference(mono, expected);  // stereo is not mono
-        std::printf("%s: the window against cslf-render %.5f, the mono window %.5f\n",
-                    layout.c_str(), same, other);
+        std::printf(
+            "%s: the window against cslf-render --aa 2 %.5f, against one pass %.5f, the "
+            "mono window %.5f\n",
+            layout.c_str(), same, onePass, other);
         EXPECT_LT(same, 0.002) << layout;
+        EXPECT_GT(onePass, 2.0 * same) << layout;
         EXPECT_GT(other, 4.0 * same + 0.004) << layout;
     }
 }

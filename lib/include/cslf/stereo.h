@@ -31,6 +31,8 @@ struct StereoSettings {
     StereoConvergence convergence = StereoConvergence::OffAxis;
     double interocularDistance = 0.065;  // metres, Blender's default
     double convergenceDistance = 1.95;   // metres along the view, Blender's default
+
+    bool operator==(const StereoSettings&) const = default;
 };
 
 std::optional<StereoLayout> parseStereoLayout(std::string_view name);  // sbs, ou, anaglyph
