@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
                 const cslf::ImageErrors e = cslf::measureErrors(im, ref, refDepth);
                 line += ", \"object_psnr_db\": " + number(e.objectPsnr) + ", \"edge_psnr_db\": " + number(e.edgePsnr) +
                         ", \"phantom_share\": " + number(e.phantomShare) +
+                        ", \"hole_share\": " + number(e.holeShare) +
                         ", \"object_pixels\": " + std::to_string(e.objectPixels) +
                         ", \"edge_pixels\": " + std::to_string(e.edgePixels) +
                         ", \"background_pixels\": " + std::to_string(e.backgroundPixels);

@@ -181,6 +181,18 @@ double phantomShare(const Image& render, const Image& truth, double threshold) {
                            : double(phantoms) / double(background);
 }
 
+double holeShare(const Image& render, const Image& truth) {
+    requireSameSize(render, truth);
+    std::size_t covered = 0, holes = 0;
+    for (std::size_t k = 0; k < truth.pixels.size(); ++k) {
+        if (!(truth.pixels[k].a >= float(kFullCoverage))) continue;
+        ++covered;
+        holes += render.pixels[k].a < 0.5f;
+    }
+    return covered == 0 ? std::numeric_limits<double>::quiet_NaN()
+                        : double(holes) / double(covered);
+}
+
 ImageErrors measureErrors(const Image& render, const Image& truth,
                           const std::vector<float>& truthDepth) {
     requireSameSize(render, truth);
@@ -192,6 +204,7 @@ ImageErrors measureErrors(const Image& render, const Image& truth,
     e.objectPsnr = psnr(render, truth, objects);
     e.edgePsnr = psnr(render, truth, band);
     e.phantomShare = phantomShare(render, truth);
+    e.holeShare = holeShare(render, truth);
     e.objectPixels = std::size_t(std::count(objects.begin(), objects.end(), true));
     e.edgePixels = std::size_t(std::count(band.begin(), band.end(), true));
     e.backgroundPixels = objects.size() - e.objectPixels;

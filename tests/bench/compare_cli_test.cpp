@@ -63,7 +63,9 @@ TEST(CompareCli, ReportsObjectEdgeAndPhantomErrorsAgainstATruthWithDepth) {
         for (int x = 0; x < w; ++x) {
             if (x < 12) {
                 truth.at(x, y) = glm::vec4(glm::vec3(srgbDecode(0.5f)), 1.0f);
-                render.at(x, y) = glm::vec4(glm::vec3(srgbDecode(x < 10 ? 0.6f : 0.5f)), 1.0f);
+                // column 11: the right colour at coverage 0.4, a hole
+                render.at(x, y) =
+                    glm::vec4(glm::vec3(srgbDecode(x < 10 ? 0.6f : 0.5f)), x == 11 ? 0.4f : 1.0f);
                 z[std::size_t(y) * w + x] = 2.0f;
             } else if (x >= 20) {
                 render.at(x, y) = glm::vec4(glm::vec3(0.0f), 0.3f);
@@ -82,11 +84,13 @@ TEST(CompareCli, ReportsObjectEdgeAndPhantomErrorsAgainstATruthWithDepth) {
     EXPECT_NEAR(j["object_psnr_db"].get<double>(), e.objectPsnr, 1e-5);
     EXPECT_NEAR(j["edge_psnr_db"].get<double>(), e.edgePsnr, 1e-5);
     EXPECT_NEAR(j["phantom_share"].get<double>(), e.phantomShare, 1e-6);
+    EXPECT_NEAR(j["hole_share"].get<double>(), e.holeShare, 1e-6);
     // By hand: object MSE 0.01 * 10/12; the band (columns 9..14) has 1 wrong column of 6;
-    // 4 of the 12 background columns are phantoms.
+    // 4 of the 12 background columns are phantoms; 1 of the 12 object columns is a hole.
     EXPECT_NEAR(j["object_psnr_db"].get<double>(), -10.0 * std::log10(0.01 * 10.0 / 12.0), 1e-3);
     EXPECT_NEAR(j["edge_psnr_db"].get<double>(), -10.0 * std::log10(0.01 / 6.0), 1e-3);
     EXPECT_NEAR(j["phantom_share"].get<double>(), 4.0 / 12.0, 1e-6);
+    EXPECT_NEAR(j["hole_share"].get<double>(), 1.0 / 12.0, 1e-6);
     EXPECT_EQ(j["object_pixels"].get<int>(), 12 * h);
     EXPECT_EQ(j["edge_pixels"].get<int>(), 6 * h);
     EXPECT_EQ(j["background_pixels"].get<int>(), 12 * h);

@@ -164,6 +164,23 @@ TEST(Metrics, PhantomsAreBackgroundPixelsTheRenderDrawsOn) {
     EXPECT_TRUE(std::isnan(phantomShare(render, Image(4, 4, glm::vec4(1.0f)))));  // no background
 }
 
+TEST(Metrics, HolesAreFullyCoveredPixelsTheRenderLeavesOpen) {
+    // Truth: 6 pixels fully covered (one at 0.99), one antialiased rim pixel (0.6, not counted),
+    // one background. The render leaves open: coverage 0.4 (a hole), 0.5 (not), uncovered
+    // (-1: a hole), and 0.3 on the rim pixel (not counted). 2 of 6.
+    Image truth(8, 1, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f)), render(8, 1, glm::vec4(1.0f));
+    truth.pixels[5].a = 0.99f;
+    truth.pixels[6].a = 0.6f;
+    truth.pixels[7] = glm::vec4(0.0f);
+    render.pixels[0].a = 0.4f;
+    render.pixels[1].a = 0.5f;
+    render.pixels[2].a = -1.0f;
+    render.pixels[6].a = 0.3f;
+    EXPECT_DOUBLE_EQ(holeShare(render, truth), 2.0 / 6.0);
+    EXPECT_DOUBLE_EQ(holeShare(truth, truth), 0.0);
+    EXPECT_TRUE(std::isnan(holeShare(render, Image(8, 1, glm::vec4(0.0f)))));  // nothing covered
+}
+
 TEST(Metrics, MeasureErrorsSplitsTheFrame) {
     // 20 x 12; the object covers columns 0..9. The render is off by 0.1 (encoded) on the object's
     // pixels of columns 0..7 only: object MSE 0.01 * 8/10, whole 0.01 * 8/20; the edge band
@@ -184,6 +201,7 @@ TEST(Metrics, MeasureErrorsSplitsTheFrame) {
     EXPECT_NEAR(e.psnr, -10.0 * std::log10(0.01 * 8.0 / 20.0), 1e-3);
     EXPECT_NEAR(e.edgePsnr, -10.0 * std::log10(0.01 * 1.0 / 6.0), 1e-3);
     EXPECT_DOUBLE_EQ(e.phantomShare, 0.0);
+    EXPECT_DOUBLE_EQ(e.holeShare, 0.0);
     EXPECT_NEAR(e.ssim, ssim(render, truth), 1e-12);
     // A render that is right on the objects and draws a faint ghost over the whole background.
     Image ghost = truth;

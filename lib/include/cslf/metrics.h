@@ -52,12 +52,20 @@ std::vector<bool> edgeBand(const std::vector<float>& depth, int width, int heigh
 inline constexpr double kPhantomThreshold = 0.05;
 double phantomShare(const Image& render, const Image& truth, double threshold = kPhantomThreshold);
 
+// Holes, the phantoms' opposite: of the truth's pixels an object covers fully (alpha >= 0.99,
+// past the antialiased rim), the share where the render's coverage is under 0.5 (the light
+// field shows the background where an object stands; an uncovered pixel, alpha -1, counts).
+// NaN when the truth has no such pixel.
+inline constexpr double kFullCoverage = 0.99;
+double holeShare(const Image& render, const Image& truth);
+
 struct ImageErrors {
     double psnr = 0;          // whole frame, dB
     double ssim = 0;          // whole frame
     double objectPsnr = 0;    // over objectMask(truth); +inf if exact or none
     double edgePsnr = 0;      // over edgeBand(truth depth); +inf if exact or none
     double phantomShare = 0;  // phantomShare(render, truth); NaN without background pixels
+    double holeShare = 0;     // holeShare(render, truth); NaN without fully covered pixels
     std::size_t objectPixels = 0, edgePixels = 0, backgroundPixels = 0;
 };
 // All of the above. `render` and `truth` are both composited over the same background (their
