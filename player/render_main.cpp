@@ -73,6 +73,7 @@ struct Shot {
     cslf::Image image, shown;
     bool eyeInside = false;
     std::vector<double> wall, gpu;  // per timed frame, ms
+    int passes = 1;                 // depth of field, antialiasing: the times are all of theirs
 };
 
 // The ground truth of view k over the background: an analytic scene's exact image, or a
@@ -276,6 +277,7 @@ int run(const Options& o) {
         }
         shot.wall = {wall};
         shot.gpu = {gpu};
+        shot.passes = passes;
         // the mean through the transform (OCIO's CPU processor, which the GPU pass agrees with)
         if (transform) shot.shown = transform->apply(shot.image);
         return shot;
@@ -341,6 +343,7 @@ int run(const Options& o) {
                 shot.eyeInside = left.eyeInside || right.eyeInside;
                 shot.wall = {median(left.wall) + median(right.wall)};
                 shot.gpu = {median(left.gpu) + median(right.gpu)};
+                shot.passes = left.passes;
             } else {
                 shot = render(c, mode);
             }
@@ -349,6 +352,7 @@ int run(const Options& o) {
             const bool eyeInside = shot.eyeInside;
             const std::vector<double>& wall = shot.wall;
             const std::vector<double>& gpu = shot.gpu;
+            const int passes = shot.passes;
             if (!videos.empty()) {  // a frame of the video; no files, lines or errors per view
                 videos[mi]->write(transform ? shown : displayed(image));
                 progress->step(std::to_string(k));
@@ -363,11 +367,12 @@ int run(const Options& o) {
             } else {
                 writePng(o.outDir / (std::string(name) + ".png"), image);
             }
-            std::printf("%s %dx%d%s %s%s: %.2f ms wall (median of %d%s)", name, image.width,
-                        image.height,
+            std::printf("%s %dx%d%s %s%s: %.2f ms wall (%s%s)", name, image.width, image.height,
                         stereo ? (" " + std::string(stereoLayoutName(*stereo))).c_str() : "",
                         o.backend.c_str(), transform ? " + view transform" : "", median(wall),
-                        o.frames, stereo ? ", both eyes" : "");
+                        passes > 1 ? (std::to_string(passes) + " passes").c_str()
+                                   : ("median of " + std::to_string(o.frames)).c_str(),
+                        stereo ? ", both eyes" : "");
             nlohmann::json r = {{"view", k},
                                 {"mode", interpName(mode)},
                                 {"width", image.width},
@@ -375,6 +380,7 @@ int run(const Options& o) {
                                 {"backend", o.backend},
                                 {"wall_ms", median(wall)},
                                 {"frames", o.frames},
+                                {"passes", passes},
                                 {"eye_inside", eyeInside}};
             if (stereo) r["stereo"] = stereoLayoutName(*stereo);
             // The GPU's own timer, where it can be trusted: a frame's GPU time cannot exceed
