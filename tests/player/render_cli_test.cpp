@@ -52,6 +52,17 @@ double maxDifference(const Image& frame, int x0, int y0, const Image& part) {
     return m;
 }
 
+// A setting that changes nothing: its image is the plain render's, bit for bit. Returns it.
+Image expectNoChange(const fs::path& dir, const std::string& base, const std::string& setting) {
+    EXPECT_EQ(render(base + " -o " + q(dir / "plain")).status, 0);
+    const test::CommandResult r = render(base + " " + setting + " -o " + q(dir / "same"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    const Image plain = readImage(dir / "plain" / "view_000_BLI.exr");
+    EXPECT_EQ(maxDifference(readImage(dir / "same" / "view_000_BLI.exr"), 0, 0, plain), 0.0)
+        << setting;
+    return plain;
+}
+
 TEST(RenderCli, StereoHalvesAreTheMonoRendersFromTheTwoEyes) {
     const fs::path dir = test::scratchDir();
     saveCameras(dir / "view.json", {viewCamera()});
@@ -124,11 +135,7 @@ TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
     const double toObject = glm::length(c.target - c.eye);  // the glossy scene's sphere
     const std::string base = "--views " + q(dir / "view.json") +
                              " --analytic glossy --angular 6 --spatial 32 --interp BLI";
-    ASSERT_EQ(render(base + " -o " + q(dir / "pinhole")).status, 0);
-    test::CommandResult r = render(base + " --aperture 0 --focus-distance 2 -o " + q(dir / "zero"));
-    ASSERT_EQ(r.status, 0) << r.output;
-    const Image pinhole = readImage(dir / "pinhole" / "view_000_BLI.exr");
-    EXPECT_EQ(maxDifference(readImage(dir / "zero" / "view_000_BLI.exr"), 0, 0, pinhole), 0.0);
+    const Image pinhole = expectNoChange(dir, base, "--aperture 0 --focus-distance 2");
     const auto focused = [&](double distance, const std::string& name) {
         const test::CommandResult f =
             render(base + " --aperture 0.15 --lens-samples 24 --focus-distance " +
@@ -144,7 +151,7 @@ TEST(RenderCli, DepthOfFieldPinholeIsTodaysImageAndTheFocusPlaneIsSharpest) {
         "mean difference from the pinhole: focused on the object %.5f, focused at 0.3 x %.5f\n",
         dObject, dNear);
     EXPECT_LT(dObject, 0.25 * dNear);
-    r = render(base + " --fstop 2.8 -o " + q(dir / "x"));
+    const test::CommandResult r = render(base + " --fstop 2.8 -o " + q(dir / "x"));
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("depth of field needs --focus-distance"), std::string::npos)
         << r.output;
@@ -158,13 +165,10 @@ TEST(RenderCli, AntialiasingPassesAgreeOnGpuAndCpu) {
     saveCameras(dir / "view.json", {c});
     const std::string base = "--views " + q(dir / "view.json") +
                              " --analytic matte --angular 8 --spatial 64 --interp BLI";
-    ASSERT_EQ(render(base + " -o " + q(dir / "one")).status, 0);
-    test::CommandResult r = render(base + " --aa 1 -o " + q(dir / "aa1"));
-    ASSERT_EQ(r.status, 0) << r.output;
-    const Image one = readImage(dir / "one" / "view_000_BLI.exr");
-    EXPECT_EQ(maxDifference(readImage(dir / "aa1" / "view_000_BLI.exr"), 0, 0, one), 0.0);
+    const Image one = expectNoChange(dir, base, "--aa 1");
     for (const char* backend : {"gpu", "cpu"}) {
-        r = render(base + " --aa 16 --backend " + backend + " -o " + q(dir / backend));
+        const test::CommandResult r =
+            render(base + " --aa 16 --backend " + backend + " -o " + q(dir / backend));
         ASSERT_EQ(r.status, 0) << r.output;
     }
     const Image gpu = readImage(dir / "gpu" / "view_000_BLI.exr");
@@ -172,7 +176,7 @@ TEST(RenderCli, AntialiasingPassesAgreeOnGpuAndCpu) {
     // the GPU-against-CPU tolerance of one pass (gpu_vs_cpu_test.cpp: 4e-3), kept by the mean
     EXPECT_LT(maxDifference(gpu, 0, 0, cpu), 4e-3);
     EXPECT_GT(meanDifference(gpu, one), 1e-3);  // the passes moved the outlines
-    r = render(base + " --aa 0 -o " + q(dir / "x"));
+    const test::CommandResult r = render(base + " --aa 0 -o " + q(dir / "x"));
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.output.find("--aa: Value 0 not in range 1 to 4096"), std::string::npos) << r.output;
 }
