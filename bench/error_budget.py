@@ -17,8 +17,8 @@ moved half a sample spacing diagonally (the farthest point from every sample). T
 interpolating between sample points costs on the same content.
 
 New factors (another depth codec, a new mode) are entries of the plan: a factor may set any of
-N, W, samples, codec, depth (any cslf-pack --depth), denoise, and modes are names cslf-render
-accepts.
+N, W, samples, codec, depth (any cslf-pack --depth), denoise, aa (cslf-render --aa passes of
+Cycles' pixel filter), and modes are names cslf-render accepts.
 """
 import json
 import math
@@ -29,7 +29,7 @@ import time
 
 from bench_common import DEPTH_MODES
 
-METRICS = ("psnr_db", "ssim", "object_psnr_db", "edge_psnr_db", "phantom_share")
+METRICS = ("psnr_db", "ssim", "object_psnr_db", "edge_psnr_db", "phantom_share", "hole_share")
 
 
 def _geometry(rb):
@@ -170,9 +170,10 @@ def budget_main(rb, a, plan, plan_name):
         cfg = dict(base, **change)
         cap_dir, cap = capture_of(cfg)
         packed, info = rb.pack(cap_dir, cfg["codec"], cfg["depth"])
-        tag = "N%d_W%d_s%d%s_%s_depth_%s" % (cfg["N"], cfg["W"], cfg["samples"], "_denoised"
-                                             if cfg.get("denoise")
-                                             else "", cfg["codec"], cfg["depth"])
+        tag = "N%d_W%d_s%d%s_%s_depth_%s%s" % (cfg["N"], cfg["W"], cfg["samples"], "_denoised"
+                                               if cfg.get("denoise")
+                                               else "", cfg["codec"], cfg["depth"],
+                                               "_aa%d" % cfg["aa"] if cfg.get("aa", 1) > 1 else "")
         render_dir = os.path.join(outdir, "renders", tag)
         vm = all_modes if label == "base" else modes
         # the paper's modes do not read depth: their rows are the base's
@@ -180,7 +181,8 @@ def budget_main(rb, a, plan, plan_name):
             vm = [m for m in vm if m in DEPTH_MODES]
             if not vm:
                 continue
-        rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm)
+        rj = rb.render(packed, views_path, render_dir, "atlas", plan["frames"], modes=vm,
+                       aa=cfg.get("aa", 1))
         renderer = rj.get("renderer", "")
         per_view = measure(rb, ref_dir, render_dir, len(views), vm,
                            os.path.join(outdir, "errors", tag))

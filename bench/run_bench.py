@@ -46,9 +46,12 @@ PLANS = {
                            ("N/2 W x2", {"N": 4, "W": 64}),
                            ("codec rgba8", {"codec": "rgba8"}), ("codec rgba16f",
                                                                  {"codec": "rgba16f"}),
-                           ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"})],
-               # A factor may set N, W, samples, codec, depth or denoise (True: OpenImageDenoise on
-               # the captured views, which Debian's Blender 3.4 lacks, so it is not in this list).
+                           ("depth half", {"depth": "half"}), ("depth full", {"depth": "full"}),
+                           # the base's renders through Cycles' pixel filter, as the truth's
+                           ("antialiasing x16", {"aa": 16})],
+               # A factor may set N, W, samples, codec, depth, aa (cslf-render --aa) or denoise
+               # (True: OpenImageDenoise on the captured views, which Debian's Blender 3.4
+               # lacks, so it is not in this list).
                "modes": ["CBSI", "DBLI", "EBLI"], "views": 4, "view_size": 192,
                # the bound's views start from these novel views (the first and the fourth: the
                # front and a high one, whose central rays enter faces away from the geometry)
@@ -191,10 +194,12 @@ def compare(reference, images, covered_in=None, error_pictures=None):
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
 
 
-def render(packed, views, out, layout, frames, truth_dir=None, size=None, modes=MODES):
+def render(packed, views, out, layout, frames, truth_dir=None, size=None, modes=MODES, aa=1):
     cmd = [os.path.join(BIN, "cslf-render"), packed, "--views", views, "-o", out,
            "--interp", ",".join(modes), "--layout", layout, "--frames", str(frames),
            "--background", BACKGROUND, "--json", os.path.join(out, "render.json")]
+    if aa > 1:  # antialiasing passes (Cycles' pixel filter): the times are all of theirs
+        cmd += ["--aa", str(aa)]
     if truth_dir:
         cmd += ["--truth", truth_dir]
     if size:
