@@ -51,12 +51,4 @@ Camera lensSampleCamera(const Camera& camera, const ThinLens& lens, int k) {
     return c;
 }
 
-std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples) {
-    if (samples < 1 || samples > 4096)
-        throw Error("depth of field: lens samples must be in 1..4096");
-    std::vector<Camera> cameras;
-    for (int k = 0; k < samples; ++k) cameras.push_back(lensSampleCamera(camera, lens, k));
-    return cameras;
-}
-
 }  // namespace cslf

@@ -3,6 +3,7 @@
 #include "cslf/thin_lens.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -28,10 +29,15 @@ glm::dvec2 ndc(const Camera& c, const glm::dvec3& p) {
     return {sxy.y / sxy.x, sxy.z / sxy.x};
 }
 
+// Lens points 0 .. count - 1.
+std::vector<Camera> lensPoints(const Camera& c, const ThinLens& lens, int count) {
+    std::vector<Camera> points;
+    for (int k = 0; k < count; ++k) points.push_back(lensSampleCamera(c, lens, k));
+    return points;
+}
+
 TEST(ThinLens, APinholeIsTheCameraItself) {
-    const std::vector<Camera> cs = lensSampleCameras(camera(), {0.0, 3.0}, 8);
-    ASSERT_EQ(cs.size(), 8u);
-    for (const Camera& c : cs) {
+    for (const Camera& c : lensPoints(camera(), {0.0, 3.0}, 8)) {
         EXPECT_EQ(c.eye, camera().eye);
         EXPECT_EQ(c.target, camera().target);
         EXPECT_EQ(c.shift, camera().shift);
@@ -48,7 +54,7 @@ TEST(ThinLens, TheFocusPlaneIsSharpOtherDepthsSpreadWithTheAperture) {
     const auto spread = [&](double radius, const glm::dvec3& p) {
         double m = 0.0;
         const glm::dvec2 pin = ndc(c, p);
-        for (const Camera& l : lensSampleCameras(c, {radius, focus}, 32)) {
+        for (const Camera& l : lensPoints(c, {radius, focus}, 32)) {
             m = std::max(m, glm::length(ndc(l, p) - pin));
             EXPECT_LE(glm::length(l.eye - c.eye), radius * (1.0 + 1e-12));
         }
@@ -59,7 +65,7 @@ TEST(ThinLens, TheFocusPlaneIsSharpOtherDepthsSpreadWithTheAperture) {
     EXPECT_NEAR(spread(0.10, nearer) / spread(0.05, nearer), 2.0, 1e-9);  // linear in the radius
     // the lens points are centred on the eye, the first is the pinhole, and any first K are
     // spread over the disc: their mean is near the centre
-    const std::vector<Camera> points = lensSampleCameras(c, {0.05, focus}, 64);
+    const std::vector<Camera> points = lensPoints(c, {0.05, focus}, 64);
     EXPECT_EQ(points[0].eye, c.eye);
     EXPECT_EQ(points[0].shift, c.shift);
     for (int k : {8, 16, 64}) {
@@ -67,9 +73,8 @@ TEST(ThinLens, TheFocusPlaneIsSharpOtherDepthsSpreadWithTheAperture) {
         for (int i = 0; i < k; ++i) mean += (points[std::size_t(i)].eye - c.eye) / double(k);
         EXPECT_LT(glm::length(mean), 0.2 * 0.05) << k;
     }
-    EXPECT_EQ(lensSampleCamera(c, {0.05, focus}, 17).eye, points[17].eye);
-    EXPECT_THROW(lensSampleCameras(c, {0.05, 0.0}, 4), Error);
-    EXPECT_THROW(lensSampleCameras(c, {0.05, 1.0}, 0), Error);
+    EXPECT_THROW(lensSampleCamera(c, {0.05, 0.0}, 4), Error);
+    EXPECT_THROW(lensSampleCamera(c, {0.05, 1.0}, -1), Error);
 }
 
 TEST(ThinLens, BlenderFStopGivesFocalLengthOverTwiceIt) {

@@ -4,8 +4,6 @@
 // is an ordinary (shifted) pinhole camera, so every mode renders it as it renders a view.
 #pragma once
 
-#include <vector>
-
 #include "cslf/camera.h"
 
 namespace cslf {
@@ -27,7 +25,5 @@ double apertureRadiusForFStop(const Camera& camera, double fStop);
 // The camera looks along the same axis from the lens point, shifted so that the focus plane
 // is where the pinhole sees it. Throws Error on bad settings.
 Camera lensSampleCamera(const Camera& camera, const ThinLens& lens, int k);
-// The first K >= 1 of them.
-std::vector<Camera> lensSampleCameras(const Camera& camera, const ThinLens& lens, int samples);
 
 }  // namespace cslf
