@@ -463,9 +463,9 @@ int run(const Options& o) {
                 glEnable(GL_FRAMEBUFFER_SRGB);
             }
             if (accumulated) {
-                const ThinLens shown{lensOn ? lens.apertureRadius : 0.0, lens.focusDistance};
+                const ThinLens passLens{lensOn ? lens.apertureRadius : 0.0, lens.focusDistance};
                 drawn = accumulator.draw(
-                    renderer, lf, camera, shown, antialias, mode, loaded->background,
+                    renderer, lf, camera, passLens, antialias, mode, loaded->background,
                     stereoLayout ? std::optional(stereo) : std::nullopt, frameTarget);
             } else if (stereoLayout) {
                 drawn = drawStereo(renderer, lf, camera, mode, loaded->background, stereo);
@@ -605,7 +605,7 @@ int main(int argc, char** argv) {
     app.add_flag(
         "--antialias,!--no-antialias", o.antialias,
         "while the camera stands still, add one pass a frame through Cycles' pixel "
-        "filter (Blackman-Harris, 1.5 px): after K frames cslf-render --aa K (default on)");
+        "filter (Blackman-Harris, 1.5 px): frame K + 1 is cslf-render --aa K's (default on)");
     app.add_option("--record-path", o.recordPath,
                    "write the walk to this camera path JSON on exit (30 views a second)");
     app.add_option("--width", o.width, "window width")->check(CLI::Range(64, 8192));
