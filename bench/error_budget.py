@@ -208,6 +208,7 @@ def budget_main(rb, a, plan, plan_name):
                                             "depth",
                                "phantom": "truth alpha == 0 and the light field's alpha > 0.05 or "
                                           "any sRGB channel off by > 0.05",
+                               "hole": "truth alpha >= 0.99 and the light field's alpha < 0.5",
                                "error_picture": "truth | light field | 4 x |difference| (sRGB)"}}
     with open(os.path.join(outdir, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
@@ -221,7 +222,7 @@ def _db(v):
     return "-" if v is None else "%.2f" % v
 
 
-def _pct(v):  # None: the views have no background pixel
+def _pct(v):  # None: the views have no pixel of that kind (background, covered)
     return "-" if v is None else "%.2f%%" % (100 * v)
 
 
@@ -256,22 +257,24 @@ def report(results, outdir):
              "side hits "
              "nothing, or a step over 5 % of the nearer depth); phantoms: share of the truth's "
              "background "
-             "pixels (alpha 0) where the light field's alpha or any sRGB channel is over 0.05 "
-             "(lib/include/cslf/metrics.h).",
+             "pixels (alpha 0) where the light field's alpha or any sRGB channel is over 0.05; "
+             "holes: share of the truth's fully covered pixels (alpha >= 0.99) that the light "
+             "field leaves open (alpha under 0.5) (lib/include/cslf/metrics.h).",
              "- GPU MiB is what the mode reads: colour, plus depth for the depth-corrected modes.",
              "",
              "## One factor at a time", "",
-             "| factor | mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms | gain "
-             "whole | gain object | gain edge |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| factor | mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms | holes "
+             "| gain whole | gain object | gain edge |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in r["modes"]:
         base = _base_row(r, m)["novel"]
         for x in (x for x in r["rows"] if x["mode"] == m):
             n = x["novel"]
-            lines.append("| %s | %s | %.2f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            lines.append("| %s | %s | %.2f | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 x["factor"], m, x["gpu_bytes"] / 2 ** 20, _db(n["psnr_db"]),
                 "-" if n["ssim"] is None else "%.4f" % n["ssim"], _db(n["object_psnr_db"]),
                 _db(n["edge_psnr_db"]),
-                _pct(n["phantom_share"]),
+                _pct(n["phantom_share"]), _pct(n.get("hole_share")),
                 _gain(n["psnr_db"], base["psnr_db"]), _gain(n["object_psnr_db"],
                                                             base["object_psnr_db"]),
                 _gain(n["edge_psnr_db"], base["edge_psnr_db"])))
@@ -289,24 +292,24 @@ def report(results, outdir):
                 best = max(ok, key=lambda x: x["novel"][key])
                 parts.append("%s %s (%+.2f dB)" % (what, best["factor"],
                                                    best["novel"][key] - base[key]))
-        ok = [x for x in others if x["novel"]["phantom_share"] is not None
-              and base["phantom_share"] is not None]
-        if ok:
-            best = min(ok, key=lambda x: x["novel"]["phantom_share"])
-            parts.append("phantoms %s (%.2f%% to %.2f%%)"
-                         % (best["factor"], 100 * base["phantom_share"],
-                            100 * best["novel"]["phantom_share"]))
+        for key, what in (("phantom_share", "phantoms"), ("hole_share", "holes")):
+            ok = [x for x in others if x["novel"].get(key) is not None
+                  and base.get(key) is not None]
+            if ok:
+                best = min(ok, key=lambda x: x["novel"][key])
+                parts.append("%s %s (%.2f%% to %.2f%%)" % (what, best["factor"], 100 * base[key],
+                                                           100 * best["novel"][key]))
         lines.append("Largest gain for %s: %s." % (m, "; ".join(parts)))
     lines += ["", "![gain of each factor](error_budget.png)", "",
               "## The reconstruction: every mode on the base light field", "",
-              "| mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms |",
-              "|---|---|---|---|---|---|---|"]
+              "| mode | GPU MiB | whole dB | SSIM | object dB | edge dB | phantoms | holes |",
+              "|---|---|---|---|---|---|---|---|"]
     for x in (x for x in r["rows"] if x["factor"] == "base"):
         n = x["novel"]
-        lines.append("| %s | %.2f | %s | %.4f | %s | %s | %s |" % (
+        lines.append("| %s | %.2f | %s | %.4f | %s | %s | %s | %s |" % (
             x["mode"], x["gpu_bytes"] / 2 ** 20, _db(n["psnr_db"]), n["ssim"],
             _db(n["object_psnr_db"]),
-            _db(n["edge_psnr_db"]), _pct(n["phantom_share"])))
+            _db(n["edge_psnr_db"]), _pct(n["phantom_share"]), _pct(n.get("hole_share"))))
     lines += ["", "## The bound: a camera at a sample point", "",
               "%d views from the base grid's sample point nearest to where a novel view's central "
               "ray enters the "
@@ -337,15 +340,16 @@ def report(results, outdir):
                 _db(o_["edge_psnr_db"]), _pct(o_["phantom_share"]),
                 _gain(o_["object_psnr_db"], a_["object_psnr_db"])))
     lines += ["", "## Per view (base)", "",
-              "| view | mode | whole dB | object dB | edge dB | phantoms | object / edge / "
+              "| view | mode | whole dB | object dB | edge dB | phantoms | holes | object / edge / "
               "background px | error picture |",
-              "|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|"]
     for m in r["modes"]:
         for v in _base_row(r, m)["per_view"]:
             pic = os.path.relpath(v["error_picture"], outdir) if v.get("error_picture") else ""
-            lines.append("| %d | %s | %s | %s | %s | %s | %d / %d / %d | [png](%s) |" % (
+            lines.append("| %d | %s | %s | %s | %s | %s | %s | %d / %d / %d | [png](%s) |" % (
                 v["view"], m, _db(v["psnr_db"]), _db(v["object_psnr_db"]), _db(v["edge_psnr_db"]),
-                _pct(v["phantom_share"]), v.get("object_pixels", 0), v.get("edge_pixels", 0),
+                _pct(v["phantom_share"]), _pct(v.get("hole_share")), v.get("object_pixels", 0),
+                v.get("edge_pixels", 0),
                 v.get("background_pixels", 0), pic))
     lines += ["",
               "Views %d..%d are the bound's: %d at sample points, then as many half a spacing off."

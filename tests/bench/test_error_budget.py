@@ -54,8 +54,9 @@ class BoundViews(unittest.TestCase):
             error_budget.bound_views(run_bench, BOX, 8, [away], [0])
 
 
-def row(factor, mode, psnr, obj, edge, phantom):
-    m = {"psnr_db": psnr, "ssim": 0.5, "object_psnr_db": obj, "edge_psnr_db": edge, "phantom_share": phantom}
+def row(factor, mode, psnr, obj, edge, phantom, hole):
+    m = {"psnr_db": psnr, "ssim": 0.5, "object_psnr_db": obj, "edge_psnr_db": edge, "phantom_share": phantom,
+         "hole_share": hole}
     return {"factor": factor, "change": {}, "mode": mode, "gpu_bytes": 2 ** 20, "file_bytes": 1,
             "capture_s": 1.0, "views_captured": 1920,
             "config": {"N": 8, "W": 32, "samples": 16, "codec": "bc1", "depth": "quarter"},
@@ -69,15 +70,19 @@ class Report(unittest.TestCase):
                    "command": "x", "elapsed_s": 1.0, "truth_samples": 256, "views": 1, "bound_views": 0,
                    "view_size": 64, "modes": ["DBLI"], "bound": {"at": [], "off": []},
                    "base": {"N": 8, "W": 32, "samples": 16, "codec": "bc1", "depth": "quarter"},
-                   "rows": [row("base", "DBLI", 20.0, 18.0, 15.0, 0.1), row("W x2", "DBLI", 21.5, 18.25, 14.0, None)]}
+                   "rows": [row("base", "DBLI", 20.0, 18.0, 15.0, 0.1, 0.04),
+                            row("W x2", "DBLI", 21.5, 18.25, 14.0, None, 0.01)]}
         with tempfile.TemporaryDirectory() as d:
             error_budget.report(results, d)
             with open(os.path.join(d, "report.md")) as f:
                 text = f.read()
         line = next(x for x in text.splitlines() if x.startswith("| W x2 | DBLI |"))
         self.assertIn("| +1.50 | +0.25 | -1.00 |", line)
-        self.assertIn("| - |", line)  # no background: no phantom share
-        self.assertIn("| base | DBLI | 1.00 | 20.00 | 0.5000 | 18.00 | 15.00 | 10.00% |", text)
+        self.assertIn("| 14.00 | - | 1.00% |", line)  # no background: no phantom share; holes
+        self.assertIn("| base | DBLI | 1.00 | 20.00 | 0.5000 | 18.00 | 15.00 | 10.00% | 4.00% |", text)
+        self.assertIn("| DBLI | 1.00 | 20.00 | 0.5000 | 18.00 | 15.00 | 10.00% | 4.00% |", text)  # every mode
+        self.assertIn("| 0 | DBLI | 20.00 | 18.00 | 15.00 | 10.00% | 4.00% | 1 / 1 / 1 |", text)  # per view
+        self.assertIn("holes W x2 (4.00% to 1.00%)", text)
 
 
 if __name__ == "__main__":
