@@ -24,7 +24,7 @@ import traceback
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 # bpy-free, so --help works anywhere
-from cslf_capture import limits  # noqa: E402
+from cslf_capture import budget, limits  # noqa: E402
 from cslf_capture.manifest import DENOISE_MODES  # noqa: E402
 
 DENOISE_HELP = ("off (default): no denoising, whatever the scene says; oidn: OpenImageDenoise "
@@ -88,7 +88,8 @@ def parse(argv):
                         "10^9; MiB, GiB = 2^20, 2^30); excludes --angular, --spatial and "
                         "--face-samples")
     c.add_argument("--pilot-samples", type=int, default=None, metavar="S",
-                   help="--budget: Cycles samples of the pilot's views (default 4)")
+                   help="--budget: Cycles samples of the pilot's views (default %d; never "
+                        "denoised)" % budget.PILOT_SAMPLES)
     c.add_argument("--pilot-only", action="store_true",
                    help="--budget: render (or reuse) the pilot, make the plan and stop (a "
                         "farm runs this once before the shards)")
@@ -195,7 +196,7 @@ def recorded_command(argv):
 
 def capture_settings(a):
     """The CaptureSettings of `capture`'s options (checked: a CaptureError names the option)."""
-    from cslf_capture import budget, manifest
+    from cslf_capture import manifest
     from cslf_capture.settings import CaptureSettings
     budget_bytes = check_budget_options(a)
     return CaptureSettings(

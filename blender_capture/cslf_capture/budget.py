@@ -24,7 +24,7 @@ PLAN_FILE = "plan.json"    # OUT/pilot/plan.json: the measurements and the last 
 PLAN_FORMAT = "cslf-budget-plan"
 PILOT_N = 4                # the pilot's grids: proportional, N = 4 along the longest side
 PILOT_W = 16               # the pilot's views: 16 x 16
-PILOT_SAMPLES = 4          # --pilot-samples' default
+PILOT_SAMPLES = 16         # --pilot-samples' default: raw, a 16 x 16 view's noise below its detail
 W_CHOICES = tuple(2 ** k for k in range(3, 11))   # 8, 16, ..., 1024
 MAX_COUNT = 1024           # the largest sample count on a face axis
 EXITS = 5                  # every sample point of face m has a view toward each of 5 faces

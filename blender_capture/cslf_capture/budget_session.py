@@ -106,18 +106,21 @@ class BudgetCapture:
                     "the same settings to resume" % (self.man_path, diff))
             self.stored = ob
         self.log("cslf capture: --budget %s: first a pilot capture into %s (proportional "
-                 "grids, N = %d along the box's longest side, W = %d, %d samples)"
+                 "grids, N = %d along the box's longest side, W = %d, %d samples, not "
+                 "denoised)"
                  % (budget.format_size(self.budget_bytes), self.pilot_dir, budget.PILOT_N,
                     budget.PILOT_W, self.settings.pilot_samples))
         self._samples_before = self.scene.cycles.samples
         # the pilot: proportional grids of N = PILOT_N, W = PILOT_W, no environment map, and
         # the per-view loop: a view's pixels do not depend on which views share its render, so
-        # a resumed pilot measures what a whole one does, and every farm node's plan is the same
+        # a resumed pilot measures what a whole one does, and every farm node's plan is the same.
+        # Never denoised: on 16 x 16 views the denoiser smooths away the texture the planner
+        # measures (the glossy example's plan fell to W = 16) and costs 10 times the render.
         pilot_settings = self.settings.replace(
             angular=budget.PILOT_N, spatial=budget.PILOT_W, samples=self.settings.pilot_samples,
             face_samples="proportional", shard=None, max_views=None, pairs=None,
             environment="never", environment_size=1024, camera_path="per-view",
-            budget_bytes=None, pilot_only=False)
+            denoise="off", budget_bytes=None, pilot_only=False)
         self.pilot = Capture(self.scene, self.pilot_dir, pilot_settings, log=self._pilot_log,
                              progress=self._pilot_progress)
         self.pilot.cancelled = self._cancelled

@@ -26,7 +26,8 @@ class Budget(unittest.TestCase):
     renders nothing, the refusals, --pilot-only and shards that agree."""
 
     BUDGET = "150KB"
-    ARGS = ["--box", "tight", "--samples", "2", "--seed", "5"]
+    # denoised where the build can (4.5, 5.0): the pilot must not be, whatever the capture is
+    ARGS = ["--box", "tight", "--samples", "2", "--seed", "5", "--denoise", "auto"]
 
     @classmethod
     def setUpClass(cls):
@@ -65,12 +66,13 @@ class Budget(unittest.TestCase):
         self.assertLessEqual(size, rec["bytes"])
         self.assertEqual(man["total_views"], bg.view_count(man["face_samples"]))
         self.assertEqual(len(man["views"]), man["total_views"])
-        # the views: the chosen size, the capture's own samples (not the pilot's 4)
+        # the views: the chosen size, the capture's own samples and denoising (not the pilot's)
         v = man["views"][-1]
         px, spec = read_exr(os.path.join(self.out, v["file"]))
         self.assertEqual((spec.width, spec.height), (man["spatial_resolution"],) * 2)
         self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), "2")
         self.assertEqual(man["render"]["cycles"]["samples"], 2)
+        self.assertEqual(man["render"]["denoising"]["mode"], "auto")
         self.assertIn("sample grids: %s (chosen by --budget, N = %d, W = %d); %d views"
                       % (g.grids_text(man["face_samples"]), man["angular_resolution"],
                          man["spatial_resolution"], man["total_views"]), self.proc.stdout)
@@ -83,11 +85,15 @@ class Budget(unittest.TestCase):
         self.assertEqual(pm["box"], man["box"])  # the box the capture uses
         self.assertEqual(pm["face_samples"], [[1, 2], [1, 2], [4, 2], [4, 2], [4, 1], [4, 1]])
         self.assertEqual(pm["spatial_resolution"], 16)
-        self.assertEqual(pm["render"]["cycles"]["samples"], 4)
+        self.assertEqual(pm["render"]["cycles"]["samples"], bg.PILOT_SAMPLES)
+        # raw: a denoiser smooths a 16 x 16 view's texture away before the planner sees it
+        self.assertEqual(pm["render"]["denoising"], {"mode": "off", "denoised": False})
+        self.assertFalse(pm["render"]["cycles"]["use_denoising"])
         self.assertIsNone(pm["budget"])
         self.assertEqual(len(os.listdir(os.path.join(pilot, "views"))), 140)
         _, spec = read_exr(os.path.join(pilot, pm["views"][0]["file"]))
-        self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"), "4")
+        self.assertEqual(spec.get_string_attribute("cycles.ViewLayer.samples"),
+                         str(bg.PILOT_SAMPLES))
         # the recorded measurements are those of the pilot's EXRs (measured again here)
 
         def channels(m, i, j, n):
@@ -183,7 +189,7 @@ class Budget(unittest.TestCase):
         self.assertEqual(os.stat(plan).st_mtime_ns, t)
         # a capture without --budget into it, and --budget into a capture without one
         p = capture(self.blend, self.out, "--box", "tight", "--samples", "2", "--seed", "5",
-                    check=False)
+                    "--denoise", "auto", check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("other settings", p.stderr)
         self.assertIn("budget: {'bytes': 150000} != None", p.stderr)
