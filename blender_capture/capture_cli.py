@@ -2,7 +2,7 @@
 
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       capture -o DIR [--angular N] [--spatial W] [--samples S] [--shard K/M] \
-      [--box cube|tight] [--face-samples uniform|proportional] [--margin F] \
+      [--box cube|tight] [--box-object NAME] [--face-samples uniform|proportional] [--margin F] \
       [--depth half|float] [--denoise off|oidn|auto|scene] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
       [--camera-path auto|tiled|per-view] [--verify]
@@ -63,6 +63,10 @@ def parse(argv):
                    help="each face's sample grid: uniform (N x N) or proportional to the "
                         "face's sides (N along the box's longest side, at least 1); default: "
                         "proportional with --box tight, uniform with --box cube")
+    c.add_argument("--box-object", default=None, metavar="NAME",
+                   help="fit the box to this object (an empty: the cube of its display size; "
+                        "a mesh: its bounds) instead of everything camera rays can hit, e.g. "
+                        "a subject on a large ground plane; --box and --margin still apply")
     c.add_argument("--margin", type=float, default=0.01,
                    help="margin on every side, fraction of the largest extent (default 0.01)")
     c.add_argument("--depth", choices=("half", "float"), default="float")
@@ -202,7 +206,8 @@ def capture_settings(a):
     return CaptureSettings(
         angular=8 if a.angular is None else a.angular,
         spatial=64 if a.spatial is None else a.spatial,
-        samples=a.samples, box_mode=a.box, face_samples=a.face_samples, margin=a.margin,
+        samples=a.samples, box_mode=a.box, box_object=a.box_object,
+        face_samples=a.face_samples, margin=a.margin,
         depth_type=a.depth, denoise=a.denoise, seed=a.seed,
         shard=manifest.parse_shard(a.shard) if a.shard else None, max_views=a.max_views,
         pairs=tuple(manifest.parse_pairs(a.pairs)) if a.pairs else None,

@@ -41,6 +41,11 @@ class CSLFCaptureSettings(bpy.types.PropertyGroup):
     box_mode: EnumProperty(name="Box", items=(("cube", "Cube", "Cube around the bounds"),
                                               ("tight", "Tight", "Tight rectangular box")),
                            default="tight")
+    box_object: PointerProperty(
+        name="Box Object", type=bpy.types.Object,
+        description="Fit the box to this object (an empty: the cube of its display size; a "
+                    "mesh: its bounds) instead of everything camera rays can hit, e.g. a "
+                    "subject on a large ground plane")
     face_samples: EnumProperty(
         name="Face Samples",
         items=(("auto", "Auto", "Proportional with a tight box, uniform with a cube"),
@@ -133,7 +138,8 @@ def capture_settings(st):
     budget_bytes = budget.check_budget(budget.parse_size(st.budget)) if st.budget.strip() else None
     return CaptureSettings(
         angular=st.angular, spatial=st.spatial, samples=st.samples or None,
-        box_mode=st.box_mode, face_samples=None if st.face_samples == "auto" else st.face_samples,
+        box_mode=st.box_mode, box_object=st.box_object.name if st.box_object else None,
+        face_samples=None if st.face_samples == "auto" else st.face_samples,
         margin=st.margin, depth_type=st.depth_type, denoise=st.denoise,
         shard=(st.shard_k, st.shard_m) if st.shard_m > 1 else None,
         environment=st.environment, environment_size=st.environment_size, quiet=False,
@@ -391,6 +397,7 @@ class CSLF_PT_capture(bpy.types.Panel):
         sub.prop(st, "spatial")
         col.prop(st, "samples")
         lay.prop(st, "box_mode")
+        lay.prop(st, "box_object")
         sub = lay.column()
         sub.enabled = not use_budget
         sub.prop(st, "face_samples")

@@ -23,6 +23,62 @@ def _camera_visible(obj):
     return True
 
 
+def _render_evaluation(scene):
+    """Switches on what renders but the viewport hides (objects hidden only in the viewport,
+    modifiers enabled only for render, subdivision at its render levels) and returns the
+    evaluated depsgraph and the list of changes to restore."""
+    restore = []
+    for o in scene.objects:
+        if not o.hide_render and o.hide_viewport:
+            restore.append((o, "hide_viewport", True))
+            o.hide_viewport = False
+        for md in getattr(o, "modifiers", []):
+            if md.show_render != md.show_viewport:
+                restore.append((md, "show_viewport", md.show_viewport))
+                md.show_viewport = md.show_render
+            if md.type == "SUBSURF" and md.levels != md.render_levels:
+                restore.append((md, "levels", md.levels))
+                md.levels = md.render_levels
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    depsgraph.update()
+    return depsgraph, restore
+
+
+def _local_points(obj):
+    """The evaluated object's points in its own space: mesh vertices, else (volumes, point
+    clouds, hair) its bounding box; None for empty geometry."""
+    pts = None
+    try:
+        if obj.type == "MESH":
+            mesh = obj.data
+            nv = len(mesh.vertices)
+            if nv:
+                co = np.empty(nv * 3, dtype=np.float64)
+                mesh.vertices.foreach_get("co", co)
+                pts = co.reshape(-1, 3)
+        elif obj.type in {"CURVE", "SURFACE", "META", "FONT"}:
+            m2 = obj.to_mesh()
+            if m2 is not None and len(m2.vertices):
+                co = np.empty(len(m2.vertices) * 3, dtype=np.float64)
+                m2.vertices.foreach_get("co", co)
+                pts = co.reshape(-1, 3)
+            obj.to_mesh_clear()
+    except RuntimeError:
+        pts = None
+    if pts is None:
+        bb = np.array([tuple(c) for c in obj.bound_box], dtype=np.float64)
+        if obj.type == "MESH" or not np.any(bb):
+            return None  # empty geometry
+        pts = bb
+    return pts
+
+
+def _world_bounds(pts, matrix_world):
+    mw = np.array(matrix_world, dtype=np.float64)
+    w = pts @ mw[:3, :3].T + mw[:3, 3]
+    return w.min(axis=0), w.max(axis=0)
+
+
 def scene_bounds(scene, view_layer=None, log=print):
     """World-space bounds of everything camera rays can hit.
 
@@ -31,71 +87,71 @@ def scene_bounds(scene, view_layer=None, log=print):
     empties and other non-geometry are left out. Objects hidden only in the viewport and
     modifiers enabled only for render are switched on (subdivision at its render levels) for
     the evaluation and restored.
-    Returns (bmin, bmax, names) or raises CaptureError when nothing is visible.
+    Returns (bmin, bmax, per_object) with per_object {name: (min, max)} (instances of one
+    object joined), or raises CaptureError when nothing is visible.
     """
-    view_layer = view_layer or bpy.context.view_layer
     restore = []
+    per_object = {}
     try:
-        for o in scene.objects:
-            if not o.hide_render and o.hide_viewport:
-                restore.append((o, "hide_viewport", True))
-                o.hide_viewport = False
-            for md in getattr(o, "modifiers", []):
-                if md.show_render != md.show_viewport:
-                    restore.append((md, "show_viewport", md.show_viewport))
-                    md.show_viewport = md.show_render
-                if md.type == "SUBSURF" and md.levels != md.render_levels:
-                    restore.append((md, "levels", md.levels))
-                    md.levels = md.render_levels
-        depsgraph = bpy.context.evaluated_depsgraph_get()
-        depsgraph.update()
-        lo = np.full(3, np.inf)
-        hi = np.full(3, -np.inf)
-        names = set()
+        depsgraph, restore = _render_evaluation(scene)
         for inst in depsgraph.object_instances:
             obj = inst.object
-            if obj.type not in GEOMETRY_TYPES:
+            if obj.type not in GEOMETRY_TYPES or not _camera_visible(obj):
                 continue
-            if not _camera_visible(obj):
-                continue
-            mw = np.array(inst.matrix_world, dtype=np.float64)
-            pts = None
-            mesh = None
-            try:
-                if obj.type == "MESH":
-                    mesh = obj.data
-                    nv = len(mesh.vertices)
-                    if nv:
-                        co = np.empty(nv * 3, dtype=np.float64)
-                        mesh.vertices.foreach_get("co", co)
-                        pts = co.reshape(-1, 3)
-                elif obj.type in {"CURVE", "SURFACE", "META", "FONT"}:
-                    m2 = obj.to_mesh()
-                    if m2 is not None and len(m2.vertices):
-                        co = np.empty(len(m2.vertices) * 3, dtype=np.float64)
-                        m2.vertices.foreach_get("co", co)
-                        pts = co.reshape(-1, 3)
-                    obj.to_mesh_clear()
-            except RuntimeError:
-                pts = None
+            pts = _local_points(obj)
             if pts is None:
-                bb = np.array([tuple(c) for c in obj.bound_box], dtype=np.float64)
-                if obj.type == "MESH" or not np.any(bb):
-                    continue  # empty geometry
-                pts = bb
-            w = pts @ mw[:3, :3].T + mw[:3, 3]
-            lo = np.minimum(lo, w.min(axis=0))
-            hi = np.maximum(hi, w.max(axis=0))
-            names.add(obj.original.name if obj.original else obj.name)
+                continue
+            lo, hi = _world_bounds(pts, inst.matrix_world)
+            name = obj.original.name if obj.original else obj.name
+            if name in per_object:
+                lo = np.minimum(lo, per_object[name][0])
+                hi = np.maximum(hi, per_object[name][1])
+            per_object[name] = (lo, hi)
     finally:
         for thing, attr, val in reversed(restore):
             setattr(thing, attr, val)
-    if not names or not np.all(np.isfinite(lo)):
+    if not per_object:
         raise CaptureError(
             "nothing in scene '%s' is visible to camera rays (no rendered mesh, curve, text, "
             "metaball, hair, point cloud or volume object with camera visibility): "
             "there is nothing to capture" % scene.name)
-    return tuple(float(v) for v in lo), tuple(float(v) for v in hi), sorted(names)
+    lo = np.min([b[0] for b in per_object.values()], axis=0)
+    hi = np.max([b[1] for b in per_object.values()], axis=0)
+    per_object = {k: (tuple(float(v) for v in a), tuple(float(v) for v in b))
+                  for k, (a, b) in per_object.items()}
+    return tuple(float(v) for v in lo), tuple(float(v) for v in hi), per_object
+
+
+def object_bounds(scene, name):
+    """World-space bounds of the object called name (--box-object): its evaluated geometry
+    (modifiers with their render settings; rendered or not), or for an empty the cube of its
+    display size (-size..size on each axis, through its transform), whatever its display
+    type. A CaptureError names the object when the scene has none of that name or it has no
+    extent (a light, a camera, empty geometry)."""
+    obj = scene.objects.get(name)
+    if obj is None:
+        names = sorted(o.name for o in scene.objects)
+        shown = ", ".join("'%s'" % n for n in names[:12]) + (", ..." if len(names) > 12 else "")
+        raise CaptureError("--box-object '%s': scene '%s' has no object of that name (its "
+                           "objects: %s)" % (name, scene.name, shown or "none"))
+    if obj.type == "EMPTY":
+        r = float(obj.empty_display_size)
+        pts = np.array([(x, y, z) for x in (-r, r) for y in (-r, r) for z in (-r, r)])
+        lo, hi = _world_bounds(pts, obj.matrix_world)
+    else:
+        restore = []
+        try:
+            depsgraph, restore = _render_evaluation(scene)
+            ev = obj.evaluated_get(depsgraph)
+            pts = _local_points(ev) if obj.type in GEOMETRY_TYPES else None
+            if pts is None:
+                raise CaptureError("--box-object '%s': a %s has no extent to fit the box to "
+                                   "(use a mesh or an empty)" % (name, obj.type.lower()))
+            lo, hi = _world_bounds(pts, ev.matrix_world)
+        finally:
+            for thing, attr, val in reversed(restore):
+                setattr(thing, attr, val)
+    return tuple(float(v) for v in lo), tuple(float(v) for v in hi)
 
 
 def cycles_settings(scene):

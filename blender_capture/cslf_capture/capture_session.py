@@ -51,12 +51,28 @@ class Capture:
         t0 = time.time()
         sc = self.scene
         st = self.settings
-        bmin, bmax, names = blender_scene.scene_bounds(sc)
-        self.box = geometry.fit_box(bmin, bmax, st.box_mode, st.margin)
-        self.log("cslf capture: %d camera-visible objects, bounds %s .. %s; %s box centre %s "
+        bmin, bmax, per_object = blender_scene.scene_bounds(sc)
+        names = sorted(per_object)
+        if st.box_object is not None:
+            fit_min, fit_max = blender_scene.object_bounds(sc, st.box_object)
+            fitted = "; fitted to object '%s', %s .. %s" % (
+                st.box_object, _v(fit_min), _v(fit_max))
+        else:
+            fit_min, fit_max, fitted = bmin, bmax, ""
+        self.box = geometry.fit_box(fit_min, fit_max, st.box_mode, st.margin)
+        self.box["object"] = st.box_object
+        self.log("cslf capture: %d camera-visible objects, bounds %s .. %s%s; %s box centre %s "
                  "half-extents %s (margin %.4g)"
-                 % (len(names), _v(bmin), _v(bmax), st.box_mode, _v(self.box["center"]),
-                    _v(self.box["half_extents"]), self.box["margin"]))
+                 % (len(names), _v(bmin), _v(bmax), fitted, st.box_mode,
+                    _v(self.box["center"]), _v(self.box["half_extents"]), self.box["margin"]))
+        big = geometry.dominating_object(per_object) if st.box_object is None else None
+        if big is not None:
+            name, olo, ohi = big
+            self.log("cslf capture: warning: '%s' alone makes the box %s m; the other %d "
+                     "objects fit in %s m, and the light field spreads its samples over the "
+                     "whole box. To capture only them, fit the box to an empty or a mesh "
+                     "around them: --box-object NAME (the add-on's Box Object)"
+                     % (name, _size(bmin, bmax), len(names) - 1, _size(olo, ohi)))
         if st.grids is not None:
             self.grids = [tuple(x) for x in st.grids]
         else:
@@ -484,3 +500,7 @@ class Capture:
 
 def _v(x):
     return "(%s)" % ", ".join("%.4g" % c for c in x)
+
+
+def _size(lo, hi):
+    return " x ".join("%.3g" % (hi[k] - lo[k]) for k in range(3))

@@ -340,6 +340,41 @@ def fit_box(bmin, bmax, mode="cube", margin_frac=0.01):
     return {"center": center, "half_extents": half, "margin": margin, "mode": mode}
 
 
+# One object makes the box this many times as large as the others need: warn (capture).
+DOMINANT_FACTOR = 4.0
+
+
+def dominating_object(per_object):
+    """The object that alone makes the bounds more than DOMINANT_FACTOR times as large (largest
+    extent) as all the others together need, as (name, others_min, others_max), or None:
+    a ground plane or a sky dome under a small subject, which a box fitted to everything
+    spends its samples on. per_object: {name: (min, max)}."""
+    if len(per_object) < 2:
+        return None
+
+    def union(items):
+        lo = [min(b[0][k] for b in items) for k in range(3)]
+        hi = [max(b[1][k] for b in items) for k in range(3)]
+        return lo, hi
+
+    def extent(lo, hi):
+        return max(hi[k] - lo[k] for k in range(3))
+
+    lo, hi = union(list(per_object.values()))
+    whole = extent(lo, hi)
+    found = []
+    # only an object that reaches the bounds on some side can be the one
+    for name in sorted(per_object):
+        a, b = per_object[name]
+        if not any(a[k] == lo[k] or b[k] == hi[k] for k in range(3)):
+            continue
+        olo, ohi = union([v for k, v in per_object.items() if k != name])
+        if DOMINANT_FACTOR * extent(olo, ohi) < whole:
+            found.append((name, tuple(olo), tuple(ohi)))
+    # two small objects far apart both qualify: the scene is spread out, no one object is it
+    return found[0] if len(found) == 1 else None
+
+
 def truth_camera(view):
     """Camera of a ground-truth view (docs/conventions.md, Cameras).
 

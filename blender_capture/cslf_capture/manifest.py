@@ -210,7 +210,7 @@ def new_manifest(box, N, W, depth_type, render_info, scene_info, shard, pairs=No
         "version": VERSION,
         "complete": False,
         "box": {"center": list(box["center"]), "half_extents": list(box["half_extents"]),
-                "mode": box["mode"], "margin": box["margin"]},
+                "mode": box["mode"], "margin": box["margin"], "object": box.get("object")},
         "angular_resolution": N,
         "face_samples": fs,
         "spatial_resolution": W,

@@ -31,6 +31,7 @@ class CaptureSettings:
     spatial: int = 64                      # W
     samples: Optional[int] = None          # Cycles samples per pixel
     box_mode: str = "tight"
+    box_object: Optional[str] = None       # fit the box to this object instead of the scene
     face_samples: Optional[str] = None     # geometry.FACE_SAMPLES_MODES
     margin: float = 0.01
     depth_type: str = "float"
@@ -58,6 +59,8 @@ class CaptureSettings:
         limits.check_spatial(self.spatial)
         limits.check_environment_width(self.environment_size)
         _one_of("--box", self.box_mode, BOX_MODES)
+        if self.box_object is not None and not self.box_object.strip():
+            raise CaptureError("--box-object needs an object's name")
         if self.face_samples is not None:
             _one_of("--face-samples", self.face_samples, geometry.FACE_SAMPLES_MODES)
         _one_of("--depth", self.depth_type, DEPTH_TYPES)

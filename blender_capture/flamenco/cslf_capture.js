@@ -18,6 +18,8 @@ const JOB_TYPE = {
     { key: "spatial", type: "int32", default: 64, description: "W: W x W pixels per view" },
     { key: "samples", type: "int32", default: 0, description: "Cycles samples (0: the scene's)" },
     { key: "box", type: "string", default: "tight", choices: ["tight", "cube"] },
+    { key: "box_object", type: "string", default: "",
+      description: "Fit the box to this object (an empty or a mesh) instead of everything camera rays can hit (empty: off)" },
     { key: "face_samples", type: "string", default: "auto", choices: ["auto", "uniform", "proportional"],
       description: "Each face's sample grid (auto: proportional with a tight box, uniform with a cube)" },
     { key: "depth", type: "string", default: "float", choices: ["float", "half"] },
@@ -49,6 +51,7 @@ function compileJob(job) {
     if (s.face_samples && s.face_samples !== "auto") common.push("--face-samples", s.face_samples);
   }
   if (s.samples > 0) common.push("--samples", String(s.samples));
+  if ((s.box_object || "").trim()) common.push("--box-object", s.box_object.trim());
 
   // --budget: the pilot (not sharded) runs once, before the shards, which reuse it and its
   // plan (shardDir/pilot/plan.json)

@@ -6,6 +6,7 @@ check the capture, disable it.
       --python blender_addon_check.py -- OUTDIR
   BLENDER_USER_EXTENSIONS=DIR blender ... -- OUTDIR bl_ext.user_default.cslf_capture
 """
+import importlib
 import json
 import os
 import sys
@@ -132,6 +133,18 @@ def main():
         bpy.types.CSLF_PT_capture.draw(type("P", (), {"layout": lay})(), bpy.context)
         assert "face_samples" in lay.props, lay.props
         assert want in lay.labels, (box, fs, lay.labels)
+    # Box Object: shown, and the capture's settings name the chosen object
+    lay = StubLayout()
+    bpy.types.CSLF_PT_capture.draw(type("P", (), {"layout": lay})(), bpy.context)
+    assert "box_object" in lay.props, lay.props
+    capture_settings = importlib.import_module(name + ".addon").capture_settings
+    assert st.box_object is None and capture_settings(st).box_object is None
+    around = bpy.data.objects.new("subject box", None)
+    bpy.context.scene.collection.objects.link(around)
+    st.box_object = around
+    assert capture_settings(st).box_object == "subject box", capture_settings(st)
+    st.box_object = None
+    bpy.data.objects.remove(around)
     st.box_mode, st.face_samples = "tight", "proportional"  # the marker scene's box is a cube
     st.environment = "auto"
     st.angular = 1

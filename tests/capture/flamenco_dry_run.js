@@ -52,6 +52,7 @@ for (let k = 1; k <= 3; k++) {
   assert.strictEqual(opt("--angular"), "8");
   assert.strictEqual(opt("--spatial"), "64");
   assert.ok(!a.includes("--face-samples"), "auto passes no --face-samples");
+  assert.ok(!a.includes("--box-object"), "no box object: the box fits the scene");
   assert.deepStrictEqual(tasks[k - 1].deps, []);
 }
 const merge = tasks[3];
@@ -70,5 +71,11 @@ for (const t of tasks.slice(1, 3)) {
   assert.strictEqual(a[a.indexOf("--denoise") + 1], "oidn");
   assert.ok(!a.includes("--angular") && !a.includes("--spatial"));
   assert.ok(!a.includes("--samples"), "0 samples: the scene's");
+}
+// a box object: every shard fits the same box (the pilot too)
+tasks = compile(source, Object.assign({ shards: 2, budget: "1MB", box_object: " Subject box " }, base));
+for (const t of tasks.slice(0, 3)) {
+  const a = t.commands[0].params.args;
+  assert.strictEqual(a[a.indexOf("--box-object") + 1], "Subject box");
 }
 console.log("FLAMENCO DRY RUN OK");

@@ -5,6 +5,9 @@ KIND:
   marker_tight  corners (-1,-.5,-.25), (1,.5,.25) + emissive sphere at MARKER_TIGHT
   marker_long   corners (-1,-.25,-.5), (1,.25,.5) + emissive sphere at MARKER_LONG (its tight
                 box's proportional grids at N = 4: +X/-X 1 x 2, +Y/-Y 4 x 2, +Z/-Z 4 x 1)
+  marker_ground marker on a ground plane GROUND_SIZE m wide at z = GROUND_Z (below the
+                marker's box), with the empty BOX_EMPTY around the marker's corners (cube
+                display, size 1): a box fitted to everything is the ground's
   marker_edge   corners (-1,-1,-1), (1,1,1) + emissive square at MARKER_EDGE facing -Z
   marker_dirworld  marker, lit by a world whose colour is its ray direction d: 0.5 d + 0.5
                 (direction_world; not one uniform colour, so capture renders environment.exr)
@@ -41,6 +44,8 @@ RADIUS_TIGHT = 0.04
 RADIUS_LONG = 0.05
 GRADIENT = (0.1, -0.05, 0.05)
 GRADIENT_RADIUS = 0.75
+GROUND_SIZE, GROUND_Z = 100.0, -1.5
+BOX_EMPTY = "Subject box"
 # the side of a square marker parallel to the +Z face, 0.025 below it: seen without
 # perspective distortion by the near-edge views toward +Z
 QUAD_EDGE = 0.2
@@ -201,6 +206,18 @@ def main():
         marker_scene((-1, -0.5, -0.25), (1, 0.5, 0.25), MARKER_TIGHT, RADIUS_TIGHT)
     elif kind == "marker_long":
         marker_scene((-1, -0.25, -0.5), (1, 0.25, 0.5), MARKER_LONG, RADIUS_LONG)
+    elif kind == "marker_ground":
+        marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
+        bpy.ops.mesh.primitive_plane_add(size=GROUND_SIZE, location=(0, 0, GROUND_Z))
+        ground = bpy.context.active_object
+        ground.name = "ground"
+        ground.data.materials.append(material("black"))  # dark: the marker stays the light
+        bpy.ops.object.empty_add(type="CUBE", location=(0, 0, 0))
+        bpy.context.active_object.name = BOX_EMPTY
+        bpy.context.active_object.empty_display_size = 1.0
+        bpy.ops.object.light_add(type="POINT", location=(0, 0, 3))  # a light: no extent
+        bpy.context.active_object.name = "Light"
+        bpy.context.active_object.data.energy = 0.0
     elif kind == "marker_dirworld":
         marker_scene((-1, -1, -1), (1, 1, 1), MARKER, RADIUS)
         direction_world()

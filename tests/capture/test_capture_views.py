@@ -18,8 +18,8 @@ from blender_helpers import (BLENDER, CLI, HERE, build_scene, capture, check_mar
                              quad_points, read_exr, run)
 from cslf_capture import geometry as g
 from cslf_capture import manifest as mf
-from scenes import (MARKER, MARKER_EDGE, MARKER_LONG, MARKER_TIGHT, QUAD_EDGE, RADIUS, RADIUS_LONG,
-                    RADIUS_TIGHT)
+from scenes import (BOX_EMPTY, GROUND_SIZE, MARKER, MARKER_EDGE, MARKER_LONG, MARKER_TIGHT,
+                    QUAD_EDGE, RADIUS, RADIUS_LONG, RADIUS_TIGHT)
 
 
 class Marker(unittest.TestCase):
@@ -134,6 +134,46 @@ class TightBox(unittest.TestCase):
             self.assertEqual(man["face_samples"], [[2, 2]] * 6)
             self.assertEqual(len(man["views"]), 120)
             self.assertGreater(check_marker(self, out, MARKER_TIGHT, RADIUS_TIGHT), 10)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def test_box_object(self):
+        """--box-object: the box fits an empty around the subject, not the ground plane under
+        it; without it the capture warns, naming the ground; a missing object or one with no
+        extent is an error naming it."""
+        tmp = tempfile.mkdtemp(prefix="cslf_cap_")
+        try:
+            blend = os.path.join(tmp, "ground.blend")
+            build_scene("marker_ground", blend)
+            out = os.path.join(tmp, "cap")
+            p = capture(blend, out, "--angular", "1", "--spatial", "16", "--samples", "4",
+                        "--box-object", BOX_EMPTY)
+            man = mf.read(os.path.join(out, "manifest.json"))
+            self.assertEqual(man["box"]["object"], BOX_EMPTY)
+            self.assertEqual(man["box"]["center"], [0.0, 0.0, 0.0])
+            for h in man["box"]["half_extents"]:  # the empty's cube, 1, and the margin
+                self.assertAlmostEqual(h, 1.02, places=5)
+            self.assertIn("ground", man["scene"]["visible_objects"])  # rendered all the same
+            self.assertIn("fitted to object '%s'" % BOX_EMPTY, p.stdout)
+            self.assertNotIn("warning", p.stdout)
+            self.assertGreater(check_marker(self, out, MARKER, RADIUS), 5)
+            # the box fitted to everything: the ground's, with the warning
+            p = capture(blend, os.path.join(tmp, "all"), "--angular", "1", "--spatial", "8",
+                        "--samples", "1", "--max-views", "1")
+            half = mf.read(os.path.join(tmp, "all", "manifest.json"))["box"]["half_extents"]
+            self.assertAlmostEqual(half[0], 0.51 * GROUND_SIZE, places=3)  # margin: 1 %
+            self.assertIn("warning: 'ground' alone makes the box 100 x 100 x 2.5 m; the other "
+                          "3 objects fit in 2 x 2 x 2 m", p.stdout)
+            self.assertIn("--box-object NAME", p.stdout)
+            for name, text in (("nothing", "--box-object 'nothing': scene 'Scene' has no "
+                                           "object of that name (its objects: "),
+                               ("Light", "--box-object 'Light': a light has no extent")):
+                bad = os.path.join(tmp, "bad")
+                p = capture(blend, bad, "--angular", "1", "--spatial", "8", "--box-object",
+                            name, check=False)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn(text, p.stderr)
+                self.assertFalse(os.path.exists(os.path.join(bad, "manifest.json")))
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 

@@ -127,6 +127,34 @@ class FitBox(unittest.TestCase):
             g.fit_box((0, 0, 0), (1, 1, 1), "sphere")
 
 
+class DominatingObject(unittest.TestCase):
+    """A box fitted to everything is spent on one object that needs it 4 times as large as
+    the rest: the capture warns, naming it and what the others need."""
+
+    SUBJECT = {"statue": ((-0.5, -0.5, 0.0), (0.5, 0.5, 2.0)),
+               "plinth": ((-0.6, -0.6, -0.2), (0.6, 0.6, 0.0))}
+
+    def test_ground_plane(self):
+        objects = dict(self.SUBJECT, ground=((-50.0, -50.0, -0.2), (50.0, 50.0, -0.2)))
+        name, lo, hi = g.dominating_object(objects)
+        self.assertEqual(name, "ground")
+        self.assertEqual((lo, hi), ((-0.6, -0.6, -0.2), (0.6, 0.6, 2.0)))
+
+    def test_sky_dome_around_everything(self):
+        objects = dict(self.SUBJECT, sky=((-500.0,) * 3, (500.0,) * 3))
+        self.assertEqual(g.dominating_object(objects)[0], "sky")
+
+    def test_no_warning(self):
+        self.assertIsNone(g.dominating_object(self.SUBJECT))
+        self.assertIsNone(g.dominating_object({"one": ((0, 0, 0), (9, 9, 9))}))
+        # a floor 3.9 times the subject's size is the scene, not a stray object
+        floor = dict(self.SUBJECT, floor=((-3.9, -3.9, -0.2), (3.9, 3.9, -0.2)))
+        self.assertIsNone(g.dominating_object(floor))
+        # two objects far apart: each alone is small, neither one makes the box
+        apart = {"a": ((0, 0, 0), (1, 1, 1)), "b": ((40, 0, 0), (41, 1, 1))}
+        self.assertIsNone(g.dominating_object(apart))
+
+
 class TruthCamera(unittest.TestCase):
     def test_centre_and_fov(self):
         v = {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_deg": 90,

@@ -77,7 +77,8 @@ class Settings(unittest.TestCase):
                 ({"shard": (3, 2)}, "shard 3 of 2 does not exist"),
                 ({"grids": ((1, 1),) * 6}, "do not have N = 8 as their largest count"),
                 ({"budget_bytes": 10 ** 6, "pilot_samples": 0}, "--pilot-samples must be >= 1"),
-                ({"pilot_only": True}, "--pilot-only needs --budget")):
+                ({"pilot_only": True}, "--pilot-only needs --budget"),
+                ({"box_object": " "}, "--box-object needs an object's name")):
             with self.assertRaises(CaptureError, msg=kwargs) as cm:
                 CaptureSettings(**kwargs)
             self.assertIn(text, str(cm.exception))
