@@ -52,6 +52,10 @@ float depthAt(int pair, int i, int j, vec2 st) {
 #endif
 }
 
+bool viewCaptured(int pair, int i, int j) {
+    return !(kSparse && viewSlot(pair, i, j) == kMissingView);
+}
+
 vec4 sampleView(int pair, int i, int j, vec2 st) {
     bool nearest = kKernels == kNNI;
     return kVolumeLayout ? fetchVolume(pair, j, float(i), st, nearest)

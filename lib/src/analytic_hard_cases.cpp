@@ -73,7 +73,9 @@ private:
 
 }  // namespace
 
-std::vector<std::string> hardCaseSceneNames() { return {"slit", "grazing-top", "mirror"}; }
+std::vector<std::string> hardCaseSceneNames() {
+    return {"slit", "grazing-top", "mirror", "edge-on-wall"};
+}
 
 std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name) {
     const glm::dvec3 wide(0.95, 0.95, 0.95);
@@ -102,8 +104,19 @@ std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name) {
         return std::make_unique<Rectangles>(
             std::vector<Rectangle>{{2, -0.5, glm::dvec3(0.0), glm::dvec3(0.9), 0.0, true}}, true);
     }
+    if (name == "edge-on-wall") {
+        // A side wall at x = 0.9 from y = -0.99 (the front face's plane, as a room's wall
+        // reaches its box) to 0.95 and a back wall at y = 0.95 that ends at it: the sliver
+        // 0.9 < x < 1 beside the side wall is seen by no sample point of face -Y at N = 8 (the
+        // last column is at x = 0.875), only by those of face +X, outside the wall.
+        return std::make_unique<Rectangles>(
+            std::vector<Rectangle>{
+                {0, 0.9, glm::dvec3(0.0, -0.02, 0.0), glm::dvec3(0.0, 0.97, 0.95), 0.0, true},
+                {1, 0.95, glm::dvec3(-0.025, 0.0, 0.0), glm::dvec3(0.925, 0.0, 0.95), 0.0, false}},
+            false);
+    }
     throw Error("unknown hard-case scene '" + std::string(name) +
-                "' (known: slit, grazing-top, mirror)");
+                "' (known: slit, grazing-top, mirror, edge-on-wall)");
 }
 
 Camera hardCaseCamera(std::string_view name, int size) {
@@ -121,6 +134,10 @@ Camera hardCaseCamera(std::string_view name, int size) {
         c.eye = {0.4, -2.8, 1.2};
         c.target = {0.0, 0.0, -0.5};
         c.fovDeg = 40.0;
+    } else if (name == "edge-on-wall") {
+        c.eye = {0.9, -2.2, 0.0};  // in the side wall's plane: it is a line down the middle
+        c.target = {0.9, 0.95, 0.0};
+        c.fovDeg = 20.0;
     } else {
         throw Error("unknown hard-case scene '" + std::string(name) + "'");
     }

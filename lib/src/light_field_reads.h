@@ -24,6 +24,10 @@ protected:
     vec4 sampleView(int pair, int i, int j, vec2 st) const {
         return lf_.sampleView(pair, i, j, st, spatial_);
     }
+    bool viewCaptured(int pair, int i, int j) const {
+        const FacePair p = facePairOf(pair);
+        return lf_.viewState({p.m, i, j, p.n}) != ViewState::Missing;
+    }
 
     const LightField& lf_;
     const Kernel1D spatial_;

@@ -1,7 +1,8 @@
 // EBLI, the edge-aware BLI: lib/include/cslf/edge_aware.h writes up the method and its
 // reasons. Common subset of C++ and GLSL (shaders/shared/README.md), after
 // depth_correction.glsl, whose host functions, reprojection and sample points it uses; its
-// host also provides uHalfExtents, the box's half-extents.
+// host also provides uHalfExtents, the box's half-extents, and
+//   bool viewCaptured(int pair, int i, int j)          false for a view not captured
 
 const int kEdgeRefinements = 2;  // refinements of each candidate from its tap
 // Consistent within tol + kRelativeTolerance e_k, free past e_k + kFreeMargin tol +
@@ -117,6 +118,23 @@ vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     vec4 p3 = sampleView(r.pairN, r.ti[3], r.tj[3], r.st);
     vec4 bli = r.tw.x * p0 + r.tw.y * p1 + r.tw.z * p2 + r.tw.w * p3;
     return weightedSpread(p0, p1, p2, p3, r.tw, 1.0) < kSpreadRatio * spread ? bli : aligned;
+}
+
+// Whether the views from the exit face, looking back along the ray (from the sample points
+// around where it leaves, toward where it enters), all meet nothing; false where one of them
+// was not captured (it cannot say).
+bool reverseSeesNothing(RayCoords c) {
+    ivec2 samples = faceSamples(c.n);
+    Taps1D tu = taps1D(kLinear, c.st.x * real(samples.x) - 0.5, samples.x);
+    Taps1D tv = taps1D(kLinear, c.st.y * real(samples.y) - 0.5, samples.y);
+    int pair = facePairIndex(c.n, c.m);
+    bool nothing = true;
+    for (int k = 0; k < 4; ++k) {
+        int i = tu.index[k & 1], j = tv.index[k >> 1];
+        if (tu.weight[k & 1] * tv.weight[k >> 1] == 0.0) continue;
+        nothing = nothing && viewCaptured(pair, i, j) && sampleView(pair, i, j, c.uv).a < kCovered;
+    }
+    return nothing;
 }
 
 bool allConsistent(EdgeRay r, Verdicts v) {
@@ -249,6 +267,11 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
                                         q.ok ? q.st : r.st);
     }
     if (behind > 0.0) return through / behind;
+    // Every tap sees a surface nearer than every candidate: none sees the ray's points. Where
+    // the views looking back along the ray meet nothing either, the ray crosses a sliver that
+    // no sample point of face m sees into (beside a wall seen edge-on, along the box's edge)
+    // and meets nothing; else a surface hidden from every tap is there, and BLI guesses it.
+    if (reverseSeesNothing(c)) return vec4(0.0);
     vec4 bli = vec4(0.0);
     for (int k = 0; k < 4; ++k) bli += r.tw[k] * sampleView(r.pairN, r.ti[k], r.tj[k], c.st);
     return bli;

@@ -1,8 +1,8 @@
 // EBLI's hard cases (lib/include/cslf/analytic_hard_cases.h), pixel by pixel against the
 // exact render, on a light field packed as the player reads it (rgba16f, BC4 depth at W/2):
 // a wall that one column of sample points sees through a slit, a block's top seen at a
-// grazing angle above its front, and a mirror. The shader is held to the same answers by
-// tests/player/gpu_vs_cpu_test.cpp (HardCases).
+// grazing angle above its front, a mirror, and the sliver beside a wall seen edge-on. The shader is
+// held to the same answers by tests/player/gpu_vs_cpu_test.cpp (HardCases).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 
 #include "cslf/analytic_hard_cases.h"
 #include "cslf/light_field_file.h"
+#include "cslf/ray_coords.h"
 #include "cslf/reference_renderer.h"
 
 namespace cslf {
@@ -134,6 +135,39 @@ TEST(EdgeAwareHardCases, AMirrorShowsTheViewsThatAgree) {
     EXPECT_GE(e.within, 0.8 * e.pixels);
     EXPECT_GT(e.db(), s[1].db());
     EXPECT_GT(e.db(), s[0].db() - 1.5);
+}
+
+TEST(EdgeAwareHardCases, NothingBesideAWallSeenEdgeOn) {
+    const Case c("edge-on-wall", {8, 32}, 96);
+    // Rays that meet nothing and cross the box from face -Y to face +X (the box is at the
+    // origin): the sliver beside the side wall, where every tap of face -Y sees the wall
+    // nearer than any point of the ray.
+    const auto sliver = [&](const glm::dvec3& dir) {
+        const ClassifiedRay r = classifyRay(c.camera.eye, dir, c.scene->box().halfExtents);
+        return r.kind == RayClass::Hit && r.coords.m == 3 && r.coords.n == 0 &&
+               !c.scene->trace(c.camera.eye, dir);
+    };
+    // Pixels on the back wall, left of the side wall's line, away from the corner.
+    const auto backWall = [&](const glm::dvec3& dir) {
+        return c.hits(dir, [](const glm::dvec3& q) { return q.y > 0.9 && q.x < 0.8; });
+    };
+    for (Interp mode : {Interp::BLI, Interp::DBLI, Interp::EBLI}) {
+        const Image image = c.render(mode);
+        const Selection beside = measure(image, c.truth, c.camera, 0.05, sliver);
+        const Selection wall = measure(image, c.truth, c.camera, 0.05, backWall);
+        std::printf(
+            "edge-on %-4s %d px beside the wall, %d within 0.05 of nothing; back wall "
+            "%d px, %d within 0.05\n",
+            std::string(interpName(mode)).c_str(), beside.pixels, beside.within, wall.pixels,
+            wall.within);
+        if (mode != Interp::EBLI) continue;
+        // Measured: 1340 of 1344 beside the wall, every back-wall pixel; before EBLI asked the
+        // views from face +X (reverseSeesNothing) it drew the wall's BLI over 848 of them
+        // (DBLI 168 of them, BLI 1248).
+        EXPECT_GT(beside.pixels, 100);
+        EXPECT_GE(beside.within, 0.95 * beside.pixels);
+        EXPECT_GE(wall.within, 0.9 * wall.pixels);
+    }
 }
 
 }  // namespace

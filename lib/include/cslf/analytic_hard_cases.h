@@ -5,6 +5,8 @@
 // - "grazing-top": a block whose bright top is seen at a grazing angle above its dark front.
 // - "mirror": a planar mirror of a smooth world at infinity (view-dependent, and what it
 //   shows is not at the mirror's depth).
+// - "edge-on-wall": a side wall seen edge-on near the box's face, the room's outline: beside
+//   it a sliver that no sample point of the entry face sees into, where the ray meets nothing.
 #pragma once
 
 #include <memory>

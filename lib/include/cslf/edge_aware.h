@@ -32,8 +32,14 @@
 //    from paper rays that meet something else: tests/core/edge_aware_test.cpp measures the
 //    holes it closes). Still none: where some tap saw nothing (step 1, or through a
 //    candidate), nothing; where taps see a surface past DBLI's point, what they see through
-//    it (a gap, such as a slit, that their own candidates are not seen through); else plain
-//    BLI at (s, t).
+//    it (a gap, such as a slit, that their own candidates are not seen through). Else every
+//    tap sees a surface nearer than every candidate: no sample point of face m sees into
+//    the ray. Then the views looking back along it decide: the bilinear taps of face n
+//    around B toward face m, read at A (colour alpha); where every one of them covers less
+//    than kCovered (and was captured), the ray crosses a sliver that only face n's sample
+//    points see into, such as the outside of a wall seen edge-on when the box's face is
+//    within a sample spacing of it, and meets nothing; else a surface hidden from every tap
+//    is there, and the pixel is plain BLI at (s, t).
 // 5. View dependence, where every tap agrees: if the aligned colours spread (weighted
 //    variance of rgb) more than kSpreadFloor and every paper ray sees a surface within the
 //    free margin of X (not a grazing face, where they see its front and what is behind), the
