@@ -351,8 +351,8 @@ TEST_F(GpuVsCpu, Bc4DepthAgreesWithItsCpuDecode) {
 
 // EBLI's hard cases (tests/core/edge_aware_hard_cases_test.cpp: a wall through a slit one
 // column of samples sees it through, a grazing top, a mirror, the sliver beside a wall seen
-// edge-on), packed as cslf-pack packs a
-// capture (BC4 depth at W/2): the shader makes the same choices as the CPU reference there.
+// edge-on), packed as cslf-pack packs a capture (BC4 depth at W/2): the shader makes the same
+// choices as the CPU reference there.
 TEST_F(GpuVsCpu, EdgeAwareHardCases) {
     const Interp modes[] = {Interp::DBLI, Interp::EBLI};
     for (const std::string& name : hardCaseSceneNames()) {
