@@ -23,11 +23,11 @@ def _camera_visible(obj):
     return True
 
 
-def _render_evaluation(scene):
+def _render_evaluation(scene, restore):
     """Switches on what renders but the viewport hides (objects hidden only in the viewport,
-    modifiers enabled only for render, subdivision at its render levels) and returns the
-    evaluated depsgraph and the list of changes to restore."""
-    restore = []
+    modifiers enabled only for render, subdivision at its render levels), each change added
+    to restore as it is made (the caller undoes them, also after an error), and returns the
+    evaluated depsgraph."""
     for o in scene.objects:
         if not o.hide_render and o.hide_viewport:
             restore.append((o, "hide_viewport", True))
@@ -41,7 +41,7 @@ def _render_evaluation(scene):
                 md.levels = md.render_levels
     depsgraph = bpy.context.evaluated_depsgraph_get()
     depsgraph.update()
-    return depsgraph, restore
+    return depsgraph
 
 
 def _local_points(obj):
@@ -93,7 +93,7 @@ def scene_bounds(scene, view_layer=None, log=print):
     restore = []
     per_object = {}
     try:
-        depsgraph, restore = _render_evaluation(scene)
+        depsgraph = _render_evaluation(scene, restore)
         for inst in depsgraph.object_instances:
             obj = inst.object
             if obj.type not in GEOMETRY_TYPES or not _camera_visible(obj):
@@ -141,7 +141,7 @@ def object_bounds(scene, name):
     else:
         restore = []
         try:
-            depsgraph, restore = _render_evaluation(scene)
+            depsgraph = _render_evaluation(scene, restore)
             ev = obj.evaluated_get(depsgraph)
             pts = _local_points(ev) if obj.type in GEOMETRY_TYPES else None
             if pts is None:
