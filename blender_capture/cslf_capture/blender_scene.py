@@ -79,7 +79,7 @@ def _world_bounds(pts, matrix_world):
     return w.min(axis=0), w.max(axis=0)
 
 
-def scene_bounds(scene, view_layer=None, log=print):
+def scene_bounds(scene):
     """World-space bounds of everything camera rays can hit.
 
     Uses the evaluated depsgraph (modifiers applied, instances expanded), objects that are

@@ -120,19 +120,35 @@ vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     return weightedSpread(p0, p1, p2, p3, r.tw, 1.0) < kSpreadRatio * spread ? bli : aligned;
 }
 
+// The four bilinear taps of face f's sample grid at uv: k = 0..3 are (i0, j0), (i1, j0),
+// (i0, j1), (i1, j1), with their weights.
+struct FaceTaps {
+    ivec4 i, j;
+    vec4 w;
+};
+FaceTaps bilinearTaps(int f, vec2 uv) {
+    ivec2 samples = faceSamples(f);
+    Taps1D tu = taps1D(kLinear, uv.x * real(samples.x) - 0.5, samples.x);
+    Taps1D tv = taps1D(kLinear, uv.y * real(samples.y) - 0.5, samples.y);
+    FaceTaps t;
+    t.i = ivec4(tu.index[0], tu.index[1], tu.index[0], tu.index[1]);
+    t.j = ivec4(tv.index[0], tv.index[0], tv.index[1], tv.index[1]);
+    t.w = vec4(tu.weight[0] * tv.weight[0], tu.weight[1] * tv.weight[0],
+               tu.weight[0] * tv.weight[1], tu.weight[1] * tv.weight[1]);
+    return t;
+}
+
 // Whether the views from the exit face, looking back along the ray (from the sample points
 // around where it leaves, toward where it enters), all meet nothing; false where one of them
 // was not captured (it cannot say).
 bool reverseSeesNothing(RayCoords c) {
-    ivec2 samples = faceSamples(c.n);
-    Taps1D tu = taps1D(kLinear, c.st.x * real(samples.x) - 0.5, samples.x);
-    Taps1D tv = taps1D(kLinear, c.st.y * real(samples.y) - 0.5, samples.y);
+    FaceTaps t = bilinearTaps(c.n, c.st);
     int pair = facePairIndex(c.n, c.m);
     bool nothing = true;
     for (int k = 0; k < 4; ++k) {
-        int i = tu.index[k & 1], j = tv.index[k >> 1];
-        if (tu.weight[k & 1] * tv.weight[k >> 1] == 0.0) continue;
-        nothing = nothing && viewCaptured(pair, i, j) && sampleView(pair, i, j, c.uv).a < kCovered;
+        if (t.w[k] == 0.0) continue;
+        nothing = nothing && viewCaptured(pair, t.i[k], t.j[k]) &&
+                  sampleView(pair, t.i[k], t.j[k], c.uv).a < kCovered;
     }
     return nothing;
 }
@@ -152,13 +168,10 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     r.len = length(r.b - r.a);
     r.dir = (r.b - r.a) / r.len;
     r.pairN = facePairIndex(c.m, c.n);
-    ivec2 samples = faceSamples(c.m);
-    Taps1D tu = taps1D(kLinear, c.uv.x * real(samples.x) - 0.5, samples.x);
-    Taps1D tv = taps1D(kLinear, c.uv.y * real(samples.y) - 0.5, samples.y);
-    r.ti = ivec4(tu.index[0], tu.index[1], tu.index[0], tu.index[1]);
-    r.tj = ivec4(tv.index[0], tv.index[0], tv.index[1], tv.index[1]);
-    r.tw = vec4(tu.weight[0] * tv.weight[0], tu.weight[1] * tv.weight[0],
-                tu.weight[0] * tv.weight[1], tu.weight[1] * tv.weight[1]);
+    FaceTaps taps = bilinearTaps(c.m, c.uv);
+    r.ti = taps.i;
+    r.tj = taps.j;
+    r.tw = taps.w;
     for (int k = 0; k < 4; ++k) r.tp[k] = samplePoint(c.m, r.ti[k], r.tj[k], halfExtents);
 
     // 1. The paper rays' surfaces on the ray; none: nothing is there for any tap.
