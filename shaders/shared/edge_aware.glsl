@@ -25,6 +25,7 @@ struct EdgeRay {
     ivec4 ti, tj;
     vec4 tw;
     vec3 tp[4];
+    vec4 paper[4];  // each tap's colour at (s, t): the paper's BLI taps (steps 4 and 5)
 };
 
 // Step 2's verdicts of the four taps on one candidate.
@@ -32,7 +33,7 @@ struct Verdicts {
     real consistent, free_;  // C and F
     bool empty;              // a tap sees nothing through X, or its depth holds X, its colour not
     vec4 w;                  // w_k of the consistent taps, 0 elsewhere
-    vec4 col[4];             // their colours where their rays through X leave
+    vec4 col[4];             // every tap's colour where its ray through X leaves
     bvec4 occluded;          // the taps that see a surface nearer than X
     bvec4 past;              // the taps that see a surface past X
     vec4 depth;              // d_k: the depth each tap reads through X
@@ -77,19 +78,19 @@ Verdicts judge(EdgeRay r, real z, bool relative) {
         vec2 st = q.ok ? q.st : r.st;
         real d = depthAt(pair, r.ti[k], r.tj[k], st);
         v.depth[k] = d;
+        // read for every tap: step 4 shows the free ones' colours where nothing else holds
+        v.col[k] = sampleView(pair, r.ti[k], r.tj[k], st);
         real e = length(x - r.tp[k]);
         real tol = uDepthTolerance + (relative ? kRelativeTolerance * e : 0.0);
         real past = kFreeMargin * uDepthTolerance + (relative ? kFreeRelative * e : 0.0);
         if (abs(d - e) <= tol) {
-            vec4 colour = sampleView(pair, r.ti[k], r.tj[k], st);
-            if (colour.a < kCovered) {
+            if (v.col[k].a < kCovered) {
                 v.free_ += r.tw[k];
                 v.empty = v.empty || r.tw[k] > 0.0;
                 continue;
             }
             v.consistent += r.tw[k];
             v.w[k] = r.tw[k];
-            v.col[k] = colour;
         } else if (!(d <= e + past)) {
             v.free_ += r.tw[k];
             v.empty = v.empty || (r.tw[k] > 0.0 && !isFiniteDepth(d));
@@ -112,12 +113,12 @@ vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     vec4 aligned = blend(v);
     real spread = weightedSpread(v.col[0], v.col[1], v.col[2], v.col[3], v.w, v.consistent);
     if (!onSurface || !(spread > kSpreadFloor)) return aligned;
-    vec4 p0 = sampleView(r.pairN, r.ti[0], r.tj[0], r.st);
-    vec4 p1 = sampleView(r.pairN, r.ti[1], r.tj[1], r.st);
-    vec4 p2 = sampleView(r.pairN, r.ti[2], r.tj[2], r.st);
-    vec4 p3 = sampleView(r.pairN, r.ti[3], r.tj[3], r.st);
-    vec4 bli = r.tw.x * p0 + r.tw.y * p1 + r.tw.z * p2 + r.tw.w * p3;
-    return weightedSpread(p0, p1, p2, p3, r.tw, 1.0) < kSpreadRatio * spread ? bli : aligned;
+    vec4 bli =
+        r.tw.x * r.paper[0] + r.tw.y * r.paper[1] + r.tw.z * r.paper[2] + r.tw.w * r.paper[3];
+    return weightedSpread(r.paper[0], r.paper[1], r.paper[2], r.paper[3], r.tw, 1.0) <
+                   kSpreadRatio * spread
+               ? bli
+               : aligned;
 }
 
 // The four bilinear taps of face f's sample grid at uv: k = 0..3 are (i0, j0), (i1, j0),
@@ -183,6 +184,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     for (int k = 0; k < 4; ++k) {
         has[k] = false;
         z[k] = 0.0;
+        r.paper[k] = sampleView(r.pairN, r.ti[k], r.tj[k], c.st);
         real d = depthAt(r.pairN, r.ti[k], r.tj[k], c.st);
         if (!isFiniteDepth(d)) continue;
         has[k] = true;
@@ -214,13 +216,43 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // hides X from proposes one.
     bool holds = first.consistent > first.free_;
     if (holds && !any(first.occluded)) return blend(first);  // no tap proposes: X stands
+    // The candidates to refine, listed first and refined in one loop over the list: on
+    // llvmpipe a loop runs as often as its busiest pixel needs, where a branch per tap runs
+    // for every pixel.
+    int refineTap[5];
+    real refineZ[5];
+    for (int q = 0; q < 5; ++q) {
+        refineTap[q] = 0;
+        refineZ[q] = 0.0;
+    }
     int candidates = 1;
     for (int k = 0; k < 4; ++k) {
         has[k] = has[k] && (!holds || first.occluded[k]);
         if (!has[k]) continue;
-        z[k] = refineFrom(r, k, z[k]);
+        refineTap[candidates - 1] = k;
+        refineZ[candidates - 1] = z[k];
         ++candidates;
     }
+    // The last candidate, tried when none of those holds: the surface that the heaviest tap
+    // seeing past DBLI's point sees there, refined from that tap. At an outline against
+    // nothing, where the other candidates came from paper rays that meet something else, the
+    // ray may meet the object only there. It is judged in the same loop: on llvmpipe, which
+    // runs every branch for every pixel, a second judge() would cost every pixel.
+    vec3 x = r.a + z[4] * r.dir;
+    int kp = -1;
+    for (int k = 0; k < 4; ++k) kp = first.past[k] && (kp < 0 || r.tw[k] > r.tw[kp]) ? k : kp;
+    int refines = candidates - 1;
+    if (kp >= 0) {
+        refineTap[refines] = kp;
+        refineZ[refines] = onRay(r, r.tp[kp] + first.depth[kp] * normalize(x - r.tp[kp]));
+        ++refines;
+    }
+    for (int q = 0; q < refines; ++q) refineZ[q] = refineFrom(r, refineTap[q], refineZ[q]);
+    for (int q = 0; q < 4; ++q) {
+        if (q < candidates - 1) z[refineTap[q]] = refineZ[q];
+    }
+    int tried = kp >= 0 ? candidates + 1 : candidates;
+    real zPast = kp >= 0 ? refineZ[candidates - 1] : 0.0;
     // Nearest first (ties: lower index first), as a stable sort: rank = candidates before k.
     int order[5];
     for (int k = 0; k < 5; ++k) order[k] = 4;
@@ -231,21 +263,6 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
             rank += has[q] && (z[q] < z[k] || (z[q] == z[k] && q < k)) ? 1 : 0;
         }
         order[rank] = k;
-    }
-    // The last candidate, tried when none of those holds: the surface that the heaviest tap
-    // seeing past DBLI's point sees there, refined from that tap. At an outline against
-    // nothing, where the other candidates came from paper rays that meet something else, the
-    // ray may meet the object only there. It is judged in the same loop: on llvmpipe, which
-    // runs every branch for every pixel, a second judge() would cost every pixel.
-    vec3 x = r.a + z[4] * r.dir;
-    int kp = -1;
-    for (int k = 0; k < 4; ++k) kp = first.past[k] && (kp < 0 || r.tw[k] > r.tw[kp]) ? k : kp;
-    int tried = candidates;
-    real zPast = 0.0;
-    if (kp >= 0) {
-        vec3 seen = r.tp[kp] + first.depth[kp] * normalize(x - r.tp[kp]);
-        zPast = refineFrom(r, kp, onRay(r, seen));
-        tried = candidates + 1;
     }
     bool nothing = mixed || first.empty;
     real judged = -1.0;  // the last candidate that failed: one within tol after it fails too
@@ -274,10 +291,8 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     vec4 through = vec4(0.0);
     for (int k = 0; k < 4; ++k) {
         if (!first.past[k]) continue;
-        Reprojection q = reproject(r.m, r.tp[k], x, uHalfExtents);
         behind += r.tw[k];
-        through += r.tw[k] * sampleView(facePairIndex(r.m, q.ok ? q.n : r.n), r.ti[k], r.tj[k],
-                                        q.ok ? q.st : r.st);
+        through += r.tw[k] * first.col[k];
     }
     if (behind > 0.0) return through / behind;
     // Every tap sees a surface nearer than every candidate: none sees the ray's points. Where
@@ -286,6 +301,6 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // and meets nothing; else a surface hidden from every tap is there, and BLI guesses it.
     if (reverseSeesNothing(c)) return vec4(0.0);
     vec4 bli = vec4(0.0);
-    for (int k = 0; k < 4; ++k) bli += r.tw[k] * sampleView(r.pairN, r.ti[k], r.tj[k], c.st);
+    for (int k = 0; k < 4; ++k) bli += r.tw[k] * r.paper[k];
     return bli;
 }
