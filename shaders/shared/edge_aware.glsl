@@ -107,17 +107,22 @@ vec4 blend(Verdicts v) {
     return sum / v.consistent;
 }
 
+// The paper's BLI: the taps' colours at (s, t), read in step 1.
+vec4 paperBli(EdgeRay r) {
+    vec4 bli = vec4(0.0);
+    for (int k = 0; k < 4; ++k) bli += r.tw[k] * r.paper[k];
+    return bli;
+}
+
 // Step 5, where every tap is consistent: plain BLI when the unaligned colours agree better,
 // and only where the paper rays see this surface too (onSurface).
 vec4 viewDependent(EdgeRay r, Verdicts v, bool onSurface) {
     vec4 aligned = blend(v);
     real spread = weightedSpread(v.col[0], v.col[1], v.col[2], v.col[3], v.w, v.consistent);
     if (!onSurface || !(spread > kSpreadFloor)) return aligned;
-    vec4 bli =
-        r.tw.x * r.paper[0] + r.tw.y * r.paper[1] + r.tw.z * r.paper[2] + r.tw.w * r.paper[3];
     return weightedSpread(r.paper[0], r.paper[1], r.paper[2], r.paper[3], r.tw, 1.0) <
                    kSpreadRatio * spread
-               ? bli
+               ? paperBli(r)
                : aligned;
 }
 
@@ -248,7 +253,7 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
         ++refines;
     }
     for (int q = 0; q < refines; ++q) refineZ[q] = refineFrom(r, refineTap[q], refineZ[q]);
-    for (int q = 0; q < 4; ++q) {
+    for (int q = 0; q < 4; ++q) {  // four fixed turns: over candidates - 1, llvmpipe was slower
         if (q < candidates - 1) z[refineTap[q]] = refineZ[q];
     }
     int tried = kp >= 0 ? candidates + 1 : candidates;
@@ -300,7 +305,5 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // no sample point of face m sees into (beside a wall seen edge-on, along the box's edge)
     // and meets nothing; else a surface hidden from every tap is there, and BLI guesses it.
     if (reverseSeesNothing(c)) return vec4(0.0);
-    vec4 bli = vec4(0.0);
-    for (int k = 0; k < 4; ++k) bli += r.tw[k] * r.paper[k];
-    return bli;
+    return paperBli(r);
 }
