@@ -74,7 +74,7 @@ private:
 }  // namespace
 
 std::vector<std::string> hardCaseSceneNames() {
-    return {"slit", "grazing-top", "mirror", "edge-on-wall"};
+    return {"slit", "grazing-top", "mirror", "edge-on-wall", "wall-near-face"};
 }
 
 std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name) {
@@ -115,8 +115,19 @@ std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name) {
                 {1, 0.95, glm::dvec3(-0.025, 0.0, 0.0), glm::dvec3(0.925, 0.0, 0.95), 0.0, false}},
             false);
     }
+    if (name == "wall-near-face") {
+        // A room as a capture's box holds it: a side wall at x = 0.98 and a back wall at
+        // y = 0.98, each ending 0.02 inside the box's faces, as the box's margin leaves them.
+        // Past the side wall's front edge a ray crosses the box in the 0.02 between the wall
+        // and face +X: within the depth tolerance of the wall that face -Y's taps see.
+        const glm::dvec3 room(0.98, 0.98, 0.98);
+        return std::make_unique<Rectangles>(
+            std::vector<Rectangle>{{0, 0.98, glm::dvec3(0.0), room, 0.0, true},
+                                   {1, 0.98, glm::dvec3(0.0), room, 0.0, false}},
+            false);
+    }
     throw Error("unknown hard-case scene '" + std::string(name) +
-                "' (known: slit, grazing-top, mirror, edge-on-wall)");
+                "' (known: slit, grazing-top, mirror, edge-on-wall, wall-near-face)");
 }
 
 Camera hardCaseCamera(std::string_view name, int size) {
@@ -138,10 +149,26 @@ Camera hardCaseCamera(std::string_view name, int size) {
         c.eye = {0.9, -2.2, 0.0};  // in the side wall's plane: it is a line down the middle
         c.target = {0.9, 0.95, 0.0};
         c.fovDeg = 20.0;
+    } else if (name == "wall-near-face") {
+        // from the front, near the side wall's plane: past its front edge the rays run
+        // almost along face +X, whose one sample point looks back along them
+        c.eye = {0.5, -4.5, 0.3};
+        c.target = {0.6, 0.0, 0.0};
+        c.fovDeg = 40.0;
     } else {
         throw Error("unknown hard-case scene '" + std::string(name) + "'");
     }
     return c;
+}
+
+Resolution hardCaseResolution(std::string_view name) {
+    if (name != "wall-near-face") return {8, 32};
+    // A plan's grids for a room open at the front (the Cornell box's at 1.5 times the cube's
+    // bytes): face -Y's sample points, and one at the middle of every other face.
+    std::array<glm::ivec2, kFaceCount> grids;
+    grids.fill(glm::ivec2(1));
+    grids[3] = glm::ivec2(10, 14);
+    return withFaceSamples(grids, 64);
 }
 
 }  // namespace cslf

@@ -146,17 +146,39 @@ FaceTaps bilinearTaps(int f, vec2 uv) {
 
 // Whether the views from the exit face, looking back along the ray (from the sample points
 // around where it leaves, toward where it enters), all meet nothing; false where one of them
-// was not captured (it cannot say).
-bool reverseSeesNothing(RayCoords c) {
+// was not captured (it cannot say), and, without reading them, where one of them passes the
+// ray's point z farther than `within`.
+bool reverseSeesNothing(RayCoords c, EdgeRay r, real z, real within) {
     FaceTaps t = bilinearTaps(c.n, c.st);
-    int pair = facePairIndex(c.n, c.m);
-    bool nothing = true;
+    bool near = true;
     for (int k = 0; k < 4; ++k) {
+        vec3 p = samplePoint(c.n, t.i[k], t.j[k], uHalfExtents);
+        near = near && (t.w[k] == 0.0 || z * length(cross(r.dir, normalize(p - r.a))) < within);
+    }
+    // a loop, not a branch: llvmpipe skips it where no pixel of a block needs the reads
+    int reads = near ? 4 : 0;
+    int pair = facePairIndex(c.n, c.m);
+    bool nothing = near;
+    for (int k = 0; k < reads; ++k) {
         if (t.w[k] == 0.0) continue;
         nothing = nothing && viewCaptured(pair, t.i[k], t.j[k]) &&
                   sampleView(pair, t.i[k], t.j[k], c.uv).a < kCovered;
     }
     return nothing;
+}
+
+// How far from the ray the nearest surface point lies that a consistent tap of v sees
+// through the ray's point z (the tolerance where no tap is consistent).
+real nearestSeen(EdgeRay r, Verdicts v, real z) {
+    vec3 x = r.a + z * r.dir;
+    real nearest = v.consistent > 0.0 ? kBig : uDepthTolerance;
+    for (int k = 0; k < 4; ++k) {
+        if (!(v.w[k] > 0.0)) continue;
+        vec3 toX = x - r.tp[k];
+        real e = length(toX);
+        nearest = min(nearest, abs(e - v.depth[k]) * length(cross(toX / e, r.dir)));
+    }
+    return nearest;
 }
 
 bool allConsistent(EdgeRay r, Verdicts v) {
@@ -205,6 +227,11 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
 
     // 3. The common case: DBLI's point, and every tap agrees on it.
     Verdicts first = judge(r, z[4], !mixed);
+    // Past an outline the taps may see a surface within the tolerance of a ray that passes
+    // it. Where the views looking back along the ray pass its point nearer than anything those
+    // taps see there, and meet nothing, the ray meets nothing (past a wall's edge near the
+    // box's face, where a short ray runs almost along the views of the face it leaves by).
+    if (reverseSeesNothing(c, r, z[4], nearestSeen(r, first, z[4]))) return vec4(0.0);
     if (allConsistent(r, first)) {
         bool onSurface = !mixed;
         vec3 x = r.a + z[4] * r.dir;
@@ -304,6 +331,6 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // the views looking back along the ray meet nothing either, the ray crosses a sliver that
     // no sample point of face m sees into (beside a wall seen edge-on, along the box's edge)
     // and meets nothing; else a surface hidden from every tap is there, and BLI guesses it.
-    if (reverseSeesNothing(c)) return vec4(0.0);
+    if (reverseSeesNothing(c, r, r.len, kBig)) return vec4(0.0);
     return paperBli(r);
 }

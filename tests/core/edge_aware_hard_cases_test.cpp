@@ -1,7 +1,8 @@
 // EBLI's hard cases (lib/include/cslf/analytic_hard_cases.h), pixel by pixel against the
 // exact render, on a light field packed as the player reads it (rgba16f, BC4 depth at W/2):
 // a wall that one column of sample points sees through a slit, a block's top seen at a
-// grazing angle above its front, a mirror, and the sliver beside a wall seen edge-on. The shader is
+// grazing angle above its front, a mirror, the sliver beside a wall seen edge-on, and the rays
+// past the edge of a wall that ends just inside the box's face. The shader is
 // held to the same answers by tests/player/gpu_vs_cpu_test.cpp (HardCases).
 #include <array>
 #include <cmath>
@@ -54,9 +55,10 @@ struct Case {
     Camera camera;
     LightField lf;
     Image truth;
-    Case(const std::string& name, Resolution res, int size)
+    Case(const std::string& name, int size)
         : scene(makeHardCaseScene(name)), camera(hardCaseCamera(name, size)),
-          lf(decodeLightField(packAnalytic(*scene, res, Codec::Rgba16f, 2, DepthCodec::Bc4))),
+          lf(decodeLightField(
+              packAnalytic(*scene, hardCaseResolution(name), Codec::Rgba16f, 2, DepthCodec::Bc4))),
           truth(renderAnalytic(*scene, camera, kBackground)) {}
     Image render(Interp mode) const { return renderReference(lf, camera, mode, kBackground).image; }
     // Whether the ray from the eye along dir first meets a surface on which `on` holds.
@@ -67,7 +69,7 @@ struct Case {
 };
 
 TEST(EdgeAwareHardCases, AWallThatOneColumnOfSamplesSeesThroughASlit) {
-    const Case c("slit", {8, 32}, 96);
+    const Case c("slit", 96);
     // Rays that cross the screen's plane in the slit's middle half and meet the wall.
     const auto throughSlit = [&](const glm::dvec3& dir) {
         const double t = (-0.2 - c.camera.eye.y) / dir.y;
@@ -87,7 +89,7 @@ TEST(EdgeAwareHardCases, AWallThatOneColumnOfSamplesSeesThroughASlit) {
 }
 
 TEST(EdgeAwareHardCases, AGrazingTopAboveItsFront) {
-    const Case c("grazing-top", {8, 32}, 128);
+    const Case c("grazing-top", 128);
     const auto onTop = [](const glm::dvec3& q) { return std::abs(q.z + 0.3) < 1e-6; };
     // Top pixels whose neighbours' rays meet the top too (not its outline).
     const auto top = [&](const glm::dvec3& dir) {
@@ -115,7 +117,7 @@ TEST(EdgeAwareHardCases, AGrazingTopAboveItsFront) {
 }
 
 TEST(EdgeAwareHardCases, AMirrorShowsTheViewsThatAgree) {
-    const Case c("mirror", {8, 32}, 96);
+    const Case c("mirror", 96);
     const auto onMirror = [&](const glm::dvec3& dir) {
         return c.hits(dir, [](const glm::dvec3&) { return true; });
     };
@@ -138,7 +140,7 @@ TEST(EdgeAwareHardCases, AMirrorShowsTheViewsThatAgree) {
 }
 
 TEST(EdgeAwareHardCases, NothingBesideAWallSeenEdgeOn) {
-    const Case c("edge-on-wall", {8, 32}, 96);
+    const Case c("edge-on-wall", 96);
     // Rays that meet nothing and cross the box from face -Y to face +X (the box is at the
     // origin): the sliver beside the side wall, where every tap of face -Y sees the wall
     // nearer than any point of the ray.
@@ -166,6 +168,39 @@ TEST(EdgeAwareHardCases, NothingBesideAWallSeenEdgeOn) {
         // (DBLI 168 of them, BLI 1248).
         EXPECT_GT(beside.pixels, 100);
         EXPECT_GE(beside.within, 0.95 * beside.pixels);
+        EXPECT_GE(wall.within, 0.9 * wall.pixels);
+    }
+}
+
+TEST(EdgeAwareHardCases, NothingPastTheEdgeOfAWallNearTheBoxFace) {
+    const Case c("wall-near-face", 128);
+    // Rays that meet nothing and cross the box from face -Y to face +X away from its top and
+    // bottom: past the side wall's front edge, between the wall and face +X.
+    const auto past = [&](const glm::dvec3& dir) {
+        const ClassifiedRay r = classifyRay(c.camera.eye, dir, c.scene->box().halfExtents);
+        const double z = c.camera.eye.z + dir.z * (-1.0 - c.camera.eye.y) / dir.y;
+        return r.kind == RayClass::Hit && r.coords.m == 3 && r.coords.n == 0 && std::abs(z) < 0.8 &&
+               !c.scene->trace(c.camera.eye, dir);
+    };
+    const auto sideWall = [&](const glm::dvec3& dir) {
+        return c.hits(dir, [](const glm::dvec3& q) { return std::abs(q.x - 0.98) < 1e-6; });
+    };
+    for (Interp mode : {Interp::DBLI, Interp::EBLI}) {
+        const Image image = c.render(mode);
+        const Selection beside = measure(image, c.truth, c.camera, 0.05, past);
+        const Selection wall = measure(image, c.truth, c.camera, 0.05, sideWall);
+        std::printf(
+            "wall near face %-4s %d px past the edge, %d within 0.05 of nothing; side wall %d "
+            "px, %d within 0.05\n",
+            std::string(interpName(mode)).c_str(), beside.pixels, beside.within, wall.pixels,
+            wall.within);
+        if (mode != Interp::EBLI) continue;
+        // Measured: 47 of 79 past the edge, 664 of 692 on the side wall; 25 of the 79 before
+        // EBLI asked the view from face +X where it passes nearer than the wall its taps see
+        // (DBLI 5 of them). The rest lie within a colour texel of the edge, where the taps'
+        // texels hold the wall and face +X's view passes outside.
+        EXPECT_GT(beside.pixels, 40);
+        EXPECT_GE(beside.within, 0.5 * beside.pixels);
         EXPECT_GE(wall.within, 0.9 * wall.pixels);
     }
 }

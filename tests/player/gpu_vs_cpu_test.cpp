@@ -358,7 +358,7 @@ TEST_F(GpuVsCpu, EdgeAwareHardCases) {
     for (const std::string& name : hardCaseSceneNames()) {
         const auto scene = makeHardCaseScene(name);
         const LightFieldFile file =
-            packAnalytic(*scene, {8, 32}, Codec::Rgba16f, 2, DepthCodec::Bc4);
+            packAnalytic(*scene, hardCaseResolution(name), Codec::Rgba16f, 2, DepthCodec::Bc4);
         const Camera camera = hardCaseCamera(name, 96);
         const auto check = [&](GpuLayout layout, Interp mode, const Image& gpu,
                                const Rendering& cpu) {

@@ -7,6 +7,8 @@
 //   shows is not at the mirror's depth).
 // - "edge-on-wall": a side wall seen edge-on near the box's face, the room's outline: beside
 //   it a sliver that no sample point of the entry face sees into, where the ray meets nothing.
+// - "wall-near-face": a room's side wall 0.02 inside the box's face, seen from the front: the
+//   rays past its front edge cross the box closer to the wall than the depth tolerance.
 #pragma once
 
 #include <memory>
@@ -22,5 +24,7 @@ std::unique_ptr<AnalyticScene> makeHardCaseScene(std::string_view name);
 std::vector<std::string> hardCaseSceneNames();
 // The novel view that shows the case, size x size pixels.
 Camera hardCaseCamera(std::string_view name, int size);
+// The resolution its light field is captured at: N = 8, W = 32, or the grids of a plan.
+Resolution hardCaseResolution(std::string_view name);
 
 }  // namespace cslf

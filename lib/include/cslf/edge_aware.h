@@ -20,7 +20,13 @@
 //    its colour does not (P_k sees past X); occluded otherwise (no evidence). C, F: the
 //    consistent and free weights.
 // 3. The common case first: DBLI's point (the nearest z_k refined kEdgeRefinements times from
-//    the tap of the largest weight, lower k on ties). Every tap of weight consistent: the
+//    the tap of the largest weight, lower k on ties). First a look back: where every view of
+//    face n's bilinear taps around B toward face m (read at A) passes DBLI's point nearer
+//    than the nearest surface point that a consistent tap sees through it (its distance from
+//    the ray), and meets nothing (alpha < kCovered, captured), the ray meets nothing: past a
+//    wall's edge near the box's face the taps see the wall within the tolerance of a ray
+//    that passes it, and a short ray there runs almost along face n's view. Those views are
+//    read only where they pass that near. Every tap of weight consistent: the
 //    pixel is sum w_k c_k / C, with step 5; nothing else is read (on llvmpipe, which runs
 //    every branch for every pixel, what follows still costs: the candidates are refined in
 //    a loop over just the candidates, and every read is shared where it can be).
