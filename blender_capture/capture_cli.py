@@ -6,8 +6,8 @@
       [--depth half|float] [--denoise off|oidn|auto|scene] [--seed S] [--max-views K] \
       [--pairs M:N,...] [--environment auto|always|never] [--environment-size W] [--verbose]
       [--camera-path auto|tiled|per-view] [--verify]
-      [--budget SIZE [--pilot-samples S] [--pilot-only]]   (instead of --angular, --spatial,
-                                                           --face-samples)
+      [--budget SIZE [--spatial W] [--pilot-samples S] [--pilot-only]]   (instead of
+                                                  --angular, --face-samples; W: else planned)
   blender -b --factory-startup SCENE.blend --python blender_capture/capture_cli.py -- \
       truth --views VIEWS.json -o DIR [--samples S]
   python3 blender_capture/capture_cli.py merge DIR1 DIR2 ... -o DIR [--move]   (no Blender needed)
@@ -52,7 +52,8 @@ def parse(argv):
                    help="N: N x N samples per face (uniform), N along the box's longest side "
                         "(proportional); default 8")
     c.add_argument("--spatial", type=int, default=None,
-                   help="W: W x W pixels per view; default 64")
+                   help="W: W x W pixels per view; default 64 (with --budget: the plan's W, a "
+                        "multiple of 8, its grids still planned; default: planned)")
     c.add_argument("--samples", type=int, default=None, help="Cycles samples (default: scene)")
     c.add_argument("--shard", default=None, help="K/M: render views with index %% M == K-1")
     c.add_argument("--box", choices=("cube", "tight"), default="tight",
@@ -89,8 +90,8 @@ def parse(argv):
                    help="choose the faces' sample grids and W from a quick pilot capture "
                         "(DIR/pilot/) so that the packed light field (bc1, half-resolution "
                         "depth) fits SIZE: 400MB, 1.5GiB, 800KiB, or bytes (MB, GB = 10^6, "
-                        "10^9; MiB, GiB = 2^20, 2^30); excludes --angular, --spatial and "
-                        "--face-samples")
+                        "10^9; MiB, GiB = 2^20, 2^30); excludes --angular and "
+                        "--face-samples; with --spatial W the grids only are planned")
     c.add_argument("--pilot-samples", type=int, default=None, metavar="S",
                    help="--budget: Cycles samples of the pilot's views (default %d; never "
                         "denoised)" % budget.PILOT_SAMPLES)
@@ -163,12 +164,11 @@ def check_budget_options(a):
                 raise CaptureError("%s needs --budget" % name)
         return None
     clash = [name for given, name in ((a.angular is not None, "--angular"),
-                                      (a.spatial is not None, "--spatial"),
                                       (a.face_samples is not None, "--face-samples"),
                                       (a.pairs is not None, "--pairs")) if given]
     if clash:
-        raise CaptureError("--budget chooses the sample grids and W itself: it cannot be given "
-                           "with %s" % " or ".join(clash))
+        raise CaptureError("--budget chooses the sample grids (and W, unless --spatial gives "
+                           "it) itself: it cannot be given with %s" % " or ".join(clash))
     return budget.check_budget(budget.parse_size(a.budget))
 
 
@@ -214,6 +214,7 @@ def capture_settings(a):
         environment=a.environment, environment_size=a.environment_size,
         camera_path=a.camera_path, verify=a.verify, quiet=not a.verbose,
         budget_bytes=budget_bytes, pilot_only=a.pilot_only,
+        budget_spatial=a.spatial if budget_bytes is not None else None,
         pilot_samples=budget.PILOT_SAMPLES if a.pilot_samples is None else a.pilot_samples)
 
 

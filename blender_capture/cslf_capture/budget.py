@@ -380,18 +380,29 @@ def plan_grids(half, meas, budget, W):
     return counts
 
 
-def plan(half, meas, budget):
+def check_spatial(W):
+    """--budget's --spatial W: a multiple of 8 (BC4 depth at W/2 is in blocks of 4 x 4)."""
+    W = int(W)
+    if W < W_CHOICES[0] or W % 8:
+        raise BudgetError("--spatial %d with --budget: W must be a multiple of 8 (8, 16, 24, "
+                          "...), as BC4 depth at W/2 is stored in blocks of 4 x 4" % W)
+    return W
+
+
+def plan(half, meas, budget, spatial=None):
     """The choice for a budget of `budget` bytes: for every W of W_CHOICES where 30 views of
     W x W fit, plan_grids; keep the W with the lowest E = E_a + E_s (ties: the larger W).
+    spatial: this W only (capture --budget SIZE --spatial W), the grids still planned.
 
-    Returns {"bytes", "predicted_bytes", "choice": {"W", "face_samples", "angular_resolution",
-    "views"}, "predicted_error": {"angular", "spatial", "total"}, "candidates": [per W],
-    "why"}. A budget below SMALLEST_BYTES is a BudgetError naming it."""
+    Returns {"bytes", "spatial", "predicted_bytes", "choice": {"W", "face_samples",
+    "angular_resolution", "views"}, "predicted_error": {"angular", "spatial", "total"},
+    "candidates": [per W], "why"}. A budget below SMALLEST_BYTES, or one that 30 views of the
+    given W do not fit, is a BudgetError naming it."""
     budget = int(budget)
     meas = _check_measurements(meas)
     half = tuple(float(h) for h in half)
     cands = []
-    for W in W_CHOICES:
+    for W in W_CHOICES if spatial is None else (check_spatial(spatial),):
         grids = plan_grids(half, meas, budget, W)
         if grids is None:
             continue
@@ -402,12 +413,17 @@ def plan(half, meas, budget):
                       "total": ea + es})
     if not cands:
         check_budget(budget)
+        raise BudgetError("--budget %s: 30 views of %d x %d, %s, do not fit it; give a smaller "
+                          "--spatial or a larger budget"
+                          % (format_size(budget), spatial, spatial,
+                             format_size(30 * view_bytes(spatial))))
     best = cands[0]
     for c in cands[1:]:
         if c["total"] <= best["total"] * (1.0 + 1e-12):
             best = c  # lower, or equal: the larger W
     out = {
         "bytes": budget,
+        "spatial": None if spatial is None else int(spatial),
         "predicted_bytes": best["bytes"],
         "choice": {"W": best["W"], "face_samples": [list(x) for x in best["face_samples"]],
                    "angular_resolution": max(max(x) for x in best["face_samples"]),
@@ -416,7 +432,9 @@ def plan(half, meas, budget):
                             "total": best["total"]},
         "candidates": cands,
     }
-    out["why"] = why(half, meas, out)
+    out["why"] = why(half, meas, out) if spatial is None else (
+        "W = %d as --spatial gives it; the grids of the lowest predicted error that fit"
+        % best["W"])
     return out
 
 
@@ -466,6 +484,7 @@ def budget_record(p, meas, pilot_settings):
     m["faces"] = [geometry.face_name(f) for f in range(geometry.NUM_FACES)]
     return {
         "bytes": p["bytes"],
+        "spatial": p.get("spatial"),
         "predicted_bytes": p["predicted_bytes"],
         "pilot": PILOT_DIR,
         "pilot_settings": pilot_settings,

@@ -59,6 +59,7 @@ class BudgetCapture:
         self.settings = settings
         self.command = command
         self.budget_bytes = settings.budget_bytes
+        self.budget_spatial = settings.budget_spatial
         self.log = log or (lambda s: (print(s), sys.stdout.flush()))
         self.progress = progress or self.log
         self.pilot_dir = os.path.join(self.outdir, budget.PILOT_DIR)
@@ -97,8 +98,11 @@ class BudgetCapture:
         if os.path.exists(self.man_path):
             old = manifest.read(self.man_path)
             ob = old.get("budget")
-            if not isinstance(ob, dict) or ob.get("bytes") != self.budget_bytes:
+            if not isinstance(ob, dict) or ob.get("bytes") != self.budget_bytes or \
+                    ob.get("spatial") != self.budget_spatial:
                 diff = ("budget.bytes: %r != %r" % (ob.get("bytes"), self.budget_bytes)
+                        if isinstance(ob, dict) and ob.get("bytes") != self.budget_bytes else
+                        "budget.spatial: %r != %r" % (ob.get("spatial"), self.budget_spatial)
                         if isinstance(ob, dict) else
                         "budget: %r != %r" % (ob, {"bytes": self.budget_bytes}))
                 raise CaptureError(
@@ -120,7 +124,7 @@ class BudgetCapture:
             angular=budget.PILOT_N, spatial=budget.PILOT_W, samples=self.settings.pilot_samples,
             face_samples="proportional", shard=None, max_views=None, pairs=None,
             environment="never", environment_size=1024, camera_path="per-view",
-            denoise="off", budget_bytes=None, pilot_only=False)
+            denoise="off", budget_bytes=None, budget_spatial=None, pilot_only=False)
         self.pilot = Capture(self.scene, self.pilot_dir, pilot_settings, log=self._pilot_log,
                              progress=self._pilot_progress)
         self.pilot.cancelled = self._cancelled
@@ -162,7 +166,7 @@ class BudgetCapture:
         main_settings = self.settings.replace(
             angular=ch["angular_resolution"], spatial=ch["W"],
             grids=tuple(tuple(x) for x in ch["face_samples"]), plan=self.record,
-            budget_bytes=None, pilot_only=False)
+            budget_bytes=None, budget_spatial=None, pilot_only=False)
         self.main = Capture(self.scene, self.outdir, main_settings, log=self.log,
                             progress=self.progress, command=self.command)
         self.main.prepare()
@@ -198,15 +202,18 @@ class BudgetCapture:
             return self.stored
         for attempt in (0, 1):
             old = self._read_plan(pman, settings)
-            if old is not None and old["bytes"] == self.budget_bytes:
+            if old is not None and old["bytes"] == self.budget_bytes and \
+                    old.get("spatial") == self.budget_spatial:
                 self.log("cslf capture: budget: reusing the plan in %s" % self.plan_path)
                 return old
             t0 = time.time()
             if old is not None:
                 meas = {k: old["measurements"][k] for k in old["measurements"] if k != "faces"}
                 self.log("cslf capture: budget: planning for this budget from the "
-                         "measurements in %s (its plan was for %s)"
-                         % (self.plan_path, budget.format_size(old["bytes"])))
+                         "measurements in %s (its plan was for %s%s)"
+                         % (self.plan_path, budget.format_size(old["bytes"]),
+                            "" if old.get("spatial") is None else
+                            " at W = %d" % old["spatial"]))
             else:
                 @functools.lru_cache(maxsize=None)  # each view's file read once
                 def channels(m, i, j, n):
@@ -220,7 +227,7 @@ class BudgetCapture:
                     return channels(m, i, j, n)[:, :, 3]
                 meas = budget.measure(half, pman["face_samples"], budget.PILOT_W, load,
                                       load_depth)
-            p = budget.plan(half, meas, self.budget_bytes)
+            p = budget.plan(half, meas, self.budget_bytes, self.budget_spatial)
             rec = budget.budget_record(p, meas, settings)
             data = {"format": budget.PLAN_FORMAT, "version": 1, "budget": rec}
             if old is not None:

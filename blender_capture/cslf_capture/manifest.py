@@ -255,7 +255,7 @@ def settings_of(man):
     # --budget: the budget is the setting (the plan follows from it and the pilot; its
     # grids and W are compared as face_samples and spatial_resolution)
     if isinstance(s.get("budget"), dict):
-        s["budget"] = {"bytes": s["budget"].get("bytes")}
+        s["budget"] = {"bytes": s["budget"].get("bytes"), "spatial": s["budget"].get("spatial")}
     # which camera rendered the views (render.camera_path: the tiled custom camera or one
     # perspective render per view) is not a setting: both give the same rays
     if isinstance(s.get("render"), dict):

@@ -51,6 +51,7 @@ class CaptureSettings:
     plan: Optional[dict] = dataclasses.field(default=None, compare=False)
     # --budget: a pilot chooses N, W and the grids (budget_session.py)
     budget_bytes: Optional[int] = None
+    budget_spatial: Optional[int] = None   # --budget with --spatial W: that W, grids planned
     pilot_samples: int = budget.PILOT_SAMPLES
     pilot_only: bool = False
 
@@ -78,6 +79,10 @@ class CaptureSettings:
             budget.check_budget(self.budget_bytes)
             if self.pilot_samples < 1:
                 raise CaptureError("--pilot-samples must be >= 1, not %d" % self.pilot_samples)
+            if self.budget_spatial is not None:
+                budget.check_spatial(self.budget_spatial)
+        elif self.budget_spatial is not None:
+            raise CaptureError("a W for the budget's plan needs --budget")
         elif self.pilot_only:
             raise CaptureError("--pilot-only needs --budget")
 

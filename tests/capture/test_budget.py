@@ -221,6 +221,32 @@ class Planner(unittest.TestCase):
         w2 = b.plan(CUBE, m, 10 ** 7)["choice"]["W"]
         self.assertGreater(w2, w1)
 
+    def test_given_w(self):
+        # --budget SIZE --spatial W: the grids planned at that W alone, within the budget, at
+        # least as good as any other grid of that W the planner considered; W a multiple of 8
+        m = meas([0.8, 0.8, 0.3, 1.5, 0.2, 0.2], d=[2.0] * 6)
+        free = b.plan(CUBE, m, 7440384)
+        for W in (24, 96, 128):
+            p = b.plan(CUBE, m, 7440384, spatial=W)
+            self.assertEqual(p["spatial"], W)
+            self.assertEqual(p["choice"]["W"], W)
+            self.assertEqual([c["W"] for c in p["candidates"]], [W])
+            self.assertLessEqual(p["predicted_bytes"], 7440384)
+            self.assertIn("W = %d as --spatial gives it" % W, p["why"])
+            same = [c for c in free["candidates"] if c["W"] == W]
+            if same:  # a power of two: the planner's own grids for it
+                self.assertEqual(p["choice"]["face_samples"], same[0]["face_samples"])
+        self.assertIsNone(free["spatial"])
+        for W in (20, 4, 100):
+            with self.assertRaises(b.BudgetError) as cm:
+                b.plan(CUBE, m, 7440384, spatial=W)
+            self.assertIn("--spatial %d with --budget: W must be a multiple of 8" % W,
+                          str(cm.exception))
+        with self.assertRaises(b.BudgetError) as cm:
+            b.plan(CUBE, m, 100000, spatial=128)  # 30 views of 128 x 128: 307,200 bytes
+        self.assertIn("30 views of 128 x 128, 307,200 bytes (300.0 KiB), do not fit it",
+                      str(cm.exception))
+
     def test_errors(self):
         m = meas([1.0] * 6)
         for g_u in ([1.0] * 5, [1.0] * 5 + [-1.0], [1.0] * 5 + [float("nan")]):

@@ -160,13 +160,17 @@ class Budget(unittest.TestCase):
     def test_refusals(self):
         for extra, want in ((["--angular", "4"], "cannot be given with --angular"),
                             (["--spatial", "16", "--face-samples", "uniform"],
-                             "cannot be given with --spatial or --face-samples"),
+                             "cannot be given with --face-samples"),
                             (["--pairs=0:1"], "cannot be given with --pairs")):
             p = capture(self.blend, os.path.join(self.tmp, "refused"), "--budget", "1MB",
                         *extra, check=False)
             self.assertEqual(p.returncode, 1, extra)
-            self.assertIn("cslf capture: error: --budget chooses the sample grids and W "
-                          "itself: it " + want, p.stderr)
+            self.assertIn("cslf capture: error: --budget chooses the sample grids (and W, "
+                          "unless --spatial gives it) itself: it " + want, p.stderr)
+        p = capture(self.blend, os.path.join(self.tmp, "refused"), "--budget", "1MB",
+                    "--spatial", "20", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--spatial 20 with --budget: W must be a multiple of 8", p.stderr)
         p = capture(self.blend, os.path.join(self.tmp, "refused"), "--pilot-only", check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("--pilot-only needs --budget", p.stderr)
@@ -192,13 +196,32 @@ class Budget(unittest.TestCase):
                     "--denoise", "auto", check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("other settings", p.stderr)
-        self.assertIn("budget: {'bytes': 150000} != None", p.stderr)
+        self.assertIn("budget: {'bytes': 150000, 'spatial': None} != None", p.stderr)
         plain = os.path.join(self.tmp, "plain")
         capture(self.blend, plain, "--angular", "1", "--spatial", "8", "--samples", "1")
         p = capture(self.blend, plain, "--budget", self.BUDGET, check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("other settings (budget: None != {'bytes': 150000})", p.stderr)
         self.assertFalse(os.path.exists(os.path.join(plain, "pilot")))
+
+    def test_given_w(self):
+        # --budget with --spatial W: the capture at that W on the grids planned for it, the
+        # W in the plan; the same budget at another W into it is refused
+        out = os.path.join(self.tmp, "w24")
+        capture(self.blend, out, "--budget", self.BUDGET, "--spatial", "24", *self.ARGS)
+        man = mf.read(os.path.join(out, "manifest.json"))
+        self.assertTrue(man["complete"])
+        rec = man["budget"]
+        self.assertEqual((rec["spatial"], rec["choice"]["W"], man["spatial_resolution"]),
+                         (24, 24, 24))
+        p = bg.plan(man["box"]["half_extents"], rec["measurements"], rec["bytes"], 24)
+        self.assertEqual(man["face_samples"], p["choice"]["face_samples"])
+        self.assertLessEqual(rec["predicted_bytes"], 150000)
+        self.assertIn("W = 24 as --spatial gives it", rec["why"])
+        p = capture(self.blend, out, "--budget", self.BUDGET, "--spatial", "32", *self.ARGS,
+                    check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("other settings (budget.spatial: 24 != 32)", p.stderr)
 
     def test_pilot_only_then_shards(self):
         out = os.path.join(self.tmp, "farm")
