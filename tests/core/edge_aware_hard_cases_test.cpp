@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <initializer_list>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +69,27 @@ struct Case {
         return hit && on(camera.eye + hit->distance * dir);
     }
 };
+
+using RaySelector = std::function<bool(const glm::dvec3& dir)>;
+
+// Beside a wall: per mode, the rays that meet nothing (`nothing`) and those that meet the wall
+// (`wall`) against the truth within 0.05, printed; EBLI's two selections returned.
+std::pair<Selection, Selection> nothingAndWall(const Case& c, std::initializer_list<Interp> modes,
+                                               const char* label, const RaySelector& nothing,
+                                               const RaySelector& wall) {
+    std::pair<Selection, Selection> ebli;
+    for (Interp mode : modes) {
+        const Image image = c.render(mode);
+        const Selection n = measure(image, c.truth, c.camera, 0.05, nothing);
+        const Selection w = measure(image, c.truth, c.camera, 0.05, wall);
+        std::printf(
+            "%s %-4s %d px that meet nothing, %d within 0.05 of it; wall %d px, %d within "
+            "0.05\n",
+            label, std::string(interpName(mode)).c_str(), n.pixels, n.within, w.pixels, w.within);
+        if (mode == Interp::EBLI) ebli = {n, w};
+    }
+    return ebli;
+}
 
 TEST(EdgeAwareHardCases, AWallThatOneColumnOfSamplesSeesThroughASlit) {
     const Case c("slit", 96);
@@ -153,23 +176,14 @@ TEST(EdgeAwareHardCases, NothingBesideAWallSeenEdgeOn) {
     const auto backWall = [&](const glm::dvec3& dir) {
         return c.hits(dir, [](const glm::dvec3& q) { return q.y > 0.9 && q.x < 0.8; });
     };
-    for (Interp mode : {Interp::BLI, Interp::DBLI, Interp::EBLI}) {
-        const Image image = c.render(mode);
-        const Selection beside = measure(image, c.truth, c.camera, 0.05, sliver);
-        const Selection wall = measure(image, c.truth, c.camera, 0.05, backWall);
-        std::printf(
-            "edge-on %-4s %d px beside the wall, %d within 0.05 of nothing; back wall "
-            "%d px, %d within 0.05\n",
-            std::string(interpName(mode)).c_str(), beside.pixels, beside.within, wall.pixels,
-            wall.within);
-        if (mode != Interp::EBLI) continue;
-        // Measured: 1340 of 1344 beside the wall, every back-wall pixel; before EBLI asked the
-        // views from face +X (reverseSeesNothing) it drew the wall's BLI over 848 of them
-        // (DBLI 168 of them, BLI 1248).
-        EXPECT_GT(beside.pixels, 100);
-        EXPECT_GE(beside.within, 0.95 * beside.pixels);
-        EXPECT_GE(wall.within, 0.9 * wall.pixels);
-    }
+    const auto [beside, wall] =
+        nothingAndWall(c, {Interp::BLI, Interp::DBLI, Interp::EBLI}, "edge-on", sliver, backWall);
+    // Measured: 1344 of 1344 beside the wall (1340 before EBLI looked back before its common
+    // case), every back-wall pixel; before EBLI asked the views from face +X at all it drew
+    // the wall's BLI over 848 of them (DBLI 168 of them, BLI 1248).
+    EXPECT_GT(beside.pixels, 100);
+    EXPECT_GE(beside.within, 0.95 * beside.pixels);
+    EXPECT_GE(wall.within, 0.9 * wall.pixels);
 }
 
 TEST(EdgeAwareHardCases, NothingPastTheEdgeOfAWallNearTheBoxFace) {
@@ -185,24 +199,15 @@ TEST(EdgeAwareHardCases, NothingPastTheEdgeOfAWallNearTheBoxFace) {
     const auto sideWall = [&](const glm::dvec3& dir) {
         return c.hits(dir, [](const glm::dvec3& q) { return std::abs(q.x - 0.98) < 1e-6; });
     };
-    for (Interp mode : {Interp::DBLI, Interp::EBLI}) {
-        const Image image = c.render(mode);
-        const Selection beside = measure(image, c.truth, c.camera, 0.05, past);
-        const Selection wall = measure(image, c.truth, c.camera, 0.05, sideWall);
-        std::printf(
-            "wall near face %-4s %d px past the edge, %d within 0.05 of nothing; side wall %d "
-            "px, %d within 0.05\n",
-            std::string(interpName(mode)).c_str(), beside.pixels, beside.within, wall.pixels,
-            wall.within);
-        if (mode != Interp::EBLI) continue;
-        // Measured: 47 of 79 past the edge, 664 of 692 on the side wall; 25 of the 79 before
-        // EBLI asked the view from face +X where it passes nearer than the wall its taps see
-        // (DBLI 5 of them). The rest lie within a colour texel of the edge, where the taps'
-        // texels hold the wall and face +X's view passes outside.
-        EXPECT_GT(beside.pixels, 40);
-        EXPECT_GE(beside.within, 0.5 * beside.pixels);
-        EXPECT_GE(wall.within, 0.9 * wall.pixels);
-    }
+    const auto [beside, wall] =
+        nothingAndWall(c, {Interp::DBLI, Interp::EBLI}, "wall near face", past, sideWall);
+    // Measured: 47 of 79 past the edge, 664 of 692 on the side wall; 25 of the 79 before EBLI
+    // asked the view from face +X where it passes nearer than the wall its taps see (DBLI 5 of
+    // them). The rest lie within a colour texel of the edge, where the taps' texels hold the
+    // wall and face +X's view passes outside.
+    EXPECT_GT(beside.pixels, 40);
+    EXPECT_GE(beside.within, 0.5 * beside.pixels);
+    EXPECT_GE(wall.within, 0.9 * wall.pixels);
 }
 
 }  // namespace
