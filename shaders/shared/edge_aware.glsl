@@ -144,21 +144,25 @@ FaceTaps bilinearTaps(int f, vec2 uv) {
     return t;
 }
 
-// Whether the views from the exit face, looking back along the ray (from the sample points
-// around where it leaves, toward where it enters), all meet nothing; false where one of them
-// was not captured (it cannot say), and, without reading them, where one of them passes the
-// ray's point z farther than `within`.
-bool reverseSeesNothing(RayCoords c, EdgeRay r, real z, real within) {
-    FaceTaps t = bilinearTaps(c.n, c.st);
+// Whether every one of the exit face's taps t (bilinearTaps(n, st)) has its view back toward
+// the entry point pass the ray's point z nearer than `within`.
+bool reversePassesWithin(EdgeRay r, FaceTaps t, real z, real within) {
     bool near = true;
     for (int k = 0; k < 4; ++k) {
-        vec3 p = samplePoint(c.n, t.i[k], t.j[k], uHalfExtents);
+        vec3 p = samplePoint(r.n, t.i[k], t.j[k], uHalfExtents);
         near = near && (t.w[k] == 0.0 || z * length(cross(r.dir, normalize(p - r.a))) < within);
     }
+    return near;
+}
+
+// Whether the views from the exit face's taps t, looking back along the ray (from the sample
+// points around where it leaves, toward where it enters), all meet nothing; false where one
+// of them was not captured (it cannot say), and, without reading them, where `ask` is false.
+bool reverseSeesNothing(RayCoords c, FaceTaps t, bool ask) {
     // a loop, not a branch: llvmpipe skips it where no pixel of a block needs the reads
-    int reads = near ? 4 : 0;
+    int reads = ask ? 4 : 0;
     int pair = facePairIndex(c.n, c.m);
-    bool nothing = near;
+    bool nothing = ask;
     for (int k = 0; k < reads; ++k) {
         if (t.w[k] == 0.0) continue;
         nothing = nothing && viewCaptured(pair, t.i[k], t.j[k]) &&
@@ -231,7 +235,9 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // it. Where the views looking back along the ray pass its point nearer than anything those
     // taps see there, and meet nothing, the ray meets nothing (past a wall's edge near the
     // box's face, where a short ray runs almost along the views of the face it leaves by).
-    if (reverseSeesNothing(c, r, z[4], nearestSeen(r, first, z[4]))) return vec4(0.0);
+    FaceTaps back = bilinearTaps(c.n, c.st);
+    real seen = nearestSeen(r, first, z[4]);
+    if (reverseSeesNothing(c, back, reversePassesWithin(r, back, z[4], seen))) return vec4(0.0);
     if (allConsistent(r, first)) {
         bool onSurface = !mixed;
         vec3 x = r.a + z[4] * r.dir;
@@ -331,6 +337,6 @@ vec4 edgeAwareSample(RayCoords c, vec3 halfExtents) {
     // the views looking back along the ray meet nothing either, the ray crosses a sliver that
     // no sample point of face m sees into (beside a wall seen edge-on, along the box's edge)
     // and meets nothing; else a surface hidden from every tap is there, and BLI guesses it.
-    if (reverseSeesNothing(c, r, r.len, kBig)) return vec4(0.0);
+    if (reverseSeesNothing(c, back, true)) return vec4(0.0);
     return paperBli(r);
 }
